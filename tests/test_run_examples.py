@@ -1,6 +1,7 @@
 """The bundled example jobs, run end to end through the command line, against outside checks."""
 
 import json
+import re
 import shutil
 import sys
 from pathlib import Path
@@ -94,10 +95,50 @@ def _generator():
 
 
 def test_bundled_measurement_is_reproduced_by_its_script(tmp_path):
-    """The bundled record is what its documented script makes with its fixed seed, byte for byte."""
+    """The bundled record is what its documented script makes with its fixed seed.
+
+    Not byte for byte: the script's numbers pass through numpy/scipy numerics whose last bits may change
+    between library versions, and then through float formatters (the CSV's %.8g, the RPC III header's
+    repr). So the layout is compared exactly (CSV header line and row count; RPC III keywords, integer
+    fields and names) and the numbers within what a last-bit difference can move them: one unit in the
+    8th significant digit for the CSV text (relative 1e-7), 1e-12 relative for RPC III header floats, and
+    one int16 count (the channel's SCALE) for the RPC III data.
+    """
     generator = _generator()
     for made in generator.write(tmp_path):
-        assert made.read_bytes() == (EXAMPLES / "data" / made.name).read_bytes(), made.name
+        bundled = EXAMPLES / "data" / made.name
+        if made.suffix == ".csv":
+            _assert_same_csv(made, bundled)
+        else:
+            _assert_same_rpc3(made, bundled)
+
+
+def _assert_same_csv(made: Path, bundled: Path) -> None:
+    made_lines, bundled_lines = made.read_text().splitlines(), bundled.read_text().splitlines()
+    assert made_lines[0] == bundled_lines[0], made.name
+    assert len(made_lines) == len(bundled_lines), made.name
+    ours = np.loadtxt(made, delimiter=",", skiprows=1)
+    theirs = np.loadtxt(bundled, delimiter=",", skiprows=1)
+    np.testing.assert_allclose(ours, theirs, rtol=1e-7, atol=1e-300, err_msg=made.name)
+
+
+def _assert_same_rpc3(made: Path, bundled: Path) -> None:
+    from roadload.signals.io_rpc3 import read_rpc3_with_header
+
+    ours, our_header = read_rpc3_with_header(made)
+    theirs, their_header = read_rpc3_with_header(bundled)
+    assert our_header.keys() == their_header.keys(), made.name
+    for key, value in their_header.items():
+        if re.fullmatch(r"[+-]?\d+", value):
+            assert our_header[key] == value, key
+        elif re.fullmatch(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?", value):
+            assert float(our_header[key]) == pytest.approx(float(value), rel=1e-12, abs=0.0), key
+        else:
+            assert our_header[key] == value, key
+    assert ours.names == theirs.names and ours.units == theirs.units and ours.rate == theirs.rate
+    for c, name in enumerate(theirs.names):
+        count = float(their_header[f"SCALE.CHAN_{c + 1}"])
+        np.testing.assert_allclose(ours[name], theirs[name], rtol=0.0, atol=1.0001 * count, err_msg=name)
 
 
 def test_pipeline_recovers_the_true_wheel_centre_displacement(tmp_path):

@@ -20,7 +20,7 @@ import numpy as np
 from scipy import signal as sp
 
 from roadload import comfort
-from roadload.comfort.weighting import _stages, parameters
+from roadload.comfort._weighting import _stages, parameters
 from roadload.signals import Signal
 
 RATE = 1000.0

@@ -28,7 +28,7 @@ import numpy as np
 
 from roadload import fatigue, signals, suspension
 from roadload.signals import Signal
-from roadload.suspension.simulate import simulate
+from roadload.suspension import simulate
 
 MODEL = "examples/models/front_double_wishbone.toml"
 RATE, STEPS, RHO = 1000.0, 2000, 0.8

@@ -15,7 +15,7 @@ import numpy as np
 from scipy import signal
 
 from roadload import road
-from roadload.road.iri import initial_state, smoothed_slopes, transition_matrices
+from roadload.road._iri import initial_state, smoothed_slopes, transition_matrices
 
 
 def iri_lfilter(profile: road.Profile) -> float:

@@ -25,7 +25,7 @@ import numpy as np
 from scipy import optimize
 
 from roadload import mbs, suspension
-from roadload.mbs import kernels
+from roadload.mbs import _kernels as kernels
 
 MODEL = Path(__file__).resolve().parents[1] / "examples" / "models" / "front_double_wishbone.toml"
 

@@ -24,7 +24,7 @@ from scipy import signal as sps
 
 from roadload.signals import Signal
 from roadload.vehicle import QuarterCar
-from roadload.vehicle._qc_discrete import run_four_states
+from roadload.vehicle.quarter_car._discrete import run_four_states
 
 
 def _median_time(fn, repeat: int) -> tuple[float, object]:

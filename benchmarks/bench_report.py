@@ -1,6 +1,6 @@
 """Report drawing cost against peers, on the same input in the same run.
 
-1. min/max decimation (roadload.report.charts.minmax_decimate, vectorised) against a plain loop
+1. min/max decimation (roadload.report._charts.minmax_decimate, vectorised) against a plain loop
    over the buckets (what the previous matplotlib report did), on a 10-minute 1 kHz record;
    the kept points must be the same.
 2. One stacked time-history chart (x, y, z, magnitude of a 600 000-sample force) built as a plain
@@ -17,7 +17,7 @@ import time
 
 import numpy as np
 
-from roadload.report import charts
+from roadload.report import _charts as charts
 
 
 def loop_decimate(t, y, max_points):

@@ -19,7 +19,7 @@ import numpy as np
 
 from roadload import signals
 from roadload.signals import Signal
-from roadload.signals.io_rpc3 import read_rpc3_with_header
+from roadload.signals._io_rpc3 import read_rpc3_with_header
 
 
 def best_of(repeats, func):

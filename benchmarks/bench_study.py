@@ -19,10 +19,8 @@ from pathlib import Path
 
 import numpy as np
 
-from roadload.study import doe
-from roadload.study.execute import DaskExecutor, SerialExecutor, run_designs
-from roadload.study.journal import Journal
-from roadload.study.study_file import load_study
+from roadload.study import DaskExecutor, Journal, SerialExecutor, load_study, run_designs
+from roadload.study import _doe as doe
 
 ROOT = Path(__file__).resolve().parents[1]
 

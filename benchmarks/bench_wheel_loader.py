@@ -18,10 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
+from roadload.models.wheel_loader import build_wheel_loader, linearise, load_wheel_loader
+from roadload.models.wheel_loader._ride import linear_seat_az, ride_run, road_inputs
 from roadload.road import iso8608
-from roadload.vehicle.wheel_loader import build_wheel_loader, load_wheel_loader
-from roadload.vehicle.wheel_loader_modes import linearise
-from roadload.vehicle.wheel_loader_ride import linear_seat_az, ride_run, road_inputs
 
 MODEL = Path(__file__).parent.parent / "examples" / "models" / "wheel_loader.toml"
 

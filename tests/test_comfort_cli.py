@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from roadload.cli import main
-from roadload.comfort.weighting import weighting_factor
+from roadload.comfort._weighting import weighting_factor
 
 
 def _write_csv(path, rate=500.0, duration=60.0, z_header="az [g]"):

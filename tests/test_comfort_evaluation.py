@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from roadload.comfort import evaluation as ev
-from roadload.comfort.weighting import weighting_factor
+from roadload.comfort import _evaluation as ev
+from roadload.comfort._weighting import weighting_factor
 from roadload.errors import InputError
 from roadload.signals import Signal
 
@@ -135,7 +135,7 @@ def test_shocks_add_the_iso_2631_5_spinal_dose_next_to_vdv():
     and keeps every key it had before (report and `roadload run` read them)."""
     import json
 
-    from roadload.comfort import spinal
+    from roadload.comfort import _spinal as spinal
 
     rate = 400.0
     t = np.arange(int(60 * rate)) / rate

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from scipy import signal as sp
 
-from roadload.comfort import isolation as tr
+from roadload.comfort import _isolation as tr
 from roadload.errors import InputError
 
 RATE = 200.0

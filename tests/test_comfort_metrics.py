@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from roadload.comfort import metrics as m
+from roadload.comfort import _metrics as m
 from roadload.errors import InputError
 
 RATE = 1000.0

@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from roadload.comfort import road_load as rl
-from roadload.comfort import transients as tr
+from roadload.comfort import _road_load as rl
+from roadload.comfort import _transients as tr
 from roadload.errors import InputError
 from roadload.signals import Signal
 

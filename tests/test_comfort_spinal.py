@@ -8,8 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import signal as sps
 
-from roadload.comfort import spinal as sp
-from roadload.comfort import spine_models as sm
+from roadload.comfort import _spinal as sp
+from roadload.comfort import _spine_models as sm
 from roadload.errors import InputError
 from roadload.signals import Signal
 

@@ -9,7 +9,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from roadload.comfort import weighting as wt
+from roadload.comfort import _weighting as wt
 from roadload.errors import InputError
 from roadload.signals import Signal
 

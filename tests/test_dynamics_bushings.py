@@ -14,12 +14,12 @@ from scipy.spatial.transform import Rotation
 
 from roadload import mbs, suspension
 from roadload.errors import FileFormatError
-from roadload.mbs import integrator
-from roadload.mbs.bushing import Bushing, rotation_vector
-from roadload.mbs.dynamics import DynamicSystem
+from roadload.mbs import _integrator as integrator
+from roadload.mbs._bushing import Bushing, rotation_vector
+from roadload.mbs._dynamics import DynamicSystem
 from roadload.signals import Signal
-from roadload.suspension.bushings import PIVOTS
-from roadload.suspension.simulate import simulate
+from roadload.suspension._bushings import PIVOTS
+from roadload.suspension._simulate import simulate
 
 BASE = "examples/models/front_double_wishbone.toml"
 VARIANT = "examples/models/front_double_wishbone_bushings.toml"
@@ -126,7 +126,7 @@ def test_anti_roll_bar_as_a_torsion_spring_adds_its_virtual_work_to_the_wheel_lo
     slow 10 mm lift the extra wheel-centre force is k theta dtheta/dz (virtual work), theta the
     arm's rotation about the axis (rotation vector of its attitude) and dtheta/dz from the
     velocity solution of mbs.kinematics; within 0.2 % (inertia and damping of a 2 s lift)."""
-    from roadload.mbs.bushing import torsion_spring
+    from roadload.mbs._bushing import torsion_spring
 
     susp = replace(suspension.load(BASE), damping=0.0, bushings={})  # rigid pivots
     hp = susp.hardpoints

@@ -15,7 +15,7 @@ import pytest
 from roadload import suspension
 from roadload.errors import SolverError
 from roadload.signals import Signal
-from roadload.suspension.simulate import simulate
+from roadload.suspension._simulate import simulate
 
 
 def test_lock_up_names_time_and_joint():

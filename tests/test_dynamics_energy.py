@@ -13,9 +13,9 @@ from dataclasses import replace
 import numpy as np
 
 from roadload import mbs, suspension
-from roadload.mbs.dynamics import DynamicSystem, equilibrium, kinetic_energy, simulate
-from roadload.suspension.kinematics import corner_positions
-from roadload.suspension.simulate import corner_system
+from roadload.mbs._dynamics import DynamicSystem, equilibrium, kinetic_energy, simulate
+from roadload.suspension._kinematics import corner_positions
+from roadload.suspension._simulate import corner_system
 
 G = 9.81
 

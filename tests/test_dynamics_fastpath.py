@@ -14,9 +14,11 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from roadload import mbs, suspension
-from roadload.mbs import fastpath, integrator, kernels
-from roadload.mbs.rotation import rotate_quaternions
-from roadload.suspension.simulate import corner_system
+from roadload.mbs import _fastpath as fastpath
+from roadload.mbs import _integrator as integrator
+from roadload.mbs import _kernels as kernels
+from roadload.mbs._rotation import rotate_quaternions
+from roadload.suspension._simulate import corner_system
 
 SUSP = replace(suspension.load("examples/models/front_double_wishbone.toml"), bushings={})  # rigid pivots
 SYSTEM, _ = corner_system(SUSP)
@@ -61,8 +63,8 @@ def test_constraints_forces_and_mass_action_match_the_reference(seed):
             continue
         q = np.zeros(6 * nb)
         integrator.forces_into(r, frames, vel, SYSTEM.tabs, np.zeros(1), np.zeros(1), q, np.zeros((12, 3)))
-        ref = (mbs.forces.element_forces(r, p, vel, cm.fint, cm.fflt)
-               + mbs.forces.gravity_forces(cm.masses, cm.gravity))
+        ref = (mbs._forces.element_forces(r, p, vel, cm.fint, cm.fflt)
+               + mbs._forces.gravity_forces(cm.masses, cm.gravity))
         for b in range(nb):
             jg = frames[b] @ cm.inertias[b] @ frames[b].T
             ref[6 * b + 3:6 * b + 6] -= np.cross(vel[b, 3:6], jg @ vel[b, 3:6])

@@ -13,10 +13,10 @@ import pytest
 
 from roadload import mbs, suspension
 from roadload.errors import FileFormatError, ModelError
-from roadload.mbs.dynamics import DynamicSystem, equilibrium, simulate
-from roadload.mbs.force_curves import CurveElement
+from roadload.mbs._dynamics import DynamicSystem, equilibrium, simulate
+from roadload.mbs._force_curves import CurveElement
 from roadload.signals import Signal
-from roadload.suspension.simulate import simulate as simulate_corner
+from roadload.suspension._simulate import simulate as simulate_corner
 
 MASS = 20.0
 

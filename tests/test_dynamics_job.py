@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from roadload.cli import main
-from roadload.jobs.results import read_parquet
-from roadload.jobs.schema import load_job
+from roadload.jobs._schema import load_job
+from roadload.signals._readers import read_parquet
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"

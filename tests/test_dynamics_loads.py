@@ -16,8 +16,8 @@ import pytest
 
 from roadload import mbs, suspension
 from roadload.signals import Signal
-from roadload.suspension import loads
-from roadload.suspension.simulate import simulate
+from roadload.suspension import _loads as loads
+from roadload.suspension._simulate import simulate
 
 MODEL = "examples/models/front_double_wishbone.toml"
 JOINTS = ("lca_front", "lca_rear", "uca_front", "uca_rear", "lca_outer", "uca_outer", "tierod", "rack_housing")
@@ -136,7 +136,7 @@ def test_integrator_accelerations_agree_with_the_kinematic_solution(susp):
     h = simulate(susp, _drive(z, rate), keep_states=True)
     res = h.result
     cm = res.system.model
-    from roadload.suspension.drive import channel_motion
+    from roadload.suspension._drive import channel_motion
     _, _, zdd = channel_motion(_drive(z, rate), "wheel_center_z", t)
     upright = cm.index("upright")
     exact = np.array([mbs.solve_acceleration(cm, res.state(k), res.states[k, :, 7:13], [zdd[k], 0.0])[upright]
@@ -150,8 +150,8 @@ def test_starting_equilibrium_agrees_with_solve_statics(susp):
     """The dynamics' own static start (every force of the time loop) against mbs.solve_statics on
     the same corner with its travel free (held by the spring under gravity and a 4 kN wheel-centre
     load): same configuration (1e-9 m) and multipliers (1e-6 relative)."""
-    from roadload.mbs.dynamics import DynamicSystem, equilibrium
-    from roadload.suspension.simulate import corner_system
+    from roadload.mbs._dynamics import DynamicSystem, equilibrium
+    from roadload.suspension._simulate import corner_system
 
     system, hp = corner_system(replace(susp, bump_stop_stiffness=None), travel="free")
     cm = system.model
@@ -159,7 +159,7 @@ def test_starting_equilibrium_agrees_with_solve_statics(susp):
     reference = mbs.solve_statics(cm, drive=[0.0], loads=[load])
     # the same load as a constant-force element pushing up from a ground point 10 km below (its
     # line turns by < 1e-6 rad as the wheel centre moves: the point load's fixed direction)
-    from roadload.mbs.force_curves import CurveElement
+    from roadload.mbs._force_curves import CurveElement
     push = CurveElement("push", "damper_curve", "ground", hp["wheel_center"] - [0.0, 0.0, 1e4], "upright",
                         hp["wheel_center"], [-1.0, 1.0], [4000.0, 4000.0])
     loaded = DynamicSystem.build(cm, curve_elements=[push])

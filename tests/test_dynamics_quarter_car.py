@@ -19,7 +19,7 @@ import pytest
 
 from roadload import mbs, suspension, vehicle
 from roadload.signals import Signal
-from roadload.suspension.simulate import simulate
+from roadload.suspension._simulate import simulate
 
 TYRE_K = 2.0e5
 

@@ -69,8 +69,8 @@ def test_agrees_with_rainflow_package(seed, kind):
 
 @settings(max_examples=80, deadline=None)
 @given(x=signals, cuts=st.lists(st.integers(0, 60), max_size=5),
-       method=st.sampled_from(fatigue.counting.METHODS),
-       residue=st.sampled_from(fatigue.counting.RESIDUE_MODES),
+       method=st.sampled_from(fatigue._counting.METHODS),
+       residue=st.sampled_from(fatigue._counting.RESIDUE_MODES),
        gate=st.sampled_from([0.0, 0.5, 7.0]))
 def test_chunked_equals_batch(x, cuts, method, residue, gate):
     """Streaming in any split gives exactly the batch table (carried candidate and residue)."""
@@ -86,7 +86,7 @@ def test_chunked_equals_batch(x, cuts, method, residue, gate):
 
 
 @settings(max_examples=80, deadline=None)
-@given(x=signals, method=st.sampled_from(fatigue.counting.METHODS))
+@given(x=signals, method=st.sampled_from(fatigue._counting.METHODS))
 def test_half_cycles_conserve_turning_points(x, method):
     """Invariant: with residue='half', sum(2 * counts) = (number of turning points) - 1.
 
@@ -111,8 +111,8 @@ def test_four_point_partitions_turning_points(x):
 
 
 @settings(max_examples=80, deadline=None)
-@given(x=signals, method=st.sampled_from(fatigue.counting.METHODS),
-       residue=st.sampled_from(fatigue.counting.RESIDUE_MODES))
+@given(x=signals, method=st.sampled_from(fatigue._counting.METHODS),
+       residue=st.sampled_from(fatigue._counting.RESIDUE_MODES))
 def test_reversed_signal_same_range_histogram(x, method, residue):
     """Rainflow cycles are closed hysteresis loops; time reversal keeps the range histogram."""
     x = np.asarray(x)
@@ -201,7 +201,7 @@ def test_bad_options_and_shapes():
         fatigue.rainflow([0.0, 1.0], gate=-1.0)
 
 
-@pytest.mark.parametrize("method", fatigue.counting.METHODS)
+@pytest.mark.parametrize("method", fatigue._counting.METHODS)
 def test_streaming_long_signals_grow_buffers(method):
     """Past the 4096-sample kernel block, the 1024-cycle and 64-point buffers: still == batch.
     A diverging history (0, -1, 2, -3, ...) closes nothing: its residue is every turning point."""

@@ -5,7 +5,7 @@ import pytest
 
 from roadload import fatigue
 from roadload.errors import InputError
-from roadload.fatigue.plots import plot_matrix, plot_sn_curve
+from roadload.fatigue._plots import plot_matrix, plot_sn_curve
 
 ASTM_EXAMPLE = [-2.0, 1.0, -3.0, 5.0, -1.0, 3.0, -4.0, 4.0, -2.0]
 

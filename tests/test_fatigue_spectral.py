@@ -8,7 +8,7 @@ import pytest
 
 from roadload import fatigue
 from roadload.errors import InputError
-from roadload.fatigue import spectral
+from roadload.fatigue import _spectral as spectral
 
 FS, T = 400.0, 5000.0
 

@@ -5,8 +5,8 @@ import pytest
 
 from roadload import fatigue
 from roadload.errors import FileFormatError, InputError
-from roadload.fatigue.io import read_unit_load_table
-from roadload.fatigue.superposition import (
+from roadload.fatigue._io import read_unit_load_table
+from roadload.fatigue._superposition import (
     InfluenceTable,
     life_table,
     max_abs_principal,

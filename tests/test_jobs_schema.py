@@ -4,10 +4,10 @@ from pathlib import Path
 
 import pytest
 
+from roadload._io import results_folder
 from roadload.cli import main
 from roadload.errors import InputError
-from roadload.jobs.results import results_folder
-from roadload.jobs.schema import load_job
+from roadload.jobs._schema import load_job
 
 GOOD = """
 name = "t"
@@ -86,7 +86,7 @@ def test_binary_and_folder_model_files_are_one_line_errors(tmp_path, capsys):
     """A model file that is binary, or a folder, is a clear error (was a traceback in the model
     and wheel-loader readers before they shared one TOML reader)."""
     from roadload import suspension
-    from roadload.vehicle.wheel_loader import load_wheel_loader
+    from roadload.models.wheel_loader._model import load_wheel_loader
 
     binary = tmp_path / "model.toml"
     binary.write_bytes(b"\xff\xfe\x00binary")

@@ -3,7 +3,7 @@
 Outside references: Hooke's law in a rotated frame (a bushing with frame F and diagonal rates
 K deflects under a global force f at its point by F K^-1 F^T f, and a 6x6 matrix equal to
 diag(K) is the same law); the dynamics' static start (Newton on the time loop's forces,
-:func:`roadload.mbs.dynamics.equilibrium`) against :func:`roadload.mbs.solve_statics` (an
+:func:`roadload.mbs._dynamics.equilibrium`) against :func:`roadload.mbs.solve_statics` (an
 independent Newton with central-difference tangents) on the same compiled model. Tolerances:
 both solvers converge the force residual to 1e-9 relative or better, so positions agree to
 ~1e-12 m at these rates; 1e-10 m is used.
@@ -16,8 +16,8 @@ import pytest
 
 from roadload import mbs, suspension
 from roadload.errors import FileFormatError, ModelError
-from roadload.mbs.dynamics import DynamicSystem, equilibrium
-from roadload.mbs.joints import axis_frame
+from roadload.mbs._dynamics import DynamicSystem, equilibrium
+from roadload.mbs._joints import axis_frame
 from test_suspension_double_wishbone import PLANAR
 
 RATES = np.array([2.0e6, 5.0e5, 1.0e6, 3.0e3, 1.0e3, 2.0e3])

@@ -12,7 +12,7 @@ import pytest
 
 from roadload import mbs
 from roadload.errors import ModelError
-from roadload.mbs.bushing import bushing_wrenches
+from roadload.mbs._bushing import bushing_wrenches
 
 K = np.array([2.0e6, 5.0e5, 1.0e6])
 KR = np.array([3.0e3, 1.0e3, 2.0e3])

@@ -8,9 +8,9 @@ rate p' = 1/2 [0, omega] (x) p against the exact exponential map for a constant 
 
 import numpy as np
 
-from roadload.mbs.inertia import gyroscopic_forces, kinetic_energy, mass_matrix
-from roadload.mbs.kernels import body_frames
-from roadload.mbs.rotation import euler_parameter_rates, rotate_quaternions
+from roadload.mbs._inertia import gyroscopic_forces, kinetic_energy, mass_matrix
+from roadload.mbs._kernels import body_frames
+from roadload.mbs._rotation import euler_parameter_rates, rotate_quaternions
 
 
 def _rates(p, omega, inertias, masses):

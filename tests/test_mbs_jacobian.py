@@ -19,8 +19,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from roadload import mbs
-from roadload.mbs import kernels
-from roadload.mbs.rotation import rotate_quaternions
+from roadload.mbs import _kernels as kernels
+from roadload.mbs._rotation import rotate_quaternions
 
 KINDS = ["spherical", "universal", "revolute", "cylindrical", "translational", "inline", "fixed",
          "distance", "driver_point", "driver_angle"]

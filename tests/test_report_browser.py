@@ -28,7 +28,7 @@ import numpy as np
 import pytest
 
 from roadload.cli import main
-from roadload.report.evaluation import KC_CURVES
+from roadload.report._evaluation import KC_CURVES
 
 KC_COLUMNS = [c[0] for c in KC_CURVES]
 
@@ -252,7 +252,7 @@ def _loads_plots(folder: Path) -> list[str]:
     """The suspension example's charts: every element's forces (one loads_<element>.parquet each),
     the moments of those that carry any (more than 1e-9 of the element's largest force; a ball
     joint's round-off is no moment), found from the Parquet files, not from the report."""
-    from roadload.jobs.results import read_parquet
+    from roadload.signals._readers import read_parquet
 
     plots = ["chart-input-time", "chart-input-psd", "chart-loads-wheel_center_displacement-wheel_center",
              "chart-rainflow-wheel_center_z-matrix", "chart-rainflow-wheel_center_z-spectrum"]

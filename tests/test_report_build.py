@@ -16,9 +16,9 @@ from scipy import signal as sps
 
 from roadload import fatigue, suspension
 from roadload.cli import main
-from roadload.jobs.results import read_parquet
 from roadload.report import build_report, kc_section, write_report
-from roadload.report.charts import minmax_decimate
+from roadload.report._charts import minmax_decimate
+from roadload.signals._readers import read_parquet
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
@@ -252,9 +252,9 @@ def test_build_report_is_deterministic(belgian):
 def test_long_record_is_decimated_with_its_peaks(tmp_path):
     """A 200 s, 1 kHz three-axis joint force: every drawn trace holds at most MAX_POINTS points, the
     record's extremes are on the drawn lines, and fx/fy/fz get a magnitude panel."""
-    from roadload.jobs.pipeline import channel_statistics
-    from roadload.jobs.results import results_folder, write_json, write_parquet
-    from roadload.report.charts import MAX_POINTS
+    from roadload._io import results_folder, write_json, write_parquet
+    from roadload.jobs._pipeline import channel_statistics
+    from roadload.report._charts import MAX_POINTS
     from roadload.signals import Signal
 
     rng = np.random.default_rng(7)
@@ -279,7 +279,7 @@ def test_sections_from_plain_data_without_conditioning():
     """A measured signal without a band-pass: one line per panel, no shaded band; element grouping
     takes x/y/z triples and leaves the rest single; no loads section without load data."""
     from roadload.report import input_section, loads_section
-    from roadload.report.sections import element_groups
+    from roadload.report._sections import element_groups
     from roadload.signals import Signal
 
     t = np.arange(512) / 256.0
@@ -301,7 +301,7 @@ def test_sections_from_plain_data_without_conditioning():
 
 def test_display_units_when_asked(quarter_car, tmp_path, capsys):
     """`roadload report --units kN,mm`: charts and tables in kN and mm (factors of
-    roadload.signals.units: 1 kN = 1000 N, 1 mm = 0.001 m), pseudo-damage scaled by f^k; comfort
+    roadload.signals._units: 1 kN = 1000 N, 1 mm = 0.001 m), pseudo-damage scaled by f^k; comfort
     stays in the ISO 2631-1 units; the default rebuild is SI again."""
     folder = tmp_path / "units"
     shutil.copytree(quarter_car, folder)
@@ -330,7 +330,7 @@ def test_display_units_when_asked(quarter_car, tmp_path, capsys):
 
 
 def test_kc_section_in_display_units(kinematics_frame):
-    from roadload.report.display_units import DisplayUnits
+    from roadload.report._display_units import DisplayUnits
 
     section = kc_section(kinematics_frame, units=DisplayUnits.parse(["mm", "N/mm"]))
     charts = {c.id: c for c in section.charts()}

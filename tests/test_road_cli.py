@@ -12,7 +12,7 @@ import pytest
 
 from roadload import road
 from roadload.cli import main
-from roadload.road.io import read_xz
+from roadload.road._io import read_xz
 
 DATA = Path(__file__).parent / "data" / "iri"
 
@@ -61,7 +61,7 @@ def test_bad_input_exits_2_and_leaves_no_results(tmp_path, capsys):
 
 def test_classify_writes_the_class_of_a_profile_file(tmp_path):
     """A generated class D profile written to CSV reads back as class D through the command."""
-    from roadload.road.io import write_xz
+    from roadload.road._io import write_xz
 
     path = tmp_path / "d.csv"
     write_xz(path, road.iso8608("D", length=500.0, dx=0.05, seed=3))

@@ -192,5 +192,5 @@ def test_profile_validation_names_the_sample():
     with pytest.raises(ValueError):
         prof.z_left[0] = 2.0  # immutable
     assert prof.slice(0.2, 0.5).n_samples == 4
-    fixed = road.resample(bad, np.arange(10.0), dx=0.1)
+    fixed = road.resample_profile(bad, np.arange(10.0), dx=0.1)
     assert fixed.dx == pytest.approx(0.1) and fixed.z_left[6] == pytest.approx(5.0 + 0.1 / 0.15)

@@ -12,7 +12,7 @@ import pytest
 
 from roadload import road
 from roadload.errors import FileFormatError, InputError, UnitError
-from roadload.road.io import read_crg, read_erd, read_profile, read_xz, write_xz
+from roadload.road._io import read_crg, read_erd, read_profile, read_xz, write_xz
 
 DATA = Path(__file__).parent / "data" / "iri"
 

@@ -21,7 +21,7 @@ from scipy.integrate import solve_ivp
 
 from roadload import road
 from roadload.errors import InputError
-from roadload.road.io import read_xz
+from roadload.road._io import read_xz
 
 DATA = Path(__file__).parent / "data" / "iri"
 K1, K2, C, MU, V = 653.0, 63.3, 6.0, 0.15, 80.0 / 3.6
@@ -154,7 +154,7 @@ def test_transition_matrices_match_the_published_values_for_250_mm():
     Tolerance 5e-7 x max(1, |value|): the printed digits round at 5e-7 relative, and the
     original single-precision computation leaves errors of that order on the order-one scale
     of the matrices (the largest deviation, 1e-7 on P1 = 0.005476, is of this kind)."""
-    from roadload.road.iri import transition_matrices
+    from roadload.road._iri import transition_matrices
 
     published_s = np.array([
         [0.9966071, 0.01091514, -0.002083274, 0.0003190145],

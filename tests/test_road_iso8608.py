@@ -14,7 +14,7 @@ from scipy import integrate, signal
 
 from roadload import road
 from roadload.errors import InputError
-from roadload.road.iso8608 import psd_line
+from roadload.road._iso8608 import psd_line
 
 LOG10E = np.log10(np.e)
 

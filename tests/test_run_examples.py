@@ -10,8 +10,8 @@ import pytest
 
 from roadload import road, signals, vehicle
 from roadload.cli import main
-from roadload.jobs.results import read_parquet
 from roadload.signals import Signal
+from roadload.signals._readers import read_parquet
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from roadload.errors import InputError, UnitError
-from roadload.signals import Signal, rate_from_time, units
+from roadload.signals import Signal, rate_from_time
+from roadload.signals import _units as units
 
 
 def test_signal_shape_time_and_access():

@@ -1,4 +1,4 @@
-"""CSV reading: units converted to SI at the edge (factors from ISO 80000 via roadload.signals.units,
+"""CSV reading: units converted to SI at the edge (factors from ISO 80000 via roadload.signals._units,
 checked here against the definitions: g = 9.80665 m/s^2, 1 mm = 1e-3 m, 1 kN = 1e3 N,
 1 deg = pi/180 rad), and every bad input named in issue 2 gives one clear message naming the
 file and the line/column/channel, through the API and through ``roadload signals info`` (exit 2)."""
@@ -99,7 +99,7 @@ def test_fast_reader_agrees_with_the_cell_by_cell_reader(n, units_row, comment_a
     (bit for bit) on clean files with comments, blank lines and either way of giving units."""
     from pathlib import Path
 
-    from roadload.signals.io_csv import _read_checked, _read_fast
+    from roadload.signals._io_csv import _read_checked, _read_fast
 
     rng = np.random.default_rng(seed)
     values = rng.normal(size=(n, 2)) * 10.0 ** rng.uniform(-5, 5, (n, 2))

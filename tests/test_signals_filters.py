@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from roadload import signals
 from roadload.errors import InputError
 from roadload.signals import Signal
-from roadload.signals.filters import design_sos, zero_phase_response
+from roadload.signals._filters import design_sos, zero_phase_response
 
 RATE = 400.0  # seed 000: wheel-centre accelerations sampled at 400 Hz
 MINUS_3DB = 1.0 / np.sqrt(2.0)

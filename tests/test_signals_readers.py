@@ -1,4 +1,4 @@
-"""Dispatch by extension: Parquet through roadload.jobs.results, stated rates checked against the
+"""Dispatch by extension: Parquet through roadload._io, stated rates checked against the
 file's own, names made unique, unknown formats and options refused with the accepted list."""
 
 import numpy as np

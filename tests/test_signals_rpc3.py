@@ -14,7 +14,7 @@ from roadload import signals
 from roadload.cli import main
 from roadload.errors import FileFormatError, UnitError
 from roadload.signals import Signal
-from roadload.signals.io_rpc3 import INT_FULL_SCALE, read_rpc3_with_header
+from roadload.signals._io_rpc3 import INT_FULL_SCALE, read_rpc3_with_header
 
 
 def rpc_bytes(params, data_bytes, endian="<"):

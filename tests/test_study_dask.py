@@ -9,11 +9,11 @@ from pathlib import Path
 
 import pytest
 
-from roadload.study.batch import flatten, run_batch
-from roadload.study.execute import DaskExecutor, SerialExecutor
-from roadload.study.journal import Journal
-from roadload.study.runner import run_study
-from roadload.study.study_file import study_from_dict
+from roadload.jobs._batch import flatten, run_batch
+from roadload.study._execute import DaskExecutor, SerialExecutor
+from roadload.study._journal import Journal
+from roadload.study._runner import run_study
+from roadload.study._study_file import study_from_dict
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -91,9 +91,9 @@ plots = false
 def test_batch_on_dask_matches_direct_runs(executor, tmp_path):
     """Each row equals the summary of run_job on that job file in this process; a broken job is
     a failed row with its reason and the batch goes on; a restarted batch skips finished jobs."""
-    from roadload.jobs.pipeline import run_job
-    from roadload.jobs.results import to_jsonable
-    from roadload.jobs.schema import load_job
+    from roadload._io import to_jsonable
+    from roadload.jobs._pipeline import run_job
+    from roadload.jobs._schema import load_job
 
     jobs = [_job(tmp_path / f"road_{s}.toml", s) for s in (1, 2, 3)]
     broken = tmp_path / "broken.toml"

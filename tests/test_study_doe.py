@@ -11,7 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from roadload.errors import InputError
-from roadload.study import analysis, doe
+from roadload.study import _analysis as analysis
+from roadload.study import _doe as doe
 
 
 @settings(max_examples=50, deadline=None)

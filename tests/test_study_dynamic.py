@@ -21,14 +21,14 @@ from scipy import signal as sp
 
 from roadload import suspension
 from roadload.signals import Signal
-from roadload.study.dynamic import DynamicLoad, chassis_force, half_sine_bumps, isolation
-from roadload.study.execute import SerialExecutor
-from roadload.study.journal import Journal
-from roadload.study.output import write_study
-from roadload.study.problem import FAILED, OK, evaluate
-from roadload.study.runner import run_study
-from roadload.study.study_file import study_from_dict
-from roadload.suspension.simulate import simulate
+from roadload.study._dynamic import DynamicLoad, chassis_force, half_sine_bumps, isolation
+from roadload.study._execute import SerialExecutor
+from roadload.study._journal import Journal
+from roadload.study._output import write_study
+from roadload.study._problem import FAILED, OK, evaluate
+from roadload.study._runner import run_study
+from roadload.study._study_file import study_from_dict
+from roadload.suspension._simulate import simulate
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -185,8 +185,8 @@ def test_the_example_study_strikes_the_bumper_at_the_baseline():
     reaches past the bumper's contact travel (about 71 mm, from bump_stop_forces' kinematic
     sweep: the quasi-static evaluator, an independent path) and the baseline's dynamic bumper
     peak is positive; the toe constraint holds at the baseline (error 0 against itself)."""
-    from roadload.study.evaluators import bump_stop_forces
-    from roadload.study.study_file import load_study
+    from roadload.study._evaluators import bump_stop_forces
+    from roadload.study._study_file import load_study
 
     spec = load_study(ROOT / "examples" / "studies" / "dw_bumper_dynamic.toml")
     ev = spec.problem.evaluators[0]

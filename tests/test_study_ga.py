@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from roadload.errors import InputError
-from roadload.study.optimize import PRESETS, GASettings, minimise
+from roadload.study._optimize import PRESETS, GASettings, minimise
 
 G08_X = np.array([1.2279713, 4.2453733])
 G08_F = -0.095825041
@@ -101,8 +101,8 @@ def test_response_surface_infill_lands_on_a_quadratic_optimum():
     (64 x 64 on the unit square, spacing h = 1/63). Problem: min (x1 - 0.3)^2 + (x2 - 0.6)^2 s.t.
     x1 + x2 >= 1.1; KKT: the projection (0.4, 0.7), f* = 0.02 = (1.1 - 0.9)^2 / 2. The feasible
     grid points nearest the line have x1 + x2 <= 1.1 + h, so f* <= f <= (0.2 + h)^2 / 2."""
-    from roadload.study.runner import surface_infill
-    from roadload.study.space import DesignSpace, Variable
+    from roadload.study._runner import surface_infill
+    from roadload.study._space import DesignSpace, Variable
 
     space = DesignSpace((Variable("a", ("a",), 0.0, 1.0, 0.5), Variable("b", ("b",), 0.0, 1.0, 0.5)), {})
 

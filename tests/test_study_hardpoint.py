@@ -10,10 +10,10 @@ import numpy as np
 import pytest
 
 from roadload import suspension
-from roadload.study.execute import SerialExecutor
-from roadload.study.journal import Journal
-from roadload.study.runner import run_study
-from roadload.study.study_file import load_study
+from roadload.study._execute import SerialExecutor
+from roadload.study._journal import Journal
+from roadload.study._runner import run_study
+from roadload.study._study_file import load_study
 
 SMALL = Path(__file__).parent / "data" / "study" / "small_hardpoint.toml"
 
@@ -63,7 +63,7 @@ def test_nsga2_study_gives_a_front_between_load_and_toe_error(tmp_path):
         import tomllib
     else:  # pragma: no cover
         import tomli as tomllib
-    from roadload.study.study_file import study_from_dict
+    from roadload.study._study_file import study_from_dict
 
     raw = tomllib.loads(SMALL.read_text())
     raw["objectives"].append({"output": "toe_error"})
@@ -93,7 +93,7 @@ def test_doe_stage_ranks_and_selects(doe, tmp_path):
         import tomllib
     else:  # pragma: no cover
         import tomli as tomllib
-    from roadload.study.study_file import study_from_dict
+    from roadload.study._study_file import study_from_dict
 
     raw = tomllib.loads(SMALL.read_text())
     raw["doe"] = doe

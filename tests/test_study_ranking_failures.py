@@ -10,10 +10,10 @@ from pathlib import Path
 
 import numpy as np
 
-from roadload.study import runner
-from roadload.study.execute import make_executor
-from roadload.study.journal import Journal
-from roadload.study.study_file import load_study
+from roadload.study import _runner as runner
+from roadload.study._execute import make_executor
+from roadload.study._journal import Journal
+from roadload.study._study_file import load_study
 
 TINY_STUDY = Path(__file__).parent / "data" / "report" / "tiny_study.toml"
 

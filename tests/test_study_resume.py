@@ -17,9 +17,9 @@ from pathlib import Path
 import pytest
 
 from roadload.errors import InputError
-from roadload.study.execute import SerialExecutor
-from roadload.study.journal import Journal
-from roadload.study.runner import run_study
+from roadload.study._execute import SerialExecutor
+from roadload.study._journal import Journal
+from roadload.study._runner import run_study
 
 ROOT = Path(__file__).resolve().parents[1]
 SMALL = Path(__file__).parent / "data" / "study" / "small_hardpoint.toml"
@@ -35,11 +35,11 @@ if sys.version_info >= (3, 11):
 else:
     import tomli as tomllib
 
-from roadload.study.evaluators import register
-from roadload.study.execute import SerialExecutor
-from roadload.study.journal import Journal
-from roadload.study.runner import run_study
-from roadload.study.study_file import study_from_dict
+from roadload.study._evaluators import register
+from roadload.study._execute import SerialExecutor
+from roadload.study._journal import Journal
+from roadload.study._runner import run_study
+from roadload.study._study_file import study_from_dict
 
 
 @register("counting_sleep")

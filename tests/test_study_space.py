@@ -12,10 +12,10 @@ import pytest
 
 from roadload import suspension
 from roadload.errors import InputError
-from roadload.study.evaluators import BumpStopForce, CurveError, PeakStaticLoad
-from roadload.study.problem import FAILED, OK, evaluate
-from roadload.study.space import DesignSpace, design_hash, make_variable
-from roadload.study.study_file import load_study, study_from_dict
+from roadload.study._evaluators import BumpStopForce, CurveError, PeakStaticLoad
+from roadload.study._problem import FAILED, OK, evaluate
+from roadload.study._space import DesignSpace, design_hash, make_variable
+from roadload.study._study_file import load_study, study_from_dict
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -141,7 +141,7 @@ def test_curve_error_is_zero_for_the_baseline_and_the_sum_of_squares_otherwise()
 
 
 def test_peak_static_load_is_the_largest_design_case_reaction():
-    from roadload.suspension.loads import design_loads
+    from roadload.suspension._loads import design_loads
 
     susp = suspension.load(MODEL)
     peak = PeakStaticLoad("ball_joint", element="lca_outer").prepare(susp)(susp)["ball_joint"]
@@ -159,7 +159,7 @@ def test_bump_stop_life_of_a_repeated_full_bump_cycle():
     """Seed 002 eq. 2-3 by hand: a block of n triangle cycles 0 -> 85 mm -> 0 of wheel travel
     gives n bumper-force cycles of range F (the full-bump force, checked above) from zero, so
     with N(S_a) = N_D (S_D / S_a)^k, D_block = n / N(F/2) and life = a / D_block blocks."""
-    from roadload.study.evaluators import BumpStopLife
+    from roadload.study._evaluators import BumpStopLife
 
     susp = suspension.load(MODEL)
     n, rate = 5, 50.0
@@ -178,9 +178,9 @@ def test_bump_stop_life_of_a_repeated_full_bump_cycle():
 def test_a_baseline_that_fails_stops_the_study_with_the_reason(tmp_path):
     """A wrong evaluator set-up (an element the model does not have) fails on every design: the
     study refuses to start instead of journaling hundreds of failures."""
-    from roadload.study.execute import SerialExecutor
-    from roadload.study.journal import Journal
-    from roadload.study.runner import run_study
+    from roadload.study._execute import SerialExecutor
+    from roadload.study._journal import Journal
+    from roadload.study._runner import run_study
 
     raw = tomllib.loads(SMALL.read_text())
     raw["evaluators"].append({"name": "joint", "kind": "peak_static_load", "element": "lca_middle"})
@@ -194,9 +194,9 @@ def test_failed_designs_do_not_stop_a_study(tmp_path):
     """A DOE reaching into geometry that cannot assemble (the outer tie-rod end up to 0.5 m
     inboard): those designs are journaled as failed with their reasons, the others are evaluated,
     the study finishes."""
-    from roadload.study.execute import SerialExecutor
-    from roadload.study.journal import Journal
-    from roadload.study.runner import run_study
+    from roadload.study._execute import SerialExecutor
+    from roadload.study._journal import Journal
+    from roadload.study._runner import run_study
 
     raw = tomllib.loads(SMALL.read_text())
     raw["variables"][1] = {"name": "tierod_outer.y", "offset": [-500.0, 0.0], "unit": "mm"}

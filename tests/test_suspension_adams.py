@@ -13,9 +13,9 @@ import numpy as np
 import pytest
 
 from roadload import suspension
-from roadload._toml import tomllib  # tomli on Python 3.10
+from roadload._io import tomllib  # tomli on Python 3.10
 from roadload.errors import FileFormatError
-from roadload.suspension.adams import hardpoints_table, read_adams_hardpoints
+from roadload.suspension._adams import hardpoints_table, read_adams_hardpoints
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "models"
 

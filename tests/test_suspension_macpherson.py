@@ -13,8 +13,9 @@ import numpy as np
 import pytest
 
 from roadload import mbs, suspension
-from roadload.suspension import kinetostatics, loads
-from roadload.suspension.kinematics import corner_positions
+from roadload.suspension import _kinetostatics as kinetostatics
+from roadload.suspension import _loads as loads
+from roadload.suspension._kinematics import corner_positions
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "models"
 

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from roadload import suspension
-from roadload.suspension.roll import roll_kinematics
+from roadload.suspension._roll import roll_kinematics
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples" / "models"
 

@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from roadload.errors import InputError
-from roadload.vehicle.articulated import ArticulatedVehicle
+from roadload.vehicle._articulated import ArticulatedVehicle
 
 PARAMS = dict(
     front_mass=1800.0,

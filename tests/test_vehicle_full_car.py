@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 
 from roadload.errors import InputError
-from roadload.vehicle.full_car import FullCar
-from roadload.vehicle.half_car import HalfCar
+from roadload.vehicle._full_car import FullCar
+from roadload.vehicle._half_car import HalfCar
 
 CAR = dict(
     sprung_mass=1400.0,

@@ -6,8 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from roadload.errors import InputError
-from roadload.vehicle.gas_spring import GasSpring, gas_spring_force, gas_spring_stiffness
-from roadload.vehicle.half_car import HalfCar
+from roadload.vehicle._gas_spring import GasSpring, gas_spring_force, gas_spring_stiffness
+from roadload.vehicle._half_car import HalfCar
 
 # seed 004 figure 16: 7 l accumulator, 9 bar, 75 kN normal load, 0.125 m piston
 FIG16 = dict(piston_diameter=0.125, precharge_pressure=9e5, precharge_volume=7e-3, static_force=75e3)

@@ -6,8 +6,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from roadload.errors import InputError
-from roadload.vehicle.half_car import HalfCar, dynamic_index
-from roadload.vehicle.olley import olley_check
+from roadload.vehicle._half_car import HalfCar, dynamic_index
+from roadload.vehicle._olley import olley_check
 
 TWO_PI = 2 * np.pi
 

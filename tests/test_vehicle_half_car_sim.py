@@ -6,9 +6,9 @@ import pytest
 from scipy import signal
 
 from roadload.errors import InputError
-from roadload.vehicle.gas_spring import GasSpring
-from roadload.vehicle.half_car import HalfCar
-from roadload.vehicle.half_car_sim import GRAVITY, road_under_wheels, simulate_half_car
+from roadload.vehicle._gas_spring import GasSpring
+from roadload.vehicle._half_car import HalfCar
+from roadload.vehicle._half_car_sim import GRAVITY, road_under_wheels, simulate_half_car
 
 CAR = dict(
     sprung_mass=1200.0,

@@ -1,7 +1,8 @@
 """roadload: suspension road loads, durability and ride comfort from road excitation.
 
-Stages (one direction of data flow): ``signals`` -> ``road`` -> ``tyre`` / ``vehicle`` / ``mbs`` /
-``suspension`` -> ``fatigue`` / ``comfort`` -> ``study`` -> ``report``. Sub-packages are imported
+Layers (one direction of data flow, checked by import-linter): ``signals`` -> ``road`` / ``tyre`` /
+``mbs`` -> ``vehicle`` / ``suspension`` / ``fatigue`` / ``comfort`` -> ``models`` -> ``study`` /
+``report`` -> ``jobs`` -> ``cli``; below them all the private ``_io`` and ``_validation``. Sub-packages are imported
 on first use so that ``import roadload`` stays fast.
 """
 
@@ -9,9 +10,9 @@ from __future__ import annotations
 
 import importlib
 
-__version__ = "0.1.0"
+__version__ = "0.2.0.dev0"
 
-_STAGES = ("signals", "road", "tyre", "vehicle", "mbs", "suspension", "fatigue", "comfort", "study",
+_STAGES = ("signals", "road", "tyre", "vehicle", "mbs", "suspension", "fatigue", "comfort", "models", "study",
            "report", "jobs")
 
 __all__ = [*_STAGES, "__version__"]

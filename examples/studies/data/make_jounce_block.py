@@ -14,8 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from roadload import road, vehicle
-from roadload.road.events import half_sine
-from roadload.road.profile import Profile
+from roadload.road import Profile, half_sine
 
 
 def main() -> None:

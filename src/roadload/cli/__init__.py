@@ -1,7 +1,7 @@
 """The ``roadload`` command line.
 
-Each command lives in its own module of this package (``roadload.cli.<name>``) with a function
-``register(app)`` that adds its command(s) to the Typer app; modules are found at start-up, so
+Each command lives in its own private module of this package (``roadload.cli._<name>``) with a
+function ``register(app)`` that adds its command(s) to the Typer app; modules are found at start-up, so
 adding a command never means editing this file. Bad input (any :class:`RoadloadError`) prints one
 line on stderr and exits 2; success exits 0.
 """
@@ -37,7 +37,7 @@ def _root() -> None:
 
 def _register_commands() -> None:
     for info in sorted(pkgutil.iter_modules(__path__), key=lambda m: m.name):
-        if info.name.startswith("_"):
+        if info.name.startswith("__"):
             continue
         module = importlib.import_module(f"{__name__}.{info.name}")
         register = getattr(module, "register", None)

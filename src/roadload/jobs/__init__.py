@@ -1,1 +1,49 @@
-"""roadload.jobs"""
+"""roadload.jobs: job files (TOML) and the chain they run, written into a results folder.
+
+>>> from roadload import jobs
+>>> jobs.run("examples/quarter_car_road.toml", "results/quarter_car_road")   # doctest: +SKIP
+PosixPath('results/quarter_car_road')
+
+* :func:`run`: a job file (or a loaded :class:`Job`) run and written in one call, the work of
+  ``roadload run``;
+* :func:`load_job` reads and validates a job file, :func:`run_job` runs its stages and returns a
+  :class:`RunResult` (nothing written), :func:`write_results` writes a results folder atomically
+  with its ``report.html``;
+* :func:`run_batch`: many job files on a study executor (serial or Dask), one summary table.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from roadload.jobs._batch import run_batch
+from roadload.jobs._output import write_results
+from roadload.jobs._pipeline import RunResult, run_job
+from roadload.jobs._schema import Job, load_job
+
+__all__ = ["Job", "RunResult", "load_job", "run", "run_batch", "run_job", "write_results"]
+
+
+def run(job: str | Path | Job, out: str | Path | None = None, progress=None) -> Path:
+    """Run a job file and write its results folder: the Python form of ``roadload run``.
+
+    Parameters
+    ----------
+    job : str, Path or Job
+        The job file (TOML), or a job already loaded with :func:`load_job`.
+    out : str or Path, optional
+        The results folder (replaced atomically when the run is complete); default
+        ``results/<job name>``.
+    progress : callable, optional
+        ``progress(message, fraction)`` told of each stage, file and report section.
+
+    Returns
+    -------
+    Path
+        The results folder: one Parquet file per signal, ``summary.json`` and ``report.html``.
+    """
+    if not isinstance(job, Job):
+        job = load_job(job)
+    target = Path(out) if out is not None else Path("results") / job.name
+    result = run_job(job, progress=progress)
+    return write_results(result, target, progress=progress)

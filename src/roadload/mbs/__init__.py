@@ -25,9 +25,9 @@ Building a model
   ``add_bushing(name, body_a, body_b, point, stiffness, damping=None, *, axis=None, frame=None,
   curves=None)``: six components, stiffness and damping as 6 values or 6x6 in the bushing frame
   (h along ``axis``, or ``frame='global'`` / a 3x3 matrix), optional per-direction curves
-  (:mod:`roadload.mbs.bushing`; tables ``cm.bint, cm.bflt, cm.bcurves`` shared by statics and
+  (:mod:`roadload.mbs._bushing`; tables ``cm.bint, cm.bflt, cm.bcurves`` shared by statics and
   dynamics, kernel ``bushing.add_bushing_forces``).
-* dynamics: :mod:`roadload.mbs.dynamics`: :class:`DynamicSystem` (the compiled model, its
+* dynamics: :mod:`roadload.mbs._dynamics`: :class:`DynamicSystem` (the compiled model, its
   bushings included, plus curve elements and tyres) and ``dynamics.simulate``: generalized-alpha
   on the index-3 equations of motion; ``torsion_spring(...)`` is a torsion-only :class:`Bushing`.
 
@@ -65,13 +65,13 @@ so that ``[[M, Phi_q^T], [Phi_q, 0]] [v', lambda] = [Q - h, gamma]``; :func:`rea
 the multipliers of a dynamic step (``multipliers=``).
 """
 
-from roadload.mbs.bushing import Bushing, torsion_spring
-from roadload.mbs.dynamics import DynamicResult, DynamicSystem
-from roadload.mbs.force_curves import CurveElement, Tyre
-from roadload.mbs.forces import ForceElement, PointLoad
-from roadload.mbs.inertia import gyroscopic_forces, kinetic_energy, mass_matrix
-from roadload.mbs.joints import JOINT_EQUATIONS, Driver, Joint
-from roadload.mbs.kinematics import (
+from roadload.mbs._bushing import Bushing, torsion_spring
+from roadload.mbs._dynamics import DynamicResult, DynamicSystem
+from roadload.mbs._force_curves import CurveElement, Tyre
+from roadload.mbs._forces import ForceElement, PointLoad
+from roadload.mbs._inertia import gyroscopic_forces, kinetic_energy, mass_matrix
+from roadload.mbs._joints import JOINT_EQUATIONS, Driver, Joint
+from roadload.mbs._kinematics import (
     DofReport,
     check_model,
     degrees_of_freedom,
@@ -84,8 +84,8 @@ from roadload.mbs.kinematics import (
     solve_velocity,
     sweep_positions,
 )
-from roadload.mbs.model import GROUND, Body, CompiledModel, Model, State
-from roadload.mbs.statics import (
+from roadload.mbs._model import GROUND, Body, CompiledModel, Model, State
+from roadload.mbs._statics import (
     StaticSolution,
     applied_forces,
     bushing_results,

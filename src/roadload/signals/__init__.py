@@ -1,8 +1,8 @@
 """Sampled signals: the container, units, file readers/writers, conditioning and spectra."""
 
-from roadload.signals.calibration import Calibration, calibrate
-from roadload.signals.core import Signal, rate_from_time
-from roadload.signals.filters import (
+from roadload.signals._calibration import Calibration, calibrate
+from roadload.signals._core import Signal, rate_from_time
+from roadload.signals._filters import (
     bandpass,
     design_sos,
     detrend,
@@ -11,10 +11,10 @@ from roadload.signals.filters import (
     resample,
     zero_phase_response,
 )
-from roadload.signals.integrate import integrate
-from roadload.signals.readers import read, write
-from roadload.signals.spectra import welch
-from roadload.signals.spikes import detect_spikes
+from roadload.signals._integrate import integrate
+from roadload.signals._readers import read, write
+from roadload.signals._spectra import welch
+from roadload.signals._spikes import detect_spikes
 
 __all__ = [
     "Calibration",

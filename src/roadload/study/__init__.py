@@ -5,17 +5,16 @@
   ``peak_static_load``, ``bump_stop_life``; ``curve_error``; dynamic ``dynamic_load``
   (:class:`DynamicLoad`: suspension.simulate under a wheel-centre drive) with the isolation
   ratio of a fixed-chassis run (:func:`isolation`, seed 002 fig. 14);
-* DOE (:mod:`roadload.study.doe`), main effects / response surface / Morris / Sobol'
-  (:mod:`roadload.study.analysis`);
+* DOE (:mod:`roadload.study._doe`), main effects / response surface / Morris / Sobol'
+  (:mod:`roadload.study._analysis`);
 * pymoo GA / NSGA-II with the seed 002 preset: :func:`minimise`, :class:`GASettings`;
 * parallel evaluation (serial or Dask) through a crash-safe SQLite journal: :func:`make_executor`,
   :class:`Journal`, :func:`run_designs`; a whole study: :func:`run_study`, written by
-  :func:`write_study`; batches of ``roadload run`` jobs: :func:`run_batch`.
+  :func:`write_study`; batches of ``roadload run`` jobs are :func:`roadload.jobs.run_batch`.
 """
 
-from roadload.study.batch import run_batch
-from roadload.study.dynamic import DynamicLoad, Isolation, chassis_force, isolation
-from roadload.study.evaluators import (
+from roadload.study._dynamic import DynamicLoad, Isolation, chassis_force, isolation
+from roadload.study._evaluators import (
     BumpStopForce,
     BumpStopLife,
     CurveError,
@@ -25,17 +24,17 @@ from roadload.study.evaluators import (
     make_evaluator,
     register,
 )
-from roadload.study.execute import DaskExecutor, SerialExecutor, make_executor, run_designs
-from roadload.study.journal import Journal
-from roadload.study.optimize import PRESETS, GASettings, OptimisationResult, minimise
-from roadload.study.output import write_study
-from roadload.study.problem import Goal, Problem, Record, evaluate
-from roadload.study.runner import StudyResult, run_study
-from roadload.study.space import DesignSpace, Variable, design_hash, make_variable
-from roadload.study.study_file import StudySpec, load_study, study_from_dict
+from roadload.study._execute import DaskExecutor, SerialExecutor, make_executor, run_designs
+from roadload.study._journal import Journal
+from roadload.study._optimize import PRESETS, GASettings, OptimisationResult, minimise
+from roadload.study._output import write_study
+from roadload.study._problem import Goal, Problem, Record
+from roadload.study._problem import evaluate as evaluate_design
+from roadload.study._runner import StudyResult, run_study
+from roadload.study._space import DesignSpace, Variable, design_hash, make_variable
+from roadload.study._study_file import StudySpec, load_study, study_from_dict
 
 __all__ = [
-    "run_batch",
     "DynamicLoad", "Isolation", "chassis_force", "isolation",
     "BumpStopForce", "BumpStopLife", "CurveError", "PeakStaticLoad", "bump_stop_forces", "evaluator_kinds",
     "make_evaluator", "register",
@@ -43,8 +42,23 @@ __all__ = [
     "Journal",
     "PRESETS", "GASettings", "OptimisationResult", "minimise",
     "write_study",
-    "Goal", "Problem", "Record", "evaluate",
+    "Goal", "Problem", "Record", "evaluate_design",
     "StudyResult", "run_study",
     "DesignSpace", "Variable", "design_hash", "make_variable",
     "StudySpec", "load_study", "study_from_dict",
 ]
+
+
+def __getattr__(name: str):
+    if name == "evaluate":  # 0.2.0: comfort.evaluate is the other one
+        import warnings
+
+        warnings.warn("roadload.study.evaluate is now roadload.study.evaluate_design", DeprecationWarning, stacklevel=2)
+        return evaluate_design
+    if name == "run_batch":  # moved in 0.2.0: a batch runs job files, the jobs layer above study
+        import importlib
+        import warnings
+
+        warnings.warn("roadload.study.run_batch moved to roadload.jobs.run_batch", DeprecationWarning, stacklevel=2)
+        return importlib.import_module("roadload.jobs").run_batch
+    raise AttributeError(f"module 'roadload.study' has no attribute '{name}'")

@@ -4,10 +4,10 @@ Sign convention of every model here: ISO-W (TYDEX W-axis): x along the wheel hea
 z up, Fz > 0 a load, kappa > 0 driving, alpha > 0 gives a negative side force.
 """
 
-from roadload.tyre.fiala import FialaForces, FialaTyre
-from roadload.tyre.magic_formula import MagicFormula, MFForces, magic_formula
-from roadload.tyre.tir import MF_VERSIONS, TirFile, parse_tir, read_tir
-from roadload.tyre.vertical import VerticalTyre, contact_height, vertical_force
+from roadload.tyre._fiala import FialaForces, FialaTyre
+from roadload.tyre._magic_formula import MagicFormula, MFForces, magic_formula
+from roadload.tyre._tir import MF_VERSIONS, TirFile, parse_tir, read_tir
+from roadload.tyre._vertical import VerticalTyre, contact_height, vertical_force
 
 __all__ = [
     "FialaForces",

@@ -1,14 +1,20 @@
 """Lumped vehicle models: the quarter car of seed 001 (linear and non-linear) and its test rig; the
 half and full car, the articulated single-track model and the gas spring of seed 004."""
 
-from roadload.vehicle._qc_modes import (
+from roadload.vehicle._articulated import ArticulatedVehicle, CriticalSpeeds, StabilityScan
+from roadload.vehicle._full_car import FullCar
+from roadload.vehicle._gas_spring import GasSpring, gas_spring_force, gas_spring_stiffness
+from roadload.vehicle._half_car import BodyModes, HalfCar, dynamic_index
+from roadload.vehicle._half_car_sim import road_under_wheels, simulate_half_car
+from roadload.vehicle._linear_system import Modes, StateSpace
+from roadload.vehicle._olley import OlleyRule, olley_check
+from roadload.vehicle.quarter_car import (
+    GRAVITY,
     Mode,
+    NonlinearQuarterCar,
+    QuarterCar,
     approximate_damping_ratios,
     approximate_frequencies,
-    undamped_frequencies,
-)
-from roadload.vehicle._qc_nonlinear import NonlinearQuarterCar
-from roadload.vehicle._qc_rig import (
     body_force_response,
     damping_share,
     rig_actuator_force,
@@ -16,15 +22,8 @@ from roadload.vehicle._qc_rig import (
     rig_deflection,
     rig_simulate,
     rig_step_response,
+    undamped_frequencies,
 )
-from roadload.vehicle.articulated import ArticulatedVehicle, CriticalSpeeds, StabilityScan
-from roadload.vehicle.full_car import FullCar
-from roadload.vehicle.gas_spring import GasSpring, gas_spring_force, gas_spring_stiffness
-from roadload.vehicle.half_car import BodyModes, HalfCar, dynamic_index
-from roadload.vehicle.half_car_sim import road_under_wheels, simulate_half_car
-from roadload.vehicle.linear_system import Modes, StateSpace
-from roadload.vehicle.olley import OlleyRule, olley_check
-from roadload.vehicle.quarter_car import GRAVITY, QuarterCar
 
 __all__ = [
     "ArticulatedVehicle",

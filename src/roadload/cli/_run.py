@@ -1,0 +1,33 @@
+"""``roadload run JOB.toml``: the whole chain of a job file, into a results folder."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+
+def register(app: typer.Typer) -> None:
+    app.command("run")(run)
+
+
+def run(
+    job_file: Annotated[Path, typer.Argument(help="job file (TOML)")],
+    out: Annotated[Path | None, typer.Option("--out", "-o", help="results folder")] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bars, no closing line")] = False,
+    as_json: Annotated[bool, typer.Option("--json", help="print summary.json on stdout and nothing else")] = False,
+) -> None:
+    """Run a job: excitation -> conditioning -> model -> evaluation -> results folder with report.html."""
+    from rich.console import Console
+
+    from roadload import jobs
+    from roadload.cli._progress import StageProgress
+
+    console = Console(stderr=True, quiet=quiet or as_json)
+    job = jobs.load_job(job_file)
+    with StageProgress(console) as progress:
+        target = jobs.run(job, out, progress=progress)
+    if as_json:
+        typer.echo((target / "summary.json").read_text(encoding="utf-8"), nl=False)
+    console.print(f"[green]done[/green]: results in {target}, report {target / 'report.html'}")

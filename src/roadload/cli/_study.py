@@ -1,0 +1,101 @@
+"""``roadload study STUDY.toml``: a design study (DOE, sensitivity, GA) with a crash-safe journal;
+``roadload batch JOB.toml ...``: ``roadload run`` over many job files, one summary table.
+
+Both run on a local Dask cluster (``--workers`` processes, default 2), serially with
+``--workers 1``, or on a running Dask scheduler (``--scheduler tcp://host:8786``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Annotated
+
+import typer
+
+
+def _progress():
+    """A rich progress bar per stage (doe, morris, ga, final): done / running / failed.
+
+    The GA's generations add up on one bar: each generation adds its designs to the total."""
+    from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn
+
+    bar = Progress(TextColumn("{task.description:<10}"), BarColumn(), MofNCompleteColumn(),
+                   TextColumn("running {task.fields[running]}  failed {task.fields[failed]}"),
+                   TimeElapsedColumn())
+    groups: dict[str, dict] = {}
+
+    def update(stage: str, done: int, running: int, failed: int, total: int) -> None:
+        name = stage.split("-")[0]
+        group = groups.get(name)
+        if group is None:
+            group = groups[name] = {"task": bar.add_task(name, total=total, running=0, failed=0),
+                                    "stage": stage, "base": 0, "base_failed": 0, "last": (0, 0, 0)}
+        if stage != group["stage"]:  # the next generation: what the last one did stays counted
+            done_before, failed_before, total_before = group["last"]
+            group.update(stage=stage, base=group["base"] + total_before,
+                         base_failed=group["base_failed"] + failed_before)
+        group["last"] = (done, failed, total)
+        bar.update(group["task"], total=group["base"] + total, completed=group["base"] + done,
+                   running=running, failed=group["base_failed"] + failed)
+
+    return bar, update
+
+
+def register(app: typer.Typer) -> None:
+    @app.command("study")
+    def study(
+        study_file: Annotated[Path, typer.Argument(help="Study file (TOML), e.g. examples/studies/dw_bump_steer.toml")],
+        out: Annotated[Path, typer.Option("--out", help="Output folder: journal.sqlite and results/")] = Path(
+            "study_out"),
+        scheduler: Annotated[str | None, typer.Option("--scheduler", help="Dask scheduler address tcp://...")] = None,
+        workers: Annotated[int, typer.Option("--workers", help="Local worker processes (1: serial)")] = 2,
+        quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar")] = False,
+    ) -> None:
+        """Run a design study; a killed study restarted with the same --out resumes from its journal."""
+        from roadload.study._execute import make_executor
+        from roadload.study._journal import Journal
+        from roadload.study._output import write_study
+        from roadload.study._runner import run_study
+        from roadload.study._study_file import load_study
+
+        spec = load_study(study_file)
+        executor = make_executor(scheduler, workers)
+        bar, update = _progress()
+        try:
+            with Journal(Path(out) / "journal.sqlite", spec.fingerprint) as journal:
+                if quiet:
+                    result = run_study(spec, journal, executor)
+                else:
+                    with bar:
+                        result = run_study(spec, journal, executor, progress=update)
+                target = write_study(spec, result, journal.records(), out)
+        finally:
+            executor.close()
+        typer.echo(f"results in {target}")
+        if result.best is not None and result.baseline is not None:
+            for key, value in result.baseline.outputs.items():
+                typer.echo(f"  {key}: baseline {value:.6g} -> best {result.best.outputs.get(key, float('nan')):.6g}")
+
+    @app.command("batch")
+    def batch(
+        jobs: Annotated[list[Path], typer.Argument(help="Job files (TOML) of roadload run")],
+        out: Annotated[Path, typer.Option("--out", help="Output folder: a results folder per job, summary.csv")] = Path(
+            "batch_out"),
+        scheduler: Annotated[str | None, typer.Option("--scheduler", help="Dask scheduler address tcp://...")] = None,
+        workers: Annotated[int, typer.Option("--workers", help="Local worker processes (1: serial)")] = 2,
+    ) -> None:
+        """Run many job files in parallel and collect one summary table (summary.csv)."""
+        from roadload._io import atomic_write_text
+        from roadload.jobs._batch import run_batch
+        from roadload.study._execute import make_executor
+
+        executor = make_executor(scheduler, workers)
+        bar, update = _progress()
+        try:
+            with bar:
+                table = run_batch(jobs, out, executor, progress=update)
+        finally:
+            executor.close()
+        atomic_write_text(Path(out) / "summary.csv", table.to_csv(index=False))
+        failed = int((table["status"] != "ok").sum())
+        typer.echo(f"{len(table)} job(s), {failed} failed; summary in {Path(out) / 'summary.csv'}")

@@ -1,0 +1,40 @@
+"""Writing a run's results folder: Parquet time histories and summary.json first, then report.html
+built from those files (the same function ``roadload report`` calls, so the pages are identical).
+
+Everything goes into a staging folder that replaces the target only when complete
+(:func:`roadload._io.results_folder`).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+
+from roadload._io import results_folder, to_jsonable, write_json, write_parquet
+from roadload.jobs._pipeline import RunResult
+
+Progress = Callable[[str, float | None], None]
+
+
+def write_results(result: RunResult, target: str | Path, progress: Progress | None = None) -> Path:
+    """Write every output of ``result`` into the folder ``target`` (atomically) and return it.
+
+    ``progress(message, fraction)`` is told of each file written and each report section built.
+    """
+    from roadload.report import write_report
+
+    step = progress or (lambda _message, _fraction=None: None)
+    target = Path(target)
+    summary = to_jsonable(result.summary)
+    with results_folder(target) as folder:
+        names = list(result.signals)
+        for i, name in enumerate(names):
+            step(f"writing {name}.parquet", i / (len(names) + 1))
+            write_parquet(folder / f"{name}.parquet", result.signals[name])
+        for name, frame in result.tables.items():
+            step(f"writing {name}.parquet", len(names) / (len(names) + 1))
+            frame.to_parquet(folder / f"{name}.parquet", index=False)
+        step("writing summary.json", len(names) / (len(names) + 1))
+        write_json(folder / "summary.json", summary)
+        write_report(folder, progress)
+    return target

@@ -1,0 +1,267 @@
+"""The chain behind ``roadload run``: excitation -> conditioning -> model -> evaluation.
+
+Each step takes plain data from the one before and returns plain data (DESIGN.md, "One
+direction of flow"); this module only assembles the stages, it computes nothing of its own.
+Writing the results is :mod:`roadload.jobs._output`'s work.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from roadload.errors import InputError
+from roadload.jobs._schema import Job, MeasurementSource, RoadSource
+from roadload.signals import Signal
+
+Progress = Callable[[str], None]
+
+_AXES = ("x", "y", "z")
+
+
+@dataclass
+class RunResult:
+    """Everything a run produced: named signals (each written as one Parquet file) and a summary."""
+
+    job: Job
+    signals: dict[str, Signal] = field(default_factory=dict)
+    summary: dict = field(default_factory=dict)
+    spectra: dict[str, tuple[np.ndarray, np.ndarray, tuple[str, ...]]] = field(default_factory=dict)
+    #: tables written as ``<name>.parquet`` beside the signals (e.g. the model's K&C curves)
+    tables: dict[str, object] = field(default_factory=dict)
+
+
+def run_job(job: Job, progress: Progress | None = None) -> RunResult:
+    """Run every stage of ``job`` and return the results (nothing is written here)."""
+    step = progress or (lambda _message: None)
+    result = RunResult(job=job)
+    result.summary["job"] = {"name": job.name, "source": job.source.kind,
+                             "model": job.model.kind if job.model else None, "plots": job.outputs.plots}
+
+    step("excitation")
+    if isinstance(job.source, RoadSource):
+        excitation = _road_excitation(job.source, result)
+    else:
+        excitation = _measured_excitation(job, job.source, result, step)
+
+    if job.model is not None and job.model.kind == "suspension":
+        step("multibody simulation")
+        _simulate_suspension(job, excitation, result)
+        response = None
+    elif job.model is not None:
+        step("model")
+        response = _simulate_model(job, excitation, result)
+    else:
+        response = None
+
+    step("evaluation")
+    for name, sig in result.signals.items():
+        result.summary.setdefault("channels", {})[name] = channel_statistics(sig)
+    if job.outputs.rainflow:
+        _rainflow(job, result)
+    if response is not None and "body_acceleration" in response.names:
+        _comfort(response, result)
+    return result
+
+
+def channel_statistics(sig: Signal) -> dict[str, dict[str, float]]:
+    """Peak (largest absolute value), minimum, maximum, mean and RMS of every channel, SI units."""
+    data = sig.data
+    stats = {}
+    for i, name in enumerate(sig.names):
+        column = data[:, i]
+        stats[name] = {
+            "unit": sig.units[i],
+            "min": float(column.min()),
+            "max": float(column.max()),
+            "peak": float(np.abs(column).max()),
+            "mean": float(column.mean()),
+            "rms": float(np.sqrt(np.mean(column**2))),
+        }
+    return stats
+
+
+def _road_excitation(source: RoadSource, result: RunResult) -> Signal:
+    from roadload import road
+
+    profile = road.iso8608(source.road_class, length=source.length, dx=source.dx, seed=source.seed,
+                           waviness=source.waviness)
+    excitation = road.to_time(profile, speed=source.speed, rate=source.rate)
+    result.signals["excitation"] = excitation
+    result.summary["road"] = {"class": source.road_class, "length_m": source.length, "dx_m": source.dx,
+                              "seed": source.seed, "speed_m_s": source.speed, "iri_m_km": road.iri(profile)}
+    return excitation
+
+
+def _measured_excitation(job: Job, source: MeasurementSource, result: RunResult, step: Progress) -> Signal:
+    from roadload import signals
+
+    path = job.resolve(source.file)
+    raw = signals.read(path)
+    wanted = dict(source.channels)
+    missing = [ch for ch in wanted.values() if ch not in raw]
+    if missing:
+        raise InputError(f"{path}: channel(s) {', '.join(missing)} named in the job's source.channels are not "
+                         f"in the file; its channels are: {', '.join(raw.names)}")
+    prefix = "wheel_center_a" if source.quantity == "acceleration" else "wheel_center_"
+    selected = raw.select(list(wanted.values())).rename(
+        {file_name: f"{prefix}{axis}" for axis, file_name in wanted.items()})
+    result.signals["measured"] = selected
+    # the path as the job file gives it: the summary (and the report) must not depend on where the
+    # checkout lies
+    result.summary["measurement"] = {"file": source.file, "rate_hz": raw.rate, "duration_s": raw.duration,
+                                     "channels": wanted}
+    conditioned = selected
+    band = job.conditioning.bandpass
+    if band is not None:
+        step("band-pass filter")
+        conditioned = signals.bandpass(selected, band[0], band[1], order=job.conditioning.order)
+        result.signals["conditioned"] = conditioned
+        result.summary["conditioning"] = {"bandpass_hz": list(band), "order": job.conditioning.order,
+                                          "zero_phase": True}
+    if source.quantity == "acceleration" and job.conditioning.integrate:
+        step("integration to displacement")
+        # Below the band-pass's lower edge there is nothing left to integrate but leakage, which
+        # double integration would amplify by 1/f^2: start the integral at the same edge.
+        f_low = job.conditioning.integration_f_low or (band[0] if band is not None else 1.0)
+        displacement = signals.integrate(conditioned, times=2, f_low=f_low)
+        displacement = displacement.rename({f"wheel_center_a{a}": f"wheel_center_{a}" for a in wanted})
+        result.signals["wheel_center_displacement"] = displacement
+        _spectrum(result, "conditioned", conditioned)
+        return displacement
+    _spectrum(result, "conditioned", conditioned)
+    return conditioned
+
+
+def _spectrum(result: RunResult, name: str, sig: Signal) -> None:
+    from roadload import signals
+
+    nperseg = int(min(sig.n_samples, 2 ** int(np.log2(max(sig.rate, 8)))))
+    f, psd = signals.welch(sig, nperseg=nperseg)
+    result.spectra[name] = (f, psd, sig.names)
+
+
+def _simulate_model(job: Job, excitation: Signal, result: RunResult) -> Signal:
+    from roadload import vehicle
+
+    model = job.model
+    if "road_z" not in excitation:
+        raise InputError(
+            f"the quarter-car model needs a road excitation (channel 'road_z'); the job's source gives "
+            f"{', '.join(excitation.names)}: use [source] kind = \"road\" or a suspension model"
+        )
+    qc = vehicle.QuarterCar(
+        sprung_mass=model.sprung_mass, unsprung_mass=model.unsprung_mass,
+        spring_stiffness=model.spring_stiffness, damping=model.damping,
+        tyre_stiffness=model.tyre_stiffness, tyre_damping=model.tyre_damping,
+    )
+    response = qc.simulate(excitation.select(["road_z"]))
+    result.signals["response"] = response
+    modes = {
+        mode.name: {
+            "undamped_frequency_hz": mode.undamped_frequency,
+            "natural_frequency_hz": mode.natural_frequency,
+            "damped_frequency_hz": mode.damped_frequency,
+            "damping_ratio": mode.damping_ratio,
+        }
+        for mode in qc.eigen()
+    }
+    result.summary["model"] = {
+        "kind": "quarter_car",
+        "parameters": model.model_dump(exclude={"kind"}),
+        "modes": modes,
+    }
+    if "tyre_force" in response.names:
+        result.summary["model"]["dynamic_load_coefficient"] = qc.dynamic_load_coefficient(response)
+    return response
+
+
+def _simulate_suspension(job: Job, excitation: Signal, result: RunResult) -> None:
+    """Seed 000's multibody step: the wheel-centre displacement drives the corner; every
+    element's load history goes into ``result.signals`` as ``loads_<element>`` (one Parquet file
+    per element), the wheel-centre displacement and the ball joints first (seed 000 fig. 9-11)."""
+    from roadload import suspension
+    from roadload.suspension._simulate import simulate
+
+    spec = job.model
+    wanted = [c for c in ("wheel_center_z", "wheel_center_x", "wheel_center_y", "rack") if c in excitation]
+    tyre = None
+    if "road_z" in excitation:  # a road through the vertical tyre
+        if spec.tyre_stiffness is None:
+            raise InputError("a road source driving a suspension model needs model.tyre_stiffness (N/m)")
+        wanted, tyre = ["road_z"], (spec.tyre_stiffness, spec.tyre_damping)
+    elif "wheel_center_z" not in wanted:
+        raise InputError(f"the suspension model needs the wheel-centre displacement 'wheel_center_z'; the job's "
+                         f"excitation has {', '.join(excitation.names)} (measure z, with quantity = "
+                         f"'acceleration' and integrate = true, or a displacement)")
+    susp = suspension.load(job.resolve(spec.file))
+    if not spec.bushings:
+        susp = replace(susp, bushings={})
+    histories = simulate(susp, excitation.select(wanted), frame=spec.frame, side=spec.side, rate=spec.rate,
+                         outputs=spec.elements, xy=spec.xy, rho_inf=spec.rho_inf, tyre=tyre,
+                         fade_in=spec.fade_in)
+    first = [k for k in ("wheel_center_displacement",) if k in result.signals]
+    loads = {f"loads_{name}": sig for name, sig in histories.items()}
+    ordered = [f"loads_{n}" for n in ("uca_outer", "lca_outer") if f"loads_{n}" in loads]
+    rest = {k: v for k, v in result.signals.items() if k not in first}
+    result.signals = {**{k: result.signals[k] for k in first}, **{k: loads[k] for k in ordered},
+                      **{k: v for k, v in loads.items() if k not in ordered}, **rest}
+    result.summary["model"] = {"kind": "suspension", "file": spec.file, "template": susp.template,
+                               "side": spec.side, "frame": spec.frame, "bushings": sorted(susp.bushings),
+                               "integrator": {"method": "generalized-alpha, index 3, scaled",
+                                              "rho_inf": spec.rho_inf,
+                                              "rate_hz": spec.rate or excitation.rate}}
+    result.summary["loads"] = histories.summary()
+    _suspension_reference(susp, spec, result)
+
+
+#: wheel travel of the K&C curves written beside a suspension job's loads (m, from the design position)
+KC_TRAVEL = np.linspace(-0.08, 0.08, 17)
+
+
+def _suspension_reference(susp, spec, result: RunResult) -> None:
+    """The corner's K&C curves (``kinematics`` table, -80..+80 mm) and, where the model file gives
+    a corner load, the peak force of every element in each seed-000 design load case
+    (``summary['loads']['design_load_cases']``, N), for the report to set the measured peaks
+    against."""
+    from roadload import suspension
+    from roadload.errors import AssemblyError
+
+    try:
+        result.tables["kinematics"] = suspension.kinematics(susp, KC_TRAVEL, side=spec.side)
+    except AssemblyError:  # a corner that cannot reach +-80 mm: no curves rather than no run
+        pass
+    if susp.corner_load:
+        cases = suspension.design_loads(susp, side=spec.side, frame=spec.frame)
+        result.summary["loads"]["design_load_cases"] = {
+            "corner_load_n": float(susp.corner_load),
+            "cases": {case: {name: float(np.linalg.norm(np.asarray(w, dtype=float)[:3]))
+                             for name, w in loads.forces.items()} for case, loads in cases.items()}}
+
+
+def _rainflow(job: Job, result: RunResult) -> None:
+    from roadload import fatigue
+
+    table = {}
+    for channel in job.outputs.rainflow:
+        owner = next((name for name, sig in result.signals.items() if channel in sig), None)
+        if owner is None:
+            known = sorted({n for sig in result.signals.values() for n in sig.names})
+            raise InputError(f"outputs.rainflow names channel '{channel}', which the run does not produce; "
+                             f"its channels are: {', '.join(known)}")
+        cycles = fatigue.rainflow(result.signals[owner][channel])
+        table[channel] = {
+            "cycles": float(np.sum(cycles.counts)),
+            "largest_range": float(np.max(cycles.ranges)) if len(cycles.ranges) else 0.0,
+            "pseudo_damage": float(fatigue.pseudo_damage(cycles, job.outputs.sn_slope)),
+        }
+    result.summary["rainflow"] = {"sn_slope": job.outputs.sn_slope, "channels": table}
+
+
+def _comfort(response: Signal, result: RunResult) -> None:
+    from roadload import comfort
+
+    metrics = comfort.evaluate(response.select(["body_acceleration"]), axes={"z": "body_acceleration"})
+    result.summary["comfort"] = metrics.to_dict()

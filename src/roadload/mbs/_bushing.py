@@ -1,0 +1,246 @@
+"""Six-component bushing: linear stiffness and damping matrices plus per-direction curves.
+
+The one bushing element of roadload: the compliant pivots of K&C (statics,
+:func:`roadload.suspension.compliance`) and the rubber mounts of the dynamics use it, through
+:meth:`roadload.mbs.Model.add_bushing` and the flat tables of the compiled model.
+
+A bushing joins body ``a`` (chassis side) and body ``b`` at a point; its frame ``F`` (columns
+f, g, h) is fixed to body ``a``, and a copy of it to body ``b`` (the two coincide at the design
+position, where every body frame is the global one). ``F`` has h along an ``axis`` (an arm's pivot
+axis), or is given explicitly, or is the global axes (``frame='global'``: ``F = I``, the design
+position's global axes carried by body a). With ``R_a = A_a F`` and ``R_b = A_b F``:
+
+* translation ``x_t = R_a^T (P_b - P_a)`` (in the bushing frame);
+* rotation ``x_r = log(R_a^T R_b)``, the rotation vector of the relative rotation (exact at any
+  angle below pi: no small-angle assumption in the deflection);
+* rates ``x_t' = R_a^T ((v_Pb - v_Pa) - omega_a x (P_b - P_a))`` and
+  ``x_r' ~ R_a^T (omega_b - omega_a)`` (the relative angular velocity; it equals the rotation
+  vector's rate for small relative rotations, the damping's domain);
+* wrench on b, bushing frame: ``w = -(K x + C x') - [y_i(x_i)]_i`` with optional tables y_i per
+  direction (translations f g h then rotations about f g h) for a progressive rubber
+  characteristic; on ``a`` the opposite wrench at the same point.
+
+Flat tables (in :class:`roadload.mbs.CompiledModel` as ``bint``, ``bflt``, ``bcurves``,
+shared by statics, kinematics compliance and dynamics): ``bint[k] = [a, b, start_0..5, n_0..5]`` (n = 0: linear only),
+``bflt[k] = [pa(3), pb(3), F(9, row-major), K(36), C(36)]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+from numba import njit
+
+from roadload.errors import ModelError
+from roadload.mbs._force_curves import check_table, table
+from roadload.mbs._joints import axis_frame
+from roadload.mbs._kernels import _cross, body_frames
+
+DIRECTIONS = ("x", "y", "z", "rx", "ry", "rz")  # f, g, h translations; rotations about them
+
+
+@dataclass(frozen=True)
+class Bushing:
+    """A bushing between ``body_a`` and ``body_b`` at ``point`` (global, design position).
+
+    Parameters
+    ----------
+    stiffness : (6,) diagonal or (6, 6) in the bushing frame: N/m and N m/rad.
+    damping : (6,) or (6, 6): N s/m and N m s/rad.
+    axis : the bushing's h axis (an arm's pivot axis); f, g follow :func:`axis_frame`.
+    frame : instead of ``axis``: ``'global'`` (the global axes at the design position) or a
+        (3, 3) rotation matrix whose columns are f, g, h (global, design position). With
+        neither ``axis`` nor ``frame`` h is the global z axis (``axis_frame((0, 0, 1))``).
+    curves : optional ``{direction: (x, y)}`` with direction in x y z rx ry rz: an extra
+        restoring force y(x) (N or N m) added to the linear part (x in m or rad).
+    """
+
+    name: str
+    body_a: str
+    body_b: str
+    point: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray = field(default_factory=lambda: np.zeros(6))
+    axis: np.ndarray | None = None
+    curves: dict = field(default_factory=dict)
+    frame: np.ndarray | str | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        point = np.asarray(self.point, float).reshape(3)
+        if not np.all(np.isfinite(point)):
+            raise ModelError(f"bushing '{self.name}': point must be finite, got {point}")
+        object.__setattr__(self, "point", point)
+        object.__setattr__(self, "stiffness", _matrix(self.stiffness, f"bushing '{self.name}' stiffness"))
+        object.__setattr__(self, "damping", _matrix(self.damping, f"bushing '{self.name}' damping"))
+        object.__setattr__(self, "frame", _frame(self.axis, self.frame, self.name))
+        object.__setattr__(self, "curves", dict(self.curves or {}))
+        for key, (x, y) in self.curves.items():
+            if key not in DIRECTIONS:
+                raise ModelError(f"bushing '{self.name}': curve direction '{key}' unknown; accepted: "
+                                 f"{', '.join(DIRECTIONS)}")
+            check_table(x, y, f"bushing '{self.name}' curve '{key}'")
+
+
+def _frame(axis, frame, name: str) -> np.ndarray:
+    """The bushing frame F (columns f, g, h) from ``axis`` or ``frame`` (see :class:`Bushing`)."""
+    if axis is not None and frame is not None:
+        raise ModelError(f"bushing '{name}': give either axis or frame, not both")
+    if frame is None:
+        return axis_frame((0.0, 0.0, 1.0) if axis is None else axis, f"bushing '{name}' axis")
+    if isinstance(frame, str):
+        if frame != "global":
+            raise ModelError(f"bushing '{name}': frame '{frame}' unknown; accepted: 'global' or a 3x3 "
+                             f"rotation matrix (columns f, g, h)")
+        return np.eye(3)
+    arr = np.asarray(frame, dtype=float)
+    if (arr.shape != (3, 3) or not np.allclose(arr.T @ arr, np.eye(3), atol=1e-9)
+            or np.linalg.det(arr) < 0):
+        raise ModelError(f"bushing '{name}': frame must be 'global' or a right-handed 3x3 rotation "
+                         f"matrix (orthonormal columns f, g, h)")
+    return arr.copy()
+
+
+def _matrix(value, what: str) -> np.ndarray:
+    arr = np.asarray(value, dtype=float)
+    if arr.shape == (6,):
+        arr = np.diag(arr)
+    if arr.shape != (6, 6) or not np.all(np.isfinite(arr)):
+        raise ModelError(f"{what}: expected 6 values (diagonal) or a 6x6 matrix, got shape {arr.shape}")
+    if np.any(np.diag(arr) < 0):
+        raise ModelError(f"{what}: diagonal terms must be >= 0")
+    return arr
+
+
+def flatten_bushings(bushings, mapper, index) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """bint, bflt and the curve values of a list of bushings."""
+    bint, bflt, curves = [], [], []
+    offset = 0
+    for bu in bushings:
+        starts, counts = [0] * 6, [0] * 6
+        for key, (x, y) in bu.curves.items():
+            x, y = check_table(x, y, bu.name)
+            k = DIRECTIONS.index(key)
+            starts[k], counts[k] = offset, x.size
+            curves.extend(x.tolist())
+            curves.extend(y.tolist())
+            offset += 2 * x.size
+        bint.append([index[bu.body_a], index[bu.body_b], *starts, *counts])
+        bflt.append(np.concatenate([mapper(bu.body_a, bu.point), mapper(bu.body_b, bu.point),
+                                    bu.frame.reshape(-1), bu.stiffness.reshape(-1), bu.damping.reshape(-1)]))
+    return (np.array(bint, dtype=np.int64).reshape(-1, 14), np.array(bflt, float).reshape(-1, 87),
+            np.array(curves if curves else [0.0], float))
+
+
+@njit(cache=True)
+def rotation_vector(a):
+    """Rotation vector (axis x angle, |angle| <= pi) of a rotation matrix, via its quaternion."""
+    tr = a[0, 0] + a[1, 1] + a[2, 2]
+    q = np.empty(4)
+    if tr > 0.0:
+        s = 2.0 * np.sqrt(1.0 + tr)
+        q[0] = 0.25 * s
+        q[1] = (a[2, 1] - a[1, 2]) / s
+        q[2] = (a[0, 2] - a[2, 0]) / s
+        q[3] = (a[1, 0] - a[0, 1]) / s
+    elif a[0, 0] > a[1, 1] and a[0, 0] > a[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + a[0, 0] - a[1, 1] - a[2, 2])
+        q[0] = (a[2, 1] - a[1, 2]) / s
+        q[1] = 0.25 * s
+        q[2] = (a[0, 1] + a[1, 0]) / s
+        q[3] = (a[0, 2] + a[2, 0]) / s
+    elif a[1, 1] > a[2, 2]:
+        s = 2.0 * np.sqrt(1.0 + a[1, 1] - a[0, 0] - a[2, 2])
+        q[0] = (a[0, 2] - a[2, 0]) / s
+        q[1] = (a[0, 1] + a[1, 0]) / s
+        q[2] = 0.25 * s
+        q[3] = (a[1, 2] + a[2, 1]) / s
+    else:
+        s = 2.0 * np.sqrt(1.0 + a[2, 2] - a[0, 0] - a[1, 1])
+        q[0] = (a[1, 0] - a[0, 1]) / s
+        q[1] = (a[0, 2] + a[2, 0]) / s
+        q[2] = (a[1, 2] + a[2, 1]) / s
+        q[3] = 0.25 * s
+    if q[0] < 0.0:
+        q = -q
+    vn = np.sqrt(q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
+    if vn < 1e-12:
+        return 2.0 * q[1:4]
+    angle = 2.0 * np.arctan2(vn, q[0])
+    return angle * q[1:4] / vn
+
+
+@njit(cache=True)
+def bushing_wrench(k, r, vel, frames, bint, bflt, curves):
+    """Wrench on body b (global force, global moment) and the point P_b; the deflection (6,)."""
+    a, b = bint[k, 0], bint[k, 1]
+    fr = bflt[k, 6:15].reshape((3, 3))
+    if a >= 0:
+        aa, ra, va, wa = frames[a], r[a], vel[a, 0:3], vel[a, 3:6]
+    else:
+        aa, ra, va, wa = np.eye(3), np.zeros(3), np.zeros(3), np.zeros(3)
+    if b >= 0:
+        ab, rb, vb, wb = frames[b], r[b], vel[b, 0:3], vel[b, 3:6]
+    else:
+        ab, rb, vb, wb = np.eye(3), np.zeros(3), np.zeros(3), np.zeros(3)
+    arm_a = aa @ bflt[k, 0:3]
+    arm_b = ab @ bflt[k, 3:6]
+    pa, pb = ra + arm_a, rb + arm_b
+    vpa = va + _cross(wa, arm_a)
+    vpb = vb + _cross(wb, arm_b)
+    rfa = aa @ fr
+    rfb = ab @ fr
+    d = pb - pa
+    x = np.empty(6)
+    xd = np.empty(6)
+    x[0:3] = rfa.T @ d
+    x[3:6] = rotation_vector(rfa.T @ rfb)
+    xd[0:3] = rfa.T @ (vpb - vpa - _cross(wa, d))
+    xd[3:6] = rfa.T @ (wb - wa)
+    kmat = bflt[k, 15:51].reshape((6, 6))
+    cmat = bflt[k, 51:87].reshape((6, 6))
+    w = -(kmat @ x + cmat @ xd)
+    for i in range(6):
+        n = bint[k, 8 + i]
+        if n > 0:
+            w[i] -= table(curves, bint[k, 2 + i], n, x[i])
+    force = rfa @ w[0:3]
+    moment = rfa @ w[3:6]
+    return force, moment, pb, x
+
+
+@njit(cache=True)
+def bushing_wrenches(r, p, vel, bint, bflt, curves):
+    """Force and moment (global) each bushing exerts on its body b, at P_b: (n_bushings, 6)."""
+    frames = body_frames(p)
+    out = np.zeros((bint.shape[0], 6))
+    for k in range(bint.shape[0]):
+        force, moment, _, _ = bushing_wrench(k, r, vel, frames, bint, bflt, curves)
+        out[k, 0:3] = force
+        out[k, 3:6] = moment
+    return out
+
+
+@njit(cache=True)
+def add_bushing_forces(q, r, vel, frames, bint, bflt, curves):
+    """Add every bushing's generalised forces to q (the reaction on a at the same point P_b)."""
+    for k in range(bint.shape[0]):
+        a, b = bint[k, 0], bint[k, 1]
+        force, moment, pb, _ = bushing_wrench(k, r, vel, frames, bint, bflt, curves)
+        if b >= 0:
+            q[6 * b:6 * b + 3] += force
+            q[6 * b + 3:6 * b + 6] += moment + _cross(pb - r[b], force)
+        if a >= 0:
+            q[6 * a:6 * a + 3] -= force
+            q[6 * a + 3:6 * a + 6] -= moment + _cross(pb - r[a], force)
+
+
+def torsion_spring(name: str, body_a: str, body_b: str, point, axis, rate: float,
+                   damping: float = 0.0) -> Bushing:
+    """A torsion spring about ``axis`` (N m/rad, N m s/rad): a bushing with only its torsional
+    rate, e.g. an anti-roll bar on one corner (the bar's rate referred to the arm's rotation
+    about its pivot axis, k_arm = k_bar x (bar twist per arm rotation)^2)."""
+    if not rate >= 0 or not damping >= 0:
+        raise ModelError(f"torsion spring '{name}': rate and damping must be >= 0")
+    return Bushing(name, body_a, body_b, point, stiffness=[0.0, 0.0, 0.0, 0.0, 0.0, rate],
+                   damping=[0.0, 0.0, 0.0, 0.0, 0.0, damping], axis=axis)

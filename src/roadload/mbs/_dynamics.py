@@ -1,0 +1,375 @@
+"""Dynamic analysis: consistent initial conditions, the compiled time loop, load histories.
+
+``simulate(model, step, drive, ...)`` integrates M q'' + Phi_q^T lambda = Q (seed
+000_63d5036f59e1bf79.txt eq. 1) with the generalized-alpha scheme of
+:mod:`roadload.mbs._integrator` and returns, at every step, the reaction of every joint and
+driver (g = Phi_q^T lambda, seed 000 eq. 5, moved to the joint point) and the force of every
+element, bushing and tyre: ``fx fy fz mx my mz`` on the body farther from the chassis (the
+joint's child, the element's body b) from its partner, plus the axial force (tension positive
+for a distance link, compression positive for springs, dampers, stops and tyres).
+
+Initial conditions (consistent, Arnold & Bruels 2007 sec. 4): the static equilibrium at the
+drive's first value (Newton on ``Q - Phi_q^T lambda = 0, Phi = 0`` with the same forces as the
+time loop, so bushings and tyres count), the mass-weighted velocities that satisfy
+``Phi_q v = nu`` (zero in every free direction), and q'', lambda from the index-1 system.
+
+Frames: ``global``; ``body`` (axes of the body the force acts on); ``joint`` (the joint frame on
+the parent for joints, the bushing frame on body a for bushings, body axes for the others).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from roadload.errors import InputError, ModelError, SolverError
+from roadload.mbs import _integrator as integrator
+from roadload.mbs import _kernels as kernels
+from roadload.mbs._bushing import Bushing
+from roadload.mbs._force_curves import CurveElement, Tyre, flatten_curves
+from roadload.mbs._kinematics import degrees_of_freedom
+from roadload.mbs._model import GROUND, CompiledModel, Model, State
+
+FRAMES = ("global", "body", "joint")
+CHANNELS = ("fx", "fy", "fz", "mx", "my", "mz", "axial")
+
+
+@dataclass(frozen=True)
+class DynamicSystem:
+    """A model plus the elements only the dynamics knows (curve elements, tyres); ``bushings``
+    are the compiled model's (one table for statics and dynamics)."""
+
+    model: CompiledModel
+    curve_elements: tuple[CurveElement, ...]
+    bushings: tuple[Bushing, ...]
+    tyres: tuple[Tyre, ...]
+    tabs: tuple
+
+    @classmethod
+    def build(cls, model: Model | CompiledModel, curve_elements=(), bushings=(), tyres=()) -> DynamicSystem:
+        """The system of ``model`` (its bushings included) plus ``curve_elements``, further
+        ``bushings`` (:class:`roadload.mbs.Bushing`, added to the model's tables) and ``tyres``."""
+        cm = model.compile() if isinstance(model, Model) else model
+        index = {name: k for k, name in enumerate(cm.body_names)}
+        index[GROUND] = -1
+        names = ({j.name for j in cm.joints} | {d.name for d in cm.drivers} | {e.name for e in cm.elements}
+                 | {b.name for b in cm.bushings})
+        for item in (*curve_elements, *bushings, *tyres):
+            bodies = [getattr(item, a) for a in ("body_a", "body_b", "body") if hasattr(item, a)]
+            for body in bodies:
+                if body not in index:
+                    raise ModelError(f"'{item.name}' refers to body '{body}', which model '{cm.name}' "
+                                     f"does not have; bodies: {', '.join(index)}")
+            if item.name in names:
+                raise ModelError(f"model '{cm.name}': element name '{item.name}' is used twice")
+            names.add(item.name)
+        if bushings:
+            cm = cm.with_bushings(bushings)
+
+        def mapper(body, point):
+            b = index[body]
+            return np.asarray(point, float) - (cm.r0[b] if b >= 0 else 0.0)
+
+        cint, cflt, curves = flatten_curves(curve_elements, mapper, index)
+        tint = np.array([[index[t.body]] for t in tyres], dtype=np.int64).reshape(-1, 1)
+        tflt = np.array([[*mapper(t.body, t.wheel_center), t.radius, t.stiffness, t.damping]
+                         for t in tyres], float).reshape(-1, 6)
+        if any(index[t.body] < 0 for t in tyres):
+            raise ModelError("a tyre must sit on a moving body, not the ground")
+        inertia = np.ascontiguousarray(cm.inertias, dtype=float).reshape(-1, 3, 3)
+        tabs = (cm.masses.astype(float), inertia, cm.gravity.astype(float), cm.fint, cm.fflt,
+                cint, cflt, curves, cm.bint, cm.bflt, cm.bcurves, tint, tflt)
+        return cls(cm, tuple(curve_elements), cm.bushings, tuple(tyres), tabs)
+
+    @property
+    def n_drivers(self) -> int:
+        return len(self.model.drivers)
+
+
+@dataclass(frozen=True)
+class DynamicResult:
+    """Histories of a dynamic run.
+
+    ``loads[k, i]`` = (fx fy fz mx my mz axial) of output ``names[i]`` at step k (``frame``);
+    ``monitor[k]`` = (max |Phi| m or rad, max |Phi_q v - nu| m/s or rad/s, Newton iterations,
+    local error estimate m or rad);
+    ``states``/``accelerations``/``multipliers`` when asked for (keep_states=True):
+    states[k, b] = (r(3), p(4), v(3), omega(3)).
+    """
+
+    system: DynamicSystem
+    time: np.ndarray
+    names: tuple[str, ...]
+    loads: np.ndarray
+    monitor: np.ndarray
+    frame: str
+    states: np.ndarray | None = None
+    accelerations: np.ndarray | None = None
+    multipliers: np.ndarray | None = None
+
+    def load(self, name: str) -> np.ndarray:
+        try:
+            return self.loads[:, self.names.index(name)]
+        except ValueError:
+            raise InputError(f"no output '{name}'; outputs: {', '.join(self.names)}") from None
+
+    def state(self, k: int) -> State:
+        if self.states is None:
+            raise InputError("the run kept no states: simulate(..., keep_states=True)")
+        return State(self.states[k, :, 0:3].copy(), self.states[k, :, 3:7].copy())
+
+
+def _drive_arrays(n_steps, n_drivers, drive, what):
+    if n_drivers == 0:
+        return (np.zeros((n_steps + 1, 1)),) * 3
+    if drive is None:
+        raise InputError(f"the model has {n_drivers} driver(s): give drive = (s, s', s'') arrays")
+    out = []
+    for part in drive:
+        arr = np.asarray(part, dtype=float).reshape(n_steps + 1, -1)
+        if arr.shape[1] != n_drivers or not np.all(np.isfinite(arr)):
+            raise InputError(f"{what}: expected ({n_steps + 1}, {n_drivers}) finite values, got {arr.shape}")
+        out.append(np.ascontiguousarray(arr))
+    return tuple(out)
+
+
+def equilibrium(system: DynamicSystem, drive0, road0=None, state: State | None = None,
+                tol: float = 1e-10, max_iter: int = 60) -> tuple[State, np.ndarray]:
+    """Static equilibrium (state, lambda) with every force of the time loop, drivers at drive0."""
+    cm, tabs = system.model, system.tabs
+    nt = max(1, len(system.tyres))
+    road_z = np.zeros(nt) if road0 is None else np.asarray(road0[0], float).reshape(nt)
+    road_v = np.zeros(nt)
+    drive0 = np.atleast_1d(np.asarray(drive0, float)) if cm.drivers else np.zeros(1)
+    state = cm.initial_state() if state is None else state.copy()
+    state = assemble(cm, state, drive0)
+    r, p = state.r, state.p
+    n = 6 * cm.nb
+    vel = np.zeros((cm.nb, 6))
+    jac = kernels.constraint_jacobian(r, p, cm.pint, cm.pflt, cm.m)
+    q0 = integrator.applied(r, p, vel, tabs, road_z, road_v)
+    lam = np.linalg.lstsq(jac.T, q0, rcond=None)[0]
+    for _ in range(max_iter):
+        jac = kernels.constraint_jacobian(r, p, cm.pint, cm.pflt, cm.m)
+        q0 = integrator.applied(r, p, vel, tabs, road_z, road_v)
+        phi = kernels.constraint_values(r, p, cm.pint, cm.pflt, drive0, cm.m)
+        res = np.concatenate([jac.T @ lam - q0, phi])
+        scale = max(1.0, np.max(np.abs(q0)), np.max(np.abs(jac.T @ lam)))
+        if np.max(np.abs(res[:n])) < tol * scale and np.max(np.abs(phi), initial=0.0) < 1e-11:
+            return State(r, p), lam
+        s = integrator._tangent(r, p, vel, lam, np.zeros((n, n)), jac, q0, cm.pint, cm.pflt, cm.m, tabs,
+                                road_z, road_v, 0.0, 1.0)
+        try:
+            step = np.linalg.solve(s, -res)
+        except np.linalg.LinAlgError:
+            raise SolverError(f"model '{cm.name}': static tangent singular at the start: a free degree of "
+                              f"freedom has no stiffness (add a spring, bushing or tyre)") from None
+        r, p = kernels.apply_increment(r, p, step[:n])
+        lam = lam + step[n:]
+    raise SolverError(f"model '{cm.name}': no static equilibrium at the start in {max_iter} iterations "
+                      f"(force residual {np.max(np.abs(res[:n])):.3g} N)")
+
+
+def assemble(cm: CompiledModel, state: State, drive0, tol: float = 1e-12) -> State:
+    """The configuration nearest ``state`` (minimum-norm Newton) with Phi(q, drive0) = 0."""
+    r, p = state.r.copy(), state.p.copy()
+    drive0 = np.atleast_1d(np.asarray(drive0, float))
+    for _ in range(50):
+        phi = kernels.constraint_values(r, p, cm.pint, cm.pflt, drive0, cm.m)
+        if np.max(np.abs(phi), initial=0.0) < tol:
+            return State(r, p)
+        jac = kernels.constraint_jacobian(r, p, cm.pint, cm.pflt, cm.m)
+        r, p = kernels.apply_increment(r, p, np.linalg.lstsq(jac, -phi, rcond=None)[0])
+    raise SolverError(f"model '{cm.name}': cannot assemble the starting state (residual {np.max(np.abs(phi)):.3g})")
+
+
+def consistent_velocity(system: DynamicSystem, state: State, drive_vel, guess=None) -> np.ndarray:
+    """Velocities (nb, 6) nearest ``guess`` (default 0) in the kinetic-energy norm with Phi_q v = nu."""
+    cm = system.model
+    n = 6 * cm.nb
+    frames = kernels.body_frames(state.p)
+    mm = integrator.mass_matrix(frames, system.tabs[0], system.tabs[1])
+    jac = kernels.constraint_jacobian(state.r, state.p, cm.pint, cm.pflt, cm.m)
+    nu = kernels.driver_rates(cm.pint, np.atleast_1d(np.asarray(drive_vel, float)), cm.m)
+    s = np.block([[mm + 1e-12 * np.eye(n), jac.T], [jac, np.zeros((cm.m, cm.m))]])
+    v0 = np.zeros(n) if guess is None else np.asarray(guess, float).reshape(n)
+    x = np.linalg.lstsq(s, np.concatenate([mm @ v0, nu]), rcond=None)[0]
+    return x[:n].reshape(cm.nb, 6)
+
+
+def output_table(system: DynamicSystem, frame: str, names=None):
+    """Output names and their flat tables (oint, oflt) for :func:`integrator.extract`."""
+    if frame not in FRAMES:
+        raise InputError(f"frame '{frame}' unknown; accepted: {', '.join(FRAMES)}")
+    cm = system.model
+    items = []
+    eye = np.eye(3).reshape(-1)
+
+    def frame_of(body_index, own_frame_body, own_frame):
+        if frame == "global":
+            return -1, eye
+        if frame == "body":
+            return body_index, eye
+        return own_frame_body, own_frame.reshape(-1)
+
+    for joint in cm.joints:
+        rows = cm.joint_rows[joint.name]
+        child, parent = cm.index(joint.child), cm.index(joint.parent)
+        body, sign = (child, 1.0) if child >= 0 else (parent, -1.0)
+        design = joint.point_child if joint.kind == "distance" else joint.point
+        local = design - cm.r0[body]
+        fb, fm = frame_of(child if child >= 0 else -1, parent, joint.frame)
+        axial = rows.start if joint.kind == "distance" else -1
+        items.append((joint.name, [integrator.JOINT, 0, body, rows.start, rows.stop - rows.start, fb, axial],
+                      [*local, sign, *fm]))
+    for driver in cm.drivers:
+        row = cm.driver_rows[driver.name]
+        child, parent = cm.index(driver.child), cm.index(driver.parent)
+        body, sign = (child, 1.0) if child >= 0 else (parent, -1.0)
+        fb, fm = frame_of(child, -1, np.eye(3))
+        items.append((driver.name, [integrator.JOINT, 0, body, row, 1, fb, row],
+                      [*(driver.point - cm.r0[body]), sign, *fm]))
+    for k, el in enumerate(cm.elements):
+        b = cm.index(el.body_b)
+        fb, fm = frame_of(b, b, np.eye(3))
+        items.append((el.name, [integrator.ELEMENT, k, b, 0, 0, fb, -1], [0, 0, 0, 1.0, *fm]))
+    for k, el in enumerate(system.curve_elements):
+        b = cm.index(el.body_b)
+        fb, fm = frame_of(b, b, np.eye(3))
+        items.append((el.name, [integrator.CURVE, k, b, 0, 0, fb, -1], [0, 0, 0, 1.0, *fm]))
+    for k, bu in enumerate(system.bushings):
+        b = cm.index(bu.body_b)
+        fb, fm = frame_of(b, cm.index(bu.body_a), bu.frame)
+        items.append((bu.name, [integrator.BUSHING, k, b, 0, 0, fb, -1], [0, 0, 0, 1.0, *fm]))
+    for k, ty in enumerate(system.tyres):
+        b = cm.index(ty.body)
+        fb, fm = frame_of(b, b, np.eye(3))
+        items.append((ty.name, [integrator.TYRE, k, b, 0, 0, fb, -1], [0, 0, 0, 1.0, *fm]))
+    if names is not None:
+        known = [it[0] for it in items]
+        missing = [nm for nm in names if nm not in known]
+        if missing:
+            raise InputError(f"unknown output(s) {', '.join(missing)}; model '{cm.name}' has: {', '.join(known)}")
+        items = [it for it in items if it[0] in set(names)]
+    oint = np.array([it[1] for it in items], dtype=np.int64).reshape(-1, 7)
+    oflt = np.array([it[2] for it in items], dtype=float).reshape(-1, 13)
+    return tuple(it[0] for it in items), oint, oflt
+
+
+def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=None, *,
+             t0: float = 0.0, frame: str = "global", outputs=None, rho_inf: float = 0.8,
+             tol: float = 1e-8, max_iter: int = 25, refresh: int = 1000, keep_states: bool = False,
+             state: State | None = None, equilibrate: bool = True, velocity=None,
+             max_error: float = 0.0) -> DynamicResult:
+    """Integrate ``n_steps`` steps of size ``step`` (s) from the static equilibrium at t0.
+
+    Parameters
+    ----------
+    drive : (s, s', s'') arrays of shape (n_steps + 1, n_drivers), the drivers' values at the
+        step times (SI). Only s enters the time loop; s' and s'' make the initial state consistent.
+    road : (z, z') arrays (n_steps + 1, n_tyres): road height under each tyre and its rate.
+    state, equilibrate, velocity : the start. By default the static equilibrium at the first
+        drive value (``state`` only a first guess). With ``equilibrate=False`` the run starts
+        from ``state`` (assembled onto the constraints) with ``velocity`` (nb, 6) projected onto
+        Phi_q v = nu in the kinetic-energy norm (free-vibration tests).
+    max_error : optional error control: stop (SolverError, "step too large") when the local
+        error estimate of a step (Zienkiewicz & Xie 1991, m or rad) exceeds it; 0 = off. The
+        estimate of every step is in ``monitor[:, 3]`` either way.
+    rho_inf : spectral radius at infinite frequency, 0 (most damping) .. 1 (none: energy-
+        conserving for linear systems, the trapezoidal rule).
+    tol : Newton tolerance on the force residual relative to the largest force (1e-8: ~1e-4 N on
+        a corner's ~10 kN, far below any load of interest; the position residual is held below
+        1e-10 m or rad regardless).
+    refresh : steps between rebuilds of the iteration matrix (also rebuilt after a step that
+        needed more than 4 iterations).
+
+    Raises
+    ------
+    SolverError
+        Newton failed, the iteration matrix is singular (lock-up) or a value is not finite; the
+        message gives the time and the joint, driver or body where the residual is largest.
+    """
+    cm = system.model
+    if not (step > 0 and np.isfinite(step)) or n_steps < 1:
+        raise InputError(f"step must be > 0 s and n_steps >= 1, got {step}, {n_steps}")
+    if not 0.0 <= rho_inf <= 1.0:
+        raise InputError(f"rho_inf must be in [0, 1], got {rho_inf}")
+    report = degrees_of_freedom(cm)
+    if report.redundant or report.redundant_drivers:
+        raise ModelError(f"model '{cm.name}': redundant constraints {report.redundant} / drivers "
+                         f"{report.redundant_drivers}: the multipliers would not be unique")
+    s, sd, sdd = _drive_arrays(n_steps, system.n_drivers, drive, "drive")
+    nt = max(1, len(system.tyres))
+    if road is None:
+        if system.tyres:
+            raise InputError("the model has tyres: give road = (z, z') arrays")
+        road_z = road_v = np.zeros((n_steps + 1, nt))
+    else:
+        road_z, road_v = (np.ascontiguousarray(np.asarray(x, float).reshape(n_steps + 1, nt)) for x in road)
+    names, oint, oflt = output_table(system, frame, outputs)
+    if equilibrate:
+        state, _ = equilibrium(system, s[0], (road_z[0], road_v[0]), state)
+    else:
+        if state is None:
+            raise InputError("equilibrate=False needs the starting state")
+        state = assemble(cm, state, s[0])
+    vel = consistent_velocity(system, state, sd[0], velocity)
+    acc, lam, ok = integrator.initial_accelerations(state.r, state.p, vel, cm.pint, cm.pflt, cm.m,
+                                                    system.tabs, sdd[0], road_z[0], road_v[0])
+    if not ok:
+        raise SolverError(f"model '{cm.name}': singular mass/constraint matrix at t = {t0:.6g} s "
+                          f"(a body without mass in a free direction, or a lock-up)")
+    am, af, beta, gamma = integrator.alpha_parameters(rho_inf)
+    # Arnold & Bruels (2007) sec. 4: start the pseudo-acceleration at q''(t0 + (am - af) h), the
+    # jerk from the index-1 accelerations one step ahead on the Taylor-extrapolated state
+    r1, p1 = kernels.apply_increment(state.r, state.p, step * vel.reshape(-1) + 0.5 * step**2 * acc)
+    acc1, _, ok1 = integrator.initial_accelerations(r1, p1, vel + step * acc.reshape(cm.nb, 6), cm.pint,
+                                                    cm.pflt, cm.m, system.tabs, sdd[1], road_z[1], road_v[1])
+    a0 = acc + (am - af) * (acc1 - acc) if ok1 else acc.copy()
+    out = np.zeros((n_steps + 1, len(names), 7))
+    monitor = np.zeros((n_steps + 1, 4))
+    rows = n_steps + 1 if keep_states else 0
+    keep_q = np.zeros((rows, cm.nb, 13))
+    keep_acc = np.zeros((rows, 6 * cm.nb))
+    keep_lam = np.zeros((rows, cm.m))
+    status, k, row = integrator.integrate(
+        state.r, state.p, vel, acc, a0, lam, cm.pint, cm.pflt, cm.m, system.tabs, s, sd, sdd, road_z, road_v,
+        float(step), am, af, beta, gamma, float(tol), int(max_iter), int(refresh), oint, oflt, out,
+        monitor, keep_q, keep_acc, keep_lam, float(max_error))
+    if status != integrator.OK:
+        raise SolverError(_failure(system, status, k, row, t0 + k * step, step))
+    time = t0 + step * np.arange(n_steps + 1)
+    return DynamicResult(system, time, names, out, monitor, frame,
+                         keep_q if keep_states else None, keep_acc if keep_states else None,
+                         keep_lam if keep_states else None)
+
+
+def _failure(system: DynamicSystem, status: int, k: int, row: int, time: float, step: float) -> str:
+    cm = system.model
+    n = 6 * cm.nb
+    if row < n:
+        where = f"body '{cm.body_names[row // 6]}' ({('fx fy fz mx my mz'.split())[row % 6]} balance)"
+    else:
+        element, equation = cm.rows[row - n]
+        where = f"'{element}' (constraint equation '{equation}')"
+    why = {integrator.SINGULAR: "the iteration matrix is singular (lock-up or a singular position)",
+           integrator.NO_CONVERGENCE: "Newton did not converge (step too large for the forces, or a "
+                                      "position out of reach)",
+           integrator.NOT_FINITE: "a value became non-finite (divergence)",
+           integrator.STEP_TOO_LARGE: "step too large: the local error estimate exceeds max_error"}[status]
+    return (f"model '{cm.name}': dynamic solution failed at t = {time:.6g} s (step {k}, h = {step:.3g} s): "
+            f"{why}; largest residual at {where}")
+
+
+def kinetic_energy(system: DynamicSystem, states: np.ndarray) -> np.ndarray:
+    """Kinetic energy (J) per kept state row: 1/2 m v^2 + 1/2 omega^T J omega."""
+    masses, inertia = system.tabs[0], system.tabs[1]
+    out = np.zeros(states.shape[0])
+    for k in range(states.shape[0]):
+        frames = kernels.body_frames(np.ascontiguousarray(states[k, :, 3:7]))
+        for b in range(masses.size):
+            v, w = states[k, b, 7:10], states[k, b, 10:13]
+            jg = frames[b] @ inertia[b] @ frames[b].T
+            out[k] += 0.5 * masses[b] * v @ v + 0.5 * w @ jg @ w
+    return out

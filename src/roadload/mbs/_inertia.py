@@ -1,0 +1,56 @@
+"""Inertia terms of the Newton-Euler equations in the engine's coordinates, for dynamics.
+
+With the velocities ``v_b = (r', omega)`` (global angular velocity) of :mod:`roadload.mbs._model`
+the equations of motion of seed 000_63d5036f59e1bf79.txt eq. 1 read
+
+    M(q) v' + Phi_q^T lambda = Q(q, v) - h(q, v),     Phi_q v' = gamma,
+
+with, per body, ``M_b = diag(m I, J)`` where ``J = A J' A^T`` is the inertia tensor in global
+axes, and the gyroscopic term ``h_b = (0, omega x J omega)``. Both are compiled so a time
+integrator can call them every step; ``Q`` comes from :func:`roadload.mbs._forces.element_forces`,
+:func:`roadload.mbs._forces.gravity_forces` and applied loads.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from roadload.mbs._kernels import _cross, body_frames
+
+
+@njit(cache=True)
+def mass_matrix(p, masses, inertias):
+    """M (6 nb, 6 nb): block-diagonal ``diag(m I, A J' A^T)`` per body."""
+    return mass_matrix_from_frames(body_frames(p), masses, inertias)
+
+
+@njit(cache=True)
+def mass_matrix_from_frames(frames, masses, inertias):
+    """:func:`mass_matrix` for body rotation matrices already at hand (the integrator's loop)."""
+    nb = masses.shape[0]
+    out = np.zeros((6 * nb, 6 * nb))
+    for b in range(nb):
+        for e in range(3):
+            out[6 * b + e, 6 * b + e] = masses[b]
+        out[6 * b + 3:6 * b + 6, 6 * b + 3:6 * b + 6] = frames[b] @ inertias[b] @ frames[b].T
+    return out
+
+
+@njit(cache=True)
+def gyroscopic_forces(p, vel, inertias):
+    """h (6 nb): ``(0, omega x J omega)`` per body, J in global axes."""
+    nb = inertias.shape[0]
+    frames = body_frames(p)
+    out = np.zeros(6 * nb)
+    for b in range(nb):
+        j_global = frames[b] @ inertias[b] @ frames[b].T
+        omega = vel[b, 3:6].copy()
+        out[6 * b + 3:6 * b + 6] = _cross(omega, j_global @ omega)
+    return out
+
+
+def kinetic_energy(p: np.ndarray, vel: np.ndarray, masses: np.ndarray, inertias: np.ndarray) -> float:
+    """T = 1/2 v^T M v (J)."""
+    v = np.asarray(vel, float).reshape(-1)
+    return 0.5 * float(v @ mass_matrix(p, masses, inertias) @ v)

@@ -1,0 +1,475 @@
+"""Compiled generalized-alpha integrator on the index-3 equations of motion (with scaling).
+
+Equations (seed 000_63d5036f59e1bf79.txt eq. 1), 6 coordinates per body (delta r, delta pi):
+
+    M(q) q'' + Phi_q^T lambda = Q(q, v, t),     Phi(q, t) = 0,
+
+with ``M = diag(m I, J)``, ``J = A J_body A^T`` the global inertia tensor about the centre of mass,
+and ``Q`` = gravity + force elements + tyres - ``omega x J omega`` (Newton-Euler: the moments are
+global moments about the centre of mass, matching the (delta r, delta pi) Jacobian columns).
+
+Why this scheme
+---------------
+Generalized-alpha (Chung & Hulbert 1993) in the form of Arnold & Bruels (2007, Multibody Syst.
+Dyn. 18: 185-202) is applied directly to the index-3 DAE: it is implicit and A-stable, so stiff
+bushings do not limit the step (an explicit or index-1 ODE integrator would need a step below the
+bushing period, ~1e-4 s); its numerical damping (spectral radius ``rho_inf`` at infinite
+frequency, default 0.8) removes the spurious high-frequency content that index-3 multipliers
+otherwise show, while keeping second-order accuracy; and the position constraints Phi = 0 are
+solved at every step, so positions do not drift at all (index-1 forms drift and need Baumgarte
+terms or projection). The constraint rows are divided by ``beta' = h^2 beta (1-alpha_f)/(1-alpha_m)``
+(the scaling of Bottasso, Bauchau & Cardona 2007 / Arnold & Bruels) so the iteration matrix
+
+    S = [[M + gamma' C + beta' K, Phi_q^T], [Phi_q, 0]]
+
+stays O(1)-conditioned as h -> 0. The velocity constraint ``Phi_q v = nu`` is not imposed: its
+residual is O(h^2) and is reported per step (``monitor[:, 1]``); the position residual is below
+the Newton tolerance (``monitor[:, 0]``).
+
+Rotations: the position update ``q_{n+1} = q_n (+) dq`` applies the rotation part of
+``dq = h v_n + h^2 (1/2 - beta) a_n + h^2 beta a_{n+1}`` as a global rotation vector on the Euler
+parameters (``p <- quat(dpi) (x) p``), a second-order accurate Lie-group update.
+
+Newton: modified Newton with the iteration matrix rebuilt (finite-difference K and C of the
+forces, including the geometric stiffness of ``Phi_q^T lambda``) every ``refresh`` steps, or when
+the previous step needed more than 4 iterations; LU with partial pivoting. A step that does not
+converge in ``max_iter`` iterations, a singular iteration matrix (lock-up) or a non-finite value
+stops the run with a status, the step, and the row with the largest residual.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from roadload.mbs import _fastpath as fastpath
+from roadload.mbs import _kernels as kernels
+from roadload.mbs._bushing import add_bushing_forces, bushing_wrench
+from roadload.mbs._force_curves import add_curve_forces, add_tyre_forces
+from roadload.mbs._forces import _point_state
+from roadload.mbs._inertia import mass_matrix_from_frames as mass_matrix
+from roadload.mbs._kernels import body_frames
+
+JOINT, ELEMENT, CURVE, BUSHING, TYRE = 0, 1, 2, 3, 4
+OK, SINGULAR, NO_CONVERGENCE, NOT_FINITE, STEP_TOO_LARGE = 0, 1, 2, 3, 4
+
+
+def alpha_parameters(rho_inf: float) -> tuple[float, float, float, float]:
+    """(alpha_m, alpha_f, beta, gamma) of generalized-alpha for spectral radius rho_inf in [0, 1]
+    (Chung & Hulbert 1993, eq. 25-27)."""
+    am = (2.0 * rho_inf - 1.0) / (rho_inf + 1.0)
+    af = rho_inf / (rho_inf + 1.0)
+    gamma = 0.5 + af - am
+    beta = 0.25 * (gamma + 0.5) ** 2
+    return am, af, beta, gamma
+
+
+@njit(cache=True)
+def forces_into(r, frames, vel, tabs, road_z, road_v, q, t):
+    """q = Q (6 nb): gravity, linear and curve elements, bushings, tyres, minus omega x J omega."""
+    masses, inertia, gravity, fint, fflt, cint, cflt, curves, bint, bflt, bcurves, tint, tflt = tabs
+    fastpath.base_forces_into(r, frames, vel, masses, inertia, gravity, fint, fflt, q, t)
+    if cint.shape[0] > 0:
+        scratch = np.zeros((cint.shape[0], 3))
+        add_curve_forces(q, r, vel, frames, cint, cflt, curves, scratch)
+    if bint.shape[0] > 0:
+        add_bushing_forces(q, r, vel, frames, bint, bflt, bcurves)
+    if tint.shape[0] > 0:
+        tyre_out = np.zeros(tint.shape[0])
+        add_tyre_forces(q, r, vel, frames, tint, tflt, road_z, road_v, tyre_out)
+
+
+@njit(cache=True)
+def applied(r, p, vel, tabs, road_z, road_v):
+    """Q (6 nb): gravity, linear and curve elements, bushings, tyres, minus omega x J omega."""
+    frames = body_frames(p)
+    q = np.zeros(6 * r.shape[0])
+    forces_into(r, frames, vel, tabs, road_z, road_v, q, np.zeros((12, 3)))
+    return q
+
+
+@njit(cache=True)
+def lu_factor(a):
+    """LU with partial pivoting in place of a copy; ok=False when a pivot is below 1e-13 of max|a|."""
+    n = a.shape[0]
+    lu = a.copy()
+    piv = np.arange(n)
+    scale = np.max(np.abs(lu))
+    if scale == 0.0:
+        return lu, piv, False
+    for col in range(n):
+        k = col + np.argmax(np.abs(lu[col:, col]))
+        if abs(lu[k, col]) < 1e-13 * scale:
+            return lu, piv, False
+        if k != col:
+            for e in range(n):
+                lu[col, e], lu[k, e] = lu[k, e], lu[col, e]
+            piv[col], piv[k] = piv[k], piv[col]
+        inv = 1.0 / lu[col, col]
+        for row in range(col + 1, n):
+            f = lu[row, col] * inv
+            lu[row, col] = f
+            if f != 0.0:
+                for e in range(col + 1, n):
+                    lu[row, e] -= f * lu[col, e]
+    return lu, piv, True
+
+
+@njit(cache=True)
+def lu_solve(lu, piv, b):
+    x = np.empty(lu.shape[0])
+    lu_solve_into(lu, piv, b, x)
+    return x
+
+
+@njit(cache=True)
+def lu_solve_into(lu, piv, b, x):
+    """x = S^-1 b from :func:`lu_factor` (forward and back substitution into x, no allocation)."""
+    n = lu.shape[0]
+    for i in range(n):
+        x[i] = b[piv[i]]
+    for i in range(n):
+        s = x[i]
+        for j in range(i):
+            s -= lu[i, j] * x[j]
+        x[i] = s
+    for i in range(n - 1, -1, -1):
+        s = x[i]
+        for j in range(i + 1, n):
+            s -= lu[i, j] * x[j]
+        x[i] = s / lu[i, i]
+
+
+@njit(cache=True)
+def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, gp, bp):
+    """Iteration matrix S (see the module docstring) by forward differences of the forces.
+
+    Built with the allocation-free kernels of the time loop (the same equations as
+    ``kernels.apply_increment``, ``kernels.constraint_jacobian`` and :func:`applied`): the
+    2 x 6 nb force evaluations, not the factorisation, are what a rebuild costs."""
+    nb = r.shape[0]
+    n = 6 * nb
+    s = np.zeros((n + m, n + m))
+    eps_q, eps_v = 1e-7, 1e-6
+    jtl0 = jac.T @ lam
+    r1, p1 = r.copy(), p.copy()
+    frames0 = body_frames(p)
+    frames1 = frames0.copy()
+    jac1 = np.zeros((m, n))
+    phi1 = np.zeros(m)
+    no_drive = np.zeros(max(1, m))  # Phi_q does not depend on the driver values
+    q1 = np.zeros(n)
+    t = np.zeros((12, 3))
+    dq = np.zeros(n)
+    vel1 = vel.copy()
+    v1 = vel1.reshape(-1)
+    for c in range(n):
+        dq[c] = eps_q
+        fastpath.increment_into(r, p, dq, r1, p1)
+        dq[c] = 0.0
+        fastpath.frames_into(p1, frames1)
+        fastpath.constraints_into(r1, frames1, pint, pflt, no_drive, phi1, jac1, t)
+        forces_into(r1, frames1, vel, tabs, road_z, road_v, q1, t)
+        for i in range(n):
+            jtl = 0.0
+            for row in range(m):
+                jtl += jac1[row, i] * lam[row]
+            s[i, c] = mm[i, c] + bp * ((jtl - q1[i]) - (jtl0[i] - q0[i])) / eps_q
+        v_c = v1[c]
+        v1[c] = v_c + eps_v
+        forces_into(r, frames0, vel1, tabs, road_z, road_v, q1, t)
+        v1[c] = v_c
+        for i in range(n):
+            s[i, c] += gp * (-q1[i] + q0[i]) / eps_v
+    s[:n, n:] = jac.T
+    s[n:, :n] = jac
+    return s
+
+
+@njit(cache=True)
+def initial_accelerations(r, p, vel, pint, pflt, m, tabs, drive_acc, road_z, road_v):
+    """(q'', lambda) of the index-1 system [[M, Phi_q^T], [Phi_q, 0]] [q''; lambda] = [Q; gamma]."""
+    masses, inertia = tabs[0], tabs[1]
+    nb = r.shape[0]
+    n = 6 * nb
+    frames = body_frames(p)
+    mm = mass_matrix(frames, masses, inertia)
+    jac = kernels.constraint_jacobian(r, p, pint, pflt, m)
+    gam = kernels.acceleration_rhs(r, p, vel, pint, pflt, drive_acc, m)
+    s = np.zeros((n + m, n + m))
+    s[:n, :n] = mm
+    s[:n, n:] = jac.T
+    s[n:, :n] = jac
+    rhs = np.concatenate((applied(r, p, vel, tabs, road_z, road_v), gam))
+    lu, piv, ok = lu_factor(s)
+    if not ok:
+        return np.zeros(n), np.zeros(m), False
+    x = lu_solve(lu, piv, rhs)
+    return x[:n], x[n:], True
+
+
+@njit(cache=True)
+def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, wr):
+    """Wrench ``fx fy fz mx my mz`` and axial force of each output item, in its frame (out (k, 7)).
+
+    ``frames`` are the bodies' rotation matrices, ``t`` (12, 3) and ``wr`` (6,) work arrays."""
+    masses, inertia, gravity, fint, fflt, cint, cflt, curves, bint, bflt, bcurves, tint, tflt = tabs
+    for k in range(oint.shape[0]):
+        kind, idx, b = oint[k, 0], oint[k, 1], oint[k, 2]
+        for e in range(6):
+            wr[e] = 0.0
+        axial = np.nan
+        if kind == JOINT:
+            row0, nrows = oint[k, 3], oint[k, 4]
+            sign = oflt[k, 3]
+            for i in range(nrows):
+                for e in range(6):
+                    wr[e] -= jac[row0 + i, 6 * b + e] * lam[row0 + i]
+            fastpath._mv(frames, b, oflt[k], 0, t, 0)  # arm from the centre of mass to the point
+            fx, fy, fz = wr[0], wr[1], wr[2]
+            ax, ay, az = t[0, 0], t[0, 1], t[0, 2]
+            wr[3] -= ay * fz - az * fy
+            wr[4] -= az * fx - ax * fz
+            wr[5] -= ax * fy - ay * fx
+            for e in range(6):
+                wr[e] *= sign
+            if oint[k, 6] >= 0:
+                axial = lam[oint[k, 6]]
+        elif kind == ELEMENT:
+            length, _, axial = fastpath.linear_element(frames, r, vel, fint, fflt, idx, t)
+            for e in range(3):
+                wr[e] = axial * (t[3, e] - t[0, e]) / length
+        elif kind == CURVE:
+            scratch = np.zeros((cint.shape[0], 3))
+            qd = np.zeros(6 * r.shape[0])
+            add_curve_forces(qd, r, vel, frames, cint, cflt, curves, scratch)
+            a, bb = cint[idx, 1], cint[idx, 2]
+            pa, _ = _point_state(a, cflt[idx, 0:3], r, vel, frames)
+            pb, _ = _point_state(bb, cflt[idx, 3:6], r, vel, frames)
+            axial = scratch[idx, 2]
+            wr[0:3] = axial * (pb - pa) / scratch[idx, 0]
+        elif kind == BUSHING:
+            force, moment, _, _ = bushing_wrench(idx, r, vel, frames, bint, bflt, bcurves)
+            wr[0:3] = force
+            wr[3:6] = moment
+        else:
+            tyre_out = np.zeros(tint.shape[0])
+            qd = np.zeros(6 * r.shape[0])
+            add_tyre_forces(qd, r, vel, frames, tint, tflt, road_z, road_v, tyre_out)
+            axial = tyre_out[idx]
+            wr[2] = axial
+        fb = oint[k, 5]
+        fm = oflt[k, 4:13]
+        for c in range(3):  # out = (A_fb F)^T wrench, A of the ground = I
+            col_f = 0.0
+            col_m = 0.0
+            for e in range(3):
+                rot = 0.0
+                for l_ in range(3):
+                    afb = frames[fb, e, l_] if fb >= 0 else (1.0 if e == l_ else 0.0)
+                    rot += afb * fm[3 * l_ + c]
+                col_f += rot * wr[e]
+                col_m += rot * wr[3 + e]
+            out[k, c] = col_f
+            out[k, 3 + c] = col_m
+        out[k, 6] = axial
+
+
+@njit(cache=True)
+def integrate(r, p, vel, acc, a0, lam, pint, pflt, m, tabs, drive, drive_vel, drive_acc, road_z, road_v,
+              h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt, out, monitor,
+              keep_q, keep_acc, keep_lam, max_error):
+    """Advance ``drive.shape[0] - 1`` steps of size h from a consistent state at step 0.
+
+    ``acc`` is q''(t0), ``a0`` the starting pseudo-acceleration (Arnold & Bruels 2007, sec. 4:
+    q''(t0 + (alpha_m - alpha_f) h) avoids the O(h) start-up error of the multipliers).
+    Writes the outputs of step k into ``out[k]`` (items, 7) and ``monitor[k]`` = (max |Phi|,
+    max |Phi_q v - nu|, Newton iterations, local error estimate); when ``keep_*`` have rows, the states
+    (r, p, v per body), the accelerations and multipliers too. The predictor extrapolates q''
+    and lambda quadratically from the three previous steps (fewer modified-Newton iterations than
+    the linear extrapolation: 1.8 instead of 2.1 a step on the corner of bench_dynamics).
+
+    Local error estimate (Zienkiewicz & Xie 1991, for Newmark-type schemes):
+    ``e = h^2 |beta - 1/6| max |a_{n+1} - a_n|`` (m or rad). Error control (optional): with
+    ``max_error > 0`` a step whose estimate exceeds it stops the run (status 4) at that step.
+
+    Returns (status, step, row): status 0 ok, 1 singular iteration matrix, 2 no convergence,
+    3 non-finite, 4 error estimate above max_error; ``row`` the equation with the largest
+    residual (0..6nb-1 forces, then constraint rows).
+    """
+    masses, inertia = tabs[0], tabs[1]
+    nb = r.shape[0]
+    n = 6 * nb
+    steps = drive.shape[0] - 1
+    gp = h * gamma * (1.0 - af) / (1.0 - am)
+    bp = h * h * beta * (1.0 - af) / (1.0 - am)
+    # state and buffers (allocated once)
+    r, p = r.copy(), p.copy()
+    vflat = vel.reshape(-1).copy()
+    a = a0.copy()
+    acc = acc.copy()
+    lam = lam.copy()
+    acc_prev, lam_prev = acc.copy(), lam.copy()
+    acc_prev2, lam_prev2 = acc.copy(), lam.copy()
+    r1, p1 = r.copy(), p.copy()
+    frames = body_frames(p)
+    jac = np.zeros((m, n))
+    phi = np.zeros(m)
+    q0 = np.zeros(n)
+    mq = np.zeros(n)
+    jtl = np.zeros(n)
+    res = np.zeros(n + m)
+    x = np.zeros(n + m)
+    qdd = np.zeros(n)
+    lam1 = np.zeros(m)
+    a1 = np.zeros(n)
+    v1 = np.zeros(n)
+    dq = np.zeros(n)
+    t = np.zeros((12, 3))
+    wr = np.zeros(6)
+    lu = np.zeros((n + m, n + m))
+    piv = np.arange(n + m)
+    fastpath.constraints_into(r, frames, pint, pflt, drive[0], phi, jac, t)
+    extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z[0], road_v[0], out[0], t, wr)
+    _monitor(phi, vel, jac, pint, m, drive_vel[0], monitor[0], 0)
+    _keep(0, r, p, vel, acc, lam, keep_q, keep_acc, keep_lam)
+    have_lu = False
+    last_iters = 0
+    for k in range(1, steps + 1):
+        # predictor: extrapolate q'' and lambda through the last 1, 2 or 3 steps (constant,
+        # linear, quadratic); the quadratic one is O(h^3) from the converged values
+        c0, c1, c2 = (1.0, 0.0, 0.0) if k == 1 else ((2.0, -1.0, 0.0) if k == 2 else (3.0, -3.0, 1.0))
+        for i in range(n):
+            qdd[i] = c0 * acc[i] + c1 * acc_prev[i] + c2 * acc_prev2[i]
+        for i in range(m):
+            lam1[i] = c0 * lam[i] + c1 * lam_prev[i] + c2 * lam_prev2[i]
+        converged = False
+        it = 0
+        scale = 1.0
+        for it in range(max_iter + 1):
+            for i in range(n):
+                a1[i] = ((1.0 - af) * qdd[i] + af * acc[i] - am * a[i]) / (1.0 - am)
+                v1[i] = vflat[i] + h * (1.0 - gamma) * a[i] + h * gamma * a1[i]
+                dq[i] = h * vflat[i] + h * h * (0.5 - beta) * a[i] + h * h * beta * a1[i]
+            fastpath.increment_into(r, p, dq, r1, p1)
+            fastpath.frames_into(p1, frames)
+            v2 = v1.reshape((nb, 6))
+            fastpath.constraints_into(r1, frames, pint, pflt, drive[k], phi, jac, t)
+            forces_into(r1, frames, v2, tabs, road_z[k], road_v[k], q0, t)
+            fastpath.mass_action_into(frames, masses, inertia, qdd, mq)
+            for i in range(n):
+                jtl[i] = 0.0
+            for row in range(m):  # Phi_q^T lambda row by row (contiguous; same summation order)
+                lr = lam1[row]
+                for i in range(n):
+                    jtl[i] += jac[row, i] * lr
+            fmax = 0.0
+            smax = 1.0
+            for i in range(n):
+                res[i] = mq[i] + jtl[i] - q0[i]
+                fmax = max(fmax, abs(res[i]))
+                smax = max(smax, abs(q0[i]), abs(jtl[i]))
+            pmax = 0.0
+            for row in range(m):
+                res[n + row] = phi[row] / bp
+                pmax = max(pmax, abs(phi[row]))
+            scale = smax
+            if not (np.isfinite(fmax) and np.isfinite(pmax)):
+                return NOT_FINITE, k, 0
+            if fmax < tol * scale and pmax < 1e-10:
+                converged = True
+                break
+            if it == max_iter:
+                break
+            if not have_lu or it >= 6 or (it == 0 and (last_iters > 4 or k % refresh == 0)):
+                mm = mass_matrix(frames, masses, inertia)
+                s = _tangent(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[k],
+                             road_v[k], gp, bp)
+                lu, piv, ok = lu_factor(s)
+                if not ok:
+                    return SINGULAR, k, int(np.argmax(np.abs(res)))
+                have_lu = True
+            for i in range(n + m):
+                res[i] = -res[i]
+            lu_solve_into(lu, piv, res, x)
+            for i in range(n):
+                qdd[i] += x[i]
+            for i in range(m):
+                lam1[i] += x[n + i]
+        if not converged:
+            resn = np.abs(res)
+            resn[:n] /= scale
+            resn[n:] *= bp / 1e-10
+            return NO_CONVERGENCE, k, int(np.argmax(resn))
+        last_iters = it
+        err = 0.0
+        for i in range(n):
+            err = max(err, abs(a1[i] - a[i]))
+        err *= h * h * abs(beta - 1.0 / 6.0)
+        if max_error > 0.0 and err > max_error:
+            return STEP_TOO_LARGE, k, int(np.argmax(np.abs(a1 - a)))
+        monitor[k, 3] = err
+        _flush_tiny(a1)
+        _flush_tiny(qdd)
+        _flush_tiny(v1)
+        _flush_tiny(lam1)
+        _flush_tiny(r1.reshape(-1))
+        _flush_tiny(p1.reshape(-1))
+        r, r1 = r1, r
+        p, p1 = p1, p
+        vflat, v1 = v1, vflat
+        a, a1 = a1, a
+        acc_prev2, acc_prev, acc, qdd = acc_prev, acc, qdd, acc_prev2
+        lam_prev2, lam_prev, lam, lam1 = lam_prev, lam, lam1, lam_prev2
+        v2 = vflat.reshape((nb, 6))
+        extract(r, frames, v2, lam, jac, oint, oflt, tabs, road_z[k], road_v[k], out[k], t, wr)
+        _monitor(phi, v2, jac, pint, m, drive_vel[k], monitor[k], it)
+        _keep(k, r, p, v2, acc, lam, keep_q, keep_acc, keep_lam)
+    return OK, steps, -1
+
+
+@njit(cache=True)
+def _flush_tiny(x):
+    """Set |x| < 1e-200 to 0: a decaying component (the rack of a corner without steering input,
+    damped by rho_inf < 1) otherwise sinks into subnormal floats, whose arithmetic is ~100 times
+    slower; 1e-200 is far below any tolerance in m, rad, N or their rates."""
+    for i in range(x.shape[0]):
+        if abs(x[i]) < 1e-200:
+            x[i] = 0.0
+
+
+@njit(cache=True)
+def _monitor(phi, vel, jac, pint, m, drive_vel, row, iters):
+    """row = (max |Phi|, max |Phi_q v - nu|, iterations) without allocating."""
+    n = jac.shape[1]
+    v = vel.reshape(-1)
+    pmax = 0.0
+    vmax = 0.0
+    for i in range(m):
+        pmax = max(pmax, abs(phi[i]))
+        acc = 0.0
+        for c in range(n):
+            acc += jac[i, c] * v[c]
+        vmax = max(vmax, abs(acc))
+    for k in range(pint.shape[0]):  # driver rows: subtract the prescribed rate
+        if pint[k, 4] >= 0:
+            i = pint[k, 3]
+            acc = 0.0
+            for c in range(n):
+                acc += jac[i, c] * v[c]
+            vmax = max(vmax, abs(acc - drive_vel[pint[k, 4]]))
+    row[0] = pmax
+    row[1] = vmax
+    row[2] = iters
+
+
+@njit(cache=True)
+def _keep(k, r, p, vel, acc, lam, keep_q, keep_acc, keep_lam):
+    if keep_q.shape[0] == 0:
+        return
+    for b in range(r.shape[0]):
+        keep_q[k, b, 0:3] = r[b]
+        keep_q[k, b, 3:7] = p[b]
+        keep_q[k, b, 7:13] = vel[b]
+    keep_acc[k] = acc
+    keep_lam[k] = lam

@@ -1,0 +1,210 @@
+"""Degrees of freedom, redundant constraints and the kinematic solution Phi(q, s) = 0.
+
+* Gruebler's count (seed 004_b67a500932158a52.txt eq. 9): ``dof = 6 nb - sum of joint equations``.
+* The rank count: ``dof = 6 nb - rank(Phi_q)`` at the design position. Where the two differ, the
+  joints are redundant; each redundant equation is found by adding the Jacobian rows one at a
+  time (joint order) and keeping those that raise the rank, so the *later* of two dependent
+  equations is named.
+* Kinematics: a fully driven model (drivers = dof) is solved by Newton's method with a damped
+  step (:func:`roadload.mbs._kernels.newton_kinematics`); a sweep continues from the previous
+  position and halves its step before giving up with :class:`AssemblyError` naming the driver
+  values.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from roadload.errors import AssemblyError, ModelError
+from roadload.mbs import _kernels as kernels
+from roadload.mbs._model import CompiledModel, Model, State
+
+RANK_TOLERANCE = 1e-8  # of a unit-normalised row: far above round-off (1e-15), far below real coupling
+
+
+@dataclass(frozen=True)
+class DofReport:
+    """Mobility of a model: Gruebler count, rank count and the redundant joint equations."""
+
+    bodies: int
+    joint_equations: int
+    gruebler: int
+    rank: int
+    dof: int
+    drivers: int
+    redundant: tuple[tuple[str, str], ...]
+    redundant_drivers: tuple[str, ...]
+
+
+def _independent_rows(jac: np.ndarray) -> list[bool]:
+    """For each row in order, whether it raises the rank of the rows before it."""
+    basis: list[np.ndarray] = []
+    keep = []
+    for row in jac:
+        norm = np.linalg.norm(row)
+        if norm == 0.0:
+            keep.append(False)
+            continue
+        residual = row / norm
+        for b in basis:  # twice-iterated Gram-Schmidt keeps the basis orthonormal to round-off
+            residual = residual - (b @ residual) * b
+        for b in basis:
+            residual = residual - (b @ residual) * b
+        rnorm = np.linalg.norm(residual)
+        if rnorm > RANK_TOLERANCE:
+            basis.append(residual / rnorm)
+            keep.append(True)
+        else:
+            keep.append(False)
+    return keep
+
+
+def degrees_of_freedom(model: Model | CompiledModel, state: State | None = None) -> DofReport:
+    """Gruebler and rank counts of the joints; which joint equations and drivers are redundant."""
+    cm = model.compile() if isinstance(model, Model) else model
+    state = cm.initial_state() if state is None else state
+    jac = kernels.constraint_jacobian(state.r, state.p, cm.pint, cm.pflt, cm.m)
+    keep = _independent_rows(jac)
+    nj = cm.n_joint_rows
+    redundant = tuple(cm.rows[k] for k in range(nj) if not keep[k])
+    rank = int(sum(keep[:nj]))
+    redundant_drivers = tuple(cm.rows[k][0] for k in range(nj, cm.m) if not keep[k])
+    return DofReport(bodies=cm.nb, joint_equations=nj, gruebler=6 * cm.nb - nj, rank=rank,
+                     dof=6 * cm.nb - rank, drivers=cm.m - nj, redundant=redundant,
+                     redundant_drivers=redundant_drivers)
+
+
+def check_model(model: Model | CompiledModel, fully_driven: bool = True) -> DofReport:
+    """Raise :class:`ModelError` for redundant joints, redundant drivers, or a driver count that
+    does not match the degrees of freedom (when ``fully_driven``)."""
+    report = degrees_of_freedom(model)
+    name = model.name
+    if report.redundant:
+        listed = ", ".join(f"{joint} equation '{eq}'" for joint, eq in report.redundant)
+        raise ModelError(
+            f"model '{name}' has {len(report.redundant)} redundant constraint equation(s): {listed} "
+            f"(Gruebler count {report.gruebler} dof, Jacobian rank gives {report.dof}); "
+            f"replace a joint by one that removes fewer degrees of freedom")
+    if report.redundant_drivers:
+        raise ModelError(f"model '{name}': driver(s) {', '.join(report.redundant_drivers)} prescribe a "
+                         f"motion the joints already fix")
+    if fully_driven and report.drivers != report.dof:
+        word = "under" if report.drivers < report.dof else "over"
+        raise ModelError(f"model '{name}' is {word}-driven: {report.dof} degree(s) of freedom, "
+                         f"{report.drivers} driver(s)")
+    return report
+
+
+def solve_position(model: CompiledModel, drive, state: State | None = None, tol: float = 1e-10,
+                   max_iter: int = 30) -> State:
+    """Assemble a fully driven model at driver values ``drive`` (one per driver, SI).
+
+    Raises
+    ------
+    AssemblyError
+        No position satisfies the joints at these driver values (lock-up, out of reach) or the
+        position is singular; the message names the driver values.
+    """
+    drive = np.atleast_1d(np.asarray(drive, dtype=float))
+    state = model.initial_state() if state is None else state
+    r, p, status, _, resid = kernels.newton_kinematics(state.r, state.p, model.pint, model.pflt,
+                                                       drive, model.m, tol, max_iter)
+    if status != 0:
+        raise AssemblyError(_failure_text(model, drive, status, resid))
+    return State(r, p)
+
+
+def _failure_text(model: CompiledModel, drive, status: int, resid: float) -> str:
+    values = ", ".join(f"{d.name}={v:.6g}" for d, v in zip(model.drivers, drive, strict=True))
+    why = ("singular Jacobian (lock-up or a singular position)" if status == 1
+           else f"Newton did not converge (residual {resid:.3g})")
+    return f"model '{model.name}' cannot be assembled at {values}: {why}"
+
+
+def sweep_positions(model: CompiledModel, drive_table, state: State | None = None,
+                    tol: float = 1e-10) -> list[State]:
+    """Positions along a path of driver values ``drive_table`` (n, n_drivers), by continuation.
+
+    A step that fails is retried in halves (down to 1/64 of it) before :class:`AssemblyError`.
+    """
+    table = np.atleast_2d(np.asarray(drive_table, dtype=float))
+    state = model.initial_state() if state is None else state
+    previous = np.zeros(table.shape[1])
+    out = []
+    for target in table:
+        state = _continue(model, state, previous, target, tol, depth=0)
+        previous = target
+        out.append(state)
+    return out
+
+
+def _continue(model, state, start, target, tol, depth):
+    r, p, status, _, resid = kernels.newton_kinematics(state.r, state.p, model.pint, model.pflt,
+                                                       target, model.m, tol, 30)
+    if status == 0:
+        return State(r, p)
+    if depth >= 6:
+        raise AssemblyError(_failure_text(model, target, status, resid))
+    middle = 0.5 * (start + target)
+    state = _continue(model, state, start, middle, tol, depth + 1)
+    return _continue(model, state, middle, target, tol, depth + 1)
+
+
+def solve_velocity(model: CompiledModel, state: State, drive_vel) -> np.ndarray:
+    """Velocities (nb, 6) = (r', omega) from Phi_q v = nu for driver rates ``drive_vel``."""
+    jac = kernels.constraint_jacobian(state.r, state.p, model.pint, model.pflt, model.m)
+    nu = kernels.driver_rates(model.pint, np.atleast_1d(np.asarray(drive_vel, float)), model.m)
+    return _solve_square(model, jac, nu).reshape(model.nb, 6)
+
+
+def solve_acceleration(model: CompiledModel, state: State, vel: np.ndarray, drive_acc) -> np.ndarray:
+    """Accelerations (nb, 6) = (r'', omega') from Phi_q v' = gamma."""
+    jac = kernels.constraint_jacobian(state.r, state.p, model.pint, model.pflt, model.m)
+    gamma = kernels.acceleration_rhs(state.r, state.p, np.asarray(vel, float).reshape(model.nb, 6),
+                                     model.pint, model.pflt,
+                                     np.atleast_1d(np.asarray(drive_acc, float)), model.m)
+    return _solve_square(model, jac, gamma).reshape(model.nb, 6)
+
+
+def _solve_square(model, jac, rhs):
+    if jac.shape[0] != jac.shape[1]:
+        raise ModelError(f"model '{model.name}' is not fully driven ({jac.shape[0]} equations, "
+                         f"{jac.shape[1]} coordinates)")
+    x, ok = kernels.solve_dense(jac, rhs)
+    if not ok:
+        raise AssemblyError(f"model '{model.name}': singular position, velocities are not determined")
+    return x
+
+
+def sensitivity(model: CompiledModel, state: State) -> np.ndarray:
+    """dq/ds (n_drivers, nb, 6): the velocity of every body per unit rate of each driver."""
+    nd = len(model.drivers)
+    out = np.empty((nd, model.nb, 6))
+    for k in range(nd):
+        rate = np.zeros(nd)
+        rate[k] = 1.0
+        out[k] = solve_velocity(model, state, rate)
+    return out
+
+
+def driver_values(model: CompiledModel, time: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(s, s', s'') of every driver at ``time`` from the drivers' functions of time."""
+    values = np.array([d.state(time) for d in model.drivers], dtype=float).reshape(-1, 3)
+    return values[:, 0], values[:, 1], values[:, 2]
+
+
+def solve_motion(model: CompiledModel, time: float, state: State | None = None):
+    """Position, velocities (nb, 6) and accelerations (nb, 6) of a time-driven model at ``time``."""
+    s, s_dot, s_ddot = driver_values(model, time)
+    state = solve_position(model, s, state)
+    vel = solve_velocity(model, state, s_dot)
+    return state, vel, solve_acceleration(model, state, vel, s_ddot)
+
+
+def solve_kinematics(model: Model, drive, state: State | None = None) -> State:
+    """Check the model once (redundancy, driver count) and assemble it at ``drive``."""
+    cm = model.compile() if isinstance(model, Model) else model
+    check_model(cm, fully_driven=True)
+    return solve_position(cm, drive, state)

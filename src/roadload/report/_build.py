@@ -1,0 +1,211 @@
+"""The report of a results folder, built from the folder's files alone.
+
+``roadload run`` writes its data (Parquet per result, summary.json) and then calls
+:func:`write_report` on the folder, exactly as ``roadload report RESULTS_DIR`` does later: the two
+pages are the same bytes. Nothing here depends on the clock, the folder's name or its path.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import roadload
+from roadload._io import atomic_write_text
+from roadload.errors import FileFormatError, InputError
+from roadload.report import _evaluation as evaluation
+from roadload.report import _loads as loads
+from roadload.report import _sections as sections
+from roadload.report import _study as study
+from roadload.report._display_units import DisplayUnits
+from roadload.report._html import Section, render_page
+from roadload.signals import Signal
+from roadload.signals._readers import read_parquet
+
+REPORT_NAME = "report.html"
+KINEMATICS_NAME = "kinematics.parquet"
+
+Progress = Callable[[str, float | None], None]
+
+_TITLES = {
+    "excitation": "Road excitation at the tyre",
+    "measured": "Measured wheel-centre signal",
+    "conditioned": "Wheel-centre signal after the band-pass",
+    "wheel_center_displacement": "Wheel-centre displacement (integrated)",
+    "response": "Model response",
+}
+
+
+def read_results(folder: str | Path) -> tuple[dict, dict[str, Signal], str]:
+    """The summary, the result signals by name and summary.json's text of a results folder.
+
+    Raises
+    ------
+    InputError
+        If ``folder`` is not a results folder (no readable summary.json with a job block) or a
+        result named in the summary has no Parquet file.
+    """
+    folder = Path(folder)
+    summary_path = folder / "summary.json"
+    if not folder.is_dir():
+        raise InputError(f"'{folder}' is not a folder; give a results folder written by `roadload run --out`")
+    if not summary_path.is_file():
+        raise InputError(f"'{folder}' is not a roadload results folder: it has no summary.json "
+                         "(give the folder `roadload run --out` wrote)")
+    text = summary_path.read_text(encoding="utf-8")
+    try:
+        summary = json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise InputError(f"{summary_path}: not valid JSON (line {exc.lineno}): not a roadload results folder") from None
+    if not isinstance(summary, dict) or not isinstance(summary.get("job"), dict):
+        raise InputError(f"{summary_path}: has no 'job' block: not a roadload results folder")
+    groups = {}
+    for name in summary.get("channels", {}):
+        path = folder / f"{name}.parquet"
+        if not path.is_file():
+            raise InputError(f"{folder}: summary.json lists the result '{name}' but {path.name} is missing")
+        try:
+            groups[name] = read_parquet(path)
+        except (OSError, ValueError) as exc:
+            raise FileFormatError(f"{path}: cannot be read as a roadload Parquet result: {exc}") from None
+    return summary, groups, text
+
+
+def build_report(folder: str | Path, progress: Progress | None = None, units: Sequence[str] = ()) -> str:
+    """The report page of the results folder ``folder`` (HTML text).
+
+    ``units`` names display units (e.g. ``["kN", "mm"]``), each replacing the SI unit of its
+    dimension in charts and tables (:mod:`roadload.report._display_units`); default SI.
+    """
+    step = progress or (lambda _message, _fraction=None: None)
+    folder = Path(folder)
+    display = DisplayUnits.parse(units)
+    study_folder = study.study_results(folder)
+    if study_folder is not None:
+        return _study_report(study_folder, step)
+    summary, si_groups, summary_text = read_results(folder)
+    groups = {name: display.signal(sig) for name, sig in si_groups.items()}
+    si_unit_of = {n: u for sig in si_groups.values() for n, u in zip(sig.names, sig.units)}
+    summary = {**summary, "channels": display.statistics(summary.get("channels", {}))}
+    if summary.get("rainflow"):
+        summary["rainflow"] = display.rainflow(summary["rainflow"], si_unit_of)
+    plots = summary["job"].get("plots", True)
+    builders: list[tuple[str, Callable[[], Section | None]]] = [
+        ("job and model", lambda: sections.job_section(summary))]
+    if plots:
+        builders += [
+            ("input signal", lambda: sections.input_section(groups, summary)),
+            ("K&C curves", lambda: evaluation.kc_section(_kinematics(folder), units=display)),
+            ("load histories", lambda: sections.loads_section(groups, _TITLES)),
+        ]
+    builders.append(("peak loads", lambda: loads.peak_section(summary, groups, display)))
+    builders += [
+        ("rainflow", lambda: _rainflow(summary, groups, plots)),
+        ("comfort", lambda: evaluation.comfort_section(summary.get("comfort"),
+                                                       _running_rms(summary.get("comfort"), si_groups) if plots
+                                                       else None)),
+        ("channel statistics", lambda: sections.channels_section(summary.get("channels", {}))),
+        ("results folder", lambda: sections.folder_section(_files(folder), summary_text)),
+    ]
+    page_sections = []
+    for i, (name, build) in enumerate(builders):
+        step(f"report: {name}", i / len(builders))
+        section = build()
+        if section is not None:
+            page_sections.append(section)
+    step("report: page", 1.0)
+    job = summary["job"]
+    subtitle = " · ".join(part for part in (
+        f"source: {job.get('source')}", f"model: {job.get('model') or 'none'}", f"roadload {roadload.__version__}",
+        display.describe()) if part)
+    plotly_js = _plotly_js() if any(s.charts() for s in page_sections) else None
+    return render_page(f"roadload results: {job.get('name', '')}", subtitle, page_sections, plotly_js)
+
+
+def write_report(folder: str | Path, progress: Progress | None = None, units: Sequence[str] = ()) -> Path:
+    """Build the report of ``folder`` and write it (atomically) as ``folder/report.html``; for a
+    study's output folder ``OUT``, as ``OUT/results/report.html``."""
+    folder = Path(folder)
+    page = build_report(folder, progress, units)
+    target = (study.study_results(folder) or folder) / REPORT_NAME
+    atomic_write_text(target, page)
+    return target
+
+
+def _study_report(folder: Path, step: Progress) -> str:
+    """The page of a study's results folder (:mod:`roadload.report._study`)."""
+    summary, summary_text, evaluations, tables = study.read_study(folder)
+    variables = list(summary.get("variables", {}))
+    builders: list[tuple[str, Callable[[], Section | None]]] = [
+        ("study", lambda: study.study_section(summary, evaluations)),
+        ("convergence", lambda: study.convergence_section(tables["convergence"])),
+        ("design of experiments", lambda: study.doe_section(summary)),
+        ("before and after", lambda: study.before_after_section(summary, tables["before_after"],
+                                                                tables["life_table"])),
+        ("failed evaluations", lambda: study.failed_section(evaluations, variables)),
+        ("results folder", lambda: sections.folder_section(_files(folder), summary_text)),
+    ]
+    page_sections = []
+    for i, (name, build) in enumerate(builders):
+        step(f"report: {name}", i / len(builders))
+        section = build()
+        if section is not None:
+            page_sections.append(section)
+    step("report: page", 1.0)
+    subtitle = f"design study · seed {summary.get('seed')} · roadload {roadload.__version__}"
+    plotly_js = _plotly_js() if any(s.charts() for s in page_sections) else None
+    return render_page(f"roadload study: {summary.get('study', '')}", subtitle, page_sections, plotly_js)
+
+
+def _rainflow(summary: dict, groups: dict[str, Signal], plots: bool) -> Section | None:
+    block = summary.get("rainflow")
+    if not block:
+        return None
+    counted = {}
+    for channel in block.get("channels", {}):
+        owner = next((sig for sig in groups.values() if channel in sig), None)
+        if owner is not None:
+            counted[channel] = owner.select([channel])
+    return evaluation.rainflow_section(block, counted, plots)
+
+
+def _running_rms(comfort: dict | None, groups: dict[str, Signal]) -> Signal | None:
+    """The 1 s running r.m.s. of the evaluated channels (ISO 2631-1 clause 6.3.1), recomputed from
+    the folder's time histories as the run evaluated them (its axes, channels and posture); None
+    when a channel is not in the folder."""
+    if not comfort or not comfort.get("axes"):
+        return None
+    axes = {axis: r["channel"] for axis, r in comfort["axes"].items()}
+    owner = next((sig for sig in groups.values() if all(c in sig for c in axes.values())), None)
+    if owner is None:
+        return None
+    from roadload import comfort as iso2631
+
+    return iso2631.evaluate(owner.select(sorted(set(axes.values()))), axes=axes,
+                            posture=comfort.get("posture", "seated")).running_rms
+
+
+def _kinematics(folder: Path):
+    path = folder / KINEMATICS_NAME
+    if not path.is_file():
+        return None
+    import pandas as pd
+
+    return pd.read_parquet(path)
+
+
+def _files(folder: Path) -> list[tuple[str, int]]:
+    """The folder's result files (the report itself and hidden temporaries excluded)."""
+    files = []
+    for path in sorted(folder.rglob("*")):
+        rel = path.relative_to(folder).as_posix()
+        if path.is_file() and rel != REPORT_NAME and not any(p.startswith(".") for p in rel.split("/")):
+            files.append((rel, path.stat().st_size))
+    return files
+
+
+def _plotly_js() -> str:
+    from plotly.offline import get_plotlyjs  # a core dependency: the report is how users meet roadload
+
+    return get_plotlyjs()

@@ -1,0 +1,119 @@
+"""Load histories of a suspension job and their peak table (seed 000 figures 9-11, its design load cases).
+
+A suspension run writes one result per element, ``loads_<element>`` with the channels
+``fx fy fz mx my mz magnitude [axial]`` (N, N m). The report draws the wheel-centre displacement
+first, then the upper and lower ball joints (seed 000 figures 10-11), then every other element:
+the forces and their magnitude on one shared time axis, the moments only where the joint carries
+any. The peak table sets each element's largest force against the seed-000 design load cases
+when the summary holds them (``summary['loads']['design_load_cases']``), else lists peaks and RMS.
+"""
+
+from __future__ import annotations
+
+import html as _html
+
+import numpy as np
+
+from roadload.report import _charts as charts
+from roadload.report._display_units import DisplayUnits
+from roadload.report._html import Section, note, table
+from roadload.signals import Signal
+
+PREFIX = "loads_"
+#: seed 000's names of the joints its figures show
+ELEMENT_TITLES = {"uca_outer": "upper ball joint (uca_outer)", "lca_outer": "lower ball joint (lca_outer)",
+                  "wheel_center": "wheel centre (tyre to knuckle)"}
+FIRST = ("uca_outer", "lca_outer")
+_FORCES = ("fx", "fy", "fz", "magnitude")
+_MOMENTS = ("mx", "my", "mz")
+
+
+def is_load_group(name: str, sig: Signal) -> bool:
+    """A result group holding one element's wrench (``loads_<element>`` with fx fy fz)."""
+    return name.startswith(PREFIX) and all(c in sig for c in ("fx", "fy", "fz"))
+
+
+def ordered_elements(groups: dict[str, Signal]) -> list[str]:
+    """The load groups, the ball joints first (seed 000 figures 10-11), then in the run's order."""
+    names = [g for g, sig in groups.items() if is_load_group(g, sig)]
+    first = [PREFIX + e for e in FIRST if PREFIX + e in names]
+    return first + [g for g in names if g not in first]
+
+
+def _carries(sig: Signal, channel: str, scale: float) -> bool:
+    """True when the channel is more than round-off (1e-9 of the element's largest force)."""
+    return bool(np.max(np.abs(sig[channel]), initial=0.0) > 1e-9 * max(scale, 1.0))
+
+
+def carries_load(sig: Signal) -> bool:
+    """False for an element idle over the whole record (e.g. a bump stop never reached): every
+    channel exactly zero."""
+    return bool(np.any(sig.data != 0.0))
+
+
+def element_charts(group: str, sig: Signal) -> list:
+    """The element's force panels (fx, fy, fz, |F|, axial) and, if it carries any, its moments."""
+    element = group[len(PREFIX):]
+    title = ELEMENT_TITLES.get(element, element.replace("_", " "))
+    scale = float(np.max(np.abs(sig["magnitude"]))) if "magnitude" in sig else 1.0
+    force = [c for c in (*_FORCES, "axial") if c in sig]
+    panels = [(f"{element}_{c}", sig.units[sig.names.index(c)], sig[c]) for c in force]
+    out = [charts.time_panels(charts.chart_id("loads", group), sig.time, panels,
+                              title=f"{title}: force x, y, z and magnitude",
+                              caption=f"Force on {element} in the job's frame (ISO 8855: x forward, y left, "
+                                      "z up); the largest absolute value of each panel is marked.")]
+    moments = [c for c in _MOMENTS if c in sig and _carries(sig, c, scale)]
+    if moments:
+        panels = [(f"{element}_{c}", sig.units[sig.names.index(c)], sig[c]) for c in moments]
+        out.append(charts.time_panels(charts.chart_id("loads", group, "moments"), sig.time, panels,
+                                      title=f"{title}: moments", caption=f"Moment carried by {element}."))
+    return out
+
+
+def peak_section(summary: dict, groups: dict[str, Signal], units: DisplayUnits | None = None) -> Section | None:
+    """Peak force of every element (and when it occurs), its RMS, and the design load cases."""
+    elements = ordered_elements(groups)
+    if not elements:
+        return None
+    units = units or DisplayUnits({})
+    force_unit, force_factor = units.of("N")
+    design = (summary.get("loads") or {}).get("design_load_cases") or {}
+    cases = design.get("cases", {})
+    header = ["element", f"peak |F| [{force_unit}]", "at [s]", f"peak |fx| [{force_unit}]",
+              f"peak |fy| [{force_unit}]", f"peak |fz| [{force_unit}]", f"RMS |F| [{force_unit}]"]
+    case_names = list(cases)
+    if cases:
+        header += [f"{c.replace('_', ' ')} [{force_unit}]" for c in case_names]
+        header += ["governing case", "measured / design [-]"]
+    rows = []
+    for group in elements:
+        sig = groups[group]
+        element = group[len(PREFIX):]
+        mag = sig["magnitude"] if "magnitude" in sig else np.sqrt(sig["fx"] ** 2 + sig["fy"] ** 2 + sig["fz"] ** 2)
+        k = int(np.argmax(mag))
+        row = [ELEMENT_TITLES.get(element, element), float(mag[k]), float(sig.time[k])]
+        row += [float(np.max(np.abs(sig[c]))) for c in ("fx", "fy", "fz")]
+        row.append(float(np.sqrt(np.mean(mag ** 2))))
+        if cases:
+            values = [cases[c].get(element) for c in case_names]
+            row += [None if v is None else v / force_factor for v in values]
+            known = [(v, c) for v, c in zip(values, case_names) if v is not None]
+            if known:
+                top, name = max(known)
+                row += [name.replace("_", " "), float(mag[k]) / (top / force_factor) if top > 0 else None]
+            else:
+                row += ["", None]
+        rows.append(row)
+    blocks = [table(header, rows)]
+    if cases:
+        blocks.append(note(f"Design load cases of seed 000 at the contact patch, static, from the corner load "
+                           f"Fz0 = {design.get('corner_load_n', float('nan')):.5g} N: the force magnitude at each "
+                           "element; 'measured / design' is the measured peak over the largest design case."))
+    else:
+        blocks.append(note("Peak and RMS of the force magnitude |F| of each element over the record."))
+    return Section("peaks", "Peak loads", blocks)
+
+
+def element_heading(group: str) -> str:
+    element = group[len(PREFIX):]
+    return f"<h3>{_html.escape(ELEMENT_TITLES.get(element, element.replace('_', ' ')))}</h3>"

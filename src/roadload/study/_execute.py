@@ -1,0 +1,123 @@
+"""Evaluating many designs: serially, or on Dask (a local cluster, or a running scheduler).
+
+:func:`run_designs` is the one path every study stage takes: it skips designs the journal already
+holds (looked up by hash), sends the rest in chunks to the executor, writes each result to the
+journal as its chunk finishes and reports progress (done / running / failed).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from roadload.errors import InputError, require
+from roadload.study._journal import Journal
+from roadload.study._problem import FAILED, Problem, Record, evaluate_many
+from roadload.study._space import design_hash
+
+Progress = Callable[[str, int, int, int, int], None]  # stage, done, running, failed, total
+
+
+class SerialExecutor:
+    """Evaluate in this process, one chunk after the other."""
+
+    workers = 1
+
+    def map_chunks(self, function, shared, chunks, extra):
+        for chunk in chunks:
+            yield function(shared, chunk, *extra)
+
+    def close(self) -> None:
+        pass
+
+
+class DaskExecutor:
+    """Evaluate on Dask: a local cluster (``processes`` workers, one thread each) or ``address``.
+
+    The shared object (the problem) is scattered to every worker once; each chunk is one task.
+    """
+
+    def __init__(self, address: str | None = None, workers: int = 2, processes: bool = True) -> None:
+        require("distributed", "study", "parallel studies on Dask")
+        from distributed import Client, LocalCluster
+
+        if workers < 1:
+            raise InputError(f"workers must be >= 1, got {workers}")
+        self._cluster = None
+        if address:
+            try:
+                self.client = Client(address, timeout="10s")
+            except OSError as exc:
+                raise InputError(f"cannot reach the Dask scheduler at '{address}': {exc}") from None
+        else:
+            self._cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes,
+                                         dashboard_address=None)
+            self.client = Client(self._cluster)
+        self.workers = max(len(self.client.scheduler_info().get("workers", {})), 1)
+        self._scattered: dict[int, tuple] = {}
+
+    def map_chunks(self, function, shared, chunks, extra):
+        from distributed import as_completed
+
+        remote = self._remote(shared)
+        futures = [self.client.submit(function, remote, chunk, *extra, pure=False) for chunk in chunks]
+        for future in as_completed(futures):
+            yield future.result()
+
+    def _remote(self, shared):
+        """The shared object on the workers, scattered once and held for the executor's life
+        (scattering it again per batch races with the release of the previous copy)."""
+        key = id(shared)
+        if key not in self._scattered:
+            self._scattered[key] = (shared, self.client.scatter(shared, broadcast=True, hash=False))
+        return self._scattered[key][1]
+
+    def close(self) -> None:
+        self._scattered.clear()
+        self.client.close()
+        if self._cluster is not None:
+            self._cluster.close()
+
+
+def make_executor(scheduler: str | None = None, workers: int = 2, processes: bool = True):
+    """Serial when ``workers == 1`` and no scheduler is given, otherwise Dask."""
+    if scheduler is None and workers == 1:
+        return SerialExecutor()
+    return DaskExecutor(scheduler, workers, processes)
+
+
+@dataclass
+class Counts:
+    done: int = 0
+    failed: int = 0
+
+
+def chunked(items: list, executor, chunk: int | None) -> list[list]:
+    if chunk is None:
+        chunk = max(1, math.ceil(len(items) / (4 * executor.workers)))
+        chunk = min(chunk, 8)
+    return [items[i:i + chunk] for i in range(0, len(items), chunk)]
+
+
+def run_designs(problem: Problem, designs: list[dict], journal: Journal, executor, *, stage: str = "",
+                progress: Progress | None = None, chunk: int | None = None) -> list[Record]:
+    """Records of ``designs`` (same order), evaluating only those the journal does not hold."""
+    keys = [design_hash(d) for d in designs]
+    pending, seen = [], set()
+    for key, design in zip(keys, designs):
+        if key not in journal and key not in seen:
+            seen.add(key)
+            pending.append(design)
+    total = len(set(keys))
+    counts = Counts(done=total - len(pending))
+    counts.failed = sum(journal.get(k).status == FAILED for k in set(keys) if k in journal)
+    report = progress or (lambda *_: None)
+    report(stage, counts.done, 0, counts.failed, total)
+    for records in executor.map_chunks(evaluate_many, problem, chunked(pending, executor, chunk), (stage,)):
+        for record in records:
+            journal.add(record)
+            counts.done += 1
+            counts.failed += record.status == FAILED
+        report(stage, counts.done, total - counts.done, counts.failed, total)
+    return [journal.get(k) for k in keys]

@@ -1,0 +1,187 @@
+"""The kinetostatic Jacobian of seed 003_7ec957d22a6ec24e.txt: W = J^T R (eq. 2).
+
+``W = [Fx Fy Fz Mx My Mz]`` is the load of the road on the wheel, reduced to the wheel centre;
+``R`` the internal forces of a chosen set of members that hold the upright (massless,
+quasi-static). Row k of J is the unit wrench of member k about the wheel centre,
+``[e_k, (P_k - wheel_center) x e_k]``, with P_k the member's point on the upright and e_k:
+
+* for a two-force link (tie rod, a wishbone rod): the unit vector from its chassis-side end to its
+  upright end; R_k is its tension (positive pulls the upright towards the chassis);
+* for a joint force component (a ball joint or top mount measured along x, y, z): the global axis;
+  R_k is the force the upright assembly exerts on its partner along that axis.
+
+In both cases the member's force on the upright is ``-R_k e_k``, so the upright's equilibrium
+reads ``W = sum R_k J_k = J^T R``. J depends on the position, so it is evaluated at the current
+suspension travel s and rack position p, as in the seed.
+
+Default members (``members=None``):
+
+* double wishbone: ``uca_front`` and ``uca_rear`` (the upper arm carries no spring, so its ball
+  joint force lies in the arm's plane: two rods), ``lca_outer_x/y/z`` (the lower arm carries the
+  spring), ``tierod``;
+* MacPherson (seed 003's choice): ``lca_front`` and ``lca_rear`` rods, ``tierod``,
+  ``top_mount_x/y/z``;
+* five-link: its five links and the ``spring`` (as a link: R = minus its compression).
+"""
+
+from __future__ import annotations
+
+import warnings
+from dataclasses import dataclass
+
+import numpy as np
+
+from roadload.errors import InputError
+from roadload.mbs import State
+from roadload.signals import Signal
+from roadload.suspension._kinematics import corner_positions
+from roadload.suspension._model_file import Suspension
+from roadload.suspension._templates import Corner, build
+
+CONDITION_WARNING = 1e3
+
+
+class PoorConditioningWarning(UserWarning):
+    """The kinetostatic Jacobian is poorly conditioned: W is sensitive to errors in R."""
+
+
+@dataclass(frozen=True)
+class Member:
+    """One internal force of R: a link (chassis body/point -> upright point) or a component."""
+
+    name: str
+    upright_point: str
+    chassis_body: str | None = None
+    chassis_point: str | None = None
+    axis: tuple[float, float, float] | None = None
+
+
+def default_members(template: str) -> tuple[Member, ...]:
+    comps = lambda point: tuple(Member(f"{point}_{a}", point, axis=tuple(np.eye(3)[k]))  # noqa: E731
+                                for k, a in enumerate("xyz"))
+    tierod = Member("tierod", "tierod_outer", "rack", "tierod_inner")
+    if template == "five_link":
+        links = tuple(Member(n, f"{n}_outer", "ground", f"{n}_inner")
+                      for n in ("upper_front", "upper_rear", "lower_front", "lower_rear"))
+        return (*links, Member("tierod", "tierod_outer", "ground", "tierod_inner"),
+                Member("spring", "spring_lower", "ground", "spring_upper"))
+    if template == "double_wishbone":
+        return (Member("uca_front", "uca_outer", "ground", "uca_front"),
+                Member("uca_rear", "uca_outer", "ground", "uca_rear"), *comps("lca_outer"), tierod)
+    return (Member("lca_front", "lca_outer", "ground", "lca_front"),
+            Member("lca_rear", "lca_outer", "ground", "lca_rear"), tierod, *comps("top_mount"))
+
+
+def jacobian_at(corner: Corner, state: State, members) -> np.ndarray:
+    """J (n_members, 6) at a solved position."""
+    hp = corner.hardpoints
+    wc = corner.wheel_center(state)
+    rows = []
+    for member in members:
+        body_up = "upright" if member.upright_point != "top_mount" else "ground"
+        at = corner.point(state, body_up, hp[member.upright_point])
+        if member.axis is not None:
+            e = np.asarray(member.axis, float)
+        else:
+            base = corner.point(state, member.chassis_body, hp[member.chassis_point])
+            e = (at - base) / np.linalg.norm(at - base)
+        rows.append(np.concatenate([e, np.cross(at - wc, e)]))
+    return np.array(rows)
+
+
+def condition_number(jac: np.ndarray, wheel_radius: float) -> float:
+    """cond(J) with the moment columns divided by the wheel radius (so that all of W is in N)."""
+    scaled = jac * np.array([1, 1, 1, 1 / wheel_radius, 1 / wheel_radius, 1 / wheel_radius])
+    return float(np.linalg.cond(scaled))
+
+
+def kinetostatic_jacobian(susp: Suspension | Corner, travel: float = 0.0, rack: float = 0.0,
+                          members=None, side: str = "left") -> tuple[np.ndarray, tuple[str, ...]]:
+    """J and the member names at (travel, rack), so that W = J^T R (seed 003 eq. 2)."""
+    corner = susp if isinstance(susp, Corner) else build(susp, side)
+    members = default_members(corner.suspension.template) if members is None else tuple(members)
+    state = corner_positions(corner, np.array([float(travel)]), np.array([float(rack)]))[0]
+    return jacobian_at(corner, state, members), tuple(m.name for m in members)
+
+
+def estimate_wheel_loads(susp: Suspension, forces: Signal, travel, rack=0.0, members=None,
+                         side: str = "left", warn_above: float = CONDITION_WARNING,
+                         method: str = "auto") -> Signal:
+    """Wheel loads W(t) at the wheel centre from measured member forces R(t): W = J(s, p)^T R.
+
+    Parameters
+    ----------
+    forces : Signal with one channel per member (names as :func:`default_members`, N).
+    travel, rack : Signals (first channel) or arrays of the same length (m).
+    method : ``exact`` (J solved at every sample), ``grid`` (J solved on an 81 x 21 grid of
+        travel and rack over the signal's range and interpolated bilinearly: J is smooth, the
+        interpolation error is ~(grid step)^2 |J''|, below 1e-4 of J for 2 mm steps), or ``auto``
+        (grid above 2000 samples).
+
+    Returns
+    -------
+    Signal with channels ``fx fy fz mx my mz`` (N, N*m) and ``condition_number`` (cond of the
+    scaled J per sample). A :class:`PoorConditioningWarning` names the samples above
+    ``warn_above``.
+    """
+    corner = build(susp, side)
+    members = default_members(susp.template) if members is None else tuple(members)
+    names = [m.name for m in members]
+    missing = [n for n in names if n not in forces.names]
+    if missing:
+        raise InputError(f"member force channel(s) {', '.join(missing)} missing from the signal "
+                         f"(has {', '.join(forces.names)}); needed: {', '.join(names)}")
+    r_data = np.column_stack([forces[n] for n in names])
+    n = r_data.shape[0]
+    travel = _samples(travel, n, "travel")
+    rack = _samples(rack, n, "rack")
+    if method not in ("auto", "exact", "grid"):
+        raise InputError(f"method='{method}': accepted 'auto', 'exact', 'grid'")
+    if method == "grid" or (method == "auto" and n > 2000):
+        jacs = _interpolated_jacobians(corner, members, travel, rack)
+    else:
+        states = corner_positions(corner, travel, rack)
+        jacs = np.array([jacobian_at(corner, state, members) for state in states])
+    out = np.empty((n, 7))
+    out[:, 0:6] = np.einsum("nkj,nk->nj", jacs, r_data)
+    scale = np.array([1, 1, 1, 1 / susp.wheel_radius, 1 / susp.wheel_radius, 1 / susp.wheel_radius])
+    out[:, 6] = np.linalg.cond(jacs * scale)
+    poor = np.flatnonzero(out[:, 6] > warn_above)
+    if poor.size:
+        warnings.warn(f"kinetostatic Jacobian poorly conditioned (cond > {warn_above:g}) at {poor.size} "
+                      f"sample(s), first at sample {poor[0]} (cond {out[poor[0], 6]:.3g})",
+                      PoorConditioningWarning, stacklevel=2)
+    return Signal(out, forces.rate, ("fx", "fy", "fz", "mx", "my", "mz", "condition_number"),
+                  ("N", "N", "N", "N*m", "N*m", "N*m", "1"), forces.t0)
+
+
+def _interpolated_jacobians(corner, members, travel, rack, n_travel=81, n_rack=21):
+    """J at every sample by bilinear interpolation of J on a (rack, travel) grid."""
+    t_nodes = np.linspace(travel.min(), travel.max(), n_travel) if np.ptp(travel) > 0 else travel[:1]
+    r_nodes = np.linspace(rack.min(), rack.max(), n_rack) if np.ptp(rack) > 0 else rack[:1]
+    grid = np.array([[jacobian_at(corner, state, members)
+                      for state in corner_positions(corner, t_nodes, np.full(t_nodes.shape, r))]
+                     for r in r_nodes])  # (n_rack, n_travel, members, 6)
+    it, wt = _bracket(t_nodes, travel)
+    ir, wr = _bracket(r_nodes, rack)
+    ir1 = np.minimum(ir + 1, len(r_nodes) - 1)
+    it1 = np.minimum(it + 1, len(t_nodes) - 1)
+    wt, wr = wt[:, None, None], wr[:, None, None]
+    return ((1 - wr) * ((1 - wt) * grid[ir, it] + wt * grid[ir, it1])
+            + wr * ((1 - wt) * grid[ir1, it] + wt * grid[ir1, it1]))
+
+
+def _bracket(nodes, values):
+    if nodes.size == 1:
+        return np.zeros(values.shape, dtype=int), np.zeros(values.shape)
+    index = np.clip(np.searchsorted(nodes, values) - 1, 0, nodes.size - 2)
+    weight = (values - nodes[index]) / (nodes[index + 1] - nodes[index])
+    return index, weight
+
+
+def _samples(value, n: int, what: str) -> np.ndarray:
+    data = value.data[:, 0] if isinstance(value, Signal) else np.asarray(value, dtype=float)
+    data = np.broadcast_to(np.atleast_1d(data), (n,)) if np.ndim(data) == 0 or np.size(data) == 1 else data
+    if data.shape != (n,) or not np.all(np.isfinite(data)):
+        raise InputError(f"{what}: expected {n} finite samples (m), got shape {np.shape(data)}")
+    return np.array(data, dtype=float)

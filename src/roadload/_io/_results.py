@@ -1,15 +1,6 @@
-"""The bottom layer for files: every stage may use it, it uses no stage.
-
-* results folders written atomically: a run writes into a staging folder next to the target and
-  renames it into place only when everything is written, so a failed or killed run never leaves a
-  half-written results folder and a re-run never corrupts a finished one (:func:`results_folder`,
-  :func:`atomic_write_text`);
-* JSON (:func:`to_jsonable`, :func:`write_json`) and Parquet time histories
-  (:func:`write_parquet`, :func:`read_parquet_columns`);
-* the TOML files roadload is driven by (jobs, model files, studies), read once, at the edge
-  (:func:`read_toml`): every failure is a roadload error naming the file;
-* the one pydantic base of every file schema (:class:`StrictModel`) and the one formatter of its
-  errors (:func:`format_validation_error`, :func:`validate_file`).
+"""Results folders written atomically: a run writes into a staging folder next to the target and
+renames it into place only when everything is written, so a failed or killed run never leaves a
+half-written results folder and a re-run never corrupts a finished one.
 """
 
 from __future__ import annotations
@@ -18,21 +9,14 @@ import json
 import math
 import os
 import shutil
-import sys
 import tempfile
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, ValidationError
 
-from roadload.errors import FileFormatError, InputError
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover
-    import tomli as tomllib
+from roadload.errors import InputError
 
 
 @contextmanager
@@ -156,98 +140,3 @@ def read_parquet_columns(path: str | os.PathLike) -> tuple[np.ndarray, np.ndarra
     time = table.column("time").to_numpy()
     data = np.column_stack([table.column(n).to_numpy() for n in names])
     return time, data, names, [units.get(n, "1") for n in names], rate
-
-
-def read_toml(path: str | os.PathLike, what: str) -> dict:
-    """The table of the TOML file ``path``.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-        The TOML file.
-    what : str
-        The file's role, named in messages (``"job file"``, ``"model file"``).
-
-    Returns
-    -------
-    dict
-        The parsed table.
-    """
-    path = Path(path)
-    if not path.exists():
-        raise InputError(f"{what} '{path}' does not exist")
-    if not path.is_file():
-        raise InputError(f"{what} '{path}' is not a file")
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError:
-        raise FileFormatError(f"{what} '{path}': not a text file (TOML expected)") from None
-    except OSError as exc:
-        raise InputError(f"{what} '{path}' cannot be read: {exc.strerror}") from None
-    try:
-        return tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise FileFormatError(f"{what} '{path}': not valid TOML: {exc}") from None
-
-
-class StrictModel(BaseModel):
-    """The pydantic base of every file schema: an unknown key is an error, never ignored."""
-
-    model_config = ConfigDict(extra="forbid")
-
-
-def format_validation_error(exc: ValidationError, tags: Iterable[tuple[str, str]] = ()) -> str:
-    """One clause per problem: the dotted key, what is wrong, the value found.
-
-    Parameters
-    ----------
-    exc : pydantic.ValidationError
-        The error of a schema's validation.
-    tags : iterable of (str, str)
-        ``(key, tag)`` pairs of discriminated unions: pydantic puts the tag in the location, the
-        file has no such key, so it is left out.
-
-    Returns
-    -------
-    str
-        ``"key 'a.b': message (found value); key ..."``.
-    """
-    tags = set(tags)
-    parts = []
-    for err in exc.errors():
-        loc_parts = [str(p) for p in err["loc"] if not str(p).startswith("function-after")]
-        if len(loc_parts) > 1 and (loc_parts[0], loc_parts[1]) in tags:
-            del loc_parts[1]
-        loc = ".".join(loc_parts)
-        found = err.get("input")
-        shown = "" if isinstance(found, dict) else f" (found {found!r})"
-        parts.append(f"key '{loc}': {err['msg']}{shown}")
-    return "; ".join(parts)
-
-
-def validate_file(schema: type[BaseModel], raw: dict, what: str, where: str,
-                  tags: Iterable[tuple[str, str]] = ()):
-    """``schema.model_validate(raw)``, a failure raised as one :class:`FileFormatError`.
-
-    Parameters
-    ----------
-    schema : type of pydantic.BaseModel
-        The file's schema.
-    raw : dict
-        The parsed file.
-    what : str
-        The file's role (``"job file"``).
-    where : str
-        The file's path (or ``"<memory>"``).
-    tags : iterable of (str, str)
-        Discriminator tags, see :func:`format_validation_error`.
-
-    Returns
-    -------
-    pydantic.BaseModel
-        The validated instance.
-    """
-    try:
-        return schema.model_validate(raw)
-    except ValidationError as exc:
-        raise FileFormatError(f"{what} '{where}': {format_validation_error(exc, tags)}") from None

@@ -119,10 +119,9 @@ def write_csv(path, signal: Signal, *, delimiter: str = ",") -> None:
 # ---------------------------------------------------------------------------- parsing helpers
 @functools.cache
 def _exact_float_option() -> dict:
-    """pandas < 3 parses floats exactly only with float_precision='round_trip' (the default of 3)."""
-    import pandas as pd
-
-    return {"float_precision": "round_trip"} if int(pd.__version__.split(".")[0]) < 3 else {}
+    """pandas parses floats exactly only with float_precision='round_trip': its default parser is off
+    by an ulp for some values, in pandas 2 and (measured with 3.0.6) in pandas 3 too."""
+    return {"float_precision": "round_trip"}
 
 
 def _read_fast(path: Path, text: str, rate, channels, delimiter, t0) -> Signal | None:

@@ -101,7 +101,7 @@ def test_bad_table_is_refused():
 
 
 def test_jounce_bumper_of_the_model_file_engages_beyond_its_clearance(tmp_path):
-    """Seed 002's jounce bumper as a table on the corner: zero until the damper length has shortened
+    """[SuspensionFatigueOpt]'s jounce bumper as a table on the corner: zero until the damper length has shortened
     by the clearance, then the tabulated force of the computed deflection."""
     base = open("examples/models/front_double_wishbone.toml").read()
     path = tmp_path / "curves.toml"

@@ -56,7 +56,7 @@ def test_slow_drive_reproduces_the_static_loads(susp):
 
 
 def test_lower_ball_joint_carries_the_corner_load_and_the_upper_about_none(susp):
-    """Seed 000 (discussion of fig. 10-11): on a drive around the design position the lower ball
+    """[SuspensionLoadsMethod] (discussion of fig. 10-11): on a drive around the design position the lower ball
     joint carries the wheel load (its mean fz about the corner load, within the weights'
     and the motion ratio's share: 20 %), the upper ball joint's mean fz is near zero (< 5 %)."""
     rate = 1000.0

@@ -1,6 +1,6 @@
-"""The corner on a road through its tyre against the equivalent linear quarter car (seed 001).
+"""The corner on a road through its tyre against the equivalent linear quarter car (Kaka).
 
-Equivalent quarter car (roadload.vehicle.QuarterCar, seed 001 eq. 1-5) from independent paths:
+Equivalent quarter car (roadload.vehicle.QuarterCar, [Kaka] eq. 1-5) from independent paths:
 wheel rate d(wheel_load_z)/d(travel) of the K&C table (virtual work, suspension.kinematics),
 damping c x (damper motion ratio)^2 from the same table, unsprung mass the kinetic energy of
 the corner per unit wheel-centre velocity (mbs.solve_velocity: arms, upright, their rotations),

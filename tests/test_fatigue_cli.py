@@ -13,7 +13,7 @@ from roadload.cli import main
 @pytest.fixture()
 def load_file(tmp_path):
     rng = np.random.default_rng(2)
-    t = np.arange(4000) / 1000.0  # a 4 s block at 1 kHz, as in seed 002
+    t = np.arange(4000) / 1000.0  # a 4 s block at 1 kHz, as in [SuspensionFatigueOpt]
     stress = 80.0 * np.sin(2 * np.pi * 3 * t) + 20.0 * rng.normal(size=t.size)  # MPa
     path = tmp_path / "bumper.csv"
     pd.DataFrame({"time [s]": t, "stress [MPa]": stress}).to_csv(path, index=False)
@@ -96,7 +96,7 @@ def test_mean_stress_option(load_file, tmp_path, capsys):
 
 @pytest.fixture()
 def life_inputs(tmp_path):
-    """A 4 s load block at 1 kHz (seed 002) with fz in kN and fx in N, and a scalar unit-load
+    """A 4 s load block at 1 kHz (SuspensionFatigueOpt) with fz in kN and fx in N, and a scalar unit-load
     table in MPa per N for three elements (the third carries no stress)."""
     t = np.arange(4000) / 1000.0
     rng = np.random.default_rng(4)

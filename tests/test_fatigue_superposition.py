@@ -1,4 +1,4 @@
-"""Unit-load superposition, equivalent stresses and the per-element life table (seed 002)."""
+"""Unit-load superposition, equivalent stresses and the per-element life table (SuspensionFatigueOpt)."""
 
 import numpy as np
 import pytest
@@ -60,7 +60,7 @@ def test_life_table_scales_with_2_to_the_k():
     (elementary Miner) its damage is 2^k times larger and its life 2^k times shorter."""
     k = 5.0
     sn = fatigue.SNCurve.miner("elementary", k, 20 * MPA, 1e6)
-    t = np.arange(4000) / 1000.0  # the 4 s block of seed 002
+    t = np.arange(4000) / 1000.0  # the 4 s block of [SuspensionFatigueOpt]
     rng = np.random.default_rng(1)
     f = np.column_stack([1e3 * np.sin(2 * np.pi * 5 * t) + 200 * rng.normal(size=t.size),
                          500 * np.sin(2 * np.pi * 13 * t)])
@@ -70,7 +70,7 @@ def test_life_table_scales_with_2_to_the_k():
                         speed=20.0)
     assert result.blocks[0] / result.blocks[1] == pytest.approx(2.0**k, rel=1e-10)
     assert np.isinf(result.blocks[2])
-    # seed 002 Table 1 is in hours: a / D * T / 3600
+    # [SuspensionFatigueOpt] Table 1 is in hours: a / D * T / 3600
     stress = f @ c[0]
     d = fatigue.damage(fatigue.rainflow(stress, residue="repeat"), sn)
     assert result.hours[0] == pytest.approx(0.8 / d * 4.0 / 3600.0, rel=1e-12)

@@ -33,7 +33,7 @@ def _write(tmp_path: Path, text: str) -> Path:
 def test_good_job_loads_with_defaults(tmp_path):
     job = load_job(_write(tmp_path, GOOD))
     assert job.source.road_class == "C"
-    assert job.conditioning.bandpass == (4.0, 50.0)  # seed 000's band is the default
+    assert job.conditioning.bandpass == (4.0, 50.0)  # [SuspensionLoadsMethod]'s band is the default
     assert job.model.sprung_mass == 350.0
 
 

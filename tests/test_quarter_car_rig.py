@@ -1,4 +1,4 @@
-"""Seed 001's rig (eq. 6-9, 14-15) and damping share (eq. 16-17), checked against the seed's
+"""[Kaka]'s rig (eq. 6-9, 14-15) and damping share (eq. 16-17), checked against the paper's
 own worked numbers (where they follow from its equations), an ODE solver and the state-space form."""
 
 import numpy as np
@@ -17,8 +17,8 @@ from roadload.vehicle import (
 
 
 def test_actuator_force_is_707_newton_per_bar():
-    """Seed eq. 6 and 8: D = 100 mm gives pi/4 D^2 = 785 N per bar, times 0.9 = 707 N per bar, as
-    printed (to the seed's three digits)."""
+    """[Kaka] eq. 6 and 8: D = 100 mm gives pi/4 D^2 = 785 N per bar, times 0.9 = 707 N per bar, as
+    printed (to the paper's three digits)."""
     assert round(rig_actuator_force(0.100, 1e5, efficiency=1.0)) == 785
     assert round(rig_actuator_force(0.100, 1e5)) == 707
     forces = rig_actuator_force(0.100, np.arange(1, 7) * 1e5)
@@ -30,7 +30,7 @@ def test_actuator_force_is_707_newton_per_bar():
 
 def test_rig_deflection_solves_eq9():
     """y(t) = F/k2 (1 - exp(-k2 t/c)) against solve_ivp on eq. 9, y' = (707 P2 - k2 y)/c, at the
-    seed's k2 = 32167 N/m, c = 1000 N s/m and P2 = 6 bar (rtol 1e-10 in the solver, 1e-8 here)."""
+    paper's k2 = 32167 N/m, c = 1000 N s/m and P2 = 6 bar (rtol 1e-10 in the solver, 1e-8 here)."""
     force = rig_actuator_force(0.1, 6e5)
     t = np.linspace(0.0, 0.2, 201)
     sol = solve_ivp(lambda _t, y: rig_body_velocity(force, 32167.0, 1000.0, y), (0, 0.2), [0.0],
@@ -40,12 +40,12 @@ def test_rig_deflection_solves_eq9():
 
 
 def test_damping_share_reproduces_eq17():
-    """Seed eq. 16-17: c = 1000 N s/m, x' - y' = 2.03 - 0.534 = 1.496 m/s, F_Dv = 5660 N: 26.43 %."""
+    """[Kaka] eq. 16-17: c = 1000 N s/m, x' - y' = 2.03 - 0.534 = 1.496 m/s, F_Dv = 5660 N: 26.43 %."""
     assert damping_share(1000.0, 2.03, 0.534, 5660.0) == pytest.approx(0.2643, abs=5e-5)
     history = damping_share(1000.0, np.array([0.0, 1.0]), np.array([0.0, 0.5]), 5660.0)
     np.testing.assert_allclose(history, [0.0, 500.0 / 5660.0])
     seed_car = QuarterCar(416.0, 150.0, 32167.0, 1000.0, 40576.1)
-    # the seed takes g = 10 m/s^2 (150 kg -> 1500 N); roadload uses standard gravity
+    # the paper takes g = 10 m/s^2 (150 kg -> 1500 N); roadload uses standard gravity
     assert seed_car.static_wheel_load == pytest.approx(5660.0 * 9.80665 / 10.0, rel=1e-12)
 
 
@@ -80,10 +80,10 @@ def test_rig_inputs_are_checked():
 
 
 def test_rig_step_response_statics_and_energy():
-    """The seed's rig at 6 bar (4241 N on the body of its quarter car, road still): the load cell
+    """The paper's rig at 6 bar (4241 N on the body of its quarter car, road still): the load cell
     ends at the actuator force, the body at -F (1/k1 + 1/k2) (springs in series); a constant force
     does work F^2 (1/k1 + 1/k2), half of it stored in the springs and half dissipated by the damper
-    (int c (y' - x')^2 dt, Simpson's rule; 1e-6). The seed car's body mode is lightly damped
+    (int c (y' - x')^2 dt, Simpson's rule; 1e-6). The paper's car's body mode is lightly damped
     (zeta w_n = 0.30 1/s): after 60 s the transient is exp(-18) = 1.5e-8, hence 1e-7 on the statics."""
     from scipy.integrate import simpson
 

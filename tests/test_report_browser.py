@@ -341,7 +341,7 @@ def test_report_opens_in_chromium(examples, name, capsys):
     assert state["nav"] == [f"#{s}" for s in expected["sections"]]
     plots = expected["plots"](folder) if callable(expected["plots"]) else expected["plots"]
     assert sorted(state["plots"]) == sorted(plots)
-    if "first" in expected:  # seed 000 figures 9-11 lead the load histories
+    if "first" in expected:  # [SuspensionLoadsMethod] figures 9-11 lead the load histories
         loads = [p for p in state["plots"] if p.startswith("chart-loads-")]
         assert loads[:len(expected["first"])] == expected["first"], loads
     assert sorted(state["drawn"]) == sorted(state["plots"]), "some charts were not drawn"

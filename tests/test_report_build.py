@@ -107,7 +107,7 @@ def test_peaks_marked_are_the_records_extremes(belgian):
         k = int(np.argmax(np.abs(values)))
         assert annotation["y"] == pytest.approx(values[k], rel=1e-5)  # 6 significant digits
         assert annotation["x"] == pytest.approx(disp.time[k], abs=1e-9)
-    # seed 000 figure 9 layout: x, y, z and magnitude panels
+    # [SuspensionLoadsMethod] figure 9 layout: x, y, z and magnitude panels
     assert [spec["layout"][k]["title"]["text"] for k in ("yaxis", "yaxis2", "yaxis3", "yaxis4")] == [
         "x [m]", "y [m]", "z [m]", "magnitude [m]"]
 

@@ -58,7 +58,8 @@ def test_suspension_report_rebuilt_equals_the_run_report(loads_run, tmp_path):
 
 
 def test_wheel_centre_then_ball_joints_lead_the_load_histories(loads_run):
-    """Seed 000 figures 9-11: wheel-centre displacement, upper ball joint, lower ball joint, then the rest."""
+    """[SuspensionLoadsMethod] figures 9-11: wheel-centre displacement, upper ball joint, lower ball joint,
+    then the rest."""
     page = (loads_run / "report.html").read_text()
     ids = [i for i in re.findall(r'<div class="plot" id="([^"]+)"', page) if i.startswith("chart-loads-")]
     assert ids[:3] == ["chart-loads-wheel_center_displacement-wheel_center", "chart-loads-loads_uca_outer",
@@ -96,7 +97,8 @@ def test_peak_table_against_the_design_load_cases(loads_run):
         design = max(c[element] for c in cases.values())
         assert float(row[1]) == pytest.approx(peak, rel=1e-4)  # 5 significant digits on the page
         assert float(row[-1]) == pytest.approx(peak / design, rel=1e-4)
-    # the seed-000 design cases scale with the corner load: 6 g vertical is twice the 3 g of the combined case
+    # the design cases of [SuspensionLoadsMethod] scale with the corner load: 6 g vertical is twice the 3 g
+    # of the combined case
     assert summary["loads"]["design_load_cases"]["corner_load_n"] == 4200.0
 
 

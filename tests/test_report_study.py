@@ -3,7 +3,7 @@
 Outside checks: the numbers on the page are read back from the page (chart data, table cells)
 and compared with the study's own CSV files read by Python's csv module, and the DOE main effects
 are recomputed from evaluations.csv by their definition (mean of the output at the upper half of a
-variable's range minus the mean at the lower half, over the DOE's successful points; seed 002).
+variable's range minus the mean at the lower half, over the DOE's successful points; [SuspensionFatigueOpt]).
 """
 
 from __future__ import annotations
@@ -59,7 +59,7 @@ def test_study_report_has_every_section(study):
 
 
 def test_convergence_charts_are_the_convergence_table(study):
-    """Seed 002 figures 10-11: the charts hold convergence.csv's best objective and constraint."""
+    """[SuspensionFatigueOpt] figures 10-11: the charts hold convergence.csv's best objective and constraint."""
     page = (study / "results" / "report.html").read_text()
     table = rows_of(study / "results" / "convergence.csv")
     specs = charts_of(page)
@@ -72,7 +72,7 @@ def test_convergence_charts_are_the_convergence_table(study):
 
 
 def test_main_effects_match_their_definition(study):
-    """Main effect = mean(y | u > 0.5) - mean(y | u < 0.5) over the successful DOE points (seed 002),
+    """Main effect = mean(y | u > 0.5) - mean(y | u < 0.5) over the successful DOE points (SuspensionFatigueOpt),
     recomputed from evaluations.csv and the variable bounds in summary.json."""
     summary = json.loads((study / "results" / "summary.json").read_text())
     doe = [r for r in rows_of(study / "results" / "evaluations.csv") if r["stage"] == "doe"]
@@ -91,7 +91,7 @@ def test_main_effects_match_their_definition(study):
 
 
 def test_before_after_and_life_tables(study):
-    """Seed 002 Table 1: life before and after, and every output's before/after, as in the CSV files."""
+    """[SuspensionFatigueOpt] Table 1: life before and after, and every output's before/after, as in the CSV files."""
     page = (study / "results" / "report.html").read_text()
     page = page[page.index('<section id="before-after">'):page.index('<section id="failed">')]
     for r in rows_of(study / "results" / "before_after.csv"):
@@ -104,7 +104,7 @@ def test_before_after_and_life_tables(study):
         row = cells(page, r["element"])
         before, after = float(r["life_before_h"]), float(r["life_after_h"])
         assert [float(x) for x in row[1:4]] == pytest.approx([before, after, after / before], rel=1e-4)
-    assert "seed 002 Table 1" in page
+    assert "Life before and after optimisation" in page
 
 
 def test_failed_evaluations_are_listed_with_their_reasons(study):

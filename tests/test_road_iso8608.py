@@ -1,7 +1,7 @@
 """ISO 8608 profiles: generation against the standard's PSD line, classification read-back.
 
 Sources: ISO 8608 class values (Gd(n0) = 16e-6 m^3 x 4^i for A..H, boundaries at the geometric
-means 32e-6, 128e-6, ... m^3; seed 004 section 4.5.1 and fig. 17), Parseval's theorem for the
+means 32e-6, 128e-6, ... m^3; Rehnberg2008, section 4.5.1 and fig. 17), Parseval's theorem for the
 synthesis, the chi-square distribution of Welch estimates for the statistical tolerances, and a
 numerical integration of the isotropic 2-D spectrum for the two-track coherence.
 """
@@ -48,7 +48,7 @@ def test_synthesis_has_the_variance_of_the_psd_integral():
 
 
 def test_periodogram_of_eq6_is_the_class_line_at_every_harmonic():
-    """Seed 004 eq. (6): Gd(n) = 2 Z(n) Z*(n) / L with Z the Fourier transform over the profile
+    """[Rehnberg2008] eq. (6): Gd(n) = 2 Z(n) Z*(n) / L with Z the Fourier transform over the profile
     length L = N dx (Z = dx * FFT). The random-phase synthesis has the target amplitude at every
     FFT frequency, so this periodogram equals Gd(n0) (n/n0)^-w there, bin by bin, to rounding
     (1e-9 relative), for any w."""

@@ -38,9 +38,9 @@ def test_quarter_car_job_writes_every_result(quarter_car_run):
 def test_quarter_car_rms_equals_spectral_integral(quarter_car_run):
     """Time simulation vs frequency domain (an independent second method).
 
-    An ISO 8608 road is a sum of harmonics with the class's PSD Gd(n) = Gd(n0) (n/n0)^-2 (seed 004
+    An ISO 8608 road is a sum of harmonics with the class's PSD Gd(n) = Gd(n0) (n/n0)^-2 ([Rehnberg2008]
     eq. 7) over 0.011-2.83 cycles/m; the variance of a linear response is then
-    int |H(v n)|^2 Gd(n) dn with H of seed 001 eq. 3/5. The harmonics have fixed amplitudes, so
+    int |H(v n)|^2 Gd(n) dn with H of [Kaka] eq. 3/5. The harmonics have fixed amplitudes, so
     the record's variance has no sampling scatter; what remains is the start-up transient (body
     mode time constant 0.5 s of a 20 s record) and the linear interpolation of the profile: 2 %.
     """
@@ -77,7 +77,7 @@ def test_belgian_block_job_runs(tmp_path):
     disp = read_parquet(out / "wheel_center_displacement.parquet")
     assert disp.names == ("wheel_center_x", "wheel_center_y", "wheel_center_z")
     assert disp.units == ("m", "m", "m")
-    # seed 000 figure 9: wheel-centre displacement of the order of 0.02 m on Belgian road
+    # [SuspensionLoadsMethod] figure 9: wheel-centre displacement of the order of 0.02 m on Belgian road
     assert 0.005 < np.abs(disp["wheel_center_z"]).max() < 0.05
     summary = json.loads((out / "summary.json").read_text())
     assert summary["conditioning"]["bandpass_hz"] == [4.0, 50.0]

@@ -1,4 +1,4 @@
-"""Welch PSD (Parseval), spike detection and sensor calibration (seed 003), each against an
+"""Welch PSD (Parseval), spike detection and sensor calibration (Kluziewicz2015), each against an
 outside reference: the variance of the noise, the injected spike positions, numpy.polyfit."""
 
 import numpy as np
@@ -44,7 +44,7 @@ def test_welch_psd_of_a_sinusoid_holds_its_mean_square():
 
 
 def test_welch_default_segment_fits_a_short_record():
-    """Seed 000's record is 2 s at 400 Hz (800 samples): the default segment is the whole record,
+    """[SuspensionLoadsMethod]'s record is 2 s at 400 Hz (800 samples): the default segment is the whole record,
     and Parseval still holds for a sinusoid on a line of it (amplitude 2: mean square 2)."""
     t = np.arange(800) / RATE
     f, psd = signals.welch(Signal(2.0 * np.sin(2 * np.pi * 10.0 * t), RATE, "az"))
@@ -88,7 +88,7 @@ def test_spike_detection_checks_its_arguments():
 
 
 def test_calibration_recovers_sensitivity_and_offset_like_numpy_polyfit():
-    """Seed 003 section 5: a force sensor's output against a reference load cell (0-5.5 kN press
+    """[Kluziewicz2015] section 5: a force sensor's output against a reference load cell (0-5.5 kN press
     load). Known sensitivity 1.8 mV/N and offset 0.04 V plus 2 mV noise: the least-squares line
     equals numpy.polyfit's to 1e-10 (same estimator, independent code) and the true values within
     5 standard errors of the slope/intercept."""

@@ -12,7 +12,7 @@ from roadload.errors import InputError
 from roadload.signals import Signal
 from roadload.signals.filters import design_sos, zero_phase_response
 
-RATE = 400.0  # seed 000: wheel-centre accelerations sampled at 400 Hz
+RATE = 400.0  # [SuspensionLoadsMethod]: wheel-centre accelerations sampled at 400 Hz
 MINUS_3DB = 1.0 / np.sqrt(2.0)
 
 
@@ -35,7 +35,7 @@ def interior(t, margin=10.0):
 
 @pytest.mark.parametrize("f", [4.0, 50.0])
 def test_bandpass_is_minus_3db_at_both_cutoffs_as_applied(f):
-    """Seed 000's 4-50 Hz order-4 band-pass: a unit sinusoid at each cut-off comes out with
+    """[SuspensionLoadsMethod]'s 4-50 Hz order-4 band-pass: a unit sinusoid at each cut-off comes out with
     amplitude 1/sqrt(2) (-3.01 dB). Tolerance 1e-6 relative: the fit over 40 s of a steady
     sinusoid is exact to rounding; the design places the point exactly (module docstring)."""
     sig, t = sine(f)
@@ -66,7 +66,7 @@ def test_lowpass_and_highpass_measured_with_sinusoids():
 
 
 def test_bandpass_removes_1hz_body_motion_by_40db_and_keeps_the_band():
-    """Seed 000: the 0-4 Hz rigid-body motion must go. A 1 Hz body motion of 0.5 g under a 12 Hz
+    """[SuspensionLoadsMethod]: the 0-4 Hz rigid-body motion must go. A 1 Hz body motion of 0.5 g under a 12 Hz
     wheel-hop signal: the 1 Hz amplitude falls by >= 40 dB, the 12 Hz one stays within 0.1 %
     (the order-8 zero-phase skirts are > 40 dB down already at 1 Hz, flat in mid-band)."""
     t = np.arange(int(60 * RATE)) / RATE

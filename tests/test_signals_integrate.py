@@ -9,7 +9,7 @@ from roadload.signals import Signal
 
 RATE = 400.0
 # displacement amplitudes (m), frequencies off the FFT grid (Hz) and phases of a wheel-centre-like
-# motion: seed 000 reports displacements of about 0.02 m in the 4-50 Hz band
+# motion: [SuspensionLoadsMethod] reports displacements of about 0.02 m in the 4-50 Hz band
 COMPONENTS = [
     (0.012, 2.3, 0.4),
     (0.006, 5.7, 1.9),

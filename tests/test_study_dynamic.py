@@ -1,5 +1,5 @@
-"""Dynamic evaluator ``dynamic_load`` (seed 002: dynamic jounce-bumper load under a wheel-centre
-displacement drive), its isolation ratio (seed 002 fig. 14) and a tiny dynamic study.
+"""Dynamic evaluator ``dynamic_load`` (SuspensionFatigueOpt: dynamic jounce-bumper load under a wheel-centre
+displacement drive), its isolation ratio (SuspensionFatigueOpt, fig. 14) and a tiny dynamic study.
 
 Outside references: the load histories of :func:`roadload.suspension.simulate` run directly;
 the physics of the bump stop (more clearance, less compression); Newton's second law for the
@@ -139,7 +139,7 @@ def test_tiny_dynamic_study_runs_end_to_end_and_is_reproducible(tmp_path):
 
 
 def test_isolation_ratio_of_the_baseline_against_newton_and_scipy(susp):
-    """Independent calculation of seed 002's isolation ratio for a smooth multi-sine drive:
+    """Independent calculation of [SuspensionFatigueOpt]'s isolation ratio for a smooth multi-sine drive:
     the chassis force from Newton's second law, F_chassis = F_wheel + M g - sum m_i a_i (body
     accelerations of the same run), against the sum of the mount reactions (agree to 1e-6 of
     the peak: both come from the same converged equations of motion, Newton tol 1e-8); the input
@@ -202,7 +202,7 @@ def test_the_example_study_strikes_the_bumper_at_the_baseline():
 
 def test_bumper_damage_against_the_rainflow_package(susp, bumper):
     """damage = true: Palmgren-Miner damage per drive block of the bumper force history on the
-    force S-N line N = 1e6 (1000 N / F_a)^5 (seed 002 eq. 2), against an independent count by
+    force S-N line N = 1e6 (1000 N / F_a)^5 (SuspensionFatigueOpt, eq. 2), against an independent count by
     the ``rainflow`` package (ASTM E1049) of the same history rotated to start and end at its
     largest peak, which closes every cycle of a repeated block; life = a / D blocks (eq. 3,
     a = 0.8). Same cycles, so equal to 1e-9 relative."""

@@ -1,4 +1,4 @@
-"""A small hardpoint study on the bundled double wishbone (seed 002's GA, user story 2): the GA
+"""A small hardpoint study on the bundled double wishbone ([SuspensionFatigueOpt]'s GA, user story 2): the GA
 lowers the quasi-static jounce-bumper load while the toe constraint holds, and the same seed
 gives the same result twice. The results are re-checked outside the study machinery."""
 

@@ -1,9 +1,9 @@
-"""Five-link template (seed 002_66ed565ea4d1eca7.txt): five massless links on the wheel carrier.
+"""Five-link template (SuspensionFatigueOpt): five massless links on the wheel carrier.
 
 Outside references: Gruebler's count (6 - 5 links = 1 dof) against the Jacobian rank; the
 constancy of every link length along the sweep (the definition of a rigid link, checked from the
 reported positions, not from Phi); virtual work (spring compression x motion ratio = wheel load);
-and W = J^T R with the five link forces and the spring force (seed 003 eq. 2 applied to this axle).
+and W = J^T R with the five link forces and the spring force (Kluziewicz2015, eq. 2 applied to this axle).
 """
 
 from pathlib import Path

@@ -6,7 +6,7 @@ Outside references:
   velocity solution of the K&C sweep, an independent path from the static multipliers.
 * Newton-Euler balance of the upright: the reported forces ON the upright plus the wheel load sum
   to zero force and zero moment.
-* Seed 003 eq. 2, W = J^T R, with R read from the engine's reactions of a loaded corner.
+* [Kluziewicz2015] eq. 2, W = J^T R, with R read from the engine's reactions of a loaded corner.
 Tolerances: the static solution is converged to 1e-9 of the largest force (~1e4 N), so 1e-6 N
 (and 1e-6 N m) absolute is solver precision with margin; relative 1e-9 where forces are compared.
 """
@@ -74,7 +74,7 @@ def _upright_balance(result, corner, state, wheel_point):
 
 @pytest.mark.parametrize("case", ["braking_cornering_bump", "vertical_6g", "longitudinal_6g", "lateral_6g"])
 def test_design_cases_balance_the_upright(susp, case):
-    """Seed 000 design loads: forces ON the upright from its joints balance the wheel load."""
+    """[SuspensionLoadsMethod] design loads: forces ON the upright from its joints balance the wheel load."""
     results = loads.design_loads(susp)
     fz0 = susp.corner_load
     expected = loads.design_load_cases(susp)[case]
@@ -113,7 +113,7 @@ def _member_forces(result, corner, state):
 
 @pytest.mark.parametrize(("travel", "rack"), [(0.0, 0.0), (0.05, 0.0), (-0.04, 0.012)])
 def test_jt_r_reproduces_the_wheel_load(susp, travel, rack):
-    """Seed 003 eq. 2: J(s, p)^T R = W for R from the static solution of a general wheel load."""
+    """[Kluziewicz2015] eq. 2: J(s, p)^T R = W for R from the static solution of a general wheel load."""
     w = np.array([-2500.0, 1800.0, 6000.0, 150.0, -900.0, 80.0])
     result = loads.static_loads(susp, w, travel=travel, rack=rack, at="wheel_center")
     corner = suspension.build(susp)
@@ -194,7 +194,7 @@ def test_right_corner_reactions_mirror_the_left(susp):
 
 
 def test_lower_ball_joint_carries_the_corner_weight_upper_nearly_none(susp):
-    """Seed 000 sec. 4: with the spring on the lower arm, the lower ball joint carries the wheel's
+    """[SuspensionLoadsMethod] sec. 4: with the spring on the lower arm, the lower ball joint carries the wheel's
     vertical load and the upper one almost none (its mean z load is "nearly zero"). Here: the
     upper joint's vertical share below 5 % and the lower one within 5 % of the wheel load."""
     result = loads.static_loads(susp, [0.0, 0.0, susp.corner_load], at="contact_patch")

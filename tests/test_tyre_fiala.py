@@ -1,9 +1,9 @@
-"""Fiala tyre (Adams/Tire Fiala equations, seed 004 section 4.3.1).
+"""Fiala tyre (Adams/Tire Fiala equations, [Rehnberg2008] section 4.3.1).
 
 Checks against the closed form properties of the model: the slope at zero slip is the given
 stiffness, the force saturates at mu Fz with mu interpolated between mu_max and mu_min by the
 comprehensive slip, the sliding branch joins the elastic one continuously at the critical slip.
-Seed 004 figure 12 parameters: C_alpha = 600 kN/rad, Fz = 30 kN, mu_max 0.9, mu_min 0.5.
+[Rehnberg2008] figure 12 parameters: C_alpha = 600 kN/rad, Fz = 30 kN, mu_max 0.9, mu_min 0.5.
 """
 
 import numpy as np

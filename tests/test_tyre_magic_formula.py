@@ -3,7 +3,7 @@ properties of the formula.
 
 The comparison with forces computed by an independent implementation (MFeval) is in
 test_tyre_mfeval.py. Here the forces are checked against properties of the formula
-F = D sin(C atan(B x - E(B x - atan B x))) + SV (seed 004 eq. 3; Pacejka 2012 4.E9, 4.E19) with
+F = D sin(C atan(B x - E(B x - atan B x))) + SV (Rehnberg2008, eq. 3; Pacejka 2012 4.E9, 4.E19) with
 the factors written out from the published coefficient equations:
 
 * the curve passes through SV at x = 0, i.e. F(-SH) = SV;

@@ -1,4 +1,4 @@
-"""Articulated single-track model (seed 004 figure 10): eigenvalues and critical speeds against
+"""Articulated single-track model (Rehnberg2008, figure 10): eigenvalues and critical speeds against
 an independently assembled linear system.
 
 The second assembly keeps both frames' lateral velocities and yaw rates (v1, r1, v2, r2, delta)
@@ -137,7 +137,7 @@ def test_folding_speed_sign_change_in_independent_system():
 
 
 def test_stiff_damped_steering_removes_snaking():
-    """Seed 004 (after Crolla and Horton): high steering stiffness and damping augment lateral
+    """[Rehnberg2008] (after Crolla and Horton): high steering stiffness and damping augment lateral
     stability: with K_R = 50 kN m/rad the snaking mode stays stable up to 30 m/s."""
     vehicle = ArticulatedVehicle(**{**PARAMS, "steering_stiffness": 50e3})
     assert vehicle.critical_speeds(30.0).snaking is None

@@ -1,4 +1,4 @@
-"""Hydropneumatic gas spring, seed 004 eq. 4-5 and figure 16."""
+"""Hydropneumatic gas spring, [Rehnberg2008] eq. 4-5 and figure 16."""
 
 import numpy as np
 import pytest
@@ -9,7 +9,7 @@ from roadload.errors import InputError
 from roadload.vehicle.gas_spring import GasSpring, gas_spring_force, gas_spring_stiffness
 from roadload.vehicle.half_car import HalfCar
 
-# seed 004 figure 16: 7 l accumulator, 9 bar, 75 kN normal load, 0.125 m piston
+# [Rehnberg2008] figure 16: 7 l accumulator, 9 bar, 75 kN normal load, 0.125 m piston
 FIG16 = dict(piston_diameter=0.125, precharge_pressure=9e5, precharge_volume=7e-3, static_force=75e3)
 
 
@@ -41,7 +41,7 @@ def test_eq5_forms_agree():
 
 
 def test_figure16_case():
-    """Seed 004 figure 16 (7 l, 9 bar, 75 kN, 0.125 m piston). The seed gives the curve only
+    """[Rehnberg2008] figure 16 (7 l, 9 bar, 75 kN, 0.125 m piston). The thesis gives the curve only
     (force 0-200 kN over a 0.4 m deflection axis), no number. Hand calculation: A = pi 0.125^2/4
     = 0.0122718 m^2; static pressure N/A = 61.115 bar; isothermal gas volume 7 l * 9/61.115 =
     1.03084 l; k_lin = N^2 / (p0 V0) = 75e3^2 / (61.115e5 * 1.03084e-3) = 892.86 kN/m (which
@@ -65,7 +65,7 @@ def test_figure16_case():
 
 
 def test_load_levelling_variants():
-    """Seed 004 4.4: constant volume keeps the ride frequency sqrt(k/(N/g)) independent of load;
+    """[Rehnberg2008] 4.4: constant volume keeps the ride frequency sqrt(k/(N/g)) independent of load;
     constant mass stiffens with load, k ~ N^(1 + 1/kappa) (isothermal: k ~ N^2, eq. 5)."""
     g = 9.81
     base = GasSpring.from_precharge(**FIG16, polytropic_exponent=1.0)
@@ -99,8 +99,8 @@ def test_bad_input():
 
 
 def test_gas_springs_in_half_car_loaded_wheel_loader():
-    """Seed 004 section 4.4: body eigenfrequencies stay the same with load for constant-volume
-    gas springs and rise for constant-mass ones. Wheel loader of seed 004 Table 1 (22 t, 91 400
+    """[Rehnberg2008] section 4.4: body eigenfrequencies stay the same with load for constant-volume
+    gas springs and rise for constant-mass ones. Wheel loader of [Rehnberg2008] Table 1 (22 t, 91 400
     kg m^2, L = 3.6 m, a = 2.428 m) loaded to 28 t with the inertia scaled alike (factor s):
     M scales by s; the static axle loads by s, so K scales by s for constant volume (frequencies
     unchanged) and by s^(1 + 1/kappa) for constant mass (frequencies times s^(1/(2 kappa))).

@@ -1,4 +1,4 @@
-"""Half car (seed 004 section 4.1, figure 8): eigenfrequencies, DI, Olley, flat ride."""
+"""Half car (Rehnberg2008, section 4.1, figure 8): eigenfrequencies, DI, Olley, flat ride."""
 
 import numpy as np
 import pytest
@@ -56,7 +56,7 @@ def test_coupled_two_dof_closed_form():
 
 
 def test_unit_dynamic_index_puts_nodes_at_axles():
-    """DI = 1 (Iyy = m a b): the ends move independently (seed 004 section 4.1), the nodes lie at
+    """DI = 1 (Iyy = m a b): the ends move independently (Rehnberg2008, section 4.1), the nodes lie at
     the axles and the frequencies are those of the end masses m b/L and m a/L on k_f and k_r."""
     m, a, b, kf, kr = 1200.0, 1.1, 1.5, 40e3, 44e3
     car = _car(pitch_inertia=m * a * b)
@@ -115,7 +115,7 @@ def test_with_unsprung_masses_against_energy_assembly():
     np.testing.assert_allclose(car.modes().frequencies[:2], series.modes().frequencies, rtol=0.02)
 
 
-# seed 004 Table 1 with the a (CG behind the front axle) stated here to reproduce the DI
+# [Rehnberg2008] Table 1 with the a (CG behind the front axle) stated here to reproduce the DI
 TABLE1 = [
     # name, m, Iyy, L, DI (table), a stated (m), digits of a
     ("passenger car", 1470.0, 2560.0, 2.7, 0.997, 1.0747, 4),
@@ -127,7 +127,7 @@ TABLE1 = [
 
 @pytest.mark.parametrize(("name", "m", "iyy", "wheelbase", "di", "a", "digits"), TABLE1)
 def test_dynamic_index_table1(name, m, iyy, wheelbase, di, a, digits):
-    """Seed 004 Table 1 DI with the stated split a = lambda L. Tolerance: the table's rounding
+    """[Rehnberg2008] Table 1 DI with the stated split a = lambda L. Tolerance: the table's rounding
     (5e-4) plus the DI change caused by rounding a to the stated digits, |dDI/da| 0.5 10^-digits
     with dDI/da = -DI (b - a) / (a b)."""
     b = wheelbase - a
@@ -183,7 +183,7 @@ def test_static_limit_of_response():
 
 
 def test_olley_rules():
-    """Olley's rules per seed 004 section 4.1: each rule passes or fails on its own number."""
+    """Olley's rules per [Rehnberg2008] section 4.1: each rule passes or fails on its own number."""
     rules = {r.name: r for r in olley_check(1.0, 1.1, front_frequency=1.0, rear_frequency=1.15)}
     assert all(r.passed for r in rules.values())
     assert rules["pitch_bounce_ratio"].value == pytest.approx(0.1)
@@ -261,7 +261,7 @@ def test_state_space_time_response_matches_frequency_response():
 )
 def test_unit_dynamic_index_decouples_the_ends(m, a, b, kf, kr):
     """For any car with DI = 1 the two body frequencies are those of the independent front and rear
-    ends (seed 004 section 4.1, figure 7b vs figure 8), and the modes are M-orthonormal.
+    ends (Rehnberg2008, section 4.1, figure 7b vs figure 8), and the modes are M-orthonormal.
     Tolerance 1e-9 relative (eigen-solve round-off for stiffness ratios up to 200)."""
     car = HalfCar(
         sprung_mass=m,

@@ -1,4 +1,4 @@
-"""Wheel-loader model file and builder against seed 004 (004_b67a500932158a52.txt).
+"""Wheel-loader model file and builder against [Rehnberg2008].
 
 Whole-vehicle mass, CG and pitch inertia against Table 1; Gruebler's count (eq. 9) against the
 engine's Jacobian rank count (mbs.degrees_of_freedom) and a hand count; the static equilibrium
@@ -30,7 +30,7 @@ def spec():
 
 
 def test_whole_vehicle_matches_table_1(spec):
-    """Seed 004 Table 1: unloaded 22 000 kg, Iyy 91 400 kg m^2, L 3.6 m, DI 1.460 (a = 2.428 m);
+    """[Rehnberg2008] Table 1: unloaded 22 000 kg, Iyy 91 400 kg m^2, L 3.6 m, DI 1.460 (a = 2.428 m);
     loaded 28 000 kg, Iyy read as 200 000 kg m^2 (the printed 20 000 is below the unloaded
     inertia, impossible by the parallel-axis theorem). Tolerances: the table's rounding (mass
     exact, Iyy 0.1 %, DI 5e-4); loaded DI 3 %: a point payload cannot match both Iyy and DI of
@@ -49,9 +49,9 @@ def test_whole_vehicle_matches_table_1(spec):
 
 @pytest.mark.parametrize(("suspended", "expected"), [(False, 15), (True, 18)])
 def test_gruebler_count_equals_rank_count(spec, suspended, expected):
-    """Seed 004 eq. 9, n_DOF = 6 (n - 1) - f, against the Jacobian rank. Hand count: rigid vehicle
+    """[Rehnberg2008] eq. 9, n_DOF = 6 (n - 1) - f, against the Jacobian rank. Hand count: rigid vehicle
     6 + articulation 1 + boom 1 + cab 6 + rear axle roll 1 = 15; suspended: + front axle bounce
-    and roll 2 + rear axle bounce 1 = 18. Seed 004 sec. 5.2's 10-part model (4 wheels on
+    and roll 2 + rear axle bounce 1 = 18. [Rehnberg2008] sec. 5.2's 10-part model (4 wheels on
     revolutes as well) counts 6*9 - 35 = 19 = our 15 + 4 wheel spins."""
     for loaded in (False, True):
         wl = build_wheel_loader(spec, suspended=suspended, loaded=loaded)

@@ -1,11 +1,11 @@
 """Linearised wheel loader (null space of Phi_q, engine's K and C) against independent models.
 
-* roadload.vehicle.HalfCar of the same parameters (seed 004 fig. 8): with the boom and cab fixed
+* roadload.vehicle.HalfCar of the same parameters (Rehnberg2008, fig. 8): with the boom and cab fixed
   and the tyres' horizontal springs made negligible (the extra DOFs removed), bounce and pitch
   agree once the half car gets the one term it lacks, the pendulum (geometric) stiffness
   -W (z_cg - z_wc) of vertical wheel forces acting below the CG: 0.8-6.6 % of the pitch
   stiffness here (checked: without it the pitch differs by up to 5 %).
-* Seed 004 sec. 4.4 / eq. 5: loaded vs unloaded, constant-mass gas springs stiffen (k ~ N^2)
+* [Rehnberg2008] sec. 4.4 / eq. 5: loaded vs unloaded, constant-mass gas springs stiffen (k ~ N^2)
   and raise the bounce frequency; constant-volume ones (k ~ N) keep it nearly constant.
 * The articulated single-track reduction's critical speeds.
 """
@@ -60,7 +60,7 @@ def test_linearised_model_agrees_with_the_half_car(spec, suspended, loaded):
 
 
 def test_gas_spring_load_dependence(spec):
-    """Seed 004 sec. 4.4: loaded (28 t, most of the payload on the front axle) vs unloaded (22 t).
+    """[Rehnberg2008] sec. 4.4: loaded (28 t, most of the payload on the front axle) vs unloaded (22 t).
     Constant mass: k_lin = kappa N^2 / (p0 V0) with p0 V0 fixed, the bounce frequency must rise
     (by > 10 %: the front axle load triples, (N1/N0)^(1/(2 kappa)) = 1.5 for the front end).
     Constant volume: k ~ N, frequencies nearly unchanged: bounce within 5 % (the tyre in series
@@ -92,8 +92,8 @@ def test_gas_spring_load_dependence(spec):
 
 
 def test_olley_rules_and_suspension_lowers_bounce(spec):
-    """Olley (seed 004 sec. 3.2): the suspended loader's bounce and pitch are below 1.3 Hz, the
-    unsuspended one's bounce is not (tyres only: ~2 Hz, seed 004 ch. 1)."""
+    """Olley (Rehnberg2008, sec. 3.2): the suspended loader's bounce and pitch are below 1.3 Hz, the
+    unsuspended one's bounce is not (tyres only: ~2 Hz, [Rehnberg2008] ch. 1)."""
     sus = ride_modes(build_wheel_loader(spec, suspended=True))
     uns = ride_modes(build_wheel_loader(spec))
     assert sus.bounce < 1.3 and sus.pitch < 1.3
@@ -140,7 +140,7 @@ def test_full_model_against_the_half_car(spec, suspended, loaded, tol_bounce, to
 
 
 def test_single_track_softer_steering_snakes_earlier(spec):
-    """Seed 004 sec. 3.3 (Crolla and Horton): high steering stiffness and damping raise the
+    """[Rehnberg2008] sec. 3.3 (Crolla and Horton): high steering stiffness and damping raise the
     lateral stability. The loader's reduction with K_R = 5e6 N m/rad does not snake below
     60 km/h; with a hydraulic flexibility 25x softer (2e5, C_R 2e3) it snakes at a few km/h,
     and softer still (5e4, 5e2) earlier."""

@@ -1,7 +1,7 @@
-"""Wheel-loader ride runs over an ISO 8608 class D two-track road (seed 004 ch. 2 and 5).
+"""Wheel-loader ride runs over an ISO 8608 class D two-track road (Rehnberg2008, ch. 2 and 5).
 
 * Suspended vs unsuspended at 10 km/h: the weighted vertical acceleration at the seat drops
-  (seed 004 abstract and sec. 5: vertical and longitudinal levels greatly reduced, lateral less).
+  (Rehnberg2008, abstract and sec. 5: vertical and longitudinal levels greatly reduced, lateral less).
 * The seat accelerations (from the integrator's accelerations, a = a_cg + alpha x rho +
   omega x omega x rho) against the second difference of the seat point's positions (an
   independent path through the kept positions).
@@ -38,7 +38,7 @@ def runs():
 
 
 def test_suspension_lowers_the_seat_vibration(runs):
-    """Seed 004 (abstract, sec. 5): with axle suspension the vertical and longitudinal weighted
+    """[Rehnberg2008] (abstract, sec. 5): with axle suspension the vertical and longitudinal weighted
     accelerations fall greatly; a lower roll stiffness lowers the lateral one further. Thresholds:
     vertical and longitudinal below 0.6 of the unsuspended (a suspension at ~0.9 Hz against
     tyres at ~2.4 Hz; measured ~0.35); without the anti-roll springs the lateral a_w is lower

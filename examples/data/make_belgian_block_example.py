@@ -1,6 +1,6 @@
-"""Make the bundled seed-000-style measurement: 3-axis wheel-centre acceleration on Belgian block.
+"""Make the bundled [SuspensionLoadsMethod]-style measurement: 3-axis wheel-centre acceleration on Belgian block.
 
-Seed 000 measured the wheel-centre accelerations of a car on a Belgian road at 30 km/h, 400 Hz,
+[SuspensionLoadsMethod] measured the wheel-centre accelerations of a car on a Belgian road at 30 km/h, 400 Hz,
 for 2 s, and band-passed them at 4-50 Hz because the record also holds the 0-4 Hz rigid-body
 motion of the vehicle and sensor / charge-amplifier noise. We have no such record under a free
 licence, so this script synthesises one, once, with a fixed seed, and the example job then
@@ -8,7 +8,7 @@ treats it exactly like a real measurement.
 
 What is in the record (each part is a stated model, not a measurement):
 
-* z: the wheel-hop response of a passenger-car quarter car (roadload.vehicle.QuarterCar, seed 001
+* z: the wheel-hop response of a passenger-car quarter car (roadload.vehicle.QuarterCar, [Kaka]
   eq. 1-5) on a Belgian-block profile (roadload.road.belgian_block) enveloped by the tyre,
   simulated at 2 kHz; the wheel acceleration follows from the two force balances
   m_u a_wheel = F_tyre - m_s a_body.
@@ -37,7 +37,7 @@ from scipy import signal as sps
 
 G0 = 9.80665
 SPEED = 30.0 / 3.6  # m/s
-RATE = 400.0  # Hz, as measured in seed 000
+RATE = 400.0  # Hz, as measured in [SuspensionLoadsMethod]
 DURATION = 2.0  # s
 SIM_RATE = 2000.0  # Hz, simulation rate before decimation to the measured rate
 SEED = 20260000

@@ -1,8 +1,8 @@
-"""Make ``jounce_block.csv``: a 4 s block of wheel travel (seed 002 repeats a 4 s load block).
+"""Make ``jounce_block.csv``: a 4 s block of wheel travel ([SuspensionFatigueOpt] repeats a 4 s load block).
 
 A quarter car (the bundled double wishbone's corner: 420 kg sprung share, 45 kg unsprung, its
 27 N/mm wheel rate, 3000 N s/m at the wheel x motion ratio^2, 250 N/mm tyre) drives at 20 m/s
-(seed 002's test speed) over 80 m of ISO 8608 class D road with a 110 mm bump (a half sine 0.6 m
+([SuspensionFatigueOpt]'s test speed) over 80 m of ISO 8608 class D road with a 110 mm bump (a half sine 0.6 m
 long) half way: the random road keeps the travel moving, the bump pushes the wheel into the
 jounce bumper. Travel = wheel minus body motion, bump positive, sampled at 200 Hz; fixed seed.
 

@@ -2,7 +2,7 @@
 
 ``roadload fatigue life --loads FILE --influence UNIT_LOADS.csv --sn ...``: stress per element by
 unit-load superposition, each element's history counted as a block repeated to failure, and the
-life table per element of seed 002 Table 1 (damage per block, blocks, hours, km).
+life table per element of [SuspensionFatigueOpt] Table 1 (damage per block, blocks, hours, km).
 
 FILE is read by :func:`roadload.signals.read` (CSV, RPC III, MDF4, Parquet), which converts to SI.
 """
@@ -137,8 +137,10 @@ def life_command(
     out: Annotated[Path | None, typer.Option("--out", "-o",
                                              help="Results folder (default LOADS_life).")] = None,
     block_duration: Annotated[float | None, typer.Option(
-        help="Duration of the repeated block in s (seed 002: 4; default: the file's duration).")] = None,
-    critical: Annotated[float, typer.Option(help="Critical damage sum a (seed 002: 0.8).")] = 1.0,
+        help="Duration of the repeated block in s (default: the file's duration; "
+             "a 4 s block in [SuspensionFatigueOpt]).")] = None,
+    critical: Annotated[float, typer.Option(help="Critical damage sum a at failure (Miner: 1; "
+                                                 "0.8 in [SuspensionFatigueOpt]).")] = 1.0,
     rule: Annotated[str, typer.Option(help="miner (Palmgren-Miner) or consistent (Miner "
                                            "consistent; critical <= 1).")] = "miner",
     mean_stress: Annotated[str | None, typer.Option(
@@ -152,7 +154,7 @@ def life_command(
     speed: Annotated[float | None, typer.Option(help="Vehicle speed in m/s, for life in km.")] = None,
     gate: Annotated[float, typer.Option(help="Hysteresis gate on the stress, Pa.")] = 0.0,
 ) -> None:
-    """Life per element of a load block repeated to failure (seed 002 Table 1).
+    """Life per element of a load block repeated to failure (the life table of [SuspensionFatigueOpt], Table 1).
 
     Writes life_table.csv (element, damage_per_block, blocks, life_h[, life_km]) and life.json.
     """
@@ -200,7 +202,7 @@ def life_command(
 
 
 def register(app: typer.Typer) -> None:
-    fatigue_app = typer.Typer(help="Durability from loads: life per element (seed 002).",
+    fatigue_app = typer.Typer(help="Durability from loads: rainflow, damage and life per element.",
                               no_args_is_help=True)
     fatigue_app.command("life")(life_command)
     app.add_typer(fatigue_app, name="fatigue")
@@ -219,7 +221,8 @@ def register(app: typer.Typer) -> None:
             help="half (ASTM) or repeat (block repeated to failure).")] = "half",
         gate: Annotated[float, typer.Option(help="Hysteresis gate in the channel's SI unit.")] = 0.0,
         bins: Annotated[int, typer.Option(help="Bins per matrix axis.")] = 32,
-        critical: Annotated[float, typer.Option(help="Critical damage sum a (seed 002: 0.8).")] = 1.0,
+        critical: Annotated[float, typer.Option(help="Critical damage sum a at failure (Miner: 1; "
+                                                     "0.8 in [SuspensionFatigueOpt]).")] = 1.0,
         block_duration: Annotated[float | None, typer.Option(
             help="Duration of one block in s (default: the file's duration).")] = None,
         speed: Annotated[float | None, typer.Option(help="Vehicle speed in m/s, for life in km.")] = None,

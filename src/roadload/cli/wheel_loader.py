@@ -1,4 +1,4 @@
-"""``roadload wheel-loader ...``: the wheel-loader ride study of seed 004 (issue 11).
+"""``roadload wheel-loader ...``: the wheel-loader ride study of [Rehnberg2008].
 
 Results go into an ``--out`` folder, written atomically (``roadload.jobs.results``).
 """
@@ -16,7 +16,8 @@ from roadload.jobs.results import atomic_write_text, results_folder, write_json
 from roadload.vehicle.wheel_loader import load_wheel_loader, vehicle_properties
 from roadload.vehicle.wheel_loader_ride import comparison, modes_table, standard_variants
 
-loader_app = typer.Typer(help="Wheel-loader full-vehicle ride (seed 004).", no_args_is_help=True)
+loader_app = typer.Typer(help="Wheel-loader full-vehicle ride: suspended vs unsuspended axles, ISO 2631-1 "
+                               "at the seat.", no_args_is_help=True)
 
 
 def register(app: typer.Typer) -> None:

@@ -8,7 +8,7 @@ Tables and their sources:
   x, y, z 1.0; rotations rx 0.63, ry 0.4, rz 0.2 m/rad with We), seat back (x Wc 0.8, y Wd 0.5,
   z Wd 0.4), feet (x, y Wk 0.25, z Wk 0.4), standing (x, y Wd, z Wk, 1.0; clause 8.2.3). Axes are
   the body's basicentric ones, which for a seated or standing occupant facing forward are the
-  vehicle's ISO 8855 axes (x forward, y left, z up). Seed 004 ch. 3 uses the seated table.
+  vehicle's ISO 8855 axes (x forward, y left, z up). [Rehnberg2008] ch. 3 uses the seated table.
 - :data:`COMFORT_SCALE` the approximate reactions of Annex C, clause C.2.3 (overlapping ranges).
 - :func:`health_guidance_zone` the caution zone of Annex B, Figure B.1 (eq. B.1, B.2), and the
   VDV zone of clause B.3.2.

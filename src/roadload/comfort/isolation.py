@@ -4,11 +4,11 @@
   (e.g. wheel-centre acceleration) to a response y (e.g. body or axle acceleration), with the
   ordinary coherence gamma^2 = |P_xy|^2 / (P_xx P_yy) (Welch averaging, Bendat & Piersol,
   *Random Data*, ch. 9). H1 is unbiased for noise on the response.
-- :func:`isolation_ratio` the vibration isolation ratio of seed 002 (002_66ed565ea4d1eca7.txt,
+- :func:`isolation_ratio` the vibration isolation ratio of [SuspensionFatigueOpt]
   Fig. 7 and 14: "vibration isolation ratio ... increased when the frequency was over 30 Hz, so the
   suspension attenuates vibration transmitted from pavement to the body"): the attenuation in dB,
   VIR(f) = 20 lg(|a_in(f)| / |a_out(f)|) = -20 lg |T(f)|, positive where the suspension isolates.
-- :func:`compare_spectra` seed 002 Fig. 6: simulated against measured acceleration spectra
+- :func:`compare_spectra` [SuspensionFatigueOpt] Fig. 6: simulated against measured acceleration spectra
   (0-220 Hz there): both PSDs, their coherence and the band-wise level error in dB.
 
 Numerical only: arrays in, arrays out; plotting lives in ``roadload.report`` / the CLI.
@@ -104,7 +104,7 @@ def transmissibility(x, y, rate: float, nperseg: int | None = None) -> Transmiss
 
 
 def isolation_ratio(t: Transmissibility | np.ndarray) -> np.ndarray:
-    """Vibration isolation ratio in dB, -20 lg |T(f)| (seed 002 Fig. 7, 14): > 0 attenuates."""
+    """Vibration isolation ratio in dB, -20 lg |T(f)| (SuspensionFatigueOpt, Fig. 7, 14): > 0 attenuates."""
     response = t.response if isinstance(t, Transmissibility) else np.asarray(t)
     with np.errstate(divide="ignore"):
         return -20.0 * np.log10(np.abs(response))
@@ -139,7 +139,7 @@ def band_levels(f, psd, edges) -> np.ndarray:
 
 @dataclass(frozen=True)
 class SpectrumComparison:
-    """Model against measurement (seed 002 Fig. 6): PSDs on one grid, their coherence, and the
+    """Model against measurement (SuspensionFatigueOpt, Fig. 6): PSDs on one grid, their coherence, and the
     band level error 10 lg(MS_model / MS_measured) in dB per band (NaN where a band is empty)."""
 
     frequency: np.ndarray

@@ -92,7 +92,7 @@ def running_rms(x, rate: float, tau: float = 1.0, method: str = "linear") -> np.
     ``exponential``: a_w(t0) = (1/tau int_{-inf}^{t0} a_w^2 exp((t - t0)/tau) dt)^(1/2), eq. (3),
     as the first-order recursion m[n] = alpha m[n-1] + (1 - alpha) a_w[n]^2 with
     alpha = exp(-1/(tau rate)), whose step response 1 - exp(-t/tau) is exact at the samples.
-    tau = 1 s is the standard's recommendation (and seed 004 ch. 3: the 1 s running r.m.s. matches
+    tau = 1 s is the standard's recommendation (and [Rehnberg2008] ch. 3: the 1 s running r.m.s. matches
     the felt severity of isolated shocks).
 
     Returns

@@ -1,9 +1,9 @@
 """Road-load ratios: dynamic load coefficient, tyre contact stress and its ratio to the pavement
-strength (seed 001, 001_e346549a276ec66e.txt, eq. 10-12 and 18).
+strength (Kaka, eq. 10-12 and 18).
 
 These take histories (arrays or a Signal channel) of the vertical tyre force, so they apply to any
 vehicle model's output or to a measured wheel force; the quarter-car's static damping share
-(seed 001 eq. 16-17) lives with the model in ``roadload.vehicle``.
+(Kaka, eq. 16-17) lives with the model in ``roadload.vehicle``.
 """
 
 from __future__ import annotations
@@ -55,10 +55,10 @@ def dynamic_load_coefficient(tyre_force, static_load: float | None = None,
 
 
 def contact_stress(tyre_force, contact_length: float, tyre_width: float, channel: str | None = None):
-    """Tyre contact stress sigma = F / (L s) in Pa, seed 001 eq. (12) (contact patch length L,
+    """Tyre contact stress sigma = F / (L s) in Pa, [Kaka] eq. (12) (contact patch length L,
     tyre width s, both m). Arrays in, arrays out (a float for a scalar force).
 
-    Seed 001 writes eq. (12) as sigma = F_g / A with F_g = mu_s F_Dvk, then = F_Dvk / (L s); the
+    [Kaka] writes eq. (12) as sigma = F_g / A with F_g = mu_s F_Dvk, then = F_Dvk / (L s); the
     friction factor cancels nowhere, so the right-hand form (vertical load over area) is used.
     """
     force = _force(tyre_force, channel)
@@ -69,16 +69,16 @@ def contact_stress(tyre_force, contact_length: float, tyre_width: float, channel
 
 def road_load_ratio(tyre_force, contact_area: float, pavement_strength: float,
                     channel: str | None = None):
-    """Dimensionless ratio k_dvt = (F_Dv / A_v) / (F_Ao / A_o), seed 001 eq. (10), (11), (18).
+    """Dimensionless ratio k_dvt = (F_Dv / A_v) / (F_Ao / A_o), [Kaka] eq. (10), (11), (18).
 
     Parameters
     ----------
     tyre_force : array_like or Signal
         Vertical dynamic tyre load F_Dv in N (a history, or a single value).
     contact_area : float
-        Tyre contact area A_v in m^2 (seed 001: 0.145 m x 0.215 m).
+        Tyre contact area A_v in m^2 (Kaka: 0.145 m x 0.215 m).
     pavement_strength : float
-        sigma_o = F_Ao / A_o in Pa, the stress the surface course withstands (eq. 11; seed 001
+        sigma_o = F_Ao / A_o in Pa, the stress the surface course withstands (eq. 11; [Kaka]
         uses 10 MPa for an asphalt (Lataston) surface).
 
     Returns

@@ -2,7 +2,7 @@
 equivalent static compressive stress S_ed and the R factor (the 2004 method), and the vertical
 daily dose, compressive stress, R and injury probability of the 2018 revision.
 
-ISO 2631-5:2004 (three axes; the route seed 004 ch. 3 names):
+ISO 2631-5:2004 (three axes; the route [Rehnberg2008] ch. 3 names):
 
 - peaks A_ik of the spinal response (:mod:`roadload.comfort.spine_models`) between consecutive
   zero crossings: for x and y the largest magnitude of every half cycle, for z the positive

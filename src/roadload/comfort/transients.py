@@ -1,6 +1,6 @@
-"""Transient measures of seed 004 (004_b67a500932158a52.txt, ch. 3.1.2): jerk and the ride diagram.
+"""Transient measures of [Rehnberg2008] (ch. 3.1.2): jerk and the ride diagram.
 
-The ride diagram (Strandemar and Thorvald, as summarised in seed 004) splits an acceleration
+The ride diagram (Strandemar and Thorvald, as summarised in [Rehnberg2008]) splits an acceleration
 history into segments between sign changes of its time derivative (between successive extrema),
 calls a segment *transient* when its peak-to-peak change exceeds ``factor`` times the r.m.s. of the
 whole record and *stationary* otherwise, and sums the mean-square contribution of each class.
@@ -54,16 +54,16 @@ class RideDiagram:
 
 
 def ride_diagram(x, rate: float, factor: float = 1.0) -> RideDiagram:
-    """Split ``x`` (m/s^2) into transient and stationary mean-square parts (seed 004 ch. 3.1.2).
+    """Split ``x`` (m/s^2) into transient and stationary mean-square parts (Rehnberg2008, ch. 3.1.2).
 
     Parameters
     ----------
     x : array_like
-        Acceleration history (weighted or not; the seed uses the driver's seat acceleration).
+        Acceleration history (weighted or not; the thesis uses the driver's seat acceleration).
     rate : float
         Sample rate in Hz.
     factor : float
-        A segment is transient when |a(end) - a(start)| > factor * a_rms (seed 004: the r.m.s. of
+        A segment is transient when |a(end) - a(start)| > factor * a_rms (Rehnberg2008: the r.m.s. of
         the entire measuring period, factor 1).
     """
     x = _check(x, rate)

@@ -1,4 +1,4 @@
-"""Rainflow counting of load or stress histories (seed 000: rainflow on load histories).
+"""Rainflow counting of load or stress histories (SuspensionLoadsMethod: rainflow on load histories).
 
 Two counting rules share one compiled pass over the samples (turning points and the cycle stack
 are fused, see :mod:`roadload.fatigue._kernel`):
@@ -16,7 +16,7 @@ What is left on the stack is the *residue*. It is treated as
 ``residue="half"``
     every range between adjacent residue points counts as a half cycle (ASTM 5.4.4 step 6);
 ``residue="repeat"``
-    the block is taken as repeated without end (a load block run to failure, seed 002): the
+    the block is taken as repeated without end (a load block run to failure, [SuspensionFatigueOpt]): the
     residue is closed by counting it followed by itself and keeping the closed cycles. A periodic
     load has one rainflow count whatever the rule, so this is done with the four-point rule for
     both methods. Right for residues of any length, odd or even: turning points are re-found

@@ -1,7 +1,7 @@
 """Damage rules and life: Palmgren-Miner with a critical damage sum, relative Miner, consistent
 Miner, life from a repeated block, damage-equivalent loads and pseudo-damage.
 
-Seed 002 (002_66ed565ea4d1eca7.txt): D = sum n_i / N_i (eq. 2); failure when D reaches the critical
+[SuspensionFatigueOpt]: D = sum n_i / N_i (eq. 2); failure when D reaches the critical
 value a (eq. 3, a = 0.8 for the suspension there) or, for relative Miner, the damage sum D_f
 observed on similar parts under a similar spectrum (eq. 4); the load block of 4 s is repeated
 until failure, so the life in blocks is a / D_block and in hours blocks * T / 3600.
@@ -37,7 +37,7 @@ def equivalent_amplitudes(cycles: CycleTable, mean_stress=None) -> np.ndarray:
 
 
 def damage(cycles: CycleTable, sn_curve: SNCurve, *, mean_stress=None) -> float:
-    """Palmgren-Miner damage sum D = sum n_i / N(S_a,i) (seed 002 eq. 2).
+    """Palmgren-Miner damage sum D = sum n_i / N(S_a,i) (SuspensionFatigueOpt, eq. 2).
 
     Parameters
     ----------
@@ -55,10 +55,10 @@ def damage(cycles: CycleTable, sn_curve: SNCurve, *, mean_stress=None) -> float:
 
 @dataclass(frozen=True)
 class PalmgrenMiner:
-    """Linear damage accumulation; failure when D reaches ``critical`` (seed 002 eq. 3: a).
+    """Linear damage accumulation; failure when D reaches ``critical`` (SuspensionFatigueOpt, eq. 3: a).
 
-    ``critical`` = 1 is Miner's original hypothesis; seed 002 uses a = 0.8. For relative Miner
-    (seed 002 eq. 4) use :func:`relative_miner` with the experimental D_f.
+    ``critical`` = 1 is Miner's original hypothesis; [SuspensionFatigueOpt] uses a = 0.8. For relative Miner
+    (SuspensionFatigueOpt, eq. 4) use :func:`relative_miner` with the experimental D_f.
     """
 
     critical: float = 1.0
@@ -75,7 +75,7 @@ class PalmgrenMiner:
 
 
 def relative_miner(d_f: float) -> PalmgrenMiner:
-    """Relative Miner (seed 002 eq. 4): failure at the damage sum D_f found in tests of similar
+    """Relative Miner (SuspensionFatigueOpt, eq. 4): failure at the damage sum D_f found in tests of similar
     parts under a similar spectrum (Schuetz; Haibach, Betriebsfestigkeit, 2006)."""
     return PalmgrenMiner(critical=d_f, name="relative Miner")
 
@@ -131,7 +131,7 @@ class ConsistentMiner:
 
 @dataclass(frozen=True)
 class Life:
-    """Life from a block repeated to failure (seed 002 Table 1 gives hours)."""
+    """Life from a block repeated to failure (SuspensionFatigueOpt, Table 1 gives hours)."""
 
     damage_per_block: float
     blocks: float
@@ -157,7 +157,7 @@ def life(cycles: CycleTable, sn_curve: SNCurve, *, block_duration: float, rule=N
         Cycles of one block (count with ``residue="repeat"`` for a repeated block).
     sn_curve : SNCurve
     block_duration : float
-        Duration T of one block, s (seed 002: 4 s).
+        Duration T of one block, s (SuspensionFatigueOpt: 4 s).
     rule : PalmgrenMiner | ConsistentMiner, optional
         Damage rule; default Palmgren-Miner with critical sum 1.
     mean_stress : optional

@@ -2,14 +2,14 @@
 
 A linear-elastic finite-element model is solved once per load channel with a unit load; the
 stress at element e due to unit load i is the influence coefficient c_ei (a scalar, or the six
-components of the stress tensor). For load histories F_i(t) (seed 002: dynamic loads on the
+components of the stress tensor). For load histories F_i(t) (SuspensionFatigueOpt: dynamic loads on the
 jounce bumper from the multibody model),
 
     sigma_e(t) = sum_i c_ei F_i(t).
 
 For multiaxial states a signed equivalent stress turns the tensor history into one channel for
 rainflow: the von Mises stress with the sign of the hydrostatic stress, or the principal stress
-of largest magnitude. Per element: count (a repeated block), damage, life (seed 002 Table 1).
+of largest magnitude. Per element: count (a repeated block), damage, life (SuspensionFatigueOpt, Table 1).
 Tensor components are ordered ``(xx, yy, zz, xy, yz, zx)``, Pa per unit load.
 """
 
@@ -166,7 +166,7 @@ def element_stress_history(table: InfluenceTable, loads, load_names=None, *, ele
 
 @dataclass(frozen=True, eq=False)
 class LifeTable:
-    """Life per element (seed 002 Table 1): damage per block, blocks, hours, km."""
+    """Life per element (SuspensionFatigueOpt, Table 1): damage per block, blocks, hours, km."""
 
     elements: tuple[str, ...]
     damage_per_block: np.ndarray
@@ -187,7 +187,7 @@ class LifeTable:
 def life_table(table: InfluenceTable, loads, sn_curve: SNCurve, *, block_duration: float,
                load_names=None, rule=None, equivalent: str = "signed_von_mises", mean_stress=None,
                speed: float | None = None, elements=None, gate: float = 0.0) -> LifeTable:
-    """Per-element life for a load block repeated to failure (seed 002: 4 s block, a = 0.8).
+    """Per-element life for a load block repeated to failure (SuspensionFatigueOpt: 4 s block, a = 0.8).
 
     Each element's stress history is counted with ``residue="repeat"`` (the block repeats) and
     the ``rule`` (default Palmgren-Miner, critical sum 1) gives the blocks to failure.

@@ -1,6 +1,6 @@
 """The chain behind ``roadload run``: excitation -> conditioning -> model -> evaluation.
 
-Each step takes plain data from the one before and returns plain data (DESIGN.md, "One
+Each step takes plain data from the one before and returns plain data (docs/architecture.md, "One
 direction of flow"); this module only assembles the stages, it computes nothing of its own.
 Writing the results is :mod:`roadload.jobs.output`'s work.
 """
@@ -180,9 +180,9 @@ def _simulate_model(job: Job, excitation: Signal, result: RunResult) -> Signal:
 
 
 def _simulate_suspension(job: Job, excitation: Signal, result: RunResult) -> None:
-    """Seed 000's multibody step: the wheel-centre displacement drives the corner; every
+    """[SuspensionLoadsMethod]'s multibody step: the wheel-centre displacement drives the corner; every
     element's load history goes into ``result.signals`` as ``loads_<element>`` (one Parquet file
-    per element), the wheel-centre displacement and the ball joints first (seed 000 fig. 9-11)."""
+    per element), the wheel-centre displacement and the ball joints first (SuspensionLoadsMethod, fig. 9-11)."""
     from roadload import suspension
     from roadload.suspension.simulate import simulate
 
@@ -224,7 +224,7 @@ KC_TRAVEL = np.linspace(-0.08, 0.08, 17)
 
 def _suspension_reference(susp, spec, result: RunResult) -> None:
     """The corner's K&C curves (``kinematics`` table, -80..+80 mm) and, where the model file gives
-    a corner load, the peak force of every element in each seed-000 design load case
+    a corner load, the peak force of every element in each [SuspensionLoadsMethod] design load case
     (``summary['loads']['design_load_cases']``, N), for the report to set the measured peaks
     against."""
     from roadload import suspension

@@ -30,7 +30,7 @@ class _Strict(BaseModel):
 
 
 class RoadSource(_Strict):
-    """An ISO 8608 random road (seed 004 section 4.5) travelled at a constant speed."""
+    """An ISO 8608 random road (Rehnberg2008, section 4.5) travelled at a constant speed."""
 
     kind: Literal["road"]
     road_class: Literal["A", "B", "C", "D", "E", "F", "G", "H"] = "C"
@@ -52,7 +52,7 @@ class MeasurementSource(_Strict):
 
 
 class Conditioning(_Strict):
-    """Zero-phase Butterworth band-pass (seed 000: 4-50 Hz, order 4) and integration to motion."""
+    """Zero-phase Butterworth band-pass (SuspensionLoadsMethod: 4-50 Hz, order 4) and integration to motion."""
 
     bandpass: tuple[Positive, Positive] | None = (4.0, 50.0)
     order: Annotated[int, Field(ge=1, le=10)] = 4
@@ -69,7 +69,7 @@ class Conditioning(_Strict):
 
 
 class QuarterCarModel(_Strict):
-    """Linear quarter car of seed 001 eq. 1-5 (SI units)."""
+    """Linear quarter car of [Kaka] eq. 1-5 (SI units)."""
 
     kind: Literal["quarter_car"]
     sprung_mass: Positive

@@ -1,4 +1,4 @@
-"""roadload.mbs: the multibody engine (seed 000_63d5036f59e1bf79.txt eq. 1-5).
+"""roadload.mbs: the multibody engine (SuspensionLoadsMethod, eq. 1-5).
 
 Building a model
 ----------------
@@ -46,8 +46,8 @@ Solving
   global, parent, child or joint frame;
 * :func:`mass_matrix`, :func:`gyroscopic_forces`: the Newton-Euler inertia terms.
 
-For a dynamic integrator (the dynamics issue)
----------------------------------------------
+For a dynamic integrator
+------------------------
 State ``(r (nb, 3), p (nb, 4))`` plus velocities ``v (nb, 6) = (r', omega)``, omega global;
 ``p' = rotation.euler_parameter_rates(p_b, omega_b)``; the compiled kernels, all over the flat
 tables of :class:`CompiledModel` (``cm.pint, cm.pflt, cm.m``; ``cm.fint, cm.fflt``):

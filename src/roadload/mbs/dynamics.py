@@ -1,9 +1,9 @@
 """Dynamic analysis: consistent initial conditions, the compiled time loop, load histories.
 
-``simulate(model, step, drive, ...)`` integrates M q'' + Phi_q^T lambda = Q (seed
-000_63d5036f59e1bf79.txt eq. 1) with the generalized-alpha scheme of
+``simulate(model, step, drive, ...)`` integrates M q'' + Phi_q^T lambda = Q
+(SuspensionLoadsMethod, eq. 1) with the generalized-alpha scheme of
 :mod:`roadload.mbs.integrator` and returns, at every step, the reaction of every joint and
-driver (g = Phi_q^T lambda, seed 000 eq. 5, moved to the joint point) and the force of every
+driver (g = Phi_q^T lambda, [SuspensionLoadsMethod] eq. 5, moved to the joint point) and the force of every
 element, bushing and tyre: ``fx fy fz mx my mz`` on the body farther from the chassis (the
 joint's child, the element's body b) from its partner, plus the axial force (tension positive
 for a distance link, compression positive for springs, dampers, stops and tyres).

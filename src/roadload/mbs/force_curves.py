@@ -1,7 +1,7 @@
 """Non-linear two-point elements (force tables) and the vertical point-follower tyre.
 
 Each element acts along the line between a point on body ``a`` (chassis side) and a point on
-body ``b`` with a scalar force ``f``, *compression positive* (DESIGN.md), like the linear elements
+body ``b`` with a scalar force ``f``, *compression positive* (docs/architecture.md), like the linear elements
 of :mod:`roadload.mbs.forces`. ``L`` is the current length, ``L'`` its rate, ``L0`` the reference
 length of the element; the table ``y(x)`` is piecewise linear, extrapolated linearly beyond its
 ends (so a stiffening curve keeps stiffening).
@@ -13,7 +13,7 @@ spring_curve      ``f = y(L0 - L)``: a force-deflection table; L0 is the free le
                   (x = 0 at the free length) or the design length when a preload is the
                   table's value at x = L0 - L_design
 bump_stop_curve   ``f = y(L0 - L)`` for ``L < L0`` (L0 = length at first contact, i.e. the
-                  design length minus the clearance), else 0: a jounce bumper (seed 002)
+                  design length minus the clearance), else 0: a jounce bumper (SuspensionFatigueOpt)
 rebound_stop      ``f = -y(L - L0)`` for ``L > L0`` (L0 = length at which the stop engages)
 damper_curve      ``f = y(-L')``: force against compression velocity (positive in bump,
                   negative in rebound), so the table may be asymmetric
@@ -22,7 +22,7 @@ damper_curve      ``f = y(-L')``: force against compression velocity (positive i
 Flat tables: ``cint[e] = [kind, a, b, curve_start, curve_n]``, ``cflt[e] = [pa(3), pb(3), L0]``
 (body-frame points), ``curves`` holds the x values then the y values of each table.
 
-Tyre (seed 004 section 4.3 via :mod:`roadload.tyre.vertical`): a vertical point follower at the
+Tyre (Rehnberg2008, section 4.3 via :mod:`roadload.tyre.vertical`): a vertical point follower at the
 wheel centre of body ``b``: penetration ``d = z_road - (z_wc - R0)``, force ``k d + c d'`` upward
 on the wheel centre while positive, zero when the tyre lifts off (never pulling). The force acts
 at the wheel centre (no moment from a contact-patch offset: the point follower's assumption).

@@ -1,7 +1,7 @@
 """Force elements and applied loads as generalised forces Q (6 per body: force, moment).
 
 A two-point element acts along the line between a point on body ``a`` and a point on body ``b``
-with a scalar force ``f``, *compression positive* (DESIGN.md): f > 0 pushes the two points apart.
+with a scalar force ``f``, *compression positive* (docs/architecture.md): f > 0 pushes the two points apart.
 Kinds (flat table ``fint[e] = [kind, a, b]``, ``fflt[e] = [pa(3), pb(3), k, L0, c, unused]``):
 
 ============  ===================================================================================
@@ -12,7 +12,7 @@ DAMPER        ``f = -c L'`` (zero in statics)
 
 The generalised force of body b is ``Q[6b:6b+3] = F`` and ``Q[6b+3:6b+6] = n`` (global moment
 about the body origin, which is its centre of mass), consistent with the (delta r, delta pi)
-columns of the constraint Jacobian, so equilibrium reads ``Q - Phi_q^T lambda = 0`` (seed 000
+columns of the constraint Jacobian, so equilibrium reads ``Q - Phi_q^T lambda = 0`` ([SuspensionLoadsMethod]
 eq. 1 without inertia).
 """
 

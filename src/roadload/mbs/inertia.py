@@ -1,7 +1,7 @@
 """Inertia terms of the Newton-Euler equations in the engine's coordinates, for dynamics.
 
 With the velocities ``v_b = (r', omega)`` (global angular velocity) of :mod:`roadload.mbs.model`
-the equations of motion of seed 000_63d5036f59e1bf79.txt eq. 1 read
+the equations of motion of [SuspensionLoadsMethod] eq. 1 read
 
     M(q) v' + Phi_q^T lambda = Q(q, v) - h(q, v),     Phi_q v' = gamma,
 

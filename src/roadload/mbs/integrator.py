@@ -1,6 +1,6 @@
 """Compiled generalized-alpha integrator on the index-3 equations of motion (with scaling).
 
-Equations (seed 000_63d5036f59e1bf79.txt eq. 1), 6 coordinates per body (delta r, delta pi):
+Equations (SuspensionLoadsMethod, eq. 1), 6 coordinates per body (delta r, delta pi):
 
     M(q) q'' + Phi_q^T lambda = Q(q, v, t),     Phi(q, t) = 0,
 

@@ -3,12 +3,12 @@
 A joint joins a *parent* (nearer the chassis, or the ground) and a *child* body at a point given
 in global coordinates at the design (assembly) position; axes are global directions at that
 position. Each joint type expands into primitives whose equations hold at the design position by
-construction (Haug ch. 9; seed 000_63d5036f59e1bf79.txt eq. 2-4):
+construction (Haug ch. 9; [SuspensionLoadsMethod] eq. 2-4):
 
 =============  ====  ===========================================================================
 type           eqs   primitives
 =============  ====  ===========================================================================
-spherical      3     SPH at the point                                        (seed 000 eq. 2)
+spherical      3     SPH at the point                                        (SuspensionLoadsMethod, eq. 2)
 universal      4     SPH + DOT1(s_parent, s_child), the two pin axes at 90 deg  (eq. 3)
 revolute       5     SPH + DOT1(f_p, h_c) + DOT1(g_p, h_c), h the axis
 cylindrical    4     DOT1(f_p, h_c) + DOT1(g_p, h_c) + DOT2(f_p, d) + DOT2(g_p, d)

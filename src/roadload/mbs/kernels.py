@@ -1,7 +1,7 @@
 """Compiled constraint kernels: Phi(q), its Jacobian Phi_q and the acceleration right side gamma.
 
-Every joint is broken down into *primitives* (Haug, ch. 9; the notation of seed
-000_63d5036f59e1bf79.txt eq. 2-4) stored in two flat tables, so one compiled loop serves
+Every joint is broken down into *primitives* (Haug, ch. 9; the notation of
+[SuspensionLoadsMethod] eq. 2-4) stored in two flat tables, so one compiled loop serves
 kinematics, statics and dynamics:
 
 ``pint[k] = [kind, body_i, body_j, row, driver]`` and
@@ -13,7 +13,7 @@ With ``A_i`` the rotation of body i, ``P_i = r_i + A_i a_i`` and ``d = P_j - P_i
 ======  ====  ==========================================================================
 kind    rows  equation
 ======  ====  ==========================================================================
-SPH     3     ``r_i + A_i a_i - r_j - A_j a_j = 0``                  (seed 000 eq. 2)
+SPH     3     ``r_i + A_i a_i - r_j - A_j a_j = 0``                  (SuspensionLoadsMethod, eq. 2)
 DOT1    1     ``(A_i u)^T (A_j v) - c = 0``                          (eq. 3, "nl")
 DOT2    1     ``(A_i u)^T d - c - s(t) = 0``                         (eq. 4, "p2"; a driver)
 DIST    1     ``|d| - c = 0``                                        (massless link)

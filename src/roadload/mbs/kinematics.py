@@ -1,6 +1,6 @@
 """Degrees of freedom, redundant constraints and the kinematic solution Phi(q, s) = 0.
 
-* Gruebler's count (seed 004_b67a500932158a52.txt eq. 9): ``dof = 6 nb - sum of joint equations``.
+* Gruebler's count (Rehnberg2008, eq. 9): ``dof = 6 nb - sum of joint equations``.
 * The rank count: ``dof = 6 nb - rank(Phi_q)`` at the design position. Where the two differ, the
   joints are redundant; each redundant equation is found by adding the Jacobian rows one at a
   time (joint order) and keeping those that raise the rank, so the *later* of two dependent

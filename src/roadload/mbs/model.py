@@ -8,8 +8,8 @@ orientation. The normalisation ``p^T p = 1`` is *not* a constraint row: every up
 ``p`` by a global rotation increment and re-normalises (:func:`roadload.mbs.rotation.rotate_quaternions`).
 Variations, velocities and reactions use 6 coordinates per body, ``(delta r, delta pi)`` with
 ``delta pi`` a global virtual rotation. Why: the Jacobian's columns are then physical, so
-``Phi_q^T lambda`` (seed 000 eq. 5) *is* a force and a moment about the centre of mass, the rank
-count of the Jacobian is directly ``6 nb - dof`` (Gruebler, seed 004 eq. 9) with no
+``Phi_q^T lambda`` (SuspensionLoadsMethod, eq. 5) *is* a force and a moment about the centre of mass, the rank
+count of the Jacobian is directly ``6 nb - dof`` (Gruebler, [Rehnberg2008] eq. 9) with no
 normalisation rows to discount, and the Newton-Euler equations of the dynamics issue keep their
 textbook form ``m r'' = F``, ``J omega' + omega x J omega = n`` with the same Jacobian.
 

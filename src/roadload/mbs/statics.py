@@ -1,6 +1,6 @@
 """Static equilibrium and joint reactions.
 
-Equilibrium (seed 000_63d5036f59e1bf79.txt eq. 1 with the inertia terms dropped) is the set
+Equilibrium (SuspensionLoadsMethod, eq. 1 with the inertia terms dropped) is the set
 
     Q(q) - Phi_q(q)^T lambda = 0,    Phi(q, s) = 0,
 
@@ -9,7 +9,7 @@ the two-point force elements and applied point loads; its derivative and that of
 ``Phi_q^T lambda`` with respect to q are taken by central differences (the models are small).
 For a driven coordinate the driver's multiplier is the force (or torque) the driver applies.
 
-The reaction of a joint (seed 000 eq. 5) on its child body is ``g = -Phi_q,child^T lambda`` over the
+The reaction of a joint (SuspensionLoadsMethod, eq. 5) on its child body is ``g = -Phi_q,child^T lambda`` over the
 joint's rows: a force and a moment about the child's centre of mass, moved here to the joint point
 and expressed in the frame asked for.
 """

@@ -129,7 +129,7 @@ def _stack_domains(n: int, gap: float = 0.05) -> list[tuple[float, float]]:
 def time_panels(chart_id: str, time: np.ndarray, panels: list[tuple[str, str, np.ndarray]], *,
                 title: str = "", mark_peaks: bool = True, caption: str = "",
                 overlay: list[np.ndarray | None] | None = None, overlay_name: str = "before") -> Chart:
-    """Stacked panels against one shared, zoomable time axis (seed 000 figures 9-11 layout).
+    """Stacked panels against one shared, zoomable time axis (SuspensionLoadsMethod, figures 9-11 layout).
 
     Parameters
     ----------

@@ -1,7 +1,7 @@
 """Section renderers of the evaluations: K&C curves, rainflow matrices and damage, ISO 2631-1 comfort.
 
 Like :mod:`roadload.report.sections`, each takes plain data and returns a Section or ``None``.
-Angles are shown in degrees (DESIGN.md: radians inside, degrees only in reports); every other
+Angles are shown in degrees (docs/architecture.md: radians inside, degrees only in reports); every other
 quantity in SI units.
 """
 

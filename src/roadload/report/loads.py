@@ -1,10 +1,10 @@
-"""Load histories of a suspension job and their peak table (seed 000 figures 9-11, its design load cases).
+"""Load histories of a suspension job and their peak table (SuspensionLoadsMethod, figures 9-11, its design load cases).
 
 A suspension run writes one result per element, ``loads_<element>`` with the channels
 ``fx fy fz mx my mz magnitude [axial]`` (N, N m). The report draws the wheel-centre displacement
-first, then the upper and lower ball joints (seed 000 figures 10-11), then every other element:
+first, then the upper and lower ball joints (SuspensionLoadsMethod, figures 10-11), then every other element:
 the forces and their magnitude on one shared time axis, the moments only where the joint carries
-any. The peak table sets each element's largest force against the seed-000 design load cases
+any. The peak table sets each element's largest force against the [SuspensionLoadsMethod] design load cases
 when the summary holds them (``summary['loads']['design_load_cases']``), else lists peaks and RMS.
 """
 
@@ -20,7 +20,7 @@ from roadload.report.html import Section, note, table
 from roadload.signals import Signal
 
 PREFIX = "loads_"
-#: seed 000's names of the joints its figures show
+#: [SuspensionLoadsMethod]'s names of the joints its figures show
 ELEMENT_TITLES = {"uca_outer": "upper ball joint (uca_outer)", "lca_outer": "lower ball joint (lca_outer)",
                   "wheel_center": "wheel centre (tyre to knuckle)"}
 FIRST = ("uca_outer", "lca_outer")
@@ -34,7 +34,7 @@ def is_load_group(name: str, sig: Signal) -> bool:
 
 
 def ordered_elements(groups: dict[str, Signal]) -> list[str]:
-    """The load groups, the ball joints first (seed 000 figures 10-11), then in the run's order."""
+    """The load groups, the ball joints first (SuspensionLoadsMethod, figures 10-11), then in the run's order."""
     names = [g for g, sig in groups.items() if is_load_group(g, sig)]
     first = [PREFIX + e for e in FIRST if PREFIX + e in names]
     return first + [g for g in names if g not in first]
@@ -106,7 +106,8 @@ def peak_section(summary: dict, groups: dict[str, Signal], units: DisplayUnits |
         rows.append(row)
     blocks = [table(header, rows)]
     if cases:
-        blocks.append(note(f"Design load cases of seed 000 at the contact patch, static, from the corner load "
+        blocks.append(note("Design load cases (1 g brake + 1 g corner + 3 g bump; 6 g in one direction) "
+                           f"at the contact patch, static, from the corner load "
                            f"Fz0 = {design.get('corner_load_n', float('nan')):.5g} N: the force magnitude at each "
                            "element; 'measured / design' is the measured peak over the largest design case."))
     else:

@@ -152,7 +152,7 @@ def element_groups(sig: Signal) -> list[tuple[str, list[str]]]:
 
 def loads_section(groups: dict[str, Signal], titles: dict[str, str] | None = None) -> Section | None:
     """Load histories of every element with peaks marked; vectors as x, y, z and magnitude
-    panels (seed 000 figures 9-11)."""
+    panels (SuspensionLoadsMethod, figures 9-11)."""
     from roadload.report import loads
 
     titles = titles or {}
@@ -184,7 +184,7 @@ def loads_section(groups: dict[str, Signal], titles: dict[str, str] | None = Non
                                              title=titles.get(group, group.replace("_", " ")),
                                              caption="The largest absolute value of each channel is marked."))
     if elements:
-        blocks.append("<h3>Element loads (the ball joints first, seed 000 figures 10-11)</h3>")
+        blocks.append("<h3>Element loads (the ball joints first)</h3>")
         idle = []
         for group in elements:
             if loads.carries_load(groups[group]):

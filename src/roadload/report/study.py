@@ -3,8 +3,8 @@
 Built from the folder's files alone (:mod:`roadload.study.output`): ``summary.json``,
 ``evaluations.parquet``, ``convergence.csv``, ``before_after.csv``, ``life_table.csv``. It shows
 the study and its design space, the convergence of the objective and of the constraint by
-generation (seed 002 figures 10-11), the DOE main effects and the screening ranking, the design
-before and after (and seed 002 Table 1's life table), and every failed evaluation with its reason.
+generation (SuspensionFatigueOpt, figures 10-11), the DOE main effects and the screening ranking, the design
+before and after (and [SuspensionFatigueOpt] Table 1's life table), and every failed evaluation with its reason.
 """
 
 from __future__ import annotations
@@ -96,7 +96,7 @@ def study_section(summary: dict, evaluations: pd.DataFrame) -> Section:
 
 
 def convergence_section(convergence: pd.DataFrame | None) -> Section | None:
-    """Best objective and its constraint by generation (seed 002 figures 10-11)."""
+    """Best objective and its constraint by generation (SuspensionFatigueOpt, figures 10-11)."""
     if convergence is None or convergence.empty or "generation" not in convergence:
         return None
     gen = convergence["generation"].to_numpy(dtype=float)
@@ -106,14 +106,15 @@ def convergence_section(convergence: pd.DataFrame | None) -> Section | None:
         found.append(charts.curve(charts.chart_id("study", "objective", output), gen,
                                   convergence[column].to_numpy(dtype=float), "generation [-]", f"best {output}",
                                   title=f"objective: best {output}",
-                                  caption="The best feasible design of each generation (seed 002 figure 10)."))
+                                  caption="The best feasible design of each generation "
+                                          "(as in [SuspensionFatigueOpt], fig. 10)."))
     for column in sorted(c for c in convergence.columns if c[:1] == "g" and c[1:].isdigit()):
         found.append(charts.curve(charts.chart_id("study", "constraint", column), gen,
                                   convergence[column].to_numpy(dtype=float), "generation [-]",
                                   f"constraint {column} (value - limit)",
                                   title=f"constraint {column} of the best design",
                                   caption="The constraint's value minus its limit for the best design (feasible "
-                                          "where <= 0; seed 002 figure 11)."))
+                                          "where <= 0; as in [SuspensionFatigueOpt], fig. 11)."))
     for chart in found:
         chart.layout["xaxis"]["dtick"] = 1  # whole generations
     blocks = [Grid(tuple(found))] if found else []
@@ -175,7 +176,7 @@ def before_after_section(summary: dict, changes: pd.DataFrame | None, life: pd.D
         rows = [[str(r["element"]), _number(float(r["life_before_h"])), _number(float(r["life_after_h"])),
                  _number(float(r["life_after_h"]) / float(r["life_before_h"])) if float(r["life_before_h"]) else None]
                 for _, r in life.iterrows()]
-        blocks.append("<h3>Life before and after (seed 002 Table 1)</h3>"
+        blocks.append("<h3>Life before and after optimisation</h3>"
                       + table(["element", "life before [h]", "life after [h]", "ratio after / before [-]"], rows))
     return Section("before-after", "Before and after", blocks)
 

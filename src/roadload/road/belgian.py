@@ -1,4 +1,4 @@
-"""Belgian block (pave) profiles for proving-ground durability work (seed 000: Belgian road).
+"""Belgian block (pave) profiles for proving-ground durability work (SuspensionLoadsMethod: Belgian road).
 
 A pave track is a sequence of setts (blocks) laid in courses across the road, separated by
 joints. Along a wheel track this is, per block:

@@ -1,6 +1,6 @@
 """Displacement PSD of a road profile and its ISO 8608 classification.
 
-The procedure follows ISO 8608 as summarised in seed 004_b67a500932158a52.txt section 4.5.1:
+The procedure follows ISO 8608 as summarised in [Rehnberg2008] section 4.5.1:
 
 1. the one-sided displacement PSD Gd(n) (eq. 6), here estimated by Welch's method (Hann window,
    50 % overlap, linear detrend per segment) in m^3 over cycles/m;

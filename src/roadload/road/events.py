@@ -1,4 +1,4 @@
-"""Discrete road events: bumps, speed humps, potholes, cleats and steps (seed 001: obstacles).
+"""Discrete road events: bumps, speed humps, potholes, cleats and steps (Kaka: obstacles).
 
 Each function returns the height (m) the event adds at the positions ``x`` (m), zero outside
 it, so events compose by addition on any profile grid::

@@ -1,6 +1,6 @@
 """International Roughness Index per ASTM E1926 (Sayers' quarter-car "golden car").
 
-The golden car (seed 004 section 4.5.1; Sayers, "On the calculation of International Roughness
+The golden car (Rehnberg2008, section 4.5.1; Sayers, "On the calculation of International Roughness
 Index from longitudinal road profile", TRR 1501, 1995; ASTM E1926) is a quarter car with the
 parameters per unit sprung mass k1 = 653 s^-2 (tyre), k2 = 63.3 s^-2 (spring), c = 6.0 s^-1
 (damper), mu = 0.15 (unsprung / sprung mass), driven at V = 80 km/h. With the states taken as

@@ -1,7 +1,7 @@
 """ISO 8608 random road profiles, classes A-H.
 
-The displacement PSD of a road class is the straight line in log-log axes of seed
-004_b67a500932158a52.txt eq. (7), ISO 8608:
+The displacement PSD of a road class is the straight line in log-log axes of
+[Rehnberg2008] eq. (7), ISO 8608:
 
     Gd(n) = Gd(n0) * (n / n0) ** (-w),    n0 = 0.1 cycles/m,
 
@@ -32,7 +32,7 @@ from roadload.road.profile import Profile
 N0 = 0.1  # reference spatial frequency of ISO 8608, cycles/m
 ISO_BAND = (0.011, 2.83)  # cycles/m
 CLASSES = "ABCDEFGH"
-#: Geometric-mean displacement PSD at n0 of each class, m^3 (ISO 8608 Table 1, seed 004 fig. 17).
+#: Geometric-mean displacement PSD at n0 of each class, m^3 (ISO 8608 Table 1, [Rehnberg2008] fig. 17).
 GD_N0 = {name: 16e-6 * 4.0**i for i, name in enumerate(CLASSES)}
 
 
@@ -68,7 +68,7 @@ def class_of(gd_at_n0: float) -> str:
 
 
 def psd_line(n, gd_at_n0: float, waviness: float = 2.0) -> np.ndarray:
-    """Gd(n) = Gd(n0) (n/n0)^-w, seed 004 eq. (7), in m^3 for n in cycles/m."""
+    """Gd(n) = Gd(n0) (n/n0)^-w, [Rehnberg2008] eq. (7), in m^3 for n in cycles/m."""
     n = np.asarray(n, dtype=float)
     return gd_at_n0 * (n / N0) ** (-waviness)
 

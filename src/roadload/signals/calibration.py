@@ -1,6 +1,6 @@
 """Calibration of a sensor channel against a reference channel by least squares.
 
-Seed 003 (``003_7ec957d22a6ec24e.txt``, section 5) calibrates a piezoelectric 3-axis force
+[Kluziewicz2015] (section 5) calibrates a piezoelectric 3-axis force
 sensor in a strut top mount against a factory-calibrated HBM U9C load cell squeezed with it in a
 press: the sensor's output voltage plotted against the reference force is a straight line whose
 slope is the sensitivity. roadload fits that line,
@@ -77,7 +77,7 @@ class Calibration:
 
 
 def calibrate(measured, reference) -> Calibration:
-    """Least-squares sensitivity and offset of ``measured`` against ``reference`` (seed 003).
+    """Least-squares sensitivity and offset of ``measured`` against ``reference`` (Kluziewicz2015).
 
     Parameters
     ----------

@@ -1,6 +1,6 @@
 """Zero-phase Butterworth filters, detrending and polyphase resampling.
 
-The filters follow seed 000 (``000_63d5036f59e1bf79.txt``, section 2): the wheel-centre
+The filters follow [SuspensionLoadsMethod] (section 2): the wheel-centre
 accelerations of a Belgian-road run are band-passed 4-50 Hz with a Butterworth filter to remove
 the 0-4 Hz rigid-body motion of the car and the sensor/amplifier noise above 50 Hz.
 
@@ -56,7 +56,7 @@ def bandpass(
     ----------
     sig : Signal
     low, high : float
-        Cut-offs in Hz, ``0 < low < high < rate / 2``. Default 4-50 Hz as in seed 000.
+        Cut-offs in Hz, ``0 < low < high < rate / 2``. Default 4-50 Hz as in [SuspensionLoadsMethod].
     order : int
         Order of the one-pass design (the band-pass has ``2 * order`` poles; the applied
         zero-phase filter squares its magnitude).

@@ -1,7 +1,7 @@
 """Drift-free integration: acceleration -> velocity -> displacement.
 
 Integrating a measured acceleration twice turns any offset, sensor drift or low-frequency noise
-into a parabola that swamps the displacement (seed 000 obtains the wheel-centre displacement of
+into a parabola that swamps the displacement ([SuspensionLoadsMethod] obtains the wheel-centre displacement of
 about 0.02 m from band-passed accelerations). A drift-free integral must therefore remove the
 content below a frequency ``f_low``; what is below it cannot be recovered from an accelerometer
 and is set to zero. Two methods are offered:
@@ -22,7 +22,7 @@ and is set to zero. Two methods are offered:
     removed (the constant of integration and the ramp of an offset lie below ``f_low``).
 
 The low-frequency limit: below ``f_low`` (frequency method: below ``f_low / 2``, faded up to
-``f_low``) nothing passes; choose ``f_low`` under the lowest frequency of interest (for seed 000's
+``f_low``) nothing passes; choose ``f_low`` under the lowest frequency of interest (for [SuspensionLoadsMethod]'s
 4-50 Hz band, ``f_low = 2`` Hz or the band's own lower edge).
 """
 

@@ -1,13 +1,13 @@
-"""roadload.study: design studies at scale (seed 002's DOE + GA hardpoint optimisation).
+"""roadload.study: design studies at scale ([SuspensionFatigueOpt]'s DOE + GA hardpoint optimisation).
 
 * design space and study files: :func:`load_study` (TOML), :class:`DesignSpace`, :func:`design_hash`;
 * evaluators (plug in more with :func:`register`): quasi-static ``bump_stop_force``,
   ``peak_static_load``, ``bump_stop_life``; ``curve_error``; dynamic ``dynamic_load``
   (:class:`DynamicLoad`: suspension.simulate under a wheel-centre drive) with the isolation
-  ratio of a fixed-chassis run (:func:`isolation`, seed 002 fig. 14);
+  ratio of a fixed-chassis run (:func:`isolation`, [SuspensionFatigueOpt] fig. 14);
 * DOE (:mod:`roadload.study.doe`), main effects / response surface / Morris / Sobol'
   (:mod:`roadload.study.analysis`);
-* pymoo GA / NSGA-II with the seed 002 preset: :func:`minimise`, :class:`GASettings`;
+* pymoo GA / NSGA-II with the [SuspensionFatigueOpt] preset: :func:`minimise`, :class:`GASettings`;
 * parallel evaluation (serial or Dask) through a crash-safe SQLite journal: :func:`make_executor`,
   :class:`Journal`, :func:`run_designs`; a whole study: :func:`run_study`, written by
   :func:`write_study`; batches of ``roadload run`` jobs: :func:`run_batch`.

@@ -5,11 +5,11 @@
   Montgomery ch. 6: mean at + minus mean at -).
 * :class:`ResponseSurface`: full quadratic polynomial in the unit-cube coordinates fitted by least
   squares (Myers, Montgomery & Anderson-Cook, "Response Surface Methodology", ch. 6); the
-  approximate model seed 002 puts in place of the multibody model.
+  approximate model [SuspensionFatigueOpt] puts in place of the multibody model.
 * :func:`morris_design` / :func:`morris_indices`: elementary effects (Morris 1991; mu* of
   Campolongo et al. 2007) through SALib; :func:`sobol_indices` first-order and total Sobol'
   indices (Saltelli 2002/2010 estimators, SALib) of any cheap function (e.g. the response surface).
-* :func:`rank_variables`: the variables that matter most for the chosen outputs, for seed 002's
+* :func:`rank_variables`: the variables that matter most for the chosen outputs, for [SuspensionFatigueOpt]'s
   "DOE picks the design variables".
 """
 

@@ -1,8 +1,8 @@
-"""Dynamic evaluator: seed 002's dynamic jounce-bumper load under a wheel-centre displacement drive.
+"""Dynamic evaluator: [SuspensionFatigueOpt]'s dynamic jounce-bumper load under a wheel-centre displacement drive.
 
 ``dynamic_load`` (:class:`DynamicLoad`) prepares one drive for the whole study and runs
 :func:`roadload.suspension.simulate` on every design (the chassis fixed, the wheel centre moved
-by the drive: seed 002 sec. 3.1-3.2, seed 000 fig. 9-11). The drive is either
+by the drive: [SuspensionFatigueOpt] sec. 3.1-3.2, [SuspensionLoadsMethod] fig. 9-11). The drive is either
 
 * ``source = "measurement"``: a measured wheel-centre channel (displacement, or acceleration
   band-passed and integrated twice exactly as the job pipeline does,
@@ -15,12 +15,12 @@ by the drive: seed 002 sec. 3.1-3.2, seed 000 fig. 9-11). The drive is either
 
 It returns the peak (max |x|) or RMS of one channel of one element (``bump_stop`` ``axial`` by
 default: the jounce-bumper force, compression positive), and with ``damage = true`` the
-rainflow damage per drive block and the life (seed 002 eq. 2-3, Palmgren-Miner with critical
+rainflow damage per drive block and the life (SuspensionFatigueOpt, eq. 2-3, Palmgren-Miner with critical
 damage a) on a force-based S-N line N = n_ref (F_ref / F_a)^k. A design whose integration fails
 (SolverError: lock-up, Newton failure, step error above ``max_error``) raises, and the study
 records it as failed with the solver's reason.
 
-:func:`chassis_force` and :func:`isolation` give seed 002 fig. 7/14's vibration isolation
+:func:`chassis_force` and :func:`isolation` give [SuspensionFatigueOpt] fig. 7/14's vibration isolation
 ratio from the same run (see :func:`isolation` for the measure and why).
 """
 
@@ -214,7 +214,7 @@ def condition(samples: np.ndarray, rate: float, quantity: str, bandpass, order: 
     return np.asarray(sig["z"], float)
 
 
-# -- isolation ratio (seed 002 fig. 7 and 14) --------------------------------------------------
+# -- isolation ratio (SuspensionFatigueOpt, fig. 7 and 14) --------------------------------------------------
 def chassis_mounts(histories: LoadHistories) -> tuple[str, ...]:
     """Names of the outputs that connect the suspension to the (fixed) chassis: joints, drivers,
     bushings and force elements whose other body is the ground, except the wheel-centre drive."""
@@ -230,7 +230,7 @@ def chassis_mounts(histories: LoadHistories) -> tuple[str, ...]:
 
 def chassis_force(histories: LoadHistories) -> np.ndarray:
     """(n, 3) force the suspension puts on the chassis, N, global: minus the sum of the forces
-    ON the suspension FROM the ground at every chassis mount (DESIGN.md's sign convention)."""
+    ON the suspension FROM the ground at every chassis mount (the sign convention of docs/architecture.md)."""
     if histories.frame != "global":
         raise InputError("chassis_force needs load histories in the global frame")
     total = np.zeros((histories["wheel_center"].data.shape[0], 3))
@@ -267,12 +267,12 @@ class Isolation:
 
 def isolation(susp: Suspension, histories: LoadHistories, drive: Signal, rate: float,
               nperseg: int | None = None) -> Isolation:
-    """Vibration isolation ratio VIR(f) = -20 lg |T(f)| (seed 002 fig. 7/14) of a fixed-chassis run.
+    """Vibration isolation ratio VIR(f) = -20 lg |T(f)| (SuspensionFatigueOpt, fig. 7/14) of a fixed-chassis run.
 
     Input: the wheel-centre vertical acceleration a_wc (the drive's second derivative, from the
     same quintic spline the simulation follows). Output: the vertical chassis force F_cz
     (:func:`chassis_force`) over the corner's sprung mass M_s, a_b = F_cz / M_s: the body
-    acceleration that force would give the quarter vehicle. Why this measure: seed 002's ratio is
+    acceleration that force would give the quarter vehicle. Why this measure: [SuspensionFatigueOpt]'s ratio is
     of accelerations (pavement in, body out), but the chassis here is fixed, so the body does not
     move; the blocked chassis force is what the suspension transmits, and above the body mode
     (about 1-1.5 Hz) the body's own motion barely changes it, so F_cz / M_s approximates the free

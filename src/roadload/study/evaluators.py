@@ -4,7 +4,7 @@ An evaluator is a small frozen (picklable) object with a ``name``, ``prepare(bas
 ``__call__(susp) -> dict[str, float]``. ``prepare`` sees the baseline model once, before any
 design is evaluated (it computes a target curve of the baseline, for instance) and returns the
 evaluator ready to ship to the workers. New kinds register with :func:`register`. The dynamic
-load evaluator ``dynamic_load`` (:mod:`roadload.study.dynamic`, seed 002's dynamic jounce-bumper
+load evaluator ``dynamic_load`` (:mod:`roadload.study.dynamic`, [SuspensionFatigueOpt]'s dynamic jounce-bumper
 load) runs ``suspension.simulate`` on every design under a prepared wheel-centre drive.
 
 The loads of this module are quasi-static (cheap, for a first screening):
@@ -13,14 +13,14 @@ The loads of this module are quasi-static (cheap, for a first screening):
   to a given travel, i.e. the stop's stiffness times its compression from the suspension geometry
   (the damper-axis motion ratio sets how far the stop is squeezed). It is the peak the bumper sees
   in a quasi-static full-bump event, not a dynamic peak.
-* ``peak_static_load``: the largest reaction at a named element over the seed-000 design load
+* ``peak_static_load``: the largest reaction at a named element over the [SuspensionLoadsMethod] design load
   cases (1 g brake + 1 g corner + 3 g bump; 6 g in each direction), from
   :func:`roadload.suspension.loads.static_loads`.
 * ``curve_error``: summed squared error of a K&C curve (toe vs travel = bump steer, camber, ...)
-  against a target (the baseline's curve by default), in a chosen unit squared (seed 002's toe
+  against a target (the baseline's curve by default), in a chosen unit squared ([SuspensionFatigueOpt]'s toe
   constraint: sum of squared toe error < 30).
 * ``bump_stop_life``: a wheel-travel history mapped through the quasi-static bump-stop force,
-  rainflow counted and turned into damage and life by :mod:`roadload.fatigue` (seed 002 eq. 2-3,
+  rainflow counted and turned into damage and life by :mod:`roadload.fatigue` (SuspensionFatigueOpt, eq. 2-3,
   block repeated to failure).
 """
 
@@ -47,7 +47,7 @@ _REGISTRY: dict[str, type] = {}
 class Evaluator(Protocol):
     """What a study needs of an evaluator (a frozen dataclass; it is pickled to the workers).
 
-    A dynamic evaluator (issue 4) would read, e.g.::
+    A dynamic evaluator reads, e.g. (the bundled one is :mod:`roadload.study.dynamic`)::
 
         @register("dynamic_peak_load")
         @dataclass(frozen=True)
@@ -150,7 +150,7 @@ class BumpStopForce:
 @register("peak_static_load")
 @dataclass(frozen=True)
 class PeakStaticLoad:
-    """Largest reaction at ``element`` over the seed-000 design load cases (N), quasi-static.
+    """Largest reaction at ``element`` over the [SuspensionLoadsMethod] design load cases (N), quasi-static.
 
     ``component``: ``magnitude`` (|f|), ``fx``/``fy``/``fz`` (absolute value) or ``axial``.
     """
@@ -231,7 +231,8 @@ class BumpStopLife:
     through the bump-stop force vs travel of the design (a kinematic sweep, interpolated), rainflow
     counted (residue repeated: the block repeats), and damaged on a force-based S-N curve
     (``sn_slope`` k, ``sn_load`` amplitude in N at ``sn_cycles``): D_block by Palmgren-Miner
-    (seed 002 eq. 2), life = a / D_block blocks with ``critical_damage`` a (seed 002 eq. 3, a = 0.8).
+    (SuspensionFatigueOpt, eq. 2), life = a / D_block blocks with ``critical_damage`` a
+    (SuspensionFatigueOpt, eq. 3, a = 0.8).
     Outputs ``<name>_damage`` (per block) and ``<name>_hours``.
     """
 

@@ -3,9 +3,9 @@
 ``OUT/journal.sqlite`` is the live journal; ``OUT/results/`` is written atomically at the end
 (:func:`roadload.jobs.results.results_folder`): ``evaluations.csv`` and ``.parquet`` (one row per
 journal entry), ``convergence.csv``, ``before_after.csv`` (baseline vs best, every output), ``life_table.csv``
-(life before/after per life evaluator, seed 002 Table 1), ``summary.json``, ``plots/*.png``.
+(life before/after per life evaluator, [SuspensionFatigueOpt] Table 1), ``summary.json``, ``plots/*.png``.
 With a ``dynamic_load`` evaluator also (:func:`dynamic_before_after`): ``isolation.csv`` (the
-vibration isolation ratio of baseline and best, seed 002 fig. 14) and
+vibration isolation ratio of baseline and best, [SuspensionFatigueOpt] fig. 14) and
 ``load_histories.parquet`` (the objective element's channel, baseline and best, and the drive),
 each with a plot.
 """
@@ -69,7 +69,7 @@ def before_after(result: StudyResult) -> pd.DataFrame:
 
 
 def life_table(changes: pd.DataFrame) -> pd.DataFrame:
-    """Seed 002 Table 1's layout: life before and after optimisation (h), one row per life output."""
+    """[SuspensionFatigueOpt] Table 1's layout: life before and after optimisation (h), one row per life output."""
     rows = changes[changes["output"].str.endswith("_hours")]
     return pd.DataFrame({"element": rows["output"].str.removesuffix("_hours"),
                          "life_before_h": rows["before"], "life_after_h": rows["after"]})

@@ -1,6 +1,6 @@
 """Study figures (matplotlib, returned, never shown or saved here).
 
-* :func:`convergence`: best feasible objective by generation (seed 002 Fig. 10) and the
+* :func:`convergence`: best feasible objective by generation (SuspensionFatigueOpt, Fig. 10) and the
   constraint output of that design (Fig. 11) with its limit.
 * :func:`main_effects`: the DOE's main effect of each variable on each goal output.
 """
@@ -30,7 +30,7 @@ def convergence(history: list[Generation], objective: str, constraint: str | Non
     ax = axes[0, 0]
     ax.plot(generations, best, "o-")
     ax.set_ylabel(objective)
-    ax.set_title(f"Best feasible {objective} by generation (seed 002 Fig. 10)")
+    ax.set_title(f"Best feasible {objective} by generation")
     ax.grid(True, alpha=0.3)
     if constraint:
         values = np.asarray(constraint_values, float)
@@ -39,7 +39,7 @@ def convergence(history: list[Generation], objective: str, constraint: str | Non
         if limit is not None:
             ax.axhline(limit, color="k", ls="--", lw=1, label=f"limit {limit:g}")
         ax.set_ylabel(constraint)
-        ax.set_title(f"{constraint} of that design (seed 002 Fig. 11)")
+        ax.set_title(f"{constraint} of that design")
         ax.legend()
         ax.grid(True, alpha=0.3)
     axes[-1, 0].set_xlabel("generation")
@@ -64,7 +64,7 @@ def main_effects(effects: dict[str, dict[str, float]]):
 
 
 def isolation(table, f_max: float | None = None):
-    """Seed 002 Fig. 14: vibration isolation ratio (dB) before and after, with the coherence,
+    """[SuspensionFatigueOpt] Fig. 14: vibration isolation ratio (dB) before and after, with the coherence,
     up to ``f_max`` (the drive's band: above it the drive has no content and T is noise)."""
     import matplotlib
 
@@ -77,7 +77,7 @@ def isolation(table, f_max: float | None = None):
     ax.plot(f[keep], table["vir_before_db"].to_numpy()[keep], label="before (baseline)")
     ax.plot(f[keep], table["vir_after_db"].to_numpy()[keep], label="after (best design)")
     ax.set_ylabel("isolation ratio (dB)")
-    ax.set_title("Vibration isolation ratio before/after (seed 002 Fig. 14)")
+    ax.set_title("Vibration isolation ratio before/after")
     ax.legend()
     ax.grid(True, alpha=0.3)
     bx.plot(f[keep], table["coherence_before"].to_numpy()[keep], label="before")

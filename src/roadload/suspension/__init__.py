@@ -9,7 +9,7 @@
 * ``static_loads``, ``static_load_history``, ``design_load_cases``, ``design_loads``: reactions
   for a wheel load or a measured wheel-load history
   (:mod:`roadload.suspension.loads`);
-* ``kinetostatic_jacobian``, ``estimate_wheel_loads``: seed 003's W = J^T R
+* ``kinetostatic_jacobian``, ``estimate_wheel_loads``: [Kluziewicz2015]'s W = J^T R
   (:mod:`roadload.suspension.kinetostatics`);
 * ``read_adams_hardpoints``: the [HARDPOINT] table of an Adams/Car subsystem file.
 * ``simulate(susp, drive)``: load histories of every element for a wheel-centre motion or a

@@ -1,4 +1,4 @@
-"""Rubber bushings at the chassis pivots (seed 000: "the part of lower and upper arms mounted on
+"""Rubber bushings at the chassis pivots (SuspensionLoadsMethod: "the part of lower and upper arms mounted on
 the vehicle" is a bush, not a rigid pivot): the model file's ``[bushings]`` for the compliance
 (:func:`roadload.suspension.compliance`, K&C under a wheel load) and the dynamics
 (:func:`roadload.suspension.simulate`), one schema and one element (:mod:`roadload.mbs.bushing`).

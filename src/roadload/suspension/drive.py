@@ -1,6 +1,6 @@
 """Drives: a Signal of named motions -> driver values, rates and accelerations at the step times.
 
-Channels (DESIGN.md): ``wheel_center_z``, ``wheel_center_x``, ``wheel_center_y`` (displacement
+Channels (docs/architecture.md): ``wheel_center_z``, ``wheel_center_x``, ``wheel_center_y`` (displacement
 of the wheel centre from the design position, m) and ``rack`` (rack travel, m); a road drive is
 ``road_z`` (road height under the tyre, m).
 

@@ -1,4 +1,4 @@
-"""The kinetostatic Jacobian of seed 003_7ec957d22a6ec24e.txt: W = J^T R (eq. 2).
+"""The kinetostatic Jacobian of [Kluziewicz2015]: W = J^T R (eq. 2).
 
 ``W = [Fx Fy Fz Mx My Mz]`` is the load of the road on the wheel, reduced to the wheel centre;
 ``R`` the internal forces of a chosen set of members that hold the upright (massless,
@@ -12,14 +12,14 @@ quasi-static). Row k of J is the unit wrench of member k about the wheel centre,
 
 In both cases the member's force on the upright is ``-R_k e_k``, so the upright's equilibrium
 reads ``W = sum R_k J_k = J^T R``. J depends on the position, so it is evaluated at the current
-suspension travel s and rack position p, as in the seed.
+suspension travel s and rack position p, as in the paper.
 
 Default members (``members=None``):
 
 * double wishbone: ``uca_front`` and ``uca_rear`` (the upper arm carries no spring, so its ball
   joint force lies in the arm's plane: two rods), ``lca_outer_x/y/z`` (the lower arm carries the
   spring), ``tierod``;
-* MacPherson (seed 003's choice): ``lca_front`` and ``lca_rear`` rods, ``tierod``,
+* MacPherson ([Kluziewicz2015]'s choice): ``lca_front`` and ``lca_rear`` rods, ``tierod``,
   ``top_mount_x/y/z``;
 * five-link: its five links and the ``spring`` (as a link: R = minus its compression).
 """
@@ -97,7 +97,7 @@ def condition_number(jac: np.ndarray, wheel_radius: float) -> float:
 
 def kinetostatic_jacobian(susp: Suspension | Corner, travel: float = 0.0, rack: float = 0.0,
                           members=None, side: str = "left") -> tuple[np.ndarray, tuple[str, ...]]:
-    """J and the member names at (travel, rack), so that W = J^T R (seed 003 eq. 2)."""
+    """J and the member names at (travel, rack), so that W = J^T R (Kluziewicz2015, eq. 2)."""
     corner = susp if isinstance(susp, Corner) else build(susp, side)
     members = default_members(corner.suspension.template) if members is None else tuple(members)
     state = corner_positions(corner, np.array([float(travel)]), np.array([float(rack)]))[0]

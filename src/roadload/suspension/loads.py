@@ -4,9 +4,9 @@ For ``static_loads`` the corner is put at (travel, rack) by kinematics; then the
 a rigid link of its current length and the travel driver removed, so the vertical wheel load is
 carried where it is in the car, through the arms and the spring; the rack driver holds the
 steering (its multiplier is the rack force). Equilibrium and reactions come from
-:func:`roadload.mbs.solve_statics` / :func:`roadload.mbs.reactions` (seed 000 eq. 5).
+:func:`roadload.mbs.solve_statics` / :func:`roadload.mbs.reactions` (SuspensionLoadsMethod, eq. 5).
 
-Reported forces follow DESIGN.md: the force ON the body farther from the chassis FROM its partner
+Reported forces follow docs/architecture.md: the force ON the body farther from the chassis FROM its partner
 (the arm at its pivots, the upright at the ball joints and the tie rod, the rack in its housing),
 as ``fx fy fz mx my mz`` at the joint point; ``axial`` gives tierod tension (positive) and spring
 compression (positive). The spring link stands for spring, damper and bump stop together.
@@ -181,7 +181,7 @@ def static_load_history(susp: Suspension, wheel_load: Signal, travel, rack=0.0, 
 
 def design_load_cases(susp: Suspension, corner_load: float | None = None,
                       side: str = "left") -> dict[str, np.ndarray]:
-    """Seed 000 design loads at the contact patch from a static corner load Fz0 (N).
+    """[SuspensionLoadsMethod] design loads at the contact patch from a static corner load Fz0 (N).
 
     * ``braking_cornering_bump``: 1 g braking (Fx = -Fz0), 1 g cornering with this wheel on the
       outside of the turn (Fy = Fz0 towards the car's centreline) and 3 g bump (Fz = 3 Fz0);
@@ -203,7 +203,7 @@ def design_load_cases(susp: Suspension, corner_load: float | None = None,
 
 def design_loads(susp: Suspension, corner_load: float | None = None, side: str = "left",
                  frame: str = "global") -> dict[str, StaticLoads]:
-    """:func:`static_loads` of each seed-000 design case at the contact patch, design position."""
+    """:func:`static_loads` of each [SuspensionLoadsMethod] design case at the contact patch, design position."""
     return {name: static_loads(susp, load, at="contact_patch", side=side, frame=frame, case=name)
             for name, load in design_load_cases(susp, corner_load, side).items()}
 

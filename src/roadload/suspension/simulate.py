@@ -1,13 +1,13 @@
 """Load extraction: a corner driven by measured motion -> load histories at every element.
 
-``simulate(susp, drive)`` is seed 000's methodology (000_63d5036f59e1bf79.txt, fig. 9-11) and
-seed 002's load step: the corner of :func:`roadload.suspension.templates.build` with the chassis
+``simulate(susp, drive)`` is [SuspensionLoadsMethod]'s methodology ([SuspensionLoadsMethod], fig. 9-11) and
+[SuspensionFatigueOpt]'s load step: the corner of :func:`roadload.suspension.templates.build` with the chassis
 fixed, driven at the wheel centre by a measured displacement (or by a road through a vertical
 tyre), integrated by :func:`roadload.mbs.dynamics.simulate`; the result maps every joint,
 bushing, spring, damper, bump stop, the tie rod, the rack and the wheel-centre drive to a Signal
 ``fx fy fz mx my mz magnitude [axial]`` (N, N m).
 
-Signs (DESIGN.md): the force ON the body farther from the chassis FROM its partner (the upright
+Signs (docs/architecture.md): the force ON the body farther from the chassis FROM its partner (the upright
 at the ball joints and the tie rod, the arm at its pivots and bushings, the rack in its housing,
 the lower body of a spring or damper); ``axial`` is tension positive for the tie rod and
 compression positive for springs, dampers, stops and the tyre. ``wheel_center`` is the force the
@@ -154,7 +154,7 @@ def simulate(susp: Suspension, drive: Signal, frame: str = "global", *, side: st
              rate: float | None = None, tyre=None, bushings=None, outputs=None, xy: str = "auto",
              rho_inf: float = 0.8, tol: float = 1e-8, keep_states: bool = False,
              max_error: float = 0.0, fade_in: float = 0.0) -> LoadHistories:
-    """Load histories of every element for a wheel-centre motion or a road (DESIGN.md).
+    """Load histories of every element for a wheel-centre motion or a road (signs as in docs/architecture.md).
 
     Parameters
     ----------

@@ -1,6 +1,6 @@
 """Templates: turn a :class:`Suspension` (data) into an :mod:`roadload.mbs` model (code).
 
-Double wishbone with steering (seed 000_63d5036f59e1bf79.txt, fig. 8), chassis = ground:
+Double wishbone with steering (SuspensionLoadsMethod, fig. 8), chassis = ground:
 
 ==============  =============  ==============================  ====  ==============================
 element         type           parent -> child                 eqs   why
@@ -27,13 +27,13 @@ agrees: no equation is redundant. Each arm's spherical + inline pivot pair is a 
 reports a load at each pivot; two spherical pivots per arm would fix the pivot distance twice
 (one redundant equation per arm, the case tests/test_suspension_double_wishbone.py builds).
 With ``compliant=True`` the pivots named in the model file's ``[bushings]`` become bushings, as
-seed 000 models the arms' body mounts.
+[SuspensionLoadsMethod] models the arms' body mounts.
 
-MacPherson strut (seed 003_7ec957d22a6ec24e.txt): lca as above, lca_outer spherical, the strut
+MacPherson strut (Kluziewicz2015): lca as above, lca_outer spherical, the strut
 rod spherical to the chassis at ``top_mount`` and translational to the upright along
 top_mount -> strut_lower (the strut), rack and tie rod as above: 6 x 4 - 22 = 2 dof.
 
-Five-link (seed 002_66ed565ea4d1eca7.txt): the wheel carrier (``upright``) held by five massless
+Five-link (SuspensionFatigueOpt): the wheel carrier (``upright``) held by five massless
 links, each a distance constraint to the chassis: ``upper_front``, ``upper_rear``, ``lower_front``,
 ``lower_rear`` and the toe link ``tierod`` (not steered): 6 - 5 = 1 dof, the wheel travel. Its
 spring and damper act on the carrier. The "steering axis" reported for it is the line through

@@ -1,4 +1,4 @@
-"""Fiala tyre model as implemented in Adams/Tire (seed 004_b67a500932158a52.txt, section 4.3.1).
+"""Fiala tyre model as implemented in Adams/Tire (Rehnberg2008, section 4.3.1).
 
 Few physical parameters: longitudinal slip stiffness C_kappa (CSLIP), cornering stiffness
 C_alpha (CALPHA), the friction coefficients mu_max (full adhesion, UMAX) and mu_min (full
@@ -19,7 +19,7 @@ Equations (Adams/Tire "Using the Fiala Tire Model"):
   length), forward rolling.
 
 The longitudinal and lateral forces are computed independently (the model "does not adequately
-represent combined slip", seed 004) except for the shared mu(S).
+represent combined slip", [Rehnberg2008]) except for the shared mu(S).
 
 Sign convention: ISO-W as in :mod:`roadload.tyre.magic_formula`: kappa > 0 driving gives Fx > 0,
 alpha > 0 gives Fy < 0, Fz > 0 a load.

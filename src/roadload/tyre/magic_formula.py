@@ -1,6 +1,6 @@
 """Magic Formula tyre model, steady state: MF 5.2 and MF 6.1 (MF 6.2 files use the 6.1 set).
 
-The generic formula (seed 004_b67a500932158a52.txt eq. 3)
+The generic formula (Rehnberg2008, eq. 3)
 
     F = D sin(C arctan(B q - E (B q - arctan(B q))))
 
@@ -62,7 +62,7 @@ _EPS = 1e-6  # the epsilon_x, epsilon_y, epsilon_K guards of 4.E6 / 4.E18 / 4.E2
 
 
 def magic_formula(q, b, c, d, e):
-    """The generic Magic Formula D sin(C atan(B q - E (B q - atan(B q)))) (seed 004 eq. 3)."""
+    """The generic Magic Formula D sin(C atan(B q - E (B q - atan(B q)))) (Rehnberg2008, eq. 3)."""
     bq = b * q
     return d * np.sin(c * np.arctan(bq - e * (bq - np.arctan(bq))))
 

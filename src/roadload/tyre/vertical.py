@@ -1,6 +1,6 @@
 """Vertical tyre: road contact height (point follower or enveloping) and the radial force.
 
-Seed 004_b67a500932158a52.txt, section 4.3: Fiala and Magic Formula compute the vertical force
+[Rehnberg2008], section 4.3: Fiala and Magic Formula compute the vertical force
 "using a point follower model combined with a linear spring and damper"; enveloping of short
 obstacles (SWIFT) is approximated here by the mean road height over the contact length, a moving
 average of the profile, which filters wavelengths shorter than the contact patch.

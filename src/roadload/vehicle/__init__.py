@@ -1,5 +1,5 @@
-"""Lumped vehicle models: the quarter car of seed 001 (linear and non-linear) and its test rig; the
-half and full car, the articulated single-track model and the gas spring of seed 004."""
+"""Lumped vehicle models: the quarter car of [Kaka] (linear and non-linear) and its test rig; the
+half and full car, the articulated single-track model and the gas spring of [Rehnberg2008]."""
 
 from roadload.vehicle._qc_modes import (
     Mode,

@@ -51,7 +51,7 @@ def undamped_frequencies(sprung_mass: float, unsprung_mass: float, spring_stiffn
                          tyre_stiffness: float) -> tuple[float, float]:
     """Exact natural frequencies [Hz] of the undamped 2-DOF quarter car, low then high.
 
-    With c = 0 and s^2 = -omega^2 the denominator of seed 001 eq. 3 is the quadratic in omega^2
+    With c = 0 and s^2 = -omega^2 the denominator of [Kaka] eq. 3 is the quadratic in omega^2
     ``m1 m2 w^4 - [k1 m2 + (m1 + m2) k2] w^2 + k1 k2 = 0`` (m1 wheel, m2 body, k1 tyre, k2 spring),
     whose roots are ``w^2 = (b -+ sqrt(b^2 - 4 m1 m2 k1 k2)) / (2 m1 m2)``. The small root is
     taken as ``2 k1 k2 / (b + sqrt(...))`` to avoid cancellation.

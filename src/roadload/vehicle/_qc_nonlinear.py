@@ -1,7 +1,7 @@
 """The quarter car with the non-linearities that matter for road loads: tyre lift-off, an
 asymmetric damper, bump and rebound stops.
 
-The equations are those of seed 001 eq. 1-2 (001_e346549a276ec66e.txt) written with forces:
+The equations are those of [Kaka] eq. 1-2 written with forces:
 
     m_s y'' = F_s,                       F_s = -k e - F_d(e') + F_bump(-e) - F_rebound(e)
     m_u x'' = -F_s + F_t - W,            F_t = max(0, k_t delta + c_t delta')  while delta > 0

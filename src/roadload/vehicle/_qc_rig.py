@@ -1,6 +1,6 @@
-"""Seed 001's suspension rig: a pneumatic cylinder load in place of the vehicle weight, and the damping share.
+"""[Kaka]'s suspension rig: a pneumatic cylinder load in place of the vehicle weight, and the damping share.
 
-Seed 001 (001_e346549a276ec66e.txt) loads a wheel suspension with a double-acting cylinder
+[Kaka] loads a wheel suspension with a double-acting cylinder
 (DNU-100-300, bore D = 100 mm) instead of the body weight: eq. 6 F_k = pi/4 D^2 P_2, eq. 8
 F_p2 = 0.9 F_k = k2 y + c y' (0.9 the cylinder efficiency, so 707 N per bar), eq. 9
 y' = (F_p2 - k2 y) / c. Eq. 14-15 chain the actuator force into the quarter car; the force acts
@@ -25,7 +25,7 @@ FORCE_CHANNEL = "body_force"
 
 
 def rig_actuator_force(bore_diameter: float, pressure, efficiency: float = 0.9, rod_diameter: float = 0.0):
-    """Effective cylinder thrust F = eta pi/4 (D^2 - d^2) P (seed 001 eq. 6 and 8), N.
+    """Effective cylinder thrust F = eta pi/4 (D^2 - d^2) P (Kaka, eq. 6 and 8), N.
 
     Parameters
     ----------
@@ -34,10 +34,10 @@ def rig_actuator_force(bore_diameter: float, pressure, efficiency: float = 0.9, 
     pressure : float or array_like
         Working (gauge) pressure P_2, Pa (1 bar = 1e5 Pa), >= 0.
     efficiency : float
-        Thrust efficiency eta in (0, 1], default 0.9 (seed eq. 8).
+        Thrust efficiency eta in (0, 1], default 0.9 ([Kaka] eq. 8).
     rod_diameter : float
         Piston-rod diameter d, m, for the retracting (annulus) side; 0 (default) for the piston
-        side the seed uses.
+        side the paper uses.
     """
     bore = _inputs.check_number("bore_diameter", bore_diameter, unit="m")
     rod = _inputs.check_number("rod_diameter", rod_diameter, allow_zero=True, unit="m")
@@ -54,7 +54,7 @@ def rig_actuator_force(bore_diameter: float, pressure, efficiency: float = 0.9, 
 
 
 def rig_body_velocity(force, spring_stiffness: float, damping: float, deflection):
-    """Compression velocity of the loaded spring-damper, y' = (F - k2 y) / c (seed 001 eq. 9), m/s."""
+    """Compression velocity of the loaded spring-damper, y' = (F - k2 y) / c (Kaka, eq. 9), m/s."""
     k2 = _inputs.check_number("spring_stiffness", spring_stiffness, unit="N/m")
     c = _inputs.check_number("damping", damping, unit="N*s/m")
     return (np.asarray(force, dtype=float) - k2 * np.asarray(deflection, dtype=float)) / c
@@ -63,7 +63,7 @@ def rig_body_velocity(force, spring_stiffness: float, damping: float, deflection
 def rig_deflection(force: float, spring_stiffness: float, damping: float, time):
     """Compression y(t) of the spring-damper under a constant force applied at t = 0, m.
 
-    The solution of seed 001 eq. 9 with y(0) = 0: y = F/k2 (1 - exp(-k2 t / c)), the first-order
+    The solution of [Kaka] eq. 9 with y(0) = 0: y = F/k2 (1 - exp(-k2 t / c)), the first-order
     lag with time constant c/k2 that eq. 8 describes (the masses are left out, as in the seed).
     """
     k2 = _inputs.check_number("spring_stiffness", spring_stiffness, unit="N/m")
@@ -75,7 +75,7 @@ def rig_deflection(force: float, spring_stiffness: float, damping: float, time):
 
 
 def damping_share(damping: float, wheel_velocity, body_velocity, static_load: float):
-    """Damper force as a fraction of the static load, c (x' - y') / F_Dv (seed 001 eq. 16-17).
+    """Damper force as a fraction of the static load, c (x' - y') / F_Dv (Kaka, eq. 16-17).
 
     ``wheel_velocity`` x' and ``body_velocity`` y' in m/s (scalars or time histories),
     ``static_load`` F_Dv in N (e.g. :attr:`QuarterCar.static_wheel_load`). Returns a fraction
@@ -93,7 +93,7 @@ def damping_share(damping: float, wheel_velocity, body_velocity, static_load: fl
 def body_force_response(car, frequency) -> dict[str, np.ndarray]:
     """Responses of ``car`` (a QuarterCar) to a unit downward force on the body, road held still.
 
-    The rig of seed 001 eq. 14-15 with the actuator force in the place of the weight: from eq. 1-2
+    The rig of [Kaka] eq. 14-15 with the actuator force in the place of the weight: from eq. 1-2
     with a force -F on m2 and u = 0, Y/F = -(m1 s^2 + (c + c_t) s + k1 + k2) / Delta and
     X/F = -(c s + k2) / Delta, Delta the denominator of eq. 5. Keys ``'body'``, ``'wheel'``,
     ``'travel'`` [m/N] and ``'tyre_force'`` = -(k1 + c_t s) X/F [N/N]: a static force F ends up
@@ -116,11 +116,11 @@ def rig_simulate(car, force: Signal, initial_state=None) -> Signal:
     """Response of ``car`` (a QuarterCar) on the rig: a force on the body, the road held still.
 
     ``force`` has a channel ``body_force`` (any force unit), the actuator force pushing the body
-    down as the weight it replaces does (seed 001 eq. 7-8, 14). It is held linearly between
+    down as the weight it replaces does (Kaka, eq. 7-8, 14). It is held linearly between
     samples and the recursion is exact, as in :meth:`QuarterCar.simulate`. ``initial_state``
     (4 values, STATES order) defaults to rest at the unloaded static position. The outputs are
     those of :meth:`QuarterCar.simulate`, with ``tyre_force`` = -k1 x - c_t x' the load the
-    actuator adds on the road (load cell of the seed's rig, compression positive).
+    actuator adds on the road (load cell of the paper's rig, compression positive).
     """
     from roadload.vehicle.quarter_car import OUTPUT_UNITS, OUTPUTS  # here: quarter_car imports this module
 

@@ -1,6 +1,6 @@
-"""Linear single-track model of an articulated (frame-steered) vehicle, seed 004 figure 10.
+"""Linear single-track model of an articulated (frame-steered) vehicle, [Rehnberg2008] figure 10.
 
-Seed 004_b67a500932158a52.txt section 4.2: a front and a rear frame (m1, I1 and m2, I2) joined
+[Rehnberg2008] section 4.2: a front and a rear frame (m1, I1 and m2, I2) joined
 by a vertical centre joint; the steering system acts as an equivalent torsional spring K_R and
 damper C_R about the articulation angle delta (around the set angle 0); one axle per frame with
 a linear tyre (cornering stiffness per axle). At a constant forward speed u the linearised
@@ -64,7 +64,7 @@ class CriticalSpeeds:
 
 @dataclass(frozen=True)
 class ArticulatedVehicle:
-    """Articulated single-track model (seed 004 figure 10); SI units, per-axle tyre values."""
+    """Articulated single-track model (Rehnberg2008, figure 10); SI units, per-axle tyre values."""
 
     front_mass: float
     front_yaw_inertia: float

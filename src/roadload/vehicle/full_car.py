@@ -10,7 +10,7 @@ with d the suspension deflections of the left and right wheels and t the track.
 Road inputs: four corner heights w = [w_fl, w_fr, w_rl, w_rr]. For a random road, the left and
 right tracks have the same one-track PSD S(f) and a cross-spectrum coh(f) S(f) (coh = 1:
 identical tracks, 0: independent); the rear wheels see the front wheels' track L / v later.
-Seed 004 section 4.1 (ride models) and 4.5 (terrain) behind it.
+[Rehnberg2008] section 4.1 (ride models) and 4.5 (terrain) behind it.
 """
 
 from __future__ import annotations
@@ -180,7 +180,7 @@ class FullCar:
         return result
 
     def olley_check(self) -> list[OlleyRule]:
-        """Olley's rules (seed 004 section 4.1) on heave, pitch and roll frequencies."""
+        """Olley's rules (Rehnberg2008, section 4.1) on heave, pitch and roll frequencies."""
         f = self.body_frequencies()
         return olley_check(f["heave"], f["pitch"], roll_frequency=f["roll"])
 

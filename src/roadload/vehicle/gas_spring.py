@@ -1,4 +1,4 @@
-"""Hydropneumatic gas spring (seed 004_b67a500932158a52.txt, section 4.4, eq. 4-5).
+"""Hydropneumatic gas spring (Rehnberg2008, section 4.4, eq. 4-5).
 
 A piston of area A displaces oil into an accumulator whose gas follows the polytropic law
 
@@ -16,7 +16,7 @@ At the static position (x = 0, N = p0 A) the linearised stiffness is
 (the two forms are the same because A = N / p0). Pressures are absolute and the force is the
 gas pressure times the piston area (the rod side is not modelled).
 
-Changing the static load N -> N' keeps the ride height in one of two ways (seed 004):
+Changing the static load N -> N' keeps the ride height in one of two ways (Rehnberg2008):
 
 * constant gas mass: oil is added; the gas keeps p V^kappa = p0 V0^kappa, so p' = N'/A,
   V' = V0 (p0/p')^(1/kappa) and k' = kappa N'^2 / (p' V'); the spring stiffens strongly with
@@ -97,7 +97,7 @@ class GasSpring:
         ``precharge_volume`` (m^3), loaded by ``static_force`` (N) through a piston of
         ``piston_diameter`` (m): p0 = N / A, V0 = V_pre (p_pre / p0)^(1/kappa) (eq. 4).
 
-        Seed 004 figure 16: 7 l, 9 bar, 75 kN, 0.125 m.
+        [Rehnberg2008] figure 16: 7 l, 9 bar, 75 kN, 0.125 m.
         """
         if not (piston_diameter > 0.0 and precharge_pressure > 0.0 and precharge_volume > 0.0):
             raise InputError("GasSpring.from_precharge: diameter, pressure and volume must be > 0")
@@ -118,7 +118,7 @@ class GasSpring:
 
     @property
     def linear_stiffness(self) -> float:
-        """k_lin = kappa N^2 / (p0 V0) (N/m), seed 004 eq. 5."""
+        """k_lin = kappa N^2 / (p0 V0) (N/m), [Rehnberg2008] eq. 5."""
         n = self.static_force
         return self.polytropic_exponent * n * n / (self.static_pressure * self.static_volume)
 

@@ -1,6 +1,6 @@
 """Half vehicle (pitch-plane) model: bounce and pitch, with or without unsprung masses.
 
-Seed 004_b67a500932158a52.txt section 4.1, figure 8: a rigid body of mass m and pitch inertia
+[Rehnberg2008] section 4.1, figure 8: a rigid body of mass m and pitch inertia
 Iyy on a front and a rear suspension (spring k, damper c), the centre of gravity a = lambda L
 behind the front axle and b = (1 - lambda) L ahead of the rear axle. Optionally an unsprung mass
 per axle on a tyre spring (figure 7). The road is one track seen by the front wheel and, a
@@ -10,7 +10,7 @@ Coordinates (ISO 8855): body heave z up at the centre of gravity, pitch theta ab
 (y left, so a positive theta lowers the nose); a body point x ahead of the centre of gravity
 moves z - x theta. All values are per axle (both wheels together).
 
-The dynamic index DI = (Iyy / m) / (a b) (seed 004 eq. 2) tells whether the front and rear ends
+The dynamic index DI = (Iyy / m) / (a b) (Rehnberg2008, eq. 2) tells whether the front and rear ends
 move independently (DI = 1: pitch nodes at the axles).
 """
 
@@ -36,7 +36,7 @@ __all__ = ["HalfCar", "BodyModes", "dynamic_index"]
 
 
 def dynamic_index(pitch_inertia: float, mass: float, cg_to_front: float, cg_to_rear: float) -> float:
-    """DI = (Iyy / m) / (a b), seed 004 eq. 2 (a = lambda L, b = (1 - lambda) L)."""
+    """DI = (Iyy / m) / (a b), [Rehnberg2008] eq. 2 (a = lambda L, b = (1 - lambda) L)."""
     check_positive(
         "dynamic_index",
         pitch_inertia=pitch_inertia,
@@ -141,7 +141,7 @@ class HalfCar:
 
     @property
     def dynamic_index(self) -> float:
-        """DI = (Iyy / m) / (a b), seed 004 eq. 2."""
+        """DI = (Iyy / m) / (a b), [Rehnberg2008] eq. 2."""
         return dynamic_index(self.pitch_inertia, self.sprung_mass, self.cg_to_front, self.cg_to_rear)
 
     @property
@@ -217,7 +217,7 @@ class HalfCar:
         )
 
     def end_frequencies(self) -> tuple[float, float]:
-        """Front and rear ride frequencies (Hz) of the independent-ends model (seed 004 fig. 7b):
+        """Front and rear ride frequencies (Hz) of the independent-ends model (Rehnberg2008, fig. 7b):
         sqrt(k / m_end) / 2 pi with m_front = m b / L, m_rear = m a / L and the ride rate
         k_s k_t / (k_s + k_t) when tyres are modelled."""
 
@@ -231,7 +231,7 @@ class HalfCar:
         return float(f_front), float(f_rear)
 
     def olley_check(self, roll_frequency: float | None = None) -> list[OlleyRule]:
-        """Olley's ride rules (seed 004 section 4.1) on this car's body and end frequencies."""
+        """Olley's ride rules (Rehnberg2008, section 4.1) on this car's body and end frequencies."""
         modes = self.body_modes()
         f_front, f_rear = self.end_frequencies()
         return olley_check(
@@ -251,7 +251,7 @@ class HalfCar:
 
     def frequency_response(self, frequency, speed: float) -> dict[str, np.ndarray]:
         """Complex response to a unit road height seen by the front wheel and, L / v later, by the
-        rear wheel (the wheelbase filter of the flat-ride analysis, seed 004 figure 9).
+        rear wheel (the wheelbase filter of the flat-ride analysis, [Rehnberg2008] figure 9).
 
         Parameters
         ----------

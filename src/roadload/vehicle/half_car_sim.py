@@ -4,7 +4,7 @@ The 4-DOF :class:`~roadload.vehicle.half_car.HalfCar` (bounce, pitch, two axle m
 the road heights under the front and rear wheels, integrated with a fixed-step classical
 Runge-Kutta scheme (compiled). Unlike the linear model, forces are total forces with gravity:
 
-* suspension: N + k x (linear) or the gas spring F(x) of seed 004 eq. 4 (``GasSpring``), with x
+* suspension: N + k x (linear) or the gas spring F(x) of [Rehnberg2008] eq. 4 (``GasSpring``), with x
   the compression from the static position, plus c x';
 * tyre: N_t + k_t d + c_t d' for the tyre compression d from its static value, but never a
   pulling force: the wheel lifts off when that sum would be negative

@@ -1,9 +1,9 @@
-"""Olley's ride-frequency rules as a check (seed 004_b67a500932158a52.txt, section 4.1).
+"""Olley's ride-frequency rules as a check (Rehnberg2008, section 4.1).
 
-The rules as the seed states them (after Gillespie):
+The rules as the thesis states them (after Gillespie):
 
 1. ``max_frequency``: no body frequency (bounce, pitch, and roll when given) above 1.3 Hz;
-2. ``min_frequency``: none below 0.3 Hz (motion sickness, seed 004 figure 4);
+2. ``min_frequency``: none below 0.3 Hz (motion sickness, [Rehnberg2008] figure 4);
 3. ``pitch_bounce_ratio``: bounce and pitch frequencies close, relative difference
    |f_p - f_b| / min(f_p, f_b) no greater than 20 %;
 4. ``roll_close``: the roll frequency close to bounce and pitch (within 20 % of each), when given;

@@ -1,15 +1,15 @@
-"""Full-vehicle multibody model of a wheel loader (seed 004_b67a500932158a52.txt ch. 1-5).
+"""Full-vehicle multibody model of a wheel loader (Rehnberg2008, ch. 1-5).
 
 The model file (``examples/models/wheel_loader.toml``) is data; :func:`build_wheel_loader`
 turns it into an :class:`roadload.mbs.Model` plus the elements only the dynamics knows (tyres,
 bushings, gas-spring curves), for four variants: unsuspended or suspended axles, unloaded or
-loaded, and for the suspended one a constant-mass or a constant-volume gas spring (seed 004
+loaded, and for the suspended one a constant-mass or a constant-volume gas spring ([Rehnberg2008]
 sec. 4.4, eq. 4-5).
 
-Bodies and joints (seed 004 sec. 5.2, figure 19)
+Bodies and joints (Rehnberg2008, sec. 5.2, figure 19)
 -------------------------------------------------
 * front frame and rear frame joined by the articulation joint (revolute about z); on a straight
-  path the steering system holds it through its torsional flexibility K_R, C_R (seed 004 fig. 10),
+  path the steering system holds it through its torsional flexibility K_R, C_R (Rehnberg2008, fig. 10),
   here a bushing with only the rz terms;
 * front axle fixed to the front frame (unsuspended) or on a vertical guide with a roll pivot
   (suspended); rear axle on a pivot about x (the oscillating axle) or on a guide with a roll
@@ -31,10 +31,10 @@ Bushing stiffnesses in the model file are along the global axes; :func:`in_bushi
 maps them to the bushing frame of :mod:`roadload.mbs.bushing` (for the z axis f = -y, g = x).
 
 Wheels are not separate bodies: their spin is a free coordinate no ride force acts on, so they
-would add four zero-stiffness degrees of freedom and nothing else (seed 004's count includes
+would add four zero-stiffness degrees of freedom and nothing else ([Rehnberg2008]'s count includes
 them: see :func:`seed_gruebler`).
 
-Seed 004 Table 1, loaded wheel loader: Iyy = 20 000 kg m^2 cannot be right. (1) The DI of
+[Rehnberg2008] Table 1, loaded wheel loader: Iyy = 20 000 kg m^2 cannot be right. (1) The DI of
 2.378 would need a b = Iyy / (m DI) = 0.30 m^2, i.e. the CG 0.085 m behind the front axle; (2)
 adding a payload cannot lower the pitch inertia below the unloaded 91 400 kg m^2 (parallel-axis
 theorem). With 200 000 kg m^2 the DI gives a b = 3.004 m^2, a = 1.314 m, a forward shift of the
@@ -242,12 +242,12 @@ def build_wheel_loader(spec: WheelLoaderSpec, *, suspended: bool = False, loaded
     Parameters
     ----------
     suspended : bool
-        False: front axle fixed, rear axle oscillating (seed 004 sec. 5.2). True: both axles on
+        False: front axle fixed, rear axle oscillating (Rehnberg2008, sec. 5.2). True: both axles on
         gas springs and dampers.
     loaded : bool
         Adds the payload to the boom body.
     gas_spring : ``"constant_mass"`` or ``"constant_volume"``
-        How the spring is re-levelled to the loaded axle loads (seed 004 sec. 4.4): oil added
+        How the spring is re-levelled to the loaded axle loads (Rehnberg2008, sec. 4.4): oil added
         (same gas, k ~ N^2, eq. 5) or gas added (same volume, k ~ N). The unloaded spring is the
         accumulator of the model file at the unloaded static load.
     rigid_attachments : bool
@@ -375,7 +375,7 @@ def _cylinder_preload(boom: BodyData, support: dict) -> float:
 
 def vehicle_properties(spec: WheelLoaderSpec, loaded: bool = False) -> dict:
     """Whole-vehicle mass (kg), CG distance behind the front axle a (m), CG height (m), pitch
-    inertia Iyy about the CG (kg m^2) and dynamic index DI = Iyy / (m a b) (seed 004 eq. 8)."""
+    inertia Iyy about the CG (kg m^2) and dynamic index DI = Iyy / (m a b) (Rehnberg2008, eq. 8)."""
     parts = [spec.bodies[n] for n in BODY_NAMES] + ([spec.payload] if loaded else [])
     whole = combine(parts)
     a = -float(whole.center_of_mass[0])

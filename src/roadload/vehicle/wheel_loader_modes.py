@@ -5,7 +5,7 @@ matrices of the engine's own forces, K = d(Phi_q^T lambda - Q)/dq (including the
 stiffness of the constraint reactions) and C = -dQ/dv, are the blocks of the generalized-alpha
 iteration matrix (:func:`roadload.mbs.integrator._tangent`, forward differences); M is the
 Newton-Euler mass matrix. With N an orthonormal basis of the null space of Phi_q (SVD), the
-independent-coordinate matrices are N^T M N, N^T C N, N^T K N (seed 000 eq. 1 on the constraint
+independent-coordinate matrices are N^T M N, N^T C N, N^T K N (SuspensionLoadsMethod, eq. 1 on the constraint
 manifold; at equilibrium the curvature of the manifold is what the geometric term carries).
 
 Modes are named by where their kinetic energy sits: bounce, pitch and roll are the modes with
@@ -140,9 +140,9 @@ def combine_from_model(wl: WheelLoader, state: State) -> tuple[float, np.ndarray
 
 
 def equivalent_half_car(wl: WheelLoader, *, unsprung: bool = False) -> HalfCar:
-    """The half car (seed 004 fig. 8) of the same vehicle: sprung mass, Iyy about its CG and a, b
+    """The half car (Rehnberg2008, fig. 8) of the same vehicle: sprung mass, Iyy about its CG and a, b
     of the sprung bodies; per axle the suspension stiffness (both gas springs' linear stiffness,
-    seed 004 eq. 5) in series with the two tyres (``unsprung=False``), or the axle masses on
+    [Rehnberg2008] eq. 5) in series with the two tyres (``unsprung=False``), or the axle masses on
     their tyres (``unsprung=True``). Unsuspended: the whole vehicle on its tyres."""
     spec = wl.spec
     cm = wl.system.model
@@ -169,7 +169,7 @@ def equivalent_half_car(wl: WheelLoader, *, unsprung: bool = False) -> HalfCar:
 
 
 def single_track(wl: WheelLoader) -> ArticulatedVehicle:
-    """The articulated single-track reduction (seed 004 fig. 10) of the same vehicle: the front
+    """The articulated single-track reduction (Rehnberg2008, fig. 10) of the same vehicle: the front
     unit is the front frame, boom (with payload when loaded) and front axle, the rear unit the
     rear frame, cab and rear axle; yaw inertias about each unit's CG; per-axle cornering
     stiffness two tyres' worth; K_R, C_R of the steering."""

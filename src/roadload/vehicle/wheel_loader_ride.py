@@ -1,4 +1,4 @@
-"""Ride runs of the wheel loader over a two-track road, ISO 2631-1 at the seat (seed 004 ch. 2, 5).
+"""Ride runs of the wheel loader over a two-track road, ISO 2631-1 at the seat (Rehnberg2008, ch. 2, 5).
 
 The road (a two-track :class:`roadload.road.Profile`) moves under the vehicle at the speed:
 front wheels see the profile at x0 + v t, rear wheels the same tracks delayed by L / v
@@ -130,7 +130,7 @@ def comparison(variants: dict, profile: Profile, speeds, *, step: float = 0.004,
 def standard_variants(spec: WheelLoaderSpec) -> dict:
     """The comparison set: unsuspended and suspended (constant-mass gas spring), unloaded and
     loaded; the loaded constant-volume spring; and the suspended loader without its anti-roll
-    springs (seed 004: a lower roll stiffness lowers the lateral acceleration further)."""
+    springs (Rehnberg2008: a lower roll stiffness lowers the lateral acceleration further)."""
     soft = replace(spec, struts={end: replace(s, roll_stiffness=0.0) for end, s in spec.struts.items()})
     return {
         "unsuspended unloaded": build_wheel_loader(spec),

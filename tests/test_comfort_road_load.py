@@ -1,4 +1,4 @@
-"""Road-load ratios (seed 001 eq. 10-12, 18), DLC, jerk and the ride diagram against closed forms."""
+"""Road-load ratios (Kaka, eq. 10-12, 18), DLC, jerk and the ride diagram against closed forms."""
 
 import math
 
@@ -13,9 +13,9 @@ from roadload.errors import InputError
 from roadload.signals import Signal
 
 
-def test_road_load_ratio_reproduces_seed_001_eq_18():
-    """Seed 001 eq. (18): F_Dv / A_v = 177853 N/m^2 against sigma_o = 1e7 Pa gives k_dvt = 0.0178.
-    (The seed's 177853 N/m^2 is not 5660 N / (0.145 x 0.215 m^2) = 181556 N/m^2: its own rounding;
+def test_road_load_ratio_reproduces_kaka_eq_18():
+    """[Kaka] eq. (18): F_Dv / A_v = 177853 N/m^2 against sigma_o = 1e7 Pa gives k_dvt = 0.0178.
+    (The paper's 177853 N/m^2 is not 5660 N / (0.145 x 0.215 m^2) = 181556 N/m^2: its own rounding;
     the equation, not that number, is checked, with the ratio to the printed 3 digits.)"""
     assert rl.road_load_ratio(177853.0, 1.0, 1e7) == pytest.approx(0.0178, abs=5e-5)
     area = 0.145 * 0.215
@@ -48,7 +48,7 @@ def test_jerk_of_sine():
 def test_ride_diagram_of_sine_and_of_a_shock():
     """A sine (r.m.s. A/sqrt(2)) has half-period segments swinging 2A = 2.83 r.m.s.: all stationary
     with factor 3, all transient with factor 2.5 (but the record's first and last quarter periods,
-    which swing A). A 9 s sine of 0.1 then one 1 s cosine bump of 2 m/s^2: with the seed's factor 1
+    which swing A). A 9 s sine of 0.1 then one 1 s cosine bump of 2 m/s^2: with the thesis's factor 1
     the bump's rise and fall are the only transient segments, with the bump's energy."""
     rate = 500.0
     t = np.arange(int(20 * rate)) / rate

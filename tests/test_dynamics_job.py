@@ -1,7 +1,7 @@
 """``roadload run`` with a suspension model: filter -> integrate -> multibody -> load histories.
 
 Outside checks: the lower ball joint's mean vertical force is the corner's static load path
-(seed 000: it "always carries a quarter of the weight of the vehicle"; here the spring preload
+(SuspensionLoadsMethod: it "always carries a quarter of the weight of the vehicle"; here the spring preload
 sets ~4.2 kN, within the arms' weights: 10 %), the upper one's mean is near zero (< 3 % of it);
 the written Parquet equals the summary's statistics; a run that locks up exits 2 and leaves no
 results folder.
@@ -43,7 +43,7 @@ def test_every_element_gets_a_parquet_file_and_statistics(run):
     assert summary["model"]["kind"] == "suspension"
 
 
-def test_ball_joint_loads_follow_seed_000(run):
+def test_ball_joint_loads_follow_the_suspension_loads_method(run):
     lower = read_parquet(run / "loads_lca_outer.parquet")
     upper = read_parquet(run / "loads_uca_outer.parquet")
     corner_load = 4200.0

@@ -70,8 +70,8 @@ def test_eurocode3_published_ratios():
     assert "EN 1993-1-9" in fatigue.preset("en1993_71").source
 
 
-def test_critical_damage_and_relative_miner_life_seed002():
-    """Seed 002: failure at D = a = 0.8 (eq. 3) or D_f (eq. 4); the 4 s block repeated: hours =
+def test_critical_damage_and_relative_miner_life_of_the_fatigue_optimization_paper():
+    """[SuspensionFatigueOpt]: failure at D = a = 0.8 (eq. 3) or D_f (eq. 4); the 4 s block repeated: hours =
     a / D_block * 4 / 3600, km = hours * speed."""
     sn = fatigue.SNCurve(k=K, sd=SD, nd=ND)
     cyc = block([1.2 * SD, 0.7 * SD], [30.0, 400.0])

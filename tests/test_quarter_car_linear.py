@@ -1,4 +1,4 @@
-"""Linear quarter car (seed 001 eq. 1-5): transfer functions, modes, time response.
+"""Linear quarter car (Kaka, eq. 1-5): transfer functions, modes, time response.
 
 Outside references used here: the state-space form C (sI - A)^-1 B + D (a second, independent
 route to eq. 3 and 5), the roots of the eq. 3 denominator polynomial (numpy.roots), the
@@ -16,9 +16,9 @@ from roadload.signals import Signal
 from roadload.vehicle import QuarterCar, approximate_frequencies, undamped_frequencies
 
 CAR = QuarterCar.passenger_car()
-# Seed 001's own parameter set: m1 = 150 kg, m2 = 416 kg (sec. 3), k1 = 40576.1 N/m,
+# [Kaka]'s own parameter set: m1 = 150 kg, m2 = 416 kg (sec. 3), k1 = 40576.1 N/m,
 # k2 = 32167 N/m (sec. 2.2), c = 1000 N s/m (eq. 16; sec. 2.2 prints 4153 "Ns/mm").
-SEED_CAR = QuarterCar.seed_001()
+RIG_CAR = QuarterCar.rig_example()
 
 
 def _state_space_response(car, f):
@@ -35,7 +35,7 @@ def _state_space_response(car, f):
 TYRE_DAMPED = QuarterCar(300.0, 40.0, 25e3, 1.5e3, 2e5, tyre_damping=150.0)
 
 
-@pytest.mark.parametrize("car", [CAR, SEED_CAR, TYRE_DAMPED])
+@pytest.mark.parametrize("car", [CAR, RIG_CAR, TYRE_DAMPED])
 def test_closed_form_equals_state_space(car):
     """Eq. 3 (body) and eq. 5 (wheel) written out equal C (sI - A)^-1 B + D.
 
@@ -74,10 +74,10 @@ def test_undamped_eigenfrequencies_match_closed_form():
     assert [m.name for m in modes] == ["body", "wheel_hop"]
 
 
-@pytest.mark.parametrize("car", [CAR, SEED_CAR])
+@pytest.mark.parametrize("car", [CAR, RIG_CAR])
 def test_damped_eigenvalues_are_roots_of_eq3_denominator(car):
     """The eigenvalues of A equal the roots of m1 m2 s^4 + (m1+m2) c s^3 + [k1 m2 + (m1+m2) k2] s^2
-    + k1 c s + k1 k2 (seed 001 eq. 3), computed by numpy.roots; 1e-9 relative."""
+    + k1 c s + k1 k2 (Kaka, eq. 3), computed by numpy.roots; 1e-9 relative."""
     m1, m2, c = car.unsprung_mass, car.sprung_mass, car.damping
     k1, k2 = car.tyre_stiffness, car.spring_stiffness
     roots = np.roots([m1 * m2, (m1 + m2) * c, k1 * m2 + (m1 + m2) * k2, k1 * c, k1 * k2])
@@ -280,3 +280,11 @@ def test_road_rate_from_differences_matches_analytic_rate():
     np.testing.assert_array_equal(derived["body_z"], given["body_z"])
     difference = np.abs(derived["tyre_force"] - given["tyre_force"])[1:-1]
     assert difference.max() <= 1.1 * car.tyre_damping * amp * w * (w / rate) ** 2 / 6
+
+
+def test_the_deprecated_alias_warns_and_returns_the_rig_example():
+    """``QuarterCar.seed_001()`` is the old name of ``QuarterCar.rig_example()``: it warns
+    (DeprecationWarning) and returns an equal car (a frozen dataclass: field-by-field equality)."""
+    with pytest.warns(DeprecationWarning, match="rig_example"):
+        old = QuarterCar.seed_001()
+    assert old == QuarterCar.rig_example()

@@ -23,7 +23,7 @@ def g08(x, generation):
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_ga_finds_the_g08_optimum(seed):
-    """Population 40, crossover 0.9 (seed 002), per-variable mutation 0.5 (= 1/n_var, Deb's
+    """Population 40, crossover 0.9 (SuspensionFatigueOpt), per-variable mutation 0.5 (= 1/n_var, Deb's
     recommendation for a 2-variable problem), 50 generations. g08's optimum sits in a narrow
     feasible peak; a converged real-coded GA lands within 2e-4 of f* (0.2 %) and 0.01 of x*
     (the spread of its last population around the peak)."""
@@ -34,8 +34,8 @@ def test_ga_finds_the_g08_optimum(seed):
     assert np.all(result.g <= 0)
 
 
-def test_seed002_preset_on_a_constrained_quadratic():
-    """Seed 002's preset (population 40, crossover 0.9, mutation 0.05) on min (x1-2)^2 + (x2-1)^2
+def test_fatigue_optimization_ga_preset_on_a_constrained_quadratic():
+    """[SuspensionFatigueOpt]'s preset (population 40, crossover 0.9, mutation 0.05) on min (x1-2)^2 + (x2-1)^2
     s.t. x1^2 - x2 <= 0, x1 + x2 <= 2 (Bracken & McCormick 1968; the KKT point (1, 1), f* = 1,
     both constraints active). With mutation 0.05 the GA closes in slowly: after 60 generations
     within 0.05 of f* and 0.03 of x* for this seed; feasible throughout."""
@@ -43,7 +43,7 @@ def test_seed002_preset_on_a_constrained_quadratic():
         x1, x2 = x[:, 0], x[:, 1]
         return ((x1 - 2) ** 2 + (x2 - 1) ** 2)[:, None], np.column_stack([x1 ** 2 - x2, x1 + x2 - 2])
 
-    settings = GASettings.preset("seed002", generations=60, seed=1)
+    settings = GASettings.preset("fatigue_optimization_ga", generations=60, seed=1)
     assert (settings.population, settings.crossover, settings.mutation) == (40, 0.9, 0.05)
     result = minimise(quadratic, [-3.0, -3.0], [3.0, 3.0], 1, 2, settings)
     assert result.f[0] == pytest.approx(1.0, abs=0.05)
@@ -85,8 +85,18 @@ def test_failed_evaluations_lose_against_feasible_ones():
     assert result.x[0] <= 5 and np.isfinite(result.f[0])
 
 
+def test_the_deprecated_preset_name_warns_and_gives_the_same_settings():
+    """The old preset name ``seed002`` still works: a DeprecationWarning, then exactly the settings of
+    ``fatigue_optimization_ga`` (the GA of [SuspensionFatigueOpt]: population 40, crossover 0.9,
+    mutation 0.05), overrides included."""
+    with pytest.warns(DeprecationWarning, match="fatigue_optimization_ga"):
+        old = GASettings.preset("seed002", generations=7, seed=3)
+    assert old == GASettings.preset("fatigue_optimization_ga", generations=7, seed=3)
+    assert "seed002" not in PRESETS  # error messages list only the current names
+
+
 def test_settings_are_checked():
-    assert PRESETS["seed002"] == {"population": 40, "crossover": 0.9, "mutation": 0.05}
+    assert PRESETS["fatigue_optimization_ga"] == {"population": 40, "crossover": 0.9, "mutation": 0.05}
     with pytest.raises(InputError, match="probability"):
         GASettings(crossover=1.5)
     with pytest.raises(InputError, match="preset"):
@@ -96,7 +106,7 @@ def test_settings_are_checked():
 
 
 def test_response_surface_infill_lands_on_a_quadratic_optimum():
-    """Seed 002's "improved GA based on DOE": when the responses are exactly quadratic/linear the
+    """[SuspensionFatigueOpt]'s "improved GA based on DOE": when the responses are exactly quadratic/linear the
     refitted surfaces are exact, so the infill point is the best feasible point of the infill grid
     (64 x 64 on the unit square, spacing h = 1/63). Problem: min (x1 - 0.3)^2 + (x2 - 0.6)^2 s.t.
     x1 + x2 >= 1.1; KKT: the projection (0.4, 0.7), f* = 0.02 = (1.1 - 0.9)^2 / 2. The feasible
@@ -109,7 +119,7 @@ def test_response_surface_infill_lands_on_a_quadratic_optimum():
     def problem(x, generation):
         return ((x[:, 0] - 0.3) ** 2 + (x[:, 1] - 0.6) ** 2)[:, None], (1.1 - x[:, 0] - x[:, 1])[:, None]
 
-    settings = GASettings.preset("seed002", generations=3, seed=5)
+    settings = GASettings.preset("fatigue_optimization_ga", generations=3, seed=5)
     guided = minimise(problem, space.lower, space.upper, 1, 1, settings, infill=surface_infill(space))
     plain = minimise(problem, space.lower, space.upper, 1, 1, settings)
     h = 1 / 63

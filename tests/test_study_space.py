@@ -149,6 +149,15 @@ def test_peak_static_load_is_the_largest_design_case_reaction():
     assert peak == pytest.approx(direct, rel=1e-12)
 
 
+def test_a_study_file_with_the_deprecated_preset_name_warns_and_loads_the_same_study():
+    raw = tomllib.loads(SMALL.read_text())
+    expected = study_from_dict(raw, SMALL.parent, where="s.toml").ga
+    raw["optimisation"]["preset"] = "seed002"
+    with pytest.warns(DeprecationWarning, match="fatigue_optimization_ga"):
+        spec = study_from_dict(raw, SMALL.parent, where="s.toml")
+    assert spec.ga == expected
+
+
 def test_small_study_file_loads():
     spec = load_study(SMALL)
     assert spec.problem.space.names == ("lca_outer.y", "tierod_outer.z")
@@ -156,7 +165,7 @@ def test_small_study_file_loads():
 
 
 def test_bump_stop_life_of_a_repeated_full_bump_cycle():
-    """Seed 002 eq. 2-3 by hand: a block of n triangle cycles 0 -> 85 mm -> 0 of wheel travel
+    """[SuspensionFatigueOpt] eq. 2-3 by hand: a block of n triangle cycles 0 -> 85 mm -> 0 of wheel travel
     gives n bumper-force cycles of range F (the full-bump force, checked above) from zero, so
     with N(S_a) = N_D (S_D / S_a)^k, D_block = n / N(F/2) and life = a / D_block blocks."""
     from roadload.study.evaluators import BumpStopLife

@@ -1,8 +1,8 @@
-"""MacPherson strut template (seed 003_7ec957d22a6ec24e.txt) on the same engine.
+"""MacPherson strut template (Kluziewicz2015) on the same engine.
 
 Outside references: Gruebler's count against the Jacobian rank; the virtual-work balance of the
-spring (compression x motion ratio = vertical wheel load); and seed 003 eq. 2, W = J^T R, with the
-seed's own six internal forces: the two wishbone rods, the steering rod and the three top-mount
+spring (compression x motion ratio = vertical wheel load); and [Kluziewicz2015] eq. 2, W = J^T R, with the
+paper's own six internal forces: the two wishbone rods, the steering rod and the three top-mount
 components, read from the engine's reactions of a loaded corner (tolerance: solver precision,
 1e-6 N on loads of ~1e4 N).
 """
@@ -38,7 +38,7 @@ def test_macpherson_spring_times_motion_ratio_is_the_wheel_load(susp):
 
 
 @pytest.mark.parametrize(("travel", "rack"), [(0.0, 0.0), (0.04, -0.01), (-0.05, 0.008)])
-def test_seed_003_six_internal_forces_give_the_wheel_load(susp, travel, rack):
+def test_kluziewicz_six_internal_forces_give_the_wheel_load(susp, travel, rack):
     w = np.array([1200.0, -2200.0, 5000.0, -100.0, 600.0, -50.0])
     result = loads.static_loads(susp, w, travel=travel, rack=rack, at="wheel_center")
     corner = suspension.build(susp)

@@ -7,15 +7,17 @@ journal by its design hash, a restarted study replays the same generations from 
 journal, evaluating only what is missing: the population state is reconstructible from the
 journal by replay (no pymoo checkpoint file is used).
 
-Presets: ``seed002`` is seed 002's GA (population 40, crossover probability 0.9, mutation
-probability 0.05). The GA is real-coded (simulated binary crossover, polynomial mutation; Deb &
-Agrawal 1995) where seed 002 codes binary strings; the mutation probability is per variable.
+Presets: ``fatigue_optimization_ga`` is the GA of [SuspensionFatigueOpt] (population 40, crossover
+probability 0.9, mutation probability 0.05); deprecated names are in :data:`DEPRECATED_PRESETS`.
+The GA is real-coded (simulated binary crossover, polynomial mutation; Deb & Agrawal 1995) where
+[SuspensionFatigueOpt] codes binary strings; the mutation probability is per variable.
 Constraint handling is pymoo's feasibility-first rule (Deb 2000): a feasible design beats an
 infeasible one, two infeasible ones compare by total violation.
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
@@ -23,7 +25,9 @@ import numpy as np
 
 from roadload.errors import InputError, require
 
-PRESETS = {"seed002": {"population": 40, "crossover": 0.9, "mutation": 0.05}}
+PRESETS = {"fatigue_optimization_ga": {"population": 40, "crossover": 0.9, "mutation": 0.05}}
+#: deprecated preset names and the preset each now maps to
+DEPRECATED_PRESETS = {"seed002": "fatigue_optimization_ga"}
 FAILED_VALUE = 1e30  # objective and violation given to a design that could not be evaluated
 
 BatchFunction = Callable[[np.ndarray, int], tuple[np.ndarray, np.ndarray]]
@@ -53,9 +57,45 @@ class GASettings:
 
     @classmethod
     def preset(cls, name: str, **overrides) -> GASettings:
+        """Settings of the named preset (see :data:`PRESETS`), with ``overrides`` on top.
+
+        Parameters
+        ----------
+        name : str
+            A key of :data:`PRESETS`; a deprecated name of :data:`DEPRECATED_PRESETS` warns
+            (``DeprecationWarning``) and gives its new preset.
+        **overrides
+            Fields of :class:`GASettings` to set instead of the preset's.
+
+        Returns
+        -------
+        GASettings
+        """
+        name = cls.resolve_preset(name)
         if name not in PRESETS:
             raise InputError(f"GA preset '{name}': known {', '.join(PRESETS)}")
         return cls(**{**PRESETS[name], **overrides})
+
+    @staticmethod
+    def resolve_preset(name: str) -> str:
+        """The current name of a preset: a deprecated name warns and maps to its new name.
+
+        Parameters
+        ----------
+        name : str
+            A preset name, current or deprecated.
+
+        Returns
+        -------
+        str
+            ``name`` itself unless it is deprecated, else the preset it now maps to.
+        """
+        if name in DEPRECATED_PRESETS:
+            new = DEPRECATED_PRESETS[name]
+            warnings.warn(f"GA preset '{name}' is deprecated; use '{new}' (the same settings)",
+                          DeprecationWarning, stacklevel=3)
+            return new
+        return name
 
 
 @dataclass

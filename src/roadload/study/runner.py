@@ -1,14 +1,15 @@
-"""A whole study, seed 002's way: DOE -> sensitivity picks the variables -> GA on those.
+"""A whole study, [SuspensionFatigueOpt]'s way: DOE -> sensitivity picks the variables -> GA on those.
 
 1. DOE over every variable (deterministic from the study seed) and, for Morris, its trajectories;
 2. main effects, a quadratic response surface per objective / constraint, sensitivity indices;
    the ``select`` most influential variables (or the ones named) become the GA's variables, the
    others stay at the baseline;
-3. the GA (seed 002 preset by default); with ``surrogate = true`` seed 002's "improved GA based
-   on DOE": half the first population comes from a GA run on the DOE response surfaces, and each
-   generation one offspring is replaced by the feasible optimum of surfaces refitted on the GA's
-   own evaluations (:func:`surface_infill`). On the bundled example (3 seeds) this converges a
-   little faster in the first generations and ends level with the plain GA: no large gain;
+3. the GA (the ``fatigue_optimization_ga`` preset by default); with ``surrogate = true`` the
+   "improved GA based on DOE" of [SuspensionFatigueOpt]: half the first population comes from a GA
+   run on the DOE response surfaces, and each generation one offspring is replaced by the feasible
+   optimum of surfaces refitted on the GA's own evaluations (:func:`surface_infill`). On the
+   bundled example (3 seeds) this converges a little faster in the first generations and ends
+   level with the plain GA: no large gain;
 4. the baseline and the best design, evaluated like any other design.
 
 Every evaluation goes through :func:`roadload.study.execute.run_designs` and so through the
@@ -198,7 +199,7 @@ def surrogate_population(spec: StudySpec, result: StudyResult, sub: Problem, set
 
 
 def surface_infill(space):
-    """Seed 002's DOE inside the GA's iterations: each generation, quadratic response surfaces of
+    """[SuspensionFatigueOpt]'s DOE inside the GA's iterations: each generation, quadratic response surfaces of
     the objective and constraints are refitted on every design the GA has evaluated (in the GA's
     own variables, so local and accurate where the population is), and the surface's feasible
     optimum (best of a dense grid of the unit square/cube, then the best evaluated design when the

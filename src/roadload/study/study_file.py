@@ -14,7 +14,7 @@ Layout (see ``examples/studies/dw_bump_steer.toml``)::
     [doe]            method (lhs | sobol | full_factorial | fractional_factorial), points, levels,
                      generators, sensitivity (morris | sobol | none), trajectories, select (how
                      many variables the GA moves) or variables (named)
-    [optimisation]   preset ('seed002'), algorithm (ga | nsga2), population, generations,
+    [optimisation]   preset ('fatigue_optimization_ga'), algorithm (ga | nsga2), population, generations,
                      crossover, mutation, surrogate (start from the DOE response surface), seed
 
 Checked once here by pydantic; every error names the file and the key. This module is the file
@@ -94,7 +94,7 @@ class _DOE(_Strict):
 
 
 class _Optimisation(_Strict):
-    preset: str | None = "seed002"
+    preset: str | None = "fatigue_optimization_ga"
     algorithm: Literal["ga", "nsga2"] = "ga"
     population: int | None = Field(None, ge=2)
     generations: int = Field(12, ge=1)
@@ -232,6 +232,8 @@ def _read_history(file: str, channel: str, base_dir: Path, where: str, index: in
 
 
 def _ga_settings(opt: _Optimisation, seed: int, where: str) -> GASettings:
+    if opt.preset:
+        opt = opt.model_copy(update={"preset": GASettings.resolve_preset(opt.preset)})
     if opt.preset and opt.preset not in PRESETS:
         raise InputError(f"study file '{where}': key 'optimisation.preset': '{opt.preset}' unknown; "
                          f"known: {', '.join(PRESETS)}")

@@ -1,13 +1,13 @@
-"""The linear quarter car of seed 001 (001_e346549a276ec66e.txt, eq. 1-5).
+"""The linear quarter car of [Kaka] (eq. 1-5).
 
-Two masses in series: the body (sprung mass m_s, the seed's m2, displacement y) on the spring k
+Two masses in series: the body (sprung mass m_s, Ka'ka's m2, displacement y) on the spring k
 (k2) and the damper c, over the wheel (unsprung mass m_u, m1, displacement x) on the tyre k_t
-(k1, optionally with a tyre damper c_t), which follows the road u. Seed eq. 1 and 2:
+(k1, optionally with a tyre damper c_t), which follows the road u. [Kaka] eq. 1 and 2:
 
     m_u x'' + (c + c_t) x' + (k_t + k) x = c y' + k y + k_t u + c_t u'
     m_s y'' + c y' + k y = c x' + k x
 
-(the seed has c_t = 0). All displacements are measured from the static equilibrium, z up
+(the paper has c_t = 0). All displacements are measured from the static equilibrium, z up
 (ISO 8855), in m; forces in N.
 
 State order ``(body_z, wheel_z, body_velocity, wheel_velocity)``. Outputs, in this order:
@@ -30,6 +30,7 @@ State order ``(body_z, wheel_z, body_velocity, wheel_velocity)``. Outputs, in th
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -59,7 +60,7 @@ _GOLDEN_CAR = {"tyre": 653.0, "spring": 63.3, "damping": 6.0, "mass_ratio": 0.15
 
 @dataclass(frozen=True)
 class QuarterCar:
-    """Linear 2-DOF quarter car (seed 001 eq. 1-5), parameters in SI units.
+    """Linear 2-DOF quarter car (Kaka, eq. 1-5), parameters in SI units.
 
     Parameters
     ----------
@@ -74,7 +75,7 @@ class QuarterCar:
     tyre_stiffness : float
         Vertical tyre stiffness k_t (seed: k1), N/m, > 0.
     tyre_damping : float
-        Vertical tyre damping c_t, N s/m, >= 0 (default 0, as in the seed).
+        Vertical tyre damping c_t, N s/m, >= 0 (default 0, as in [Kaka]).
     """
 
     sprung_mass: float
@@ -118,21 +119,34 @@ class QuarterCar:
         return cls.golden_car(320.0)
 
     @classmethod
-    def seed_001(cls) -> QuarterCar:
-        """The quarter car of seed 001 (001_e346549a276ec66e.txt): m1 = 150 kg wheel, m2 = 416 kg
+    def rig_example(cls) -> QuarterCar:
+        """The quarter car of the pneumatic-cylinder test rig of [Kaka]: m1 = 150 kg wheel, m2 = 416 kg
         body (sec. 3), k1 = 40576.1 N/m tyre, k2 = 32167 N/m spring (sec. 2.2), c = 1000 N s/m.
 
         The damping is the 1000 N s/m of eq. 16; sec. 2.2 prints "c = 4153 Ns/mm" (4.2e6 N s/m),
-        which would lock the suspension. The seed's step-response figures (sec. 4) do not follow
+        which would lock the suspension. The paper's step-response figures (sec. 4) do not follow
         from these values with eq. 1-5 (body overshoot 0.195 m at 0.49 s for a 0.1 m step, not
         0.156 m at 0.61 s); roadload is checked against the equations, not those figures.
         """
         return cls(sprung_mass=416.0, unsprung_mass=150.0, spring_stiffness=32167.0, damping=1000.0,
                    tyre_stiffness=40576.1)
 
+    @classmethod
+    def seed_001(cls) -> QuarterCar:
+        """Deprecated name of :meth:`rig_example` (the same car); warns with ``DeprecationWarning``.
+
+        Returns
+        -------
+        QuarterCar
+            ``QuarterCar.rig_example()``.
+        """
+        warnings.warn("QuarterCar.seed_001() is deprecated; use QuarterCar.rig_example() (the same car)",
+                      DeprecationWarning, stacklevel=2)
+        return cls.rig_example()
+
     @property
     def static_wheel_load(self) -> float:
-        """Static tyre load (m_s + m_u) g, N (seed 001 eq. 17: F_Dv)."""
+        """Static tyre load (m_s + m_u) g, N (Kaka, eq. 17: F_Dv)."""
         return (self.sprung_mass + self.unsprung_mass) * GRAVITY
 
     # ------------------------------------------------------------------ linear-system forms
@@ -162,7 +176,7 @@ class QuarterCar:
         return a, b_road, b_rate, c_out, d_road, d_rate
 
     def state_space(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Continuous state-space matrices (A, B, C, D) of seed 001 eq. 1-2.
+        """Continuous state-space matrices (A, B, C, D) of [Kaka] eq. 1-2.
 
         States :data:`STATES`, outputs :data:`OUTPUTS` (see the module docstring for signs and
         units), inputs :attr:`input_names`: the road displacement, and with a tyre damper also the
@@ -177,7 +191,7 @@ class QuarterCar:
     def frequency_response(self, frequency) -> dict[str, np.ndarray]:
         """Complex responses to a unit road displacement at ``frequency`` [Hz], closed form.
 
-        ``'body'`` is seed 001 eq. 3, Y/U = k1 (c s + k2) / [m1 m2 s^4 + (m1 + m2) c s^3 +
+        ``'body'`` is [Kaka] eq. 3, Y/U = k1 (c s + k2) / [m1 m2 s^4 + (m1 + m2) c s^3 +
         (k1 m2 + (m1 + m2) k2) s^2 + k1 c s + k1 k2]; ``'wheel'`` is eq. 5, X/U = k1 (m2 s^2 + c s
         + k2) / {(m1 s^2 + c s + k1 + k2)(m2 s^2 + c s + k2) - (c s + k2)^2}; s = 2 pi i f. With a
         tyre damper k1 becomes k1 + c_t s in the numerators and c_t enters the denominators as the
@@ -201,7 +215,7 @@ class QuarterCar:
                 "tyre_force": tyre * (1.0 - wheel), "body_acceleration": s**2 * body}
 
     def body_force_response(self, frequency) -> dict[str, np.ndarray]:
-        """Responses to a unit downward force on the body (seed 001's rig, eq. 14-15); see
+        """Responses to a unit downward force on the body ([Kaka]'s rig, eq. 14-15); see
         :func:`roadload.vehicle.body_force_response`."""
         return _rig.body_force_response(self, frequency)
 
@@ -292,7 +306,7 @@ class QuarterCar:
 
     # ------------------------------------------------------------------ road load
     def dynamic_load_coefficient(self, tyre_force) -> float:
-        """DLC = std(dynamic tyre force) / static wheel load (Cole & Cebon; seed 001's F_Dv).
+        """DLC = std(dynamic tyre force) / static wheel load (Cole & Cebon; [Kaka]'s F_Dv).
 
         ``tyre_force`` is a Signal with a ``tyre_force`` channel [N] (e.g. from :meth:`simulate`)
         or an array of tyre force [N]; the static load is :attr:`static_wheel_load`.

@@ -3,17 +3,17 @@
 * ``load(path)`` reads a model file (TOML, :mod:`roadload.suspension._model_file`); ``build(susp)``
   gives the mbs model of a corner (:mod:`roadload.suspension._templates`: double wishbone,
   MacPherson, five-link);
-* ``kinematics(susp, travel, rack)``: K&C curves (:mod:`roadload.suspension.kinematics`);
+* ``kinematics(susp, travel, rack)``: K&C curves (:mod:`roadload.suspension._kinematics`);
   ``roll_kinematics(susp, roll_angle)``: opposite travel (:mod:`roadload.suspension._roll`);
   ``compliance(susp, wheel_load, travel)``: compliance steer/camber on bushings;
 * ``static_loads``, ``static_load_history``, ``design_load_cases``, ``design_loads``: reactions
   for a wheel load or a measured wheel-load history
   (:mod:`roadload.suspension._loads`);
-* ``kinetostatic_jacobian``, ``estimate_wheel_loads``: seed 003's W = J^T R
+* ``kinetostatic_jacobian``, ``estimate_wheel_loads``: [Kluziewicz2015]'s W = J^T R
   (:mod:`roadload.suspension._kinetostatics`);
 * ``read_adams_hardpoints``: the [HARDPOINT] table of an Adams/Car subsystem file.
 * ``simulate(susp, drive)``: load histories of every element for a wheel-centre motion or a
-  road (:mod:`roadload.suspension.simulate`).
+  road (:mod:`roadload.suspension._simulate`).
 """
 
 from roadload.suspension._adams import hardpoints_table, read_adams_hardpoints

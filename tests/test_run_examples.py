@@ -123,7 +123,7 @@ def _assert_same_csv(made: Path, bundled: Path) -> None:
 
 
 def _assert_same_rpc3(made: Path, bundled: Path) -> None:
-    from roadload.signals.io_rpc3 import read_rpc3_with_header
+    from roadload.signals._io_rpc3 import read_rpc3_with_header
 
     ours, our_header = read_rpc3_with_header(made)
     theirs, their_header = read_rpc3_with_header(bundled)

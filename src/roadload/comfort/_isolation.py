@@ -2,12 +2,12 @@
 
 - :func:`transmissibility` the H1 estimate T(f) = P_xy / P_xx of the transfer from an excitation x
   (e.g. wheel-centre acceleration) to a response y (e.g. body or axle acceleration), with the
-  ordinary coherence gamma^2 = |P_xy|^2 / (P_xx P_yy) (Welch averaging, Bendat & Piersol,
+  ordinary coherence gamma^2 = ``|P_xy|^2`` / (P_xx P_yy) (Welch averaging, Bendat & Piersol,
   *Random Data*, ch. 9). H1 is unbiased for noise on the response.
 - :func:`isolation_ratio` the vibration isolation ratio of [SuspensionFatigueOpt]
   Fig. 7 and 14: "vibration isolation ratio ... increased when the frequency was over 30 Hz, so the
   suspension attenuates vibration transmitted from pavement to the body"): the attenuation in dB,
-  VIR(f) = 20 lg(|a_in(f)| / |a_out(f)|) = -20 lg |T(f)|, positive where the suspension isolates.
+  VIR(f) = 20 lg(``|a_in(f)|`` / ``|a_out(f)|``) = -20 lg ``|T(f)|``, positive where the suspension isolates.
 - :func:`compare_spectra` [SuspensionFatigueOpt] Fig. 6: simulated against measured acceleration spectra
   (0-220 Hz there): both PSDs, their coherence and the band-wise level error in dB.
 
@@ -30,7 +30,7 @@ class Transmissibility:
     """H1 transmissibility estimate.
 
     frequency : Hz; response : complex T(f) (output unit per input unit); coherence : gamma^2 in
-    [0, 1]; n_averages : number of Welch segments (sets the random error, see :meth:`random_error`).
+    [0, 1]; n_averages : number of Welch segments (sets the random error, see :meth:`Transmissibility.random_error`).
     """
 
     frequency: np.ndarray
@@ -48,7 +48,7 @@ class Transmissibility:
         return np.angle(self.response)
 
     def random_error(self) -> np.ndarray:
-        """Normalised random error of |H1|: sqrt(1 - gamma^2) / (|gamma| sqrt(2 n_d)) (Bendat &
+        """Normalised random error of ``|H1|``: ``sqrt(1 - gamma^2) / (|gamma| sqrt(2 n_d))`` (Bendat &
         Piersol, Random Data, eq. 9.90; Welch segments overlapping by 50 % count about as
         independent for a Hann window)."""
         g2 = np.clip(self.coherence, 1e-12, 1.0)
@@ -104,7 +104,7 @@ def transmissibility(x, y, rate: float, nperseg: int | None = None) -> Transmiss
 
 
 def isolation_ratio(t: Transmissibility | np.ndarray) -> np.ndarray:
-    """Vibration isolation ratio in dB, -20 lg |T(f)| (SuspensionFatigueOpt, Fig. 7, 14): > 0 attenuates."""
+    """Vibration isolation ratio in dB, ``-20 lg |T(f)|`` (SuspensionFatigueOpt, Fig. 7, 14): > 0 attenuates."""
     response = t.response if isinstance(t, Transmissibility) else np.asarray(t)
     with np.errstate(divide="ignore"):
         return -20.0 * np.log10(np.abs(response))
@@ -184,7 +184,7 @@ def compare_spectra(model, measured, rate: float, f_range: tuple[float, float] |
 @dataclass(frozen=True)
 class ResponseComparison:
     """A model frequency response against a measured transmissibility, per band: the level error
-    10 lg(mean |H_model|^2 / mean |H_measured|^2) in dB over the lines whose coherence reaches
+    ``10 lg(mean |H_model|^2 / mean |H_measured|^2)`` in dB over the lines whose coherence reaches
     ``min_coherence`` (NaN where none does), and the mean coherence of each band."""
 
     band_edges: np.ndarray
@@ -206,7 +206,7 @@ def compare_response(measured: Transmissibility, model_response, f_range: tuple[
     measured : Transmissibility
         From :func:`transmissibility`.
     model_response : array_like of complex or float
-        The model's T(f) (or |T(f)|) at ``measured.frequency``.
+        The model's T(f) (or ``|T(f)|``) at ``measured.frequency``.
     f_range : (float, float)
         Frequencies (Hz) the bands cover.
     min_coherence : float

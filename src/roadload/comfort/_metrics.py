@@ -123,7 +123,7 @@ def msdv(x, rate: float) -> float:
 
 
 def crest_factor(x) -> float:
-    """Crest factor max |a_w(t)| / a_w, ISO 2631-1 clause 6.2.1 (dimensionless)."""
+    """Crest factor ``max |a_w(t)| / a_w``, ISO 2631-1 clause 6.2.1 (dimensionless)."""
     x = np.asarray(x, dtype=float)
     value = rms(x)
     if value == 0.0:

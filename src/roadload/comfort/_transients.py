@@ -55,7 +55,7 @@ def ride_diagram(x, rate: float, factor: float = 1.0) -> RideDiagram:
     rate : float
         Sample rate in Hz.
     factor : float
-        A segment is transient when |a(end) - a(start)| > factor * a_rms (Rehnberg2008: the r.m.s. of
+        A segment is transient when ``|a(end) - a(start)| > factor * a_rms`` (Rehnberg2008: the r.m.s. of
         the entire measuring period, factor 1).
     """
     x = sampled(x, rate, "acceleration", min_samples=3)

@@ -143,7 +143,7 @@ def weighting_response(name: str, f) -> np.ndarray:
     -------
     numpy.ndarray of complex
         The dimensionless response (for a rotational weighting, (m/s^2) per (rad/s^2) once the
-        axis factor of the posture table is applied; see :mod:`roadload.comfort._evaluation`).
+        axis factor of the posture table is applied; see :func:`evaluate`).
     """
     p = parameters(name)
     f = np.asarray(f, dtype=float)
@@ -157,7 +157,7 @@ def weighting_response(name: str, f) -> np.ndarray:
 
 
 def weighting_factor(name: str, f) -> np.ndarray:
-    """Magnitude |W(f)| of weighting ``name`` at frequencies ``f`` in Hz (see :func:`weighting_response`)."""
+    """Magnitude ``|W(f)|`` of weighting ``name`` at frequencies ``f`` in Hz (see :func:`weighting_response`)."""
     return np.abs(weighting_response(name, f))
 
 
@@ -165,7 +165,7 @@ def required_rate(name: str) -> float:
     """The lowest sample rate (Hz) at which :func:`weight` filters without resampling.
 
     ``RATE_FACTOR`` times the upper end of the weighting's nominal band (80 Hz for the ISO 2631-1
-    comfort/health weightings, 0.5 Hz for Wf), for Wf times :data:`_RATE_MARGIN` more: Wf falls
+    comfort/health weightings, 0.5 Hz for Wf), for Wf times ``_RATE_MARGIN`` more: Wf falls
     steeply through its upper ISO 8041 transition band (0.4-1 Hz), where at 12 x 0.5 Hz = 6 Hz the
     bilinear warping reaches -25 % against Table 5's -21 % limit; at 8 Hz it is -15 % (tests).
     """
@@ -214,13 +214,13 @@ def design_sos(name: str, rate: float) -> np.ndarray:
 
 
 def digital_response(name: str, rate: float, f) -> np.ndarray:
-    """Complex response of the digital weighting (:func:`design_sos`) at frequencies ``f`` (Hz)."""
+    """Complex response of the digital weighting (:func:`weighting_sos`) at frequencies ``f`` (Hz)."""
     _, h = _sp.sosfreqz(design_sos(name, rate), worN=np.asarray(f, dtype=float), fs=rate)
     return h
 
 
 def digital_error(name: str, rate: float, f) -> np.ndarray:
-    """Error in dB of the digital weighting against the analogue one: 20 lg(|H_d| / |W|).
+    """Error in dB of the digital weighting against the analogue one: ``20 lg(|H_d| / |W|)``.
 
     The bilinear transform maps the Nyquist frequency to infinity, so the error grows towards
     rate/2 (the digital low-pass reaches zero there): for Wk at 1 kHz it is -0.12 dB at 80 Hz,
@@ -240,7 +240,7 @@ def upsample_factor(rate: float, weightings) -> int:
 def weight(sig: Signal, weightings: Mapping[str, str], resample: bool = True) -> Signal:
     """Frequency-weight channels of ``sig``: ``weight(sig, {"az": "Wk", "ax": "Wd"})``.
 
-    Each listed channel is filtered causally by its weighting (:func:`design_sos`, second-order
+    Each listed channel is filtered causally by its weighting (:func:`weighting_sos`, second-order
     sections, zero initial state). If the sample rate is below :func:`required_rate` of any
     weighting used, the selected channels are first resampled up by the smallest integer factor
     that reaches it (``scipy.signal.resample_poly``, polyphase FIR anti-imaging filter), and the
@@ -283,7 +283,7 @@ def weight(sig: Signal, weightings: Mapping[str, str], resample: bool = True) ->
 def apply_weighting(x, name: str, rate: float, factor: int | None = None) -> tuple[np.ndarray, float]:
     """Weight one channel given as an array: returns (weighted samples, their rate in Hz).
 
-    ``factor`` is the integer up-sampling factor (default: the rule of :func:`upsample_factor`
+    ``factor`` is the integer up-sampling factor (default: the rule of ``upsample_factor``
     for this weighting; 1 filters at ``rate`` whatever it is). See :func:`weight`.
     """
     x = np.ascontiguousarray(x, dtype=float)

@@ -173,7 +173,7 @@ def _trusted_table(cols: np.ndarray, cols_i: np.ndarray, res_v: np.ndarray,
 
 def _columns(start: np.ndarray, end: np.ndarray, count) -> np.ndarray:
     """Kernel layout (from, to, count, range, mean) for cycles made outside the kernel, with the
-    kernel's arithmetic: range = |to - from|, mean = (from + to) * 0.5."""
+    kernel's arithmetic: range = ``|to - from|``, mean = (from + to) * 0.5."""
     return np.vstack([start, end, np.broadcast_to(count, start.shape), np.abs(end - start),
                       (start + end) * 0.5])
 
@@ -306,6 +306,18 @@ def rainflow(x, *, method: str = "astm", residue: str = "half", gate: float = 0.
     ------
     InputError
         For a non-1-D input, a non-finite sample (its index is named) or an unknown option.
+
+    Examples
+    --------
+    The example history of ASTM E1049-85, Fig. 6 / Table 4 (ranges 3, 4, 6, 8, 9 with counts 0.5, 1.5, 0.5, 1,
+    0.5 in all):
+
+    >>> from roadload import fatigue
+    >>> cycles = fatigue.rainflow([-2.0, 1.0, -3.0, 5.0, -1.0, 3.0, -4.0, 4.0, -2.0])
+    >>> cycles.ranges
+    array([3., 4., 4., 8., 9., 8., 6.])
+    >>> cycles.counts
+    array([0.5, 0.5, 1. , 0.5, 0.5, 0.5, 0.5])
     """
     x = _as_samples(x)
     counter = RainflowCounter(method=method, residue=residue, gate=gate, expected_samples=x.size)

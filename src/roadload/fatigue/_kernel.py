@@ -17,7 +17,7 @@ stack_v, stack_i : float64[cap], int64[cap]
 out : float64[5, cap], out_i : int64[2, cap]
     Cycles, one per column: (from value, to value, count, range, mean) and (from index, to
     index); count is 1.0 for a closed cycle and 0.5 for an ASTM half cycle at the starting
-    point; range = |to - from| and mean = (from + to) * 0.5, written while the pair is in
+    point; range = ``|to - from|`` and mean = (from + to) * 0.5, written while the pair is in
     registers (the range is the top range the stack test has just used) instead of a second
     pass over the written columns.
 """
@@ -70,8 +70,8 @@ def _push_all(turn_v, turn_i, m, astm, sv, si, sn, out, out_i, no):
     ASTM E1049-85 clause 5.4.4 (three-point rule with the starting-point half cycle) when
     ``astm``; otherwise the four-point rule (inner range <= both neighbouring ranges).
 
-    The new point v is compared before it is stored: X = |v - top| against Y = |top - below|
-    (three-point) or the inner range |top - below| against X and |below - third| (four-point).
+    The new point v is compared before it is stored: X = ``|v - top|`` against Y = ``|top - below|``
+    (three-point) or the inner range ``|top - below|`` against X and ``|below - third|`` (four-point).
     The top value ``b`` and the top range ``r_top`` live in registers, so the common case (no
     cycle closes; about half the turning points of a random walk) reads no stack memory, and a
     popped pair is reloaded from the stack only when a cycle closes. A branch-free first test

@@ -158,7 +158,7 @@ class FKMMeanStress:
     @classmethod
     def from_tensile_strength(cls, rm: float, material: str = "steel") -> FKMMeanStress:
         """M = a_M 1e-3 R_m + b_M (R_m in Pa here, MPa in the guideline); see
-        :data:`FKM_MATERIAL_CONSTANTS` for the groups and their source."""
+        ``FKM_MATERIAL_CONSTANTS`` for the groups and their source."""
         try:
             a_m, b_m = FKM_MATERIAL_CONSTANTS[material]
         except KeyError:

@@ -180,7 +180,7 @@ PRESETS: dict[str, SNCurve] = {
 
 
 def preset(name: str) -> SNCurve:
-    """A named S-N curve; see :data:`PRESETS` (each carries its source)."""
+    """A named S-N curve; see :data:`SN_PRESETS` (each carries its source)."""
     try:
         return PRESETS[name]
     except KeyError:

@@ -25,9 +25,9 @@ Building a model
   ``add_bushing(name, body_a, body_b, point, stiffness, damping=None, *, axis=None, frame=None,
   curves=None)``: six components, stiffness and damping as 6 values or 6x6 in the bushing frame
   (h along ``axis``, or ``frame='global'`` / a 3x3 matrix), optional per-direction curves
-  (:mod:`roadload.mbs._bushing`; tables ``cm.bint, cm.bflt, cm.bcurves`` shared by statics and
+  (tables ``cm.bint, cm.bflt, cm.bcurves`` shared by statics and
   dynamics, kernel ``bushing.add_bushing_forces``).
-* dynamics: :mod:`roadload.mbs._dynamics`: :class:`DynamicSystem` (the compiled model, its
+* dynamics: :class:`DynamicSystem` (the compiled model, its
   bushings included, plus curve elements and tyres) and ``dynamics.simulate``: generalized-alpha
   on the index-3 equations of motion; ``torsion_spring(...)`` is a torsion-only :class:`Bushing`.
 

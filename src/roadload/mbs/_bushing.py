@@ -48,7 +48,7 @@ class Bushing:
     ----------
     stiffness : (6,) diagonal or (6, 6) in the bushing frame: N/m and N m/rad.
     damping : (6,) or (6, 6): N s/m and N m s/rad.
-    axis : the bushing's h axis (an arm's pivot axis); f, g follow :func:`axis_frame`.
+    axis : the bushing's h axis (an arm's pivot axis); f, g follow ``axis_frame``.
     frame : instead of ``axis``: ``'global'`` (the global axes at the design position) or a
         (3, 3) rotation matrix whose columns are f, g, h (global, design position). With
         neither ``axis`` nor ``frame`` h is the global z axis (``axis_frame((0, 0, 1))``).
@@ -134,7 +134,7 @@ def flatten_bushings(bushings, mapper, index) -> tuple[np.ndarray, np.ndarray, n
 
 @njit(cache=True)
 def rotation_vector(a):
-    """Rotation vector (axis x angle, |angle| <= pi) of a rotation matrix, via its quaternion."""
+    """Rotation vector (axis x angle, ``|angle|`` <= pi) of a rotation matrix, via its quaternion."""
     tr = a[0, 0] + a[1, 1] + a[2, 2]
     q = np.empty(4)
     if tr > 0.0:

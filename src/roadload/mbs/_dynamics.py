@@ -92,7 +92,7 @@ class DynamicResult:
     """Histories of a dynamic run.
 
     ``loads[k, i]`` = (fx fy fz mx my mz axial) of output ``names[i]`` at step k (``frame``);
-    ``monitor[k]`` = (max |Phi| m or rad, max |Phi_q v - nu| m/s or rad/s, Newton iterations,
+    ``monitor[k]`` = (``max |Phi|`` m or rad, ``max |Phi_q v - nu|`` m/s or rad/s, Newton iterations,
     local error estimate m or rad);
     ``states``/``accelerations``/``multipliers`` when asked for (keep_states=True):
     states[k, b] = (r(3), p(4), v(3), omega(3)).

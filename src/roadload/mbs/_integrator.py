@@ -283,8 +283,8 @@ def integrate(r, p, vel, acc, a0, lam, pint, pflt, m, tabs, drive, drive_vel, dr
 
     ``acc`` is q''(t0), ``a0`` the starting pseudo-acceleration (Arnold & Bruels 2007, sec. 4:
     q''(t0 + (alpha_m - alpha_f) h) avoids the O(h) start-up error of the multipliers).
-    Writes the outputs of step k into ``out[k]`` (items, 7) and ``monitor[k]`` = (max |Phi|,
-    max |Phi_q v - nu|, Newton iterations, local error estimate); when ``keep_*`` have rows, the states
+    Writes the outputs of step k into ``out[k]`` (items, 7) and ``monitor[k]`` = (max ``|Phi|``,
+    max ``|Phi_q v - nu|``, Newton iterations, local error estimate); when ``keep_*`` have rows, the states
     (r, p, v per body), the accelerations and multipliers too. The predictor extrapolates q''
     and lambda quadratically from the three previous steps (fewer modified-Newton iterations than
     the linear extrapolation: 1.8 instead of 2.1 a step on the corner of bench_dynamics).
@@ -430,7 +430,7 @@ def integrate(r, p, vel, acc, a0, lam, pint, pflt, m, tabs, drive, drive_vel, dr
 
 @njit(cache=True)
 def _flush_tiny(x):
-    """Set |x| < 1e-200 to 0: a decaying component (the rack of a corner without steering input,
+    """Set ``|x|`` < 1e-200 to 0: a decaying component (the rack of a corner without steering input,
     damped by rho_inf < 1) otherwise sinks into subnormal floats, whose arithmetic is ~100 times
     slower; 1e-200 is far below any tolerance in m, rad, N or their rates."""
     for i in range(x.shape[0]):
@@ -440,7 +440,7 @@ def _flush_tiny(x):
 
 @njit(cache=True)
 def _monitor(phi, vel, jac, pint, m, drive_vel, row, iters):
-    """row = (max |Phi|, max |Phi_q v - nu|, iterations) without allocating."""
+    """row = (max ``|Phi|``, max ``|Phi_q v - nu|``, iterations) without allocating."""
     n = jac.shape[1]
     v = vel.reshape(-1)
     pmax = 0.0

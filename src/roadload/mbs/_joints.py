@@ -15,7 +15,7 @@ cylindrical    4     DOT1(f_p, h_c) + DOT1(g_p, h_c) + DOT2(f_p, d) + DOT2(g_p, 
 translational  5     cylindrical + DOT1(f_p, g_c): no rotation about the axis    (eq. 4)
 inline         2     DOT2(f_p, d) + DOT2(g_p, d): the child point stays on the parent's line
 fixed          6     SPH + DOT1(f_p, g_c) + DOT1(g_p, h_c) + DOT1(h_p, f_c)
-distance       1     DIST: |P_child - P_parent| = length (a massless link or tie rod)
+distance       1     DIST: ``|P_child - P_parent|`` = length (a massless link or tie rod)
 =============  ====  ===========================================================================
 
 ``f, g, h`` is a right-handed frame with ``h`` along the joint axis.

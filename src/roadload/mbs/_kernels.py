@@ -295,7 +295,7 @@ def newton_kinematics(r, p, pint, pflt, drive, m, tol, max_iter):
     -------
     r, p : the solution (or the last iterate)
     status : 0 converged, 1 singular Jacobian (lock-up / singular position), 2 no convergence
-    iterations, residual (max |Phi|)
+    iterations, residual (max ``|Phi|``)
     """
     phi = constraint_values(r, p, pint, pflt, drive, m)
     norm = np.max(np.abs(phi)) if m > 0 else 0.0

@@ -7,7 +7,7 @@
   equations is named.
 * Kinematics: a fully driven model (drivers = dof) is solved by Newton's method with a damped
   step (:func:`roadload.mbs._kernels.newton_kinematics`); a sweep continues from the previous
-  position and halves its step before giving up with :class:`AssemblyError` naming the driver
+  position and halves its step before giving up with :class:`~roadload.errors.AssemblyError` naming the driver
   values.
 """
 
@@ -77,7 +77,7 @@ def degrees_of_freedom(model: Model | CompiledModel, state: State | None = None)
 
 
 def check_model(model: Model | CompiledModel, fully_driven: bool = True) -> DofReport:
-    """Raise :class:`ModelError` for redundant joints, redundant drivers, or a driver count that
+    """Raise :class:`~roadload.errors.ModelError` for redundant joints, redundant drivers, or a driver count that
     does not match the degrees of freedom (when ``fully_driven``)."""
     report = degrees_of_freedom(model)
     name = model.name
@@ -127,7 +127,7 @@ def sweep_positions(model: CompiledModel, drive_table, state: State | None = Non
                     tol: float = 1e-10) -> list[State]:
     """Positions along a path of driver values ``drive_table`` (n, n_drivers), by continuation.
 
-    A step that fails is retried in halves (down to 1/64 of it) before :class:`AssemblyError`.
+    A step that fails is retried in halves (down to 1/64 of it) before :class:`~roadload.errors.AssemblyError`.
     """
     table = np.atleast_2d(np.asarray(drive_table, dtype=float))
     state = model.initial_state() if state is None else state

@@ -135,7 +135,7 @@ class Model:
 
     def add_bushing(self, name: str, body_a: str, body_b: str, point, stiffness, damping=None, *,
                     axis=None, frame=None, curves: dict | None = None) -> Bushing:
-        """Add a six-component bushing (:mod:`roadload.mbs._bushing`) between ``body_a`` (chassis
+        """Add a six-component bushing (:class:`Bushing`) between ``body_a`` (chassis
         side, carries the frame) and ``body_b`` at ``point`` (global, design position).
 
         Parameters

@@ -44,7 +44,7 @@ def quat_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 @njit(cache=True)
 def quat_from_rotation_vector(theta: np.ndarray) -> np.ndarray:
-    """Euler parameters of a rotation by |theta| about theta/|theta| (exponential map)."""
+    """Euler parameters of a rotation by ``|theta|`` about theta/``|theta|`` (exponential map)."""
     angle = np.sqrt(theta[0] ** 2 + theta[1] ** 2 + theta[2] ** 2)
     out = np.empty(4)
     out[0] = np.cos(0.5 * angle)

@@ -76,7 +76,7 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
     """The report page of the results folder ``folder`` (HTML text).
 
     ``units`` names display units (e.g. ``["kN", "mm"]``), each replacing the SI unit of its
-    dimension in charts and tables (:mod:`roadload.report._display_units`); default SI.
+    dimension in charts and tables (as ``roadload report --units kN,mm``); default SI.
     """
     step = progress or (lambda _message, _fraction=None: None)
     folder = Path(folder)

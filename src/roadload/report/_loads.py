@@ -52,7 +52,7 @@ def carries_load(sig: Signal) -> bool:
 
 
 def element_charts(group: str, sig: Signal) -> list:
-    """The element's force panels (fx, fy, fz, |F|, axial) and, if it carries any, its moments."""
+    """The element's force panels (fx, fy, fz, ``|F|``, axial) and, if it carries any, its moments."""
     element = group[len(PREFIX):]
     title = ELEMENT_TITLES.get(element, element.replace("_", " "))
     scale = float(np.max(np.abs(sig["magnitude"]))) if "magnitude" in sig else 1.0

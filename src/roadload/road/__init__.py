@@ -2,8 +2,8 @@
 
 ISO 8608 random profiles and their classification, discrete events (bumps, humps, potholes,
 cleats, steps), Belgian block, the International Roughness Index (ASTM E1926), tyre enveloping
-and the profile as a time signal at a speed. Readers for profile files live in
-:mod:`roadload.road._io`.
+and the profile as a time signal at a speed. Profile files (x-z text, ERD,
+OpenCRG) are read by the command line (``roadload road``) and the job files.
 """
 
 from roadload.road._belgian import belgian_block

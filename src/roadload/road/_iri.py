@@ -13,7 +13,7 @@ is linear between samples. The exact discrete step over dt = dx / V is therefore
 
     Z_i = S Z_(i-1) + P s_i,   S = expm(A dt),   P = A^-1 (S - I) B,
 
-and the rectified slope |Z3 - Z1| (suspension stroke rate over V) averaged over the intervals is
+and the rectified slope ``|Z3 - Z1|`` (suspension stroke rate over V) averaged over the intervals is
 the IRI in m/m (x 1000 -> m/km). Following ASTM E1926:
 
 * profiles sampled finer than 250 mm are first smoothed by a 250 mm moving average
@@ -46,7 +46,7 @@ INIT_LENGTH = 11.0  # initialisation length, m
 
 @dataclass(frozen=True)
 class IRIResult:
-    """Per-segment IRI of :func:`iri_segments`.
+    """Per-segment IRI of :func:`iri`.
 
     Attributes
     ----------
@@ -119,7 +119,7 @@ def rectified_slopes(s: np.ndarray, p: np.ndarray, z0: np.ndarray, slopes: np.nd
 
 
 def rectified_slope_profile(profile: Profile, track: str = "left") -> tuple[np.ndarray, np.ndarray]:
-    """Rectified slope |Z3 - Z1| (m/m) of each step and the position (m) of the step's slope.
+    """Rectified slope ``|Z3 - Z1|`` (m/m) of each step and the position (m) of the step's slope.
 
     Step i uses the slope over [x_i, x_(i+k)] (k = 1 without moving average); its position is
     the middle of that base, x_i + k dx / 2.
@@ -149,6 +149,27 @@ def iri(profile: Profile, segment: float | None = None, track: str = "left"):
         least half a segment long, else merged into the one before) and the overall IRI.
     track : str
         ``'left'`` or ``'right'``.
+
+    Returns
+    -------
+    float or IRIResult
+        The overall IRI in m/km, or with ``segment`` the per-segment result.
+
+    Examples
+    --------
+    A road of constant grade gives the golden car no stroke (ASTM E1926 starts it on the mean slope), so its IRI
+    is 0; a 1 km ISO 8608 class C road is about 8-9 m/km, per 100 m and overall:
+
+    >>> import numpy as np
+    >>> from roadload import road
+    >>> grade = road.Profile.from_heights(0.03 * 0.25 * np.arange(2000), 0.25)
+    >>> round(road.iri(grade), 9)
+    0.0
+    >>> result = road.iri(road.iso8608("C", length=1000.0, dx=0.25, seed=1), segment=100.0)
+    >>> result.iri.round(1)
+    array([8.7, 8.2, 7.8, 9.2, 8.7, 7.7, 8.8, 9.1, 7.8, 9.9])
+    >>> round(result.overall, 2)
+    8.59
     """
     rs, x_step = rectified_slope_profile(profile, track)
     overall = 1000.0 * float(rs.mean())

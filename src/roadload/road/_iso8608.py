@@ -77,7 +77,7 @@ def isotropic_coherence(n, track_width: float, waviness: float = 2.0) -> np.ndar
     """Coherence (real, in [0, 1]) of two parallel tracks of an isotropic road.
 
     For an isotropic surface whose single-track PSD follows n^-w, the two-dimensional spectrum
-    falls as |kappa|^-(w+1); integrating it across the road with and without the lateral phase
+    falls as ``|kappa|^-(w+1)``; integrating it across the road with and without the lateral phase
     factor exp(i 2 pi m B) gives the ratio of cross- to auto-spectrum (Dodds and Robson, "The
     description of road surface roughness", J. Sound Vib. 31 (1973) 175-183):
 

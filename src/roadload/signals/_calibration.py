@@ -39,7 +39,7 @@ class Calibration:
     offset : float
         Measured value at zero reference (measured unit).
     linearity_error : float
-        max |measured - fit| / fitted output span (fraction).
+        ``max |measured - fit|`` / fitted output span (fraction).
     r_squared : float
     n : int
     measured_unit, reference_unit : str

@@ -214,7 +214,7 @@ def rate_from_time(time: np.ndarray, where: str = "time column", rtol: float = 1
 
     ``rtol`` is the accepted jitter of each interval relative to the median interval (1e-6 covers
     times written with 6 significant digits at a few thousand samples).
-    Raises :class:`InputError` naming the first sample that breaks monotonic or uniform time.
+    Raises :class:`~roadload.errors.InputError` naming the first sample that breaks monotonic or uniform time.
     """
     time = np.asarray(time, dtype=float)
     if time.size < 2:

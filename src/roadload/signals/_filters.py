@@ -13,7 +13,7 @@ design ``order`` (``40 * order`` dB/decade for a low- or high-pass).
 
 Squaring also moves the -3 dB point: a Butterworth designed with its -3 dB point at ``fc`` is
 at -6 dB there after the second pass. roadload keeps the meaning a user expects, **the applied
-zero-phase filter is at -3 dB (|H|^2 = 1/sqrt(2)) exactly at the stated cut-off**: the one-pass
+zero-phase filter is at -3 dB (``|H|^2`` = 1/sqrt(2)) exactly at the stated cut-off**: the one-pass
 filter is designed with its edge moved so that ``|H(fc)|^2 = 1/sqrt(2)``. With
 ``k = (sqrt(2) - 1) ** (1 / (2 * order))`` and frequencies pre-warped as the bilinear transform
 does (``W = tan(pi f / rate)``), the one-pass edge is ``Wc / k`` for a low-pass, ``Wc * k`` for
@@ -68,6 +68,21 @@ def bandpass(
     -------
     Signal
         Same names, units, rate and t0.
+
+    Examples
+    --------
+    A 1 Hz body motion under a 20 Hz wheel vibration, both of 1 m/s^2 amplitude: the 4-50 Hz band keeps the
+    20 Hz sine whole (its r.m.s. is 1/sqrt(2)) and removes the 1 Hz one.
+
+    >>> import numpy as np
+    >>> from roadload import signals
+    >>> t = np.arange(4000) / 400.0
+    >>> sig = signals.Signal(np.sin(2 * np.pi * t) + np.sin(2 * np.pi * 20.0 * t), 400.0, ["az"], ["m/s^2"])
+    >>> band = signals.bandpass(sig, 4.0, 50.0)
+    >>> band
+    Signal(4000 samples at 400 Hz from t0=0 s; az [m/s^2])
+    >>> round(float(np.std(band["az"][400:-400]) * np.sqrt(2.0)), 3)
+    1.0
     """
     sig = check_signal(sig, "bandpass")
     low = positive_frequency(low, "low cut-off", sig.rate)
@@ -118,7 +133,7 @@ def design_sos(kind: str, cutoff, rate: float, order: int) -> np.ndarray:
 
 
 def zero_phase_response(sos: np.ndarray, f, rate: float) -> np.ndarray:
-    """Magnitude of the forward-backward application of ``sos`` at frequencies ``f`` (Hz): |H|^2."""
+    """Magnitude of the forward-backward application of ``sos`` at frequencies ``f`` (Hz): ``|H|^2``."""
     _, h = _sps.sosfreqz(sos, worN=np.atleast_1d(np.asarray(f, dtype=float)), fs=rate)
     return np.abs(h) ** 2
 

@@ -4,7 +4,7 @@ A spike (a dropped bit, a telemetry glitch, an electrical pick-up) is a sample o
 that jump away from the signal and come back. roadload flags sample ``i`` of a channel when
 
     |x_i - median(x_{i-h} .. x_{i+h})| > threshold * sigma,
-    sigma = 1.4826 * median(|r - median(r)|),  r = x - running median
+    sigma = 1.4826 * median(``|r - median(r)|``),  r = x - running median
 
 (a Hampel identifier with a global MAD scale; Hampel 1974, Pearson 2002). The running median of
 ``width = 2 h + 1`` samples follows steps and slow content, so only excursions up to ``h``

@@ -5,8 +5,7 @@
   ``peak_static_load``, ``bump_stop_life``; ``curve_error``; dynamic ``dynamic_load``
   (:class:`DynamicLoad`: suspension.simulate under a wheel-centre drive) with the isolation
   ratio of a fixed-chassis run (:func:`isolation`, [SuspensionFatigueOpt] fig. 14);
-* DOE (:mod:`roadload.study._doe`), main effects / response surface / Morris / Sobol'
-  (:mod:`roadload.study._analysis`);
+* DOE, main effects / response surface / Morris / Sobol';
 * pymoo GA / NSGA-II with the [SuspensionFatigueOpt] preset: :func:`minimise`, :class:`GASettings`;
 * parallel evaluation (serial or Dask) through a crash-safe SQLite journal: :func:`make_executor`,
   :class:`Journal`, :func:`run_designs`; a whole study: :func:`run_study`, written by

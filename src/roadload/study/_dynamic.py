@@ -13,7 +13,7 @@ by the drive: [SuspensionFatigueOpt] sec. 3.1-3.2, [SuspensionLoadsMethod] fig. 
 * ``source = "bumps"``: a sequence of ``bump_count`` half-sine bumps z = h sin(pi t / L) of
   height ``bump_height`` (m) and length ``bump_length`` (s), one every ``bump_period`` s.
 
-It returns the peak (max |x|) or RMS of one channel of one element (``bump_stop`` ``axial`` by
+It returns the peak (max ``|x|``) or RMS of one channel of one element (``bump_stop`` ``axial`` by
 default: the jounce-bumper force, compression positive), and with ``damage = true`` the
 rainflow damage per drive block and the life (SuspensionFatigueOpt, eq. 2-3, Palmgren-Miner with critical
 damage a) on a force-based S-N line N = n_ref (F_ref / F_a)^k. A design whose integration fails
@@ -156,7 +156,7 @@ class DynamicLoad:
     # -- one design -------------------------------------------------------------------------
     def drive(self) -> Signal:
         """The wheel-centre displacement drive as simulated (m from the design position), faded in
-        over ``fade_in`` s (:func:`roadload.suspension._drive.fade_in`)."""
+        over ``fade_in`` s (a smooth ramp from the design position)."""
         if not self.drive_z:
             raise InputError(f"evaluator '{self.name}': not prepared (call prepare(baseline) first)")
         drive = Signal.from_channels({"wheel_center_z": np.asarray(self.drive_z)}, self.drive_rate,
@@ -267,7 +267,7 @@ class Isolation:
 
 def isolation(susp: Suspension, histories: LoadHistories, drive: Signal, rate: float,
               nperseg: int | None = None) -> Isolation:
-    """Vibration isolation ratio VIR(f) = -20 lg |T(f)| (SuspensionFatigueOpt, fig. 7/14) of a fixed-chassis run.
+    """Vibration isolation ratio ``VIR(f) = -20 lg |T(f)|`` (SuspensionFatigueOpt, fig. 7/14) of a fixed-chassis run.
 
     Input: the wheel-centre vertical acceleration a_wc (the drive's second derivative, from the
     same quintic spline the simulation follows). Output: the vertical chassis force F_cz

@@ -152,7 +152,7 @@ class BumpStopForce:
 class PeakStaticLoad:
     """Largest reaction at ``element`` over the [SuspensionLoadsMethod] design load cases (N), quasi-static.
 
-    ``component``: ``magnitude`` (|f|), ``fx``/``fy``/``fz`` (absolute value) or ``axial``.
+    ``component``: ``magnitude`` (``|f|``), ``fx``/``fy``/``fz`` (absolute value) or ``axial``.
     """
 
     name: str

@@ -8,7 +8,7 @@ journal, evaluating only what is missing: the population state is reconstructibl
 journal by replay (no pymoo checkpoint file is used).
 
 Presets: ``fatigue_optimization_ga`` is the GA of [SuspensionFatigueOpt] (population 40, crossover
-probability 0.9, mutation probability 0.05); deprecated names are in :data:`DEPRECATED_PRESETS`.
+probability 0.9, mutation probability 0.05); deprecated names are in ``DEPRECATED_PRESETS``.
 The GA is real-coded (simulated binary crossover, polynomial mutation; Deb & Agrawal 1995) where
 [SuspensionFatigueOpt] codes binary strings; the mutation probability is per variable.
 Constraint handling is pymoo's feasibility-first rule (Deb 2000): a feasible design beats an
@@ -62,7 +62,7 @@ class GASettings:
         Parameters
         ----------
         name : str
-            A key of :data:`PRESETS`; a deprecated name of :data:`DEPRECATED_PRESETS` warns
+            A key of :data:`PRESETS`; a deprecated name of ``DEPRECATED_PRESETS`` warns
             (``DeprecationWarning``) and gives its new preset.
         **overrides
             Fields of :class:`GASettings` to set instead of the preset's.

@@ -46,7 +46,7 @@ class Record:
 
 @dataclass(frozen=True)
 class Problem:
-    """What to evaluate on each design; evaluators already ``prepare``d on the baseline."""
+    """What to evaluate on each design; evaluators already prepared (``prepare``) on the baseline."""
 
     space: DesignSpace
     evaluators: tuple

@@ -1,19 +1,17 @@
 """roadload.suspension: suspension templates from data, K&C curves, static loads, W = J^T R.
 
-* ``load(path)`` reads a model file (TOML, :mod:`roadload.suspension._model_file`); ``build(susp)``
-  gives the mbs model of a corner (:mod:`roadload.suspension._templates`: double wishbone,
+* ``load(path)`` reads a model file (TOML); ``build(susp)``
+  gives the mbs model of a corner (templates: double wishbone,
   MacPherson, five-link);
-* ``kinematics(susp, travel, rack)``: K&C curves (:mod:`roadload.suspension._kinematics`);
-  ``roll_kinematics(susp, roll_angle)``: opposite travel (:mod:`roadload.suspension._roll`);
+* ``kinematics(susp, travel, rack)``: K&C curves;
+  ``roll_kinematics(susp, roll_angle)``: opposite travel;
   ``compliance(susp, wheel_load, travel)``: compliance steer/camber on bushings;
 * ``static_loads``, ``static_load_history``, ``design_load_cases``, ``design_loads``: reactions
-  for a wheel load or a measured wheel-load history
-  (:mod:`roadload.suspension._loads`);
-* ``kinetostatic_jacobian``, ``estimate_wheel_loads``: [Kluziewicz2015]'s W = J^T R
-  (:mod:`roadload.suspension._kinetostatics`);
+  for a wheel load or a measured wheel-load history;
+* ``kinetostatic_jacobian``, ``estimate_wheel_loads``: [Kluziewicz2015]'s W = J^T R;
 * ``read_adams_hardpoints``: the [HARDPOINT] table of an Adams/Car subsystem file.
 * ``simulate(susp, drive)``: load histories of every element for a wheel-centre motion or a
-  road (:mod:`roadload.suspension._simulate`).
+  road.
 """
 
 from roadload.suspension._adams import hardpoints_table, read_adams_hardpoints

@@ -111,11 +111,11 @@ def estimate_wheel_loads(susp: Suspension, forces: Signal, travel, rack=0.0, mem
 
     Parameters
     ----------
-    forces : Signal with one channel per member (names as :func:`default_members`, N).
+    forces : Signal with one channel per member (names as ``default_members`` gives them, N).
     travel, rack : Signals (first channel) or arrays of the same length (m).
     method : ``exact`` (J solved at every sample), ``grid`` (J solved on an 81 x 21 grid of
         travel and rack over the signal's range and interpolated bilinearly: J is smooth, the
-        interpolation error is ~(grid step)^2 |J''|, below 1e-4 of J for 2 mm steps), or ``auto``
+        interpolation error is ``~(grid step)^2 |J''|``, below 1e-4 of J for 2 mm steps), or ``auto``
         (grid above 2000 samples).
 
     Returns

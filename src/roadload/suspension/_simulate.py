@@ -3,7 +3,7 @@
 ``simulate(susp, drive)`` is [SuspensionLoadsMethod]'s methodology ([SuspensionLoadsMethod], fig. 9-11) and
 [SuspensionFatigueOpt]'s load step: the corner of :func:`roadload.suspension.build` with the chassis
 fixed, driven at the wheel centre by a measured displacement (or by a road through a vertical
-tyre), integrated by :func:`roadload.mbs._dynamics.simulate`; the result maps every joint,
+tyre), integrated by generalized-alpha (:class:`roadload.mbs.DynamicSystem`); the result maps every joint,
 bushing, spring, damper, bump stop, the tie rod, the rack and the wheel-centre drive to a Signal
 ``fx fy fz mx my mz magnitude [axial]`` (N, N m).
 
@@ -163,13 +163,13 @@ def simulate(susp: Suspension, drive: Signal, frame: str = "global", *, side: st
     frame : ``global``, ``body`` (axes of the body the force acts on) or ``joint`` (joint or
         bushing frame).
     rate : integration rate (Hz); default the drive's rate. The drive is interpolated by a
-        quintic spline (:mod:`roadload.suspension._drive`).
+        quintic spline.
     tyre : for a road drive, a :class:`roadload.tyre.VerticalTyre` or (stiffness N/m, damping N s/m).
     outputs : names to report (default: all); fewer names, less memory on long runs.
-    fade_in : fade the drive in over this many seconds (:func:`roadload.suspension._drive.fade_in`):
+    fade_in : fade the drive in over this many seconds (a smooth ramp from the design position):
         a consistent start for a measured drive on a compliant (bushing) model.
     max_error : optional error control (m): stop with SolverError when a step's local error
-        estimate exceeds it (:func:`roadload.mbs._dynamics.simulate`).
+        estimate exceeds it.
     xy : ``auto`` (x/y motions where bushings allow them, else ignored), ``error`` (refuse them
         on a rigid corner) or ``ignore``.
 

@@ -10,9 +10,9 @@ Equations (Adams/Tire "Using the Fiala Tire Model"):
 * comprehensive slip S = min(1, sqrt(kappa^2 + tan^2 alpha)) and the friction
   mu = mu_max - (mu_max - mu_min) S (linear interpolation by combined slip);
 * longitudinal: critical slip kappa_c = mu Fz / (2 C_kappa); below it Fx = C_kappa kappa
-  (elastic), above it Fx = sign(kappa) (mu Fz - (mu Fz)^2 / (4 |kappa| C_kappa)) (sliding);
-* lateral: critical angle alpha_c = atan(3 mu Fz / C_alpha), H = 1 - C_alpha |tan alpha| /
-  (3 mu Fz); for |alpha| <= alpha_c Fy = -sign(alpha) mu Fz (1 - H^3), beyond it
+  (elastic), above it Fx = sign(kappa) (mu Fz - (mu Fz)^2 / (4 ``|kappa|`` C_kappa)) (sliding);
+* lateral: critical angle alpha_c = atan(3 mu Fz / C_alpha), H = 1 - C_alpha ``|tan alpha|`` /
+  (3 mu Fz); for ``|alpha|`` <= alpha_c Fy = -sign(alpha) mu Fz (1 - H^3), beyond it
   Fy = -sign(alpha) mu Fz;
 * aligning moment: Mz = 2 mu Fz width (1 - H) H^3 sign(alpha) below alpha_c, 0 beyond;
 * rolling resistance My = -r_rr Fz with the moment arm r_rr (Adams ROLLING_RESISTANCE, a
@@ -117,7 +117,7 @@ class FialaTyre:
 
     def forces(self, fz, kappa, alpha) -> FialaForces:
         """Fx, Fy, Mz, My at load ``fz`` (N, >= 0), slip ratio ``kappa`` and slip angle
-        ``alpha`` (rad, |alpha| < pi/2). Arrays broadcast against each other."""
+        ``alpha`` (rad, ``|alpha|`` < pi/2). Arrays broadcast against each other."""
         fz, kappa, alpha = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (fz, kappa, alpha)))
         if np.any(fz < 0.0) or not np.all(np.isfinite(fz)):
             raise InputError("FialaTyre.forces: fz must be finite and >= 0 N")

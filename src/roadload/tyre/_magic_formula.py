@@ -15,13 +15,13 @@ MF 6.1: Pacejka, *Tire and Vehicle Dynamics*, 3rd ed. (2012), section 4.3.2 and 
 list 4.E1-4.E78, without turn slip (all zeta = 1) and without the low-speed reductions. Where
 the published MF-Tyre 6.1 equations (Besselink, Schmeitz, Pacejka 2010, appendix) differ from
 the book and the .tir files carry the paper's coefficients, the paper is followed: the trail
-factors Bt (A58, QBZ4 gamma + QBZ5 |gamma|, no QBZ6) and Dt (A60, QDZ3 gamma), the equivalent
+factors Bt (A58, QBZ4 gamma + QBZ5 ``|gamma|``, no QBZ6) and Dt (A60, QDZ3 gamma), the equivalent
 slip angles for Mz (A54, A55) and the moment arm s (A56). Mz' uses Fy' = G_yk Fy0 (4.E74), Fy0
 at zero camber.
 
 MF 5.2: the MF-Tyre 5.2 equation manual (Pacejka 2002 form): no pressure terms, camber through
 LGAX / LGAY / LGAZ, PHY3 in SH_y, PVY3/PVY4 in SV_y, K_ya = PKY1 Fz0 sin(2 atan(Fz /
-(PKY2 Fz0))) (1 - PKY3 |gamma*|), Mz' = -t (Fy - SV_yk).
+(PKY2 Fz0))) (1 - PKY3 ``|gamma*|``), Mz' = -t (Fy - SV_yk).
 
 Where these sources leave room, the choices are MFeval's (Furlan's MATLAB toolbox, which its
 author validated against TNO's MF-Tyre, and its Julia port MFeval.jl), whose outputs on the

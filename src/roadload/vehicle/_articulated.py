@@ -43,7 +43,7 @@ _V1, _R1, _W, _D = range(4)
 @dataclass(frozen=True)
 class StabilityScan:
     """Eigenvalues over speed: ``eigenvalues[i]`` (4, complex) at ``speeds[i]``; the largest real
-    part among the oscillatory (|Im| > 0) and among the real eigenvalues (-inf when none), and
+    part among the oscillatory (``|Im| > 0``) and among the real eigenvalues (-inf when none), and
     det A, whose sign change marks a real eigenvalue through zero (folding)."""
 
     speeds: np.ndarray

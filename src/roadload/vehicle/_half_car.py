@@ -285,7 +285,7 @@ class HalfCar:
 
     def response_psd(self, frequency, speed: float, road_psd) -> dict[str, np.ndarray]:
         """Auto-PSD of every output of :meth:`frequency_response` for a random road of one-track
-        displacement PSD ``road_psd`` (m^2/Hz in the time domain, at ``frequency``): |H|^2 S.
+        displacement PSD ``road_psd`` (m^2/Hz in the time domain, at ``frequency``): ``|H|^2`` S.
 
         Accelerations follow as (2 pi f)^4 times the displacement PSD.
         """

@@ -117,7 +117,7 @@ def summary(wl: WheelLoader, seat: Signal, tyre_fz: np.ndarray, strut_lengths: d
 
 def comparison(variants: dict, profile: Profile, speeds, *, step: float = 0.004,
                duration: float | None = None) -> pd.DataFrame:
-    """One row per (variant, speed km/h) with :func:`summary`'s columns; ``variants`` maps a
+    """One row per (variant, speed km/h) with the columns of a :class:`RideRun`'s ``values``; ``variants`` maps a
     label to a built :class:`WheelLoader`."""
     rows = []
     for label, wl in variants.items():

@@ -65,17 +65,33 @@ class QuarterCar:
     Parameters
     ----------
     sprung_mass : float
-        Body mass on this corner m_s (seed: m2), kg, > 0.
+        Body mass on this corner m_s ([Kaka]: m2), kg, > 0.
     unsprung_mass : float
-        Wheel, hub and the moving part of the suspension m_u (seed: m1), kg, > 0.
+        Wheel, hub and the moving part of the suspension m_u ([Kaka]: m1), kg, > 0.
     spring_stiffness : float
-        Suspension spring rate at the wheel k (seed: k2), N/m, > 0.
+        Suspension spring rate at the wheel k ([Kaka]: k2), N/m, > 0.
     damping : float
         Suspension damper coefficient at the wheel c, N s/m, >= 0 (0 is the undamped textbook case).
     tyre_stiffness : float
-        Vertical tyre stiffness k_t (seed: k1), N/m, > 0.
+        Vertical tyre stiffness k_t ([Kaka]: k1), N/m, > 0.
     tyre_damping : float
         Vertical tyre damping c_t, N s/m, >= 0 (default 0, as in [Kaka]).
+
+    Examples
+    --------
+    A passenger-car corner: body bounce at 1.24 Hz, wheel hop at 10.8 Hz; at 0 Hz the body follows the road
+    (Kaka, eq. 3 at s = 0); the static wheel load is (m_s + m_u) g in N.
+
+    >>> from roadload.vehicle import QuarterCar
+    >>> car = QuarterCar(sprung_mass=320.0, unsprung_mass=48.0, spring_stiffness=20256.0, damping=1920.0,
+    ...                  tyre_stiffness=208960.0)
+    >>> body, wheel_hop = car.eigen()
+    >>> round(body.natural_frequency, 2), round(wheel_hop.natural_frequency, 2), round(body.damping_ratio, 2)
+    (1.24, 10.76, 0.33)
+    >>> complex(car.frequency_response([0.0])["body"][0])
+    (1+0j)
+    >>> round(car.static_wheel_load, 1)
+    3608.8
     """
 
     sprung_mass: float
@@ -216,13 +232,13 @@ class QuarterCar:
 
     def body_force_response(self, frequency) -> dict[str, np.ndarray]:
         """Responses to a unit downward force on the body ([Kaka]'s rig, eq. 14-15); see
-        :func:`roadload.vehicle.body_force_response`."""
+        :func:`roadload.vehicle.quarter_car.body_force_response`."""
         return _rig.body_force_response(self, frequency)
 
     def eigen(self) -> tuple[Mode, Mode]:
         """The body and wheel-hop modes from the eigenvalues of A, sorted by natural frequency.
 
-        Each :class:`roadload.vehicle.Mode` carries the undamped frequency (closed
+        Each :class:`roadload.vehicle.quarter_car.Mode` carries the undamped frequency (closed
         form, :func:`undamped_frequencies`), the natural and damped frequencies [Hz] and the
         damping ratio of the damped system.
         """
@@ -239,7 +255,7 @@ class QuarterCar:
         ``tyre_force`` (column of Bd is zero), the motion follows the straight lines between road
         samples. The discrete state is xi = x - (B_rate + Gamma1) road_z (Gamma1 the hold matrix of
         the input B_q of ``_discretised``), not the physical state; from static equilibrium on
-        a road that starts at 0 it starts at 0. See :mod:`roadload.vehicle.quarter_car._discrete`.
+        a road that starts at 0 it starts at 0.
         """
         rate = _inputs.check_number("rate", rate, unit="Hz")
         ad, bd, cd, dd, _ = _discretised(self, 1.0 / rate)
@@ -315,13 +331,13 @@ class QuarterCar:
         return load_coefficient(force, self.static_wheel_load)
 
     def dynamic_load_coefficient_from_psd(self, frequency, road_psd, speed: float | None = None) -> float:
-        """DLC from a one-sided road displacement PSD, sigma_F^2 = int |H_F(f)|^2 G(f) df.
+        """DLC from a one-sided road displacement PSD, sigma_F^2 = int ``|H_F(f)|^2`` G(f) df.
 
         Without ``speed``: ``frequency`` in Hz and ``road_psd`` in m^2/Hz (temporal). With
         ``speed`` [m/s]: ``frequency`` is the spatial frequency n [cycles/m] and ``road_psd`` is
         G_d(n) in m^3 (ISO 8608), converted by f = n v, G(f) = G_d(n) / v. The integral is the
         trapezoid rule over the grid given, so the grid must cover the band where
-        |H_F|^2 G carries the variance (for an ISO 8608 road, a few tenths of a Hz to ~100 Hz).
+        ``|H_F|^2 G`` carries the variance (for an ISO 8608 road, a few tenths of a Hz to ~100 Hz).
         """
         n = np.asarray(frequency, dtype=float).reshape(-1)
         psd = np.asarray(road_psd, dtype=float).reshape(-1)

@@ -21,11 +21,11 @@ class Mode:
     undamped_frequency : float
         Natural frequency of the same car with c = c_t = 0, Hz (closed form, :func:`undamped_frequencies`).
     natural_frequency : float
-        |lambda| / (2 pi) of the damped eigenvalue pair, Hz.
+        ``|lambda| / (2 pi)`` of the damped eigenvalue pair, Hz.
     damped_frequency : float
         Im(lambda) / (2 pi), Hz; 0 for an overdamped (real) pair.
     damping_ratio : float
-        -Re(lambda) / |lambda| (for a real pair: -(l1 + l2) / (2 sqrt(l1 l2))).
+        ``-Re(lambda) / |lambda|`` (for a real pair: -(l1 + l2) / (2 sqrt(l1 l2))).
     eigenvalue : complex
         The eigenvalue with Im >= 0 (for a real pair, the slower root), rad/s.
     """

@@ -29,7 +29,7 @@ def rig_actuator_force(bore_diameter: float, pressure, efficiency: float = 0.9, 
     Parameters
     ----------
     bore_diameter : float
-        Piston diameter D, m (seed: 0.100 m).
+        Piston diameter D, m ([Kaka]: 0.100 m).
     pressure : float or array_like
         Working (gauge) pressure P_2, Pa (1 bar = 1e5 Pa), >= 0.
     efficiency : float
@@ -78,7 +78,7 @@ def damping_share(damping: float, wheel_velocity, body_velocity, static_load: fl
 
     ``wheel_velocity`` x' and ``body_velocity`` y' in m/s (scalars or time histories),
     ``static_load`` F_Dv in N (e.g. :attr:`QuarterCar.static_wheel_load`). Returns a fraction
-    (seed: 1000 N s/m * 1.496 m/s / 5660 N = 0.2643, printed as 26.43 %).
+    ([Kaka]: 1000 N s/m * 1.496 m/s / 5660 N = 0.2643, printed as 26.43 %).
     """
     c = _inputs.check_number("damping", damping, allow_zero=True, unit="N*s/m")
     load = _inputs.check_number("static_load", static_load, unit="N")

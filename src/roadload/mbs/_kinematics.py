@@ -62,7 +62,20 @@ def _independent_rows(jac: np.ndarray) -> list[bool]:
 
 
 def degrees_of_freedom(model: Model | CompiledModel, state: State | None = None) -> DofReport:
-    """Gruebler and rank counts of the joints; which joint equations and drivers are redundant."""
+    """Gruebler and rank counts of the joints; which joint equations and drivers are redundant.
+
+    Parameters
+    ----------
+    model : Model or CompiledModel
+        The model; a :class:`Model` is compiled first.
+    state : State, optional
+        Position at which the rank of Phi_q is taken; default the design position.
+
+    Returns
+    -------
+    DofReport
+        The two counts and the redundant equations, named ``(joint, equation)``.
+    """
     cm = model.compile() if isinstance(model, Model) else model
     state = cm.initial_state() if state is None else state
     jac = kernels.constraint_jacobian(state.r, state.p, cm.pint, cm.pflt, cm.m)
@@ -78,7 +91,20 @@ def degrees_of_freedom(model: Model | CompiledModel, state: State | None = None)
 
 def check_model(model: Model | CompiledModel, fully_driven: bool = True) -> DofReport:
     """Raise :class:`~roadload.errors.ModelError` for redundant joints, redundant drivers, or a driver count that
-    does not match the degrees of freedom (when ``fully_driven``)."""
+    does not match the degrees of freedom (when ``fully_driven``).
+
+    Parameters
+    ----------
+    model : Model or CompiledModel
+        The model to check.
+    fully_driven : bool
+        Require as many drivers as degrees of freedom (kinematics); False for statics or dynamics.
+
+    Returns
+    -------
+    DofReport
+        The mobility report of the accepted model.
+    """
     report = degrees_of_freedom(model)
     name = model.name
     if report.redundant:
@@ -100,6 +126,24 @@ def check_model(model: Model | CompiledModel, fully_driven: bool = True) -> DofR
 def solve_position(model: CompiledModel, drive, state: State | None = None, tol: float = 1e-10,
                    max_iter: int = 30) -> State:
     """Assemble a fully driven model at driver values ``drive`` (one per driver, SI).
+
+    Parameters
+    ----------
+    model : CompiledModel
+        The compiled model (``Model.compile()``).
+    drive : array_like, shape (n_drivers,)
+        One value per driver, in the driver's unit: m for a ``point`` driver, rad for an ``angle`` driver.
+    state : State, optional
+        Starting guess for Newton's method; default the model's design position.
+    tol : float
+        Convergence tolerance on the largest constraint residual ``max |Phi|``, m or rad.
+    max_iter : int
+        Most Newton iterations before giving up.
+
+    Returns
+    -------
+    State
+        The assembled position: body origins ``r`` (nb, 3) in m and Euler parameters ``p`` (nb, 4).
 
     Raises
     ------
@@ -128,6 +172,22 @@ def sweep_positions(model: CompiledModel, drive_table, state: State | None = Non
     """Positions along a path of driver values ``drive_table`` (n, n_drivers), by continuation.
 
     A step that fails is retried in halves (down to 1/64 of it) before :class:`~roadload.errors.AssemblyError`.
+
+    Parameters
+    ----------
+    model : CompiledModel
+        The compiled model (``Model.compile()``).
+    drive_table : array_like, shape (n, n_drivers)
+        Driver values along the path, one row per position (m or rad per driver).
+    state : State, optional
+        Position to start the continuation from; default the model's design position.
+    tol : float
+        Newton tolerance on ``max |Phi|`` at each position, m or rad.
+
+    Returns
+    -------
+    list of State
+        One assembled position per row of ``drive_table``.
     """
     table = np.atleast_2d(np.asarray(drive_table, dtype=float))
     state = model.initial_state() if state is None else state
@@ -153,14 +213,46 @@ def _continue(model, state, start, target, tol, depth):
 
 
 def solve_velocity(model: CompiledModel, state: State, drive_vel) -> np.ndarray:
-    """Velocities (nb, 6) = (r', omega) from Phi_q v = nu for driver rates ``drive_vel``."""
+    """Velocities (nb, 6) = (r', omega) from Phi_q v = nu for driver rates ``drive_vel``.
+
+    Parameters
+    ----------
+    model : CompiledModel
+        The compiled model (``Model.compile()``).
+    state : State
+        The assembled position (body origins in m, Euler parameters).
+    drive_vel : array_like, shape (n_drivers,)
+        Rate of each driver, m/s or rad/s.
+
+    Returns
+    -------
+    numpy.ndarray, shape (nb, 6)
+        Per body the origin velocity r' (m/s) and the angular velocity omega (rad/s), global axes.
+    """
     jac = kernels.constraint_jacobian(state.r, state.p, model.pint, model.pflt, model.m)
     nu = kernels.driver_rates(model.pint, np.atleast_1d(np.asarray(drive_vel, float)), model.m)
     return _solve_square(model, jac, nu).reshape(model.nb, 6)
 
 
 def solve_acceleration(model: CompiledModel, state: State, vel: np.ndarray, drive_acc) -> np.ndarray:
-    """Accelerations (nb, 6) = (r'', omega') from Phi_q v' = gamma."""
+    """Accelerations (nb, 6) = (r'', omega') from Phi_q v' = gamma.
+
+    Parameters
+    ----------
+    model : CompiledModel
+        The compiled model (``Model.compile()``).
+    state : State
+        The assembled position (body origins in m, Euler parameters).
+    vel : numpy.ndarray, shape (nb, 6)
+        The velocities at ``state`` (:func:`solve_velocity`), m/s and rad/s.
+    drive_acc : array_like, shape (n_drivers,)
+        Second time derivative of each driver, m/s^2 or rad/s^2.
+
+    Returns
+    -------
+    numpy.ndarray, shape (nb, 6)
+        Per body the origin acceleration r'' (m/s^2) and the angular acceleration omega' (rad/s^2).
+    """
     jac = kernels.constraint_jacobian(state.r, state.p, model.pint, model.pflt, model.m)
     gamma = kernels.acceleration_rhs(state.r, state.p, np.asarray(vel, float).reshape(model.nb, 6),
                                      model.pint, model.pflt,
@@ -179,7 +271,20 @@ def _solve_square(model, jac, rhs):
 
 
 def sensitivity(model: CompiledModel, state: State) -> np.ndarray:
-    """dq/ds (n_drivers, nb, 6): the velocity of every body per unit rate of each driver."""
+    """dq/ds (n_drivers, nb, 6): the velocity of every body per unit rate of each driver.
+
+    Parameters
+    ----------
+    model : CompiledModel
+        The compiled model (``Model.compile()``).
+    state : State
+        The assembled position (body origins in m, Euler parameters).
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_drivers, nb, 6)
+        For each driver, the body velocities (m/s, rad/s) per unit driver rate (1 m/s or 1 rad/s).
+    """
     nd = len(model.drivers)
     out = np.empty((nd, model.nb, 6))
     for k in range(nd):
@@ -190,13 +295,42 @@ def sensitivity(model: CompiledModel, state: State) -> np.ndarray:
 
 
 def driver_values(model: CompiledModel, time: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(s, s', s'') of every driver at ``time`` from the drivers' functions of time."""
+    """(s, s', s'') of every driver at ``time`` from the drivers' functions of time.
+
+    Parameters
+    ----------
+    model : CompiledModel
+        The compiled model (``Model.compile()``).
+    time : float
+        Time, s.
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        Values (m or rad), rates (per s) and accelerations (per s^2) of the drivers, each (n_drivers,).
+    """
     values = np.array([d.state(time) for d in model.drivers], dtype=float).reshape(-1, 3)
     return values[:, 0], values[:, 1], values[:, 2]
 
 
 def solve_motion(model: CompiledModel, time: float, state: State | None = None):
-    """Position, velocities (nb, 6) and accelerations (nb, 6) of a time-driven model at ``time``."""
+    """Position, velocities (nb, 6) and accelerations (nb, 6) of a time-driven model at ``time``.
+
+    Parameters
+    ----------
+    model : CompiledModel
+        The compiled model (``Model.compile()``).
+    time : float
+        Time at which the drivers' functions are evaluated, s.
+    state : State, optional
+        Starting guess for the position; default the design position.
+
+    Returns
+    -------
+    tuple
+        ``(state, velocities, accelerations)``: a :class:`State`, and (nb, 6) arrays in m/s, rad/s and m/s^2,
+        rad/s^2.
+    """
     s, s_dot, s_ddot = driver_values(model, time)
     state = solve_position(model, s, state)
     vel = solve_velocity(model, state, s_dot)
@@ -204,7 +338,22 @@ def solve_motion(model: CompiledModel, time: float, state: State | None = None):
 
 
 def solve_kinematics(model: Model, drive, state: State | None = None) -> State:
-    """Check the model once (redundancy, driver count) and assemble it at ``drive``."""
+    """Check the model once (redundancy, driver count) and assemble it at ``drive``.
+
+    Parameters
+    ----------
+    model : Model or CompiledModel
+        The model; a :class:`Model` is compiled first.
+    drive : array_like, shape (n_drivers,)
+        One value per driver, m or rad.
+    state : State, optional
+        Starting guess; default the design position.
+
+    Returns
+    -------
+    State
+        The assembled position.
+    """
     cm = model.compile() if isinstance(model, Model) else model
     check_model(cm, fully_driven=True)
     return solve_position(cm, drive, state)

@@ -66,12 +66,25 @@ def solve_statics(model: Model | CompiledModel, drive=(), loads=(), state: State
 
     Parameters
     ----------
+    model : Model or CompiledModel
+        The model; a :class:`Model` is compiled first.
     drive : one value per driver (SI); free degrees of freedom (dof > drivers) find their
         equilibrium from the forces.
     loads : sequence of :class:`roadload.mbs.PointLoad`.
+    state : State, optional
+        Starting guess; default the design position.
+    gravity : bool
+        Apply the bodies' weights (the model's gravity vector, m/s^2).
     tol : relative tolerance on the force residual (of the largest applied or constraint force)
         and absolute on Phi (m or rad).
+    max_iter : int
+        Most Newton iterations before giving up (:class:`~roadload.errors.SolverError`).
     report : the model's :func:`check_model` result, to skip checking it again in a loop.
+
+    Returns
+    -------
+    StaticSolution
+        The equilibrium position and the Lagrange multipliers of every constraint.
     """
     cm = model.compile() if isinstance(model, Model) else model
     report = check_model(cm, fully_driven=False) if report is None else report
@@ -141,6 +154,10 @@ def reactions(model: Model | CompiledModel, solution: StaticSolution | State, fr
 
     Parameters
     ----------
+    model : Model or CompiledModel
+        The model that was solved.
+    solution : StaticSolution or State
+        A static solution (its multipliers are used) or a bare position with ``multipliers``.
     frame : ``global``, ``parent`` or ``child`` (body axes), or ``joint`` (the parent's joint
         frame f, g, h with h along the joint axis).
     on : ``child`` (default; the force ON the child FROM the parent) or ``parent``.

@@ -46,6 +46,28 @@ class SolverError(RoadloadError):
     """A numerical solution failed: no convergence, divergence, step too large."""
 
 
+class Interrupted(BaseException):
+    """The run was stopped by a signal (SIGINT: Ctrl-C, SIGTERM); nothing half-written is left.
+
+    A ``BaseException``, like ``KeyboardInterrupt``: no ``except Exception`` of a batch or study
+    swallows it. The command line prints one line and exits ``128 + signum`` (130, 143).
+
+    Parameters
+    ----------
+    signum : int
+        The signal's number.
+    """
+
+    def __init__(self, signum: int) -> None:
+        super().__init__(signum)
+        self.signum = signum
+
+    @property
+    def exit_code(self) -> int:
+        """The shell's convention for a process ended by the signal: 128 + its number."""
+        return 128 + self.signum
+
+
 def require(module: str, extra: str, feature: str):
     """Import an optional dependency or raise :class:`MissingDependencyError` saying how to get it."""
     import importlib

@@ -3,19 +3,28 @@
 * results folders written atomically: a run writes into a staging folder next to the target and renames
   it into place only when everything is written, so a failed or killed run never leaves a half-written
   results folder and a re-run never corrupts a finished one (:func:`results_folder`,
-  :func:`atomic_write_text`);
+  :func:`atomic_write_text`); a folder roadload wrote carries the stamp file :data:`STAMP`, and only
+  such a folder (or an empty or new one) may be replaced (:func:`check_results_target`, before computing;
+  :func:`prepare_folder` for folders filled in place);
 * JSON (:func:`to_jsonable`, :func:`write_json`) and Parquet time histories (:func:`write_parquet`,
   :func:`read_parquet_columns`; a Signal from them is :func:`roadload.signals.read`);
 * the TOML files roadload is driven by (jobs, model files, studies), read once, at the edge
   (:func:`read_toml`): every failure is a roadload error naming the file;
 * the one pydantic base of every file schema (:class:`StrictModel`) and the one formatter of its errors
-  (:func:`format_validation_error`, :func:`validate_file`).
+  (:func:`format_validation_error`, :func:`validate_file`);
+* interrupts: SIGINT / SIGTERM raised as :class:`roadload.errors.Interrupted` (:func:`handle_signals`),
+  compiled loops run where the interrupt reaches them within a fraction of a second (:func:`interruptible`).
 """
 
+from roadload._io._interrupt import handle_signals, interruptible
 from roadload._io._results import (
+    STAMP,
     atomic_write_text,
+    check_results_target,
+    prepare_folder,
     read_parquet_columns,
     results_folder,
+    stamp,
     to_jsonable,
     write_json,
     write_parquet,
@@ -23,5 +32,6 @@ from roadload._io._results import (
 from roadload._io._schema import StrictModel, format_validation_error, validate_file
 from roadload._io._toml import read_toml, tomllib
 
-__all__ = ["StrictModel", "atomic_write_text", "format_validation_error", "read_parquet_columns", "read_toml",
-           "results_folder", "to_jsonable", "tomllib", "validate_file", "write_json", "write_parquet"]
+__all__ = ["STAMP", "StrictModel", "atomic_write_text", "check_results_target", "format_validation_error",
+           "handle_signals", "interruptible", "prepare_folder", "read_parquet_columns", "read_toml",
+           "results_folder", "stamp", "to_jsonable", "tomllib", "validate_file", "write_json", "write_parquet"]

@@ -18,6 +18,7 @@ from typing import Annotated
 import numpy as np
 import typer
 
+from roadload.cli._options import Force
 from roadload.errors import InputError
 from roadload.signals import Signal, _units
 
@@ -110,16 +111,19 @@ def register(app: typer.Typer) -> None:
         tau: Annotated[float, typer.Option(help="running r.m.s. integration time, s")] = 1.0,
         exposure_hours: Annotated[float, typer.Option(help="daily exposure for the health zone, h")] = 8.0,
         unit: Annotated[str, typer.Option(help="unit of channels whose header names none")] = "m/s^2",
+        force: Force = False,
     ) -> None:
         """ISO 2631-1 ride comfort and health evaluation of an acceleration measurement."""
-        from roadload._io import atomic_write_text, results_folder, write_json
+        from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
         from roadload.comfort import evaluate
+
+        target = out if out is not None else Path(f"{file.stem}_comfort")
+        check_results_target(target, (file,), force)
 
         axis_map = parse_axes(axes)
         sig = _read(file, unit)
         result = evaluate(sig, axes=axis_map, posture=posture, tau=tau, exposure_time=exposure_hours * 3600.0)
-        target = out if out is not None else Path(f"{file.stem}_comfort")
-        with results_folder(target) as folder:
+        with results_folder(target, (file,), force) as folder:
             write_json(folder / "metrics.json", {"file": str(file), "axes": axis_map, "tau": tau,
                                                  "exposure_hours": exposure_hours, **result.to_dict()})
             atomic_write_text(folder / "classification.txt", _classification_text(result))

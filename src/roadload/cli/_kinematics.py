@@ -8,7 +8,8 @@ from typing import Annotated
 import numpy as np
 import typer
 
-from roadload._io import atomic_write_text, results_folder, write_json
+from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
+from roadload.cli._options import Force
 from roadload.errors import InputError
 
 # (column, label, factor for display, unit shown)
@@ -38,6 +39,7 @@ def register(app: typer.Typer) -> None:
         step: Annotated[float, typer.Option(help="travel step, mm")] = 1.0,
         rack_range: Annotated[float, typer.Option(help="steering sweep +- this rack travel, mm")] = 0.0,
         side: Annotated[str, typer.Option(help="left or right corner")] = "left",
+        force: Force = False,
     ) -> None:
         """Parallel wheel travel (and optional steering) K&C curves of one corner."""
         from roadload import suspension
@@ -45,6 +47,7 @@ def register(app: typer.Typer) -> None:
         if not (travel_max > travel_min and step > 0):
             raise InputError(f"need --travel-max > --travel-min and --step > 0 (mm); got "
                              f"{travel_min}, {travel_max}, {step}")
+        check_results_target(out, (model,), force)
         susp = suspension.load(model)
         travel = np.arange(travel_min, travel_max + 0.5 * step, step) * 1e-3
         curves = suspension.kinematics(susp, travel, side=side)
@@ -53,7 +56,7 @@ def register(app: typer.Typer) -> None:
             rack = np.linspace(-rack_range, rack_range, 81) * 1e-3
             steering = suspension.kinematics(susp, np.zeros_like(rack), rack, side=side)
         compliance = _compliance(susp, travel, side) if susp.bushings else None
-        with results_folder(out) as folder:
+        with results_folder(out, (model,), force) as folder:
             curves.to_csv(folder / "kinematics.csv", index=False, float_format="%.9g")
             if compliance is not None:
                 compliance.to_csv(folder / "compliance.csv", index=False, float_format="%.9g")

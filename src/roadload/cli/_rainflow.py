@@ -17,6 +17,7 @@ from typing import Annotated
 import numpy as np
 import typer
 
+from roadload.cli._options import Force
 from roadload.errors import InputError
 
 _HEADER = re.compile(r"^\s*(?P<name>[^\[]+?)\s*(\[(?P<unit>[^\]]*)\])?\s*$")
@@ -153,15 +154,19 @@ def life_command(
     elements: Annotated[str | None, typer.Option(help="Comma-separated elements (default all).")] = None,
     speed: Annotated[float | None, typer.Option(help="Vehicle speed in m/s, for life in km.")] = None,
     gate: Annotated[float, typer.Option(help="Hysteresis gate on the stress, Pa.")] = 0.0,
+    force: Force = False,
 ) -> None:
     """Life per element of a load block repeated to failure (the life table of [SuspensionFatigueOpt], Table 1).
 
     Writes life_table.csv (element, damage_per_block, blocks, life_h[, life_km]) and life.json.
     """
     from roadload import fatigue
-    from roadload._io import atomic_write_text, results_folder, write_json
+    from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
     from roadload.fatigue._io import read_unit_load_table
     from roadload.fatigue._superposition import EQUIVALENTS
+
+    target = out if out is not None else loads.with_name(f"{loads.stem}_life")
+    check_results_target(target, (loads, influence), force)
 
     if rule not in _RULES:
         raise InputError(f"--rule '{rule}' is unknown; use one of {', '.join(_RULES)}")
@@ -192,8 +197,7 @@ def life_command(
                           "hours": _json_number(result.hours[worst]),
                           "infinite_life": bool(math.isinf(result.blocks[worst]))},
     }
-    target = out if out is not None else loads.with_name(f"{loads.stem}_life")
-    with results_folder(target) as folder:
+    with results_folder(target, (loads, influence), force) as folder:
         atomic_write_text(folder / "life_table.csv", result.to_pandas().to_csv(index=False))
         write_json(folder / "life.json", summary)
     hours = result.hours[worst]
@@ -232,12 +236,16 @@ def register(app: typer.Typer) -> None:
         mean_stress: Annotated[str | None, typer.Option(
             help="Mean-stress correction: goodman=S_u, gerber=S_u, morrow=sigma_f, swt, walker=gamma, "
                  "fkm=M (Pa).")] = None,
+        force: Force = False,
     ) -> None:
         """Rainflow-count one channel; write cycles, range-mean and from-to matrices (CSV),
         damage and life (JSON) and plots (PNG)."""
         from roadload import fatigue
-        from roadload._io import results_folder, write_json
+        from roadload._io import check_results_target, results_folder, write_json
         from roadload.fatigue._plots import plot_matrix
+
+        target = out if out is not None else file.with_name(f"{file.stem}_rainflow")
+        check_results_target(target, (file,), force)
 
         values, unit, duration = read_channel(file, channel)
         curve = parse_sn(sn) if sn else None
@@ -275,8 +283,7 @@ def register(app: typer.Typer) -> None:
                               "life_hours": result.hours, "life_km": result.kilometres,
                               "infinite_life": math.isinf(result.blocks)})
             summary["damage"] = entry
-        target = out if out is not None else file.with_name(f"{file.stem}_rainflow")
-        with results_folder(target) as folder:
+        with results_folder(target, (file,), force) as folder:
             from roadload._io import atomic_write_text
 
             atomic_write_text(folder / "cycles.csv", cycles.to_pandas().to_csv(index=False))

@@ -12,7 +12,8 @@ import numpy as np
 import typer
 
 from roadload import road
-from roadload._io import atomic_write_text, results_folder, write_json
+from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
+from roadload.cli._options import Force
 from roadload.errors import InputError
 from roadload.road._io import read_profile, write_xz
 
@@ -33,8 +34,10 @@ def generate(
     out: Annotated[Path, typer.Option(help="results folder")],
     waviness: Annotated[float, typer.Option(help="waviness w of Gd(n0) (n/n0)^-w")] = 2.0,
     track_width: Annotated[float | None, typer.Option(help="generate a right track this far, m")] = None,
+    force: Force = False,
 ) -> None:
     """Generate an ISO 8608 random profile; write profile.csv, summary.json and psd.png."""
+    check_results_target(out, (), force)
     profile = road.iso8608(road_class, length=length, dx=dx, seed=seed, waviness=waviness,
                            track_width=track_width)
     fixed = road.classify(profile, waviness=waviness)
@@ -53,7 +56,7 @@ def generate(
         "waviness_fitted": free.waviness,
         "iri_m_per_km": road.iri(profile) if profile.length >= 11.0 else None,
     }
-    with results_folder(out) as folder:
+    with results_folder(out, (), force) as folder:
         write_xz(folder / "profile.csv", profile)
         write_json(folder / "summary.json", summary)
         _plot_psd(folder / "psd.png", fixed, road.gd_n0(road_class), waviness,
@@ -70,8 +73,10 @@ def iri_command(
     x_unit: Annotated[str | None, typer.Option(help="unit of x in a text file (default header, m)")] = None,
     z_unit: Annotated[str | None, typer.Option(help="unit of z in a text file (default header, m)")] = None,
     resample: Annotated[bool, typer.Option(help="resample irregular spacing linearly")] = False,
+    force: Force = False,
 ) -> None:
     """IRI (ASTM E1926) per segment and overall; write iri.csv, iri.json and iri.png."""
+    check_results_target(out, (file,), force)
     options = {}
     if file.suffix.lower() not in (".erd", ".crg"):
         options = {"x_unit": x_unit, "z_unit": z_unit, "resample": resample}
@@ -96,7 +101,7 @@ def iri_command(
             for s, e, v in zip(r.start, r.end, r.iri, strict=True)
         ]} for name, r in results.items()},
     }
-    with results_folder(out) as folder:
+    with results_folder(out, (file,), force) as folder:
         atomic_write_text(folder / "iri.csv", "\n".join(",".join(row) for row in rows) + "\n")
         write_json(folder / "iri.json", summary)
         _plot_iri(folder / "iri.png", profile, results, file.name)
@@ -110,8 +115,10 @@ def classify_command(
     out: Annotated[Path, typer.Option(help="results folder")],
     waviness: Annotated[float, typer.Option(help="fixed waviness w of the fitted line")] = 2.0,
     segment_length: Annotated[float | None, typer.Option(help="Welch segment length, m")] = None,
+    force: Force = False,
 ) -> None:
     """ISO 8608 class of a profile from its smoothed displacement PSD; writes classification.json, psd.png."""
+    check_results_target(out, (file,), force)
     profile = read_profile(file)
     summary = {"file": str(file), "length_m": profile.length, "dx_m": profile.dx, "tracks": {}}
     results = {}
@@ -125,7 +132,7 @@ def classify_command(
             "band_centres_per_m": fixed.band_centres, "band_psd_m3": fixed.band_psd,
         }
     first = results[profile.track_names[0]]
-    with results_folder(out) as folder:
+    with results_folder(out, (file,), force) as folder:
         write_json(folder / "classification.json", summary)
         _plot_psd(folder / "psd.png", first, first.gd_n0, waviness, file.name, "fitted line")
     classes = ", ".join(f"{name} {r.road_class}" for name, r in results.items())

@@ -7,6 +7,8 @@ from typing import Annotated
 
 import typer
 
+from roadload.cli._options import Force
+
 
 def register(app: typer.Typer) -> None:
     app.command("run")(run)
@@ -17,6 +19,7 @@ def run(
     out: Annotated[Path | None, typer.Option("--out", "-o", help="results folder")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bars, no closing line")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print summary.json on stdout and nothing else")] = False,
+    force: Force = False,
 ) -> None:
     """Run a job: excitation -> conditioning -> model -> evaluation -> results folder with report.html."""
     from rich.console import Console
@@ -25,9 +28,8 @@ def run(
     from roadload.cli._progress import StageProgress
 
     console = Console(stderr=True, quiet=quiet or as_json)
-    job = jobs.load_job(job_file)
     with StageProgress(console) as progress:
-        target = jobs.run(job, out, progress=progress)
+        target = jobs.run(job_file, out, progress=progress, force=force)
     if as_json:
         typer.echo((target / "summary.json").read_text(encoding="utf-8"), nl=False)
     console.print(f"[green]done[/green]: results in {target}, report {target / 'report.html'}")

@@ -12,6 +12,8 @@ from typing import Annotated
 
 import typer
 
+from roadload.cli._options import Force
+
 
 def _progress():
     """A rich progress bar per stage (doe, morris, ga, final): done / running / failed.
@@ -50,8 +52,10 @@ def register(app: typer.Typer) -> None:
         scheduler: Annotated[str | None, typer.Option("--scheduler", help="Dask scheduler address tcp://...")] = None,
         workers: Annotated[int, typer.Option("--workers", help="Local worker processes (1: serial)")] = 2,
         quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar")] = False,
+        force: Force = False,
     ) -> None:
         """Run a design study; a killed study restarted with the same --out resumes from its journal."""
+        from roadload._io import prepare_folder
         from roadload.study._execute import make_executor
         from roadload.study._journal import Journal
         from roadload.study._output import write_study
@@ -59,6 +63,7 @@ def register(app: typer.Typer) -> None:
         from roadload.study._study_file import load_study
 
         spec = load_study(study_file)
+        prepare_folder(out, (study_file,), force)
         executor = make_executor(scheduler, workers)
         bar, update = _progress()
         try:
@@ -83,8 +88,15 @@ def register(app: typer.Typer) -> None:
             "batch_out"),
         scheduler: Annotated[str | None, typer.Option("--scheduler", help="Dask scheduler address tcp://...")] = None,
         workers: Annotated[int, typer.Option("--workers", help="Local worker processes (1: serial)")] = 2,
+        keep_going: Annotated[bool, typer.Option(
+            "--keep-going/--fail-fast",
+            help="--keep-going (default): a failed job is a row of summary.csv with its reason and the other "
+                 "jobs still run; --fail-fast: no job starts after the first failure (the rest are 'not run'). "
+                 "Either way the exit code is 1 when any job failed, 0 when all ran.")] = True,
+        force: Force = False,
     ) -> None:
-        """Run many job files in parallel and collect one summary table (summary.csv)."""
+        """Run many job files in parallel and collect one summary table (summary.csv); exit 1 naming the
+        failed jobs when any failed."""
         from roadload._io import atomic_write_text
         from roadload.jobs._batch import run_batch
         from roadload.study._execute import make_executor
@@ -93,9 +105,15 @@ def register(app: typer.Typer) -> None:
         bar, update = _progress()
         try:
             with bar:
-                table = run_batch(jobs, out, executor, progress=update)
+                table = run_batch(jobs, out, executor, progress=update, keep_going=keep_going, force=force)
         finally:
             executor.close()
         atomic_write_text(Path(out) / "summary.csv", table.to_csv(index=False))
-        failed = int((table["status"] != "ok").sum())
-        typer.echo(f"{len(table)} job(s), {failed} failed; summary in {Path(out) / 'summary.csv'}")
+        failed = table[table["status"] == "failed"]
+        skipped = int((table["status"] == "not run").sum())
+        typer.echo(f"{len(table)} job(s), {len(failed)} failed" + (f", {skipped} not run" if skipped else "")
+                   + f"; summary in {Path(out) / 'summary.csv'}")
+        if len(failed):
+            for job, reason in zip(failed["job"], failed["reason"], strict=True):
+                typer.echo(f"roadload: failed: {job}: {' '.join(str(reason).split())}", err=True)
+            raise typer.Exit(1)

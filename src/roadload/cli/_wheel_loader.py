@@ -11,7 +11,8 @@ from typing import Annotated
 import typer
 
 from roadload import road
-from roadload._io import atomic_write_text, results_folder, write_json
+from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
+from roadload.cli._options import Force
 from roadload.errors import InputError
 from roadload.models.wheel_loader._model import load_wheel_loader, vehicle_properties
 from roadload.models.wheel_loader._ride import comparison, modes_table, standard_variants
@@ -44,14 +45,16 @@ def ride(
     speeds: Annotated[str, typer.Option(help="speeds, km/h, comma-separated")] = "5,10,15",
     duration: Annotated[float | None, typer.Option(help="simulated time per run, s (default: whole road)")] = None,
     step: Annotated[float, typer.Option(help="integration step, s")] = 0.004,
+    force: Force = False,
 ) -> None:
     """Ride runs of the standard variants; write ride.csv, modes.csv, ride.png and vehicle.json."""
+    check_results_target(out, (model,), force)
     spec = load_wheel_loader(model)
     profile = road.iso8608(road_class, length=length, dx=0.05, seed=seed, track_width=spec.track)
     variants = standard_variants(spec)
     table = comparison(variants, profile, [v / 3.6 for v in _speeds(speeds)], step=step, duration=duration)
     modes = modes_table(variants)
-    with results_folder(out) as folder:
+    with results_folder(out, (model,), force) as folder:
         atomic_write_text(folder / "ride.csv", table.to_csv(index=False))
         atomic_write_text(folder / "modes.csv", modes.to_csv(index=False))
         _plot(folder / "ride.png", table)

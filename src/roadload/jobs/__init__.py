@@ -24,7 +24,7 @@ from roadload.jobs._schema import Job, load_job
 __all__ = ["Job", "RunResult", "load_job", "run", "run_batch", "run_job", "write_results"]
 
 
-def run(job: str | Path | Job, out: str | Path | None = None, progress=None) -> Path:
+def run(job: str | Path | Job, out: str | Path | None = None, progress=None, force: bool = False) -> Path:
     """Run a job file and write its results folder: the Python form of ``roadload run``.
 
     Parameters
@@ -36,14 +36,29 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None) -> 
         ``results/<job name>``.
     progress : callable, optional
         ``progress(message, fraction)`` told of each stage, file and report section.
+    force : bool
+        Replace ``out`` even when it is a non-empty folder roadload did not write (no stamp
+        file); a folder holding the job's inputs is refused all the same.
 
     Returns
     -------
     Path
         The results folder: one Parquet file per signal, ``summary.json`` and ``report.html``.
+
+    Raises
+    ------
+    InputError
+        Before anything is computed, when ``out`` may not be replaced
+        (:func:`roadload._io.check_results_target`).
     """
+    from roadload._io import check_results_target
+
+    inputs: list[Path] = []
     if not isinstance(job, Job):
+        inputs.append(Path(job))
         job = load_job(job)
+    inputs += job.input_files()
     target = Path(out) if out is not None else Path("results") / job.name
+    check_results_target(target, inputs, force)  # before computing: refuse early, lose nothing
     result = run_job(job, progress=progress)
-    return write_results(result, target, progress=progress)
+    return write_results(result, target, progress=progress, inputs=inputs, force=force)

@@ -5,7 +5,13 @@ Each job file is loaded (:func:`roadload.jobs._schema.load_job`), run
 (:func:`roadload.jobs._output.write_results`, atomically) on a worker; the worker returns one row
 of numbers from the run's summary (dotted keys, e.g. ``channels.wheel_center_displacement.z.rms``).
 A job whose results folder already holds a ``summary.json`` is not run again (a restarted batch
-picks up where it stopped); a job that fails is a row with its reason, the batch goes on.
+picks up where it stopped); a job that fails is a row with its reason and, with ``keep_going``
+(the default), the batch goes on; without it no further job is started after the first failure and
+the jobs not run are rows with status ``not run``.
+
+``OUT`` itself is a folder roadload fills in place (:func:`roadload._io.prepare_folder`: stamped,
+refused when it holds another's files), each job's folder a results folder that may replace only a
+folder roadload wrote.
 """
 
 from __future__ import annotations
@@ -31,8 +37,25 @@ def flatten(summary: dict, prefix: str = "") -> dict[str, float]:
     return row
 
 
-def run_one(out_dir: str, paths: list[str]) -> list[dict]:
-    """Run the job files ``paths`` (a chunk) and return their summary rows."""
+def run_one(out_dir: str, paths: list[str], force: bool = False) -> list[dict]:
+    """Run the job files ``paths`` (a chunk) and return their summary rows.
+
+    Parameters
+    ----------
+    out_dir : str
+        The batch's folder; each job writes ``out_dir/<job file stem>``.
+    paths : list of str
+        The job files of this chunk.
+    force : bool
+        Replace a job's folder even when roadload did not write it.
+
+    Returns
+    -------
+    list of dict
+        One row per job: ``job``, ``results``, ``status`` (``ok`` or ``failed``), ``reason``,
+        the summary's numbers and ``wall_time`` (s).
+    """
+    from roadload._io import check_results_target
     from roadload.jobs._output import write_results
     from roadload.jobs._pipeline import run_job
     from roadload.jobs._schema import load_job
@@ -44,8 +67,10 @@ def run_one(out_dir: str, paths: list[str]) -> list[dict]:
         row = {"job": str(path), "results": str(target)}
         try:
             job = load_job(path)
+            inputs = [Path(path), *job.input_files()]
+            check_results_target(target, inputs, force)
             result = run_job(job)
-            write_results(result, target)
+            write_results(result, target, inputs=inputs, force=force)
             row.update(status="ok", reason="", **flatten(json.loads((target / "summary.json").read_text())))
         except (RoadloadError, ValueError, ArithmeticError, OSError) as exc:
             row.update(status="failed", reason=f"{type(exc).__name__}: {exc}")
@@ -63,24 +88,57 @@ def _finished_row(path: str, out_dir: Path) -> dict | None:
             **flatten(json.loads(summary.read_text()))}
 
 
-def run_batch(paths, out: str | Path, executor, progress=None) -> pd.DataFrame:
-    """Run every job file (in parallel on ``executor``) and return the summary table (one row each)."""
+def run_batch(paths, out: str | Path, executor, progress=None, keep_going: bool = True,
+              force: bool = False) -> pd.DataFrame:
+    """Run every job file (in parallel on ``executor``) and return the summary table (one row each).
+
+    Parameters
+    ----------
+    paths : iterable of path
+        The job files; their stems name their results folders, so they must differ.
+    out : str or Path
+        The batch's folder (created and stamped; refused when it holds files roadload did not
+        write, unless ``force``).
+    executor : object
+        A study executor (``map_chunks``): serial or Dask.
+    progress : callable, optional
+        ``progress(stage, done, running, failed, total)``.
+    keep_going : bool
+        True: a failed job does not stop the others. False: no job is started after the first
+        failure; the jobs not run get status ``not run``.
+    force : bool
+        Accept a non-empty ``out`` (and job folders) roadload did not write.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per job, in the order of ``paths``; ``status`` is ``ok``, ``failed`` or ``not run``.
+    """
+    from roadload._io import prepare_folder
+
     out = Path(out)
     paths = [str(p) for p in paths]
     stems = [Path(p).stem for p in paths]
     if len(set(stems)) != len(stems):
         raise InputError("two job files share a name; their results folders would collide: "
                          f"{', '.join(sorted({s for s in stems if stems.count(s) > 1}))}")
-    out.mkdir(parents=True, exist_ok=True)
+    prepare_folder(out, paths, force)
     rows = {p: _finished_row(p, out) for p in paths}
     pending = [p for p in paths if rows[p] is None]
     done, failed, total = len(paths) - len(pending), 0, len(paths)
     report = progress or (lambda *_: None)
     report("batch", done, len(pending), failed, total)
-    for chunk_rows in executor.map_chunks(run_one, str(out), [[p] for p in pending], ()):
+    results = executor.map_chunks(run_one, str(out), [[p] for p in pending], (force,))
+    for chunk_rows in results:
         for row in chunk_rows:
             rows[row["job"]] = row
             done += 1
             failed += row["status"] != "ok"
         report("batch", done, total - done, failed, total)
+        if failed and not keep_going:
+            break
+    for p in paths:
+        if rows[p] is None:
+            rows[p] = {"job": p, "results": str(out / Path(p).stem), "status": "not run",
+                       "reason": "not started: an earlier job failed (--fail-fast)", "wall_time": 0.0}
     return pd.DataFrame([rows[p] for p in paths])

@@ -16,17 +16,35 @@ from roadload.jobs._pipeline import RunResult
 Progress = Callable[[str, float | None], None]
 
 
-def write_results(result: RunResult, target: str | Path, progress: Progress | None = None) -> Path:
+def write_results(result: RunResult, target: str | Path, progress: Progress | None = None,
+                  inputs=(), force: bool = False) -> Path:
     """Write every output of ``result`` into the folder ``target`` (atomically) and return it.
 
-    ``progress(message, fraction)`` is told of each file written and each report section built.
+    Parameters
+    ----------
+    result : RunResult
+        What :func:`roadload.jobs.run_job` returned.
+    target : str or Path
+        The results folder; it may replace only a folder roadload wrote (stamp file), an empty
+        one, or, with ``force``, any folder not holding one of ``inputs``.
+    progress : callable, optional
+        ``progress(message, fraction)`` told of each file written and each report section built.
+    inputs : iterable of path
+        The files the run read (never inside ``target``).
+    force : bool
+        Replace a non-empty folder without the stamp.
+
+    Returns
+    -------
+    Path
+        ``target``.
     """
     from roadload.report import write_report
 
     step = progress or (lambda _message, _fraction=None: None)
     target = Path(target)
     summary = to_jsonable(result.summary)
-    with results_folder(target) as folder:
+    with results_folder(target, inputs, force) as folder:
         names = list(result.signals)
         for i, name in enumerate(names):
             step(f"writing {name}.parquet", i / (len(names) + 1))

@@ -115,6 +115,12 @@ class Job(_Strict):
         p = Path(path)
         return p if p.is_absolute() else self.base_dir / p
 
+    def input_files(self) -> list[Path]:
+        """The files the job reads (measurement, model, truth), resolved: a results folder never holds one."""
+        names = [getattr(self.source, "file", None), getattr(self.model, "file", None),
+                 getattr(self.outputs, "truth", None)]
+        return [self.resolve(n) for n in names if n]
+
 
 def load_job(path: str | Path) -> Job:
     """Read and validate a job file; errors name the file and the key.

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from roadload._io import interruptible
 from roadload.errors import InputError, ModelError, SolverError
 from roadload.mbs import _integrator as integrator
 from roadload.mbs import _kernels as kernels
@@ -333,8 +334,9 @@ def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=
     keep_q = np.zeros((rows, cm.nb, 13))
     keep_acc = np.zeros((rows, 6 * cm.nb))
     keep_lam = np.zeros((rows, cm.m))
-    status, k, row = integrator.integrate(
-        state.r, state.p, vel, acc, a0, lam, cm.pint, cm.pflt, cm.m, system.tabs, s, sd, sdd, road_z, road_v,
+    status, k, row = interruptible(  # a signal stops the run within 50 ms (roadload._io._interrupt)
+        integrator.integrate, state.r, state.p, vel, acc, a0, lam, cm.pint, cm.pflt, cm.m, system.tabs,
+        s, sd, sdd, road_z, road_v,
         float(step), am, af, beta, gamma, float(tol), int(max_iter), int(refresh), oint, oflt, out,
         monitor, keep_q, keep_acc, keep_lam, float(max_error))
     if status != integrator.OK:

@@ -275,7 +275,7 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
         out[k, 6] = axial
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)  # nogil: run by roadload._io.interruptible, a signal is not deferred to its end
 def integrate(r, p, vel, acc, a0, lam, pint, pflt, m, tabs, drive, drive_vel, drive_acc, road_z, road_v,
               h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt, out, monitor,
               keep_q, keep_acc, keep_lam, max_error):

@@ -1,0 +1,247 @@
+"""Never lose a user's data, never lie with an exit code.
+
+* a results folder replaces only a folder roadload wrote (the ``.roadload-results`` stamp); anything
+  else is refused before the run, one line, exit 2 (``--force`` overrides, never for a folder
+  holding an input or the current folder);
+* ``--out .`` and ``--out FILE`` are clean errors before computing; no ``.*.partial`` is left;
+* SIGINT / SIGTERM: one line, exit 130 / 143 (128 + signal number, the POSIX shell convention),
+  no results folder, no staging folder;
+* ``roadload batch`` exits 1 naming the failed jobs.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from roadload._io import STAMP, check_results_target, results_folder
+from roadload.cli import main
+from roadload.errors import InputError, Interrupted
+
+ROOT = Path(__file__).resolve().parents[1]
+
+SMALL_JOB = """name = "small"
+[source]
+kind = "road"
+road_class = "C"
+length = 20.0
+dx = 0.05
+seed = 1
+speed = 20.0
+rate = 200.0
+[model]
+kind = "quarter_car"
+sprung_mass = 350.0
+unsprung_mass = 40.0
+spring_stiffness = 25000.0
+damping = 1800.0
+tyre_stiffness = 200000.0
+[outputs]
+plots = false
+"""
+
+
+def _job(folder: Path, name: str = "small.toml", text: str = SMALL_JOB) -> Path:
+    folder.mkdir(parents=True, exist_ok=True)
+    path = folder / name
+    path.write_text(text)
+    return path
+
+
+def _partials(folder: Path) -> list[Path]:
+    return [p for p in folder.iterdir() if p.name.endswith(".partial") or ".old-" in p.name]
+
+
+def _one_line_error(capsys) -> str:
+    err = capsys.readouterr().err.strip()
+    assert err.startswith("roadload: error:") and "\n" not in err and "Traceback" not in err, err
+    return err
+
+
+def test_user_folder_with_the_job_file_survives_out(tmp_path, capsys):
+    """The issue's first command: the job file and the user's notes in the --out folder are kept."""
+    user = tmp_path / "x"
+    job = _job(user)
+    (user / "notes.txt").write_text("notes")
+    assert main(["run", str(job), "--out", str(user), "-q"]) == 2
+    assert "holds the input" in _one_line_error(capsys)
+    assert main(["run", str(job), "--out", str(user), "-q", "--force"]) == 2  # never for an input
+    assert sorted(p.name for p in user.iterdir()) == ["notes.txt", "small.toml"]
+    assert (user / "notes.txt").read_text() == "notes"
+
+
+def test_non_empty_foreign_folder_refused_unless_force(tmp_path, capsys):
+    job = _job(tmp_path / "jobs")
+    models = tmp_path / "models"
+    models.mkdir()
+    (models / "front.toml").write_text("x = 1")
+    assert main(["run", str(job), "--out", str(models), "-q"]) == 2
+    assert "--force" in _one_line_error(capsys)
+    assert (models / "front.toml").read_text() == "x = 1"
+    assert main(["run", str(job), "--out", str(models), "-q", "--force"]) == 0
+    assert (models / STAMP).is_file() and not (models / "front.toml").exists()
+    assert _partials(tmp_path) == []
+
+
+def test_stamped_folder_is_replaced_and_empty_folder_accepted(tmp_path):
+    job = _job(tmp_path / "jobs")
+    out = tmp_path / "out"
+    out.mkdir()
+    assert main(["run", str(job), "--out", str(out), "-q"]) == 0  # empty: accepted
+    assert (out / STAMP).is_file() and (out / "summary.json").is_file()
+    (out / "stale.txt").write_text("from an earlier roadload run")
+    assert main(["run", str(job), "--out", str(out), "-q"]) == 0  # stamped: replaced whole
+    assert not (out / "stale.txt").exists()
+    assert _partials(tmp_path) == []
+
+
+def test_kinematics_into_the_models_folder_is_refused(tmp_path, capsys):
+    """The issue's second command: `kinematics models/x.toml --out models` deleted every model file."""
+    models = tmp_path / "models"
+    shutil.copytree(ROOT / "examples" / "models", models)
+    before = sorted(p.name for p in models.iterdir())
+    code = main(["kinematics", str(models / "front_double_wishbone.toml"), "--out", str(models)])
+    assert code == 2
+    _one_line_error(capsys)
+    assert sorted(p.name for p in models.iterdir()) == before
+
+
+def test_out_dot_is_a_clean_error_before_computing(tmp_path, capsys, monkeypatch):
+    job = _job(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    assert main(["run", "small.toml", "--out", ".", "-q", "--force"]) == 2
+    assert "current folder" in _one_line_error(capsys)
+    assert main(["road", "generate", "--class", "C", "--length", "20", "--dx", "0.1", "--seed", "1",
+                 "--out", "."]) == 2
+    _one_line_error(capsys)
+    assert _partials(tmp_path) == [] and _partials(tmp_path.parent) == []
+    assert job.read_text() == SMALL_JOB
+
+
+def test_out_naming_a_file_is_refused_before_computing(tmp_path, capsys, monkeypatch):
+    job = _job(tmp_path)
+    target = tmp_path / "result.txt"
+    target.write_text("mine")
+    import roadload.jobs as jobs_pkg
+
+    def never(*_a, **_k):  # the check comes first: nothing is computed
+        raise AssertionError("the job ran before the --out path was checked")
+
+    monkeypatch.setattr(jobs_pkg, "run_job", never)
+    assert main(["run", str(job), "--out", str(target), "-q"]) == 2
+    assert "is a file" in _one_line_error(capsys)
+    assert target.read_text() == "mine"
+
+
+@pytest.mark.parametrize("argv", [
+    ["road", "generate", "--class", "C", "--length", "20", "--dx", "0.1", "--seed", "1"],
+    ["road", "iri", "PROFILE"],
+    ["comfort", "ACC", "--axes", "z=az"],
+    ["rainflow", "ACC", "--channel", "az"],
+    ["wheel-loader", "ride", "--model", str(ROOT / "examples/models/wheel_loader.toml")],
+])
+def test_every_command_refuses_a_foreign_folder(tmp_path, capsys, argv):
+    user = tmp_path / "user"
+    user.mkdir()
+    (user / "thesis.tex").write_text("mine")
+    profile = tmp_path / "profile.csv"
+    profile.write_text("x,z\n" + "".join(f"{0.1 * i},{0.0}\n" for i in range(200)))
+    acc = tmp_path / "acc.csv"
+    acc.write_text("time,az\n" + "".join(f"{0.01 * i},{0.1 * (i % 7)}\n" for i in range(300)))
+    argv = [{"PROFILE": str(profile), "ACC": str(acc)}.get(a, a) for a in argv]
+    assert main([*argv, "--out", str(user)]) == 2
+    assert "not written by roadload" in _one_line_error(capsys)
+    assert sorted(p.name for p in user.iterdir()) == ["thesis.tex"]
+
+
+def test_interrupt_inside_the_staging_folder_leaves_nothing(tmp_path):
+    target = tmp_path / "out"
+    with pytest.raises(Interrupted), results_folder(target) as folder:
+        (folder / "half.parquet").write_text("half")
+        raise Interrupted(signal.SIGINT)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_stale_staging_of_a_killed_run_is_removed(tmp_path):
+    dead = subprocess.run([sys.executable, "-c", "import os; print(os.getpid())"], capture_output=True,
+                          text=True, check=True)
+    stale = tmp_path / f".out.{dead.stdout.strip()}-abc.partial"
+    stale.mkdir()
+    check_results_target(tmp_path / "out")
+    assert not stale.exists()
+
+
+def test_check_refuses_the_current_folder_and_its_parents(tmp_path, monkeypatch):
+    inner = tmp_path / "a" / "b"
+    inner.mkdir(parents=True)
+    monkeypatch.chdir(inner)
+    for target in (".", "..", str(tmp_path)):
+        with pytest.raises(InputError, match="current folder"):
+            check_results_target(target, force=True)
+
+
+def _start(args: list[str], cwd: Path) -> subprocess.Popen:
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    return subprocess.Popen([sys.executable, "-m", "roadload", *args], cwd=cwd, env=env,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+
+@pytest.mark.parametrize(("signum", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
+def test_signal_mid_run_gives_its_exit_code_and_no_folder(tmp_path, signum, code):
+    """The belgian-block job (the multibody corner: a compiled time loop); the signal arrives while it
+    computes, and the process ends within seconds, not at the end of the loop."""
+    work = tmp_path / "work"
+    shutil.copytree(ROOT / "examples", work, ignore=shutil.ignore_patterns("studies", "*.py"))
+    long_job = (work / "belgian_block_loads.toml").read_text().replace("rate = 1000.0", "rate = 20000.0")
+    (work / "long.toml").write_text(long_job)
+    proc = _start(["run", "long.toml", "--out", "out", "-q"], work)
+    time.sleep(6.0)  # past start-up, inside the run
+    sent = time.perf_counter()
+    proc.send_signal(signum)
+    _, err = proc.communicate(timeout=60)
+    waited = time.perf_counter() - sent
+    assert proc.returncode == code, err
+    assert err.strip().splitlines()[-1] == "roadload: interrupted"
+    assert "Traceback" not in err
+    assert waited < 5.0  # the interpreter's exit included; the loop itself stops within 50 ms
+    assert not (work / "out").exists()
+    assert _partials(work) == []
+
+
+def _batch_jobs(folder: Path) -> list[Path]:
+    good = _job(folder, "good.toml")
+    bad = _job(folder, "bad.toml", SMALL_JOB.replace('kind = "road"', 'kind = "measurement"\nfile = "none.csv"\n'
+                                                     'channels = { z = "az" }').replace("road_class", "#"))
+    return [bad, good]
+
+
+def test_batch_exits_1_naming_the_failed_job_and_keeps_going(tmp_path, capsys):
+    jobs = _batch_jobs(tmp_path / "jobs")
+    out = tmp_path / "batch"
+    assert main(["batch", *map(str, jobs), "--out", str(out), "--workers", "1"]) == 1
+    captured = capsys.readouterr()
+    assert "1 failed" in captured.out
+    assert "failed: " in captured.err and "bad.toml" in captured.err and "good.toml" not in captured.err
+    assert (out / "good" / "summary.json").is_file()  # --keep-going (default): the other job ran
+    assert (out / STAMP).is_file()
+
+
+def test_batch_fail_fast_runs_nothing_after_a_failure(tmp_path, capsys):
+    jobs = _batch_jobs(tmp_path / "jobs")
+    out = tmp_path / "batch"
+    assert main(["batch", *map(str, jobs), "--out", str(out), "--workers", "1", "--fail-fast"]) == 1
+    assert "1 not run" in capsys.readouterr().out
+    assert not (out / "good").exists()
+
+
+def test_batch_all_ok_exits_0(tmp_path, capsys):
+    job = _job(tmp_path / "jobs", "good.toml")
+    assert main(["batch", str(job), "--out", str(tmp_path / "batch"), "--workers", "1"]) == 0
+    assert "0 failed" in capsys.readouterr().out

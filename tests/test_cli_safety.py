@@ -245,3 +245,26 @@ def test_batch_all_ok_exits_0(tmp_path, capsys):
     job = _job(tmp_path / "jobs", "good.toml")
     assert main(["batch", str(job), "--out", str(tmp_path / "batch"), "--workers", "1"]) == 0
     assert "0 failed" in capsys.readouterr().out
+
+
+def test_model_file_typo_names_the_key_and_the_closest_valid_one(tmp_path, capsys):
+    """`stifness =` in a suspension model file: the unknown key and 'did you mean', no 'Field required'."""
+    text = (ROOT / "examples/models/front_double_wishbone.toml").read_text()
+    model = tmp_path / "typo.toml"
+    model.write_text(text.replace("\nstiffness = 75000.0", "\nstifness = 75000.0", 1))
+    assert main(["kinematics", str(model), "--out", str(tmp_path / "k")]) == 2
+    err = _one_line_error(capsys)
+    assert "key 'spring.stifness' is unknown: did you mean 'stiffness'?" in err
+    assert "Field required" not in err
+
+
+def test_wheel_loader_typo_is_named_the_same_way(tmp_path, capsys):
+    """The wheel-loader file has no pydantic schema; its reader's keys are tracked and the same words come out."""
+    text = (ROOT / "examples/models/wheel_loader.toml").read_text()
+    model = tmp_path / "wl.toml"
+    model.write_text(text.replace("\nwheelbase = ", "\nwheelbas = ", 1))
+    assert main(["wheel-loader", "ride", "--model", str(model), "--out", str(tmp_path / "o")]) == 2
+    assert "key 'vehicle.wheelbas' is unknown: did you mean 'wheelbase'?" in _one_line_error(capsys)
+    model.write_text(text.replace("\nwheelbase = 3.6", "\nwheelbase = 3.6\ncolour = 'yellow'", 1))
+    assert main(["wheel-loader", "ride", "--model", str(model), "--out", str(tmp_path / "o")]) == 2
+    assert "key 'vehicle.colour' is unknown" in _one_line_error(capsys)

@@ -41,7 +41,8 @@ def test_good_job_loads_with_defaults(tmp_path):
     ("edit", "message"),
     [
         (("speed = 20.0", "speed = -3.0"), r"key 'source\.speed': Input should be greater than 0"),
-        (("sprung_mass = 350.0", "sprung_mas = 350.0"), r"key 'model\.sprung_mas'.*Extra inputs"),
+        (("sprung_mass = 350.0", "sprung_mas = 350.0"),
+         r"key 'model\.sprung_mas' is unknown: did you mean 'sprung_mass'\?$"),
         (('kind = "road"', 'kind = "moon"'), r"key 'source'.*road.*measurement"),
         (("damping = 1800.0", 'damping = "soft"'), r"key 'model\.damping'"),
         (("speed = 20.0", "speed = 20.0\nroad_class = 'Z'"), r"key 'source\.road_class'"),
@@ -79,7 +80,7 @@ def test_results_folder_is_atomic(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["res"]
     with results_folder(target) as folder:
         (folder / "b.txt").write_text("third")
-    assert sorted(p.name for p in target.iterdir()) == ["b.txt"]
+    assert sorted(p.name for p in target.iterdir()) == [".roadload-results", "b.txt"]  # the stamp: roadload wrote it
 
 
 def test_binary_and_folder_model_files_are_one_line_errors(tmp_path, capsys):

@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 from scipy import signal as sps
 
 from roadload import fatigue, suspension
+from roadload._io import STAMP
 from roadload.cli import main
 from roadload.report import build_report, kc_section, write_report
 from roadload.report._charts import minmax_decimate
@@ -60,7 +61,7 @@ def test_report_rebuilt_from_the_folder_equals_the_run_report(belgian, quarter_c
         assert (copy / "report.html").read_bytes() == written
         assert main(["report", str(folder), "-q"]) == 0
         assert (folder / "report.html").read_bytes() == written
-        assert not [p.name for p in copy.iterdir() if p.name.startswith(".")]  # no temporaries left
+        assert not [p.name for p in copy.iterdir() if p.name.startswith(".") and p.name != STAMP]  # no temporaries left
 
 
 def test_report_is_self_contained(quarter_car):

@@ -29,9 +29,17 @@ from roadload._io._results import (
     write_json,
     write_parquet,
 )
-from roadload._io._schema import StrictModel, format_validation_error, validate_file
+from roadload._io._schema import (
+    StrictModel,
+    TrackedTable,
+    did_you_mean,
+    format_validation_error,
+    unknown_keys,
+    validate_file,
+)
 from roadload._io._toml import read_toml, tomllib
 
-__all__ = ["STAMP", "StrictModel", "atomic_write_text", "check_results_target", "format_validation_error",
-           "handle_signals", "interruptible", "prepare_folder", "read_parquet_columns", "read_toml",
-           "results_folder", "stamp", "to_jsonable", "tomllib", "validate_file", "write_json", "write_parquet"]
+__all__ = ["STAMP", "StrictModel", "TrackedTable", "atomic_write_text", "check_results_target", "did_you_mean",
+           "format_validation_error", "handle_signals", "interruptible", "prepare_folder", "read_parquet_columns",
+           "read_toml", "results_folder", "stamp", "to_jsonable", "tomllib", "unknown_keys", "validate_file",
+           "write_json", "write_parquet"]

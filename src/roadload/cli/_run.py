@@ -28,8 +28,9 @@ def run(
     from roadload.cli._progress import StageProgress
 
     console = Console(stderr=True, quiet=quiet or as_json)
+    job = jobs.load_job(job_file)
     with StageProgress(console) as progress:
-        target = jobs.run(job_file, out, progress=progress, force=force)
+        target = jobs.run(job, out, progress=progress, force=force)
     if as_json:
         typer.echo((target / "summary.json").read_text(encoding="utf-8"), nl=False)
     console.print(f"[green]done[/green]: results in {target}, report {target / 'report.html'}")

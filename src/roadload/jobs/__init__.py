@@ -53,11 +53,9 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None, for
     """
     from roadload._io import check_results_target
 
-    inputs: list[Path] = []
     if not isinstance(job, Job):
-        inputs.append(Path(job))
         job = load_job(job)
-    inputs += job.input_files()
+    inputs = job.input_files()
     target = Path(out) if out is not None else Path("results") / job.name
     check_results_target(target, inputs, force)  # before computing: refuse early, lose nothing
     result = run_job(job, progress=progress)

@@ -109,6 +109,7 @@ class Job(_Strict):
     model: Annotated[QuarterCarModel | SuspensionModel, Field(discriminator="kind")] | None = None
     outputs: Outputs = Outputs()
     base_dir: Path = Field(default=Path("."), exclude=True)
+    job_file: Path | None = Field(default=None, exclude=True)
 
     def resolve(self, path: str) -> Path:
         """A path from the job file, relative to the job file's folder."""
@@ -116,8 +117,8 @@ class Job(_Strict):
         return p if p.is_absolute() else self.base_dir / p
 
     def input_files(self) -> list[Path]:
-        """The files the job reads (measurement, model, truth), resolved: a results folder never holds one."""
-        names = [getattr(self.source, "file", None), getattr(self.model, "file", None),
+        """The files the job reads (the job file, measurement, model, truth): a results folder never holds one."""
+        names = [self.job_file, getattr(self.source, "file", None), getattr(self.model, "file", None),
                  getattr(self.outputs, "truth", None)]
         return [self.resolve(n) for n in names if n]
 
@@ -137,7 +138,8 @@ def load_job(path: str | Path) -> Job:
     """
     path = Path(path)
     raw = read_toml(path, "job file")
-    return validate_file(Job, {**raw, "base_dir": path.resolve().parent}, "job file", str(path), tags=_TAGS)
+    return validate_file(Job, {**raw, "base_dir": path.resolve().parent, "job_file": path.resolve()},
+                         "job file", str(path), tags=_TAGS)
 
 
 _TAGS = {("source", "road"), ("source", "measurement"), ("model", "quarter_car"), ("model", "suspension")}

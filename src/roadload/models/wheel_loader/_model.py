@@ -51,7 +51,7 @@ from pathlib import Path
 
 import numpy as np
 
-from roadload._io import read_toml
+from roadload._io import TrackedTable, read_toml, unknown_keys
 from roadload.errors import FileFormatError, InputError
 from roadload.mbs._bushing import Bushing
 from roadload.mbs._dynamics import DynamicSystem
@@ -194,7 +194,18 @@ def parse_wheel_loader(data: dict, where: str = "wheel loader model") -> WheelLo
 def load_wheel_loader(path: str | Path) -> WheelLoaderSpec:
     """Read and validate a wheel-loader model file (TOML)."""
     path = Path(path)
-    return parse_wheel_loader(read_toml(path, "wheel-loader model file"), str(path))
+    raw = TrackedTable(read_toml(path, "wheel-loader model file"))
+    try:
+        spec = parse_wheel_loader(raw, str(path))
+    except FileFormatError as exc:
+        typos = unknown_keys(raw, typos_only=True)  # a missing key is often a misspelt one
+        if typos:
+            raise FileFormatError(f"wheel-loader model file '{path}': {'; '.join(typos)}; {exc}") from None
+        raise
+    unknown = unknown_keys(raw)
+    if unknown:  # the same words as the pydantic-checked files (roadload._io._schema)
+        raise FileFormatError(f"wheel-loader model file '{path}': {'; '.join(unknown)}")
+    return spec
 
 
 def combine(parts: list[BodyData]) -> BodyData:

@@ -268,3 +268,10 @@ def test_wheel_loader_typo_is_named_the_same_way(tmp_path, capsys):
     model.write_text(text.replace("\nwheelbase = 3.6", "\nwheelbase = 3.6\ncolour = 'yellow'", 1))
     assert main(["wheel-loader", "ride", "--model", str(model), "--out", str(tmp_path / "o")]) == 2
     assert "key 'vehicle.colour' is unknown" in _one_line_error(capsys)
+
+
+def test_help_keeps_bracketed_words(capsys, monkeypatch):
+    """Rich markup took "[unit]" out of the --influence-unit help; it is escaped."""
+    monkeypatch.setenv("COLUMNS", "200")
+    assert main(["fatigue", "life", "--help"]) == 0
+    assert "without [unit] in the header" in capsys.readouterr().out

@@ -4,7 +4,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from roadload.comfort import _metrics as m
@@ -89,6 +89,7 @@ def test_linear_running_rms_equals_brute_force_window(values, n):
 
 @settings(max_examples=50, deadline=None)
 @given(st.lists(st.floats(-10, 10), min_size=2, max_size=300))
+@example([1.2776e-160] * 2)  # squares in the subnormal range: rms lost its digits before it was scaled
 def test_vdv_never_below_stationary_estimate(values):
     """Invariant (Cauchy-Schwarz: mean(x^4) >= mean(x^2)^2): VDV >= a_w T^(1/4), so the 6.3.3 VDV
     ratio is >= 1 for every signal."""

@@ -150,7 +150,7 @@ def life_command(
     equivalent: Annotated[str, typer.Option(
         help="Equivalent stress of a tensor table: signed_von_mises or max_abs_principal.")] = "signed_von_mises",
     influence_unit: Annotated[str, typer.Option(
-        help="Unit of stress columns without [unit] in the header.")] = "Pa",
+        help="Unit of stress columns without \\[unit] in the header.")] = "Pa",
     elements: Annotated[str | None, typer.Option(help="Comma-separated elements (default all).")] = None,
     speed: Annotated[float | None, typer.Option(help="Vehicle speed in m/s, for life in km.")] = None,
     gate: Annotated[float, typer.Option(help="Hysteresis gate on the stress, Pa.")] = 0.0,

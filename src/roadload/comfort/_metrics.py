@@ -34,7 +34,12 @@ VDV_RATIO_LIMIT = 1.75
 def rms(x) -> float:
     """Weighted r.m.s. a_w = (1/T int a_w^2 dt)^(1/2), ISO 2631-1 clause 6.1 eq. (1). m/s^2."""
     x = np.asarray(x, dtype=float)
-    return float(np.sqrt(np.dot(x, x) / x.size))
+    scale = float(np.max(np.abs(x))) if x.size else 0.0
+    if scale == 0.0 or not np.isfinite(scale):
+        return float(np.sqrt(np.dot(x, x) / x.size))
+    # scaled by the peak, as vdv: the square of a tiny value (1e-160) is subnormal and loses its digits
+    y = x / scale
+    return float(scale * np.sqrt(np.dot(y, y) / x.size))
 
 
 @njit(cache=True)

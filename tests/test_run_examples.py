@@ -28,7 +28,7 @@ def quarter_car_run(tmp_path_factory):
 
 def test_quarter_car_job_writes_every_result(quarter_car_run):
     names = sorted(p.name for p in quarter_car_run.iterdir())
-    assert names == ["excitation.parquet", "report.html", "response.parquet", "summary.json"]
+    assert names == [".roadload-results", "excitation.parquet", "report.html", "response.parquet", "summary.json"]
     page = (quarter_car_run / "report.html").read_text()
     for section in ('id="job"', 'id="input"', 'id="loads"', 'id="rainflow"', 'id="comfort"', 'id="channels"',
                     'id="chart-loads-response"'):
@@ -123,7 +123,7 @@ def _assert_same_csv(made: Path, bundled: Path) -> None:
 
 
 def _assert_same_rpc3(made: Path, bundled: Path) -> None:
-    from roadload.signals.io_rpc3 import read_rpc3_with_header
+    from roadload.signals._io_rpc3 import read_rpc3_with_header
 
     ours, our_header = read_rpc3_with_header(made)
     theirs, their_header = read_rpc3_with_header(bundled)

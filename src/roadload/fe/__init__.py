@@ -1,0 +1,26 @@
+"""roadload.fe: damage and life maps on a finite-element mesh from load histories.
+
+(SuspensionFatigueOpt)'s chain, dynamic load -> finite-element stress -> S-N -> Miner, for every
+node of a part: unit-load stress fields (meshio VTU/VTK/XDMF, CalculiX .frd, Nastran OP2) are
+scaled by the load histories and summed, turned into a signed equivalent or searched over
+critical planes, rainflow-counted as a block repeated to failure and summed by Palmgren-Miner
+with the S-N curves and mean-stress corrections of :mod:`roadload.fatigue`.
+
+    model = fe.read_unit_loads("arm_unit_loads.toml")
+    loads = fe.read_load_histories("results/belgian_block", model.channels)
+    result = fe.damage_map(model, loads, fatigue.SNCurve(k=5, sd=160e6, nd=2e6), critical=0.8)
+    fe.write_damage_map("arm_damage", model, loads, result)
+"""
+
+from roadload.fe._damage_map import EQUIVALENTS, DamageMap, damage_bound, damage_map
+from roadload.fe._mesh import Mesh, StressField
+from roadload.fe._output import hotspots, write_damage_map
+from roadload.fe._readers import read_stress_field
+from roadload.fe._superposition import plane_normals, screening_bounds, superpose
+from roadload.fe._unit_loads import LoadHistories, UnitLoadModel, read_load_histories, read_unit_loads
+
+__all__ = [
+    "EQUIVALENTS", "DamageMap", "LoadHistories", "Mesh", "StressField", "UnitLoadModel", "damage_bound",
+    "damage_map", "hotspots", "plane_normals", "read_load_histories", "read_stress_field", "read_unit_loads",
+    "screening_bounds", "superpose", "write_damage_map",
+]

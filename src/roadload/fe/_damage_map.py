@@ -108,7 +108,7 @@ def _safe_amplitude(correction, amplitude: float, mean: float) -> float:
 
 def damage_map(model: UnitLoadModel, loads: LoadHistories, sn_curve: fatigue.SNCurve, *,
                equivalent: str = "signed_von_mises", mean_stress=None, critical: float = 1.0,
-               gate: float = 0.0, screen_damage: float = 0.0, chunk_size: int = 512,
+               gate: float = 0.0, screen_damage: float | None = 0.0, chunk_size: int = 512,
                scheduler: str | None = None) -> DamageMap:
     """Damage per block and life at every node of ``model`` under ``loads``.
 
@@ -128,9 +128,9 @@ def damage_map(model: UnitLoadModel, loads: LoadHistories, sn_curve: fatigue.SNC
         Critical damage sum a ((SuspensionFatigueOpt) eq. 3; D_f for relative Miner, eq. 4).
     gate : float
         Hysteresis gate of the rainflow count, Pa.
-    screen_damage : float
+    screen_damage : float or None
         Nodes whose damage bound is at most this are not counted (0: only nodes proven to take
-        no damage at all).
+        no damage at all; None: count every node).
     chunk_size : int
         Nodes per chunk (bounds memory: chunk x planes x channels coefficients).
     scheduler : {"threads", "processes", "synchronous"} or a ``tcp://`` address, optional
@@ -147,13 +147,15 @@ def damage_map(model: UnitLoadModel, loads: LoadHistories, sn_curve: fatigue.SNC
                          f"{', '.join(model.channels)} in that order")
     if not (math.isfinite(critical) and critical > 0):
         raise InputError(f"critical damage sum must be a finite value > 0, got {critical!r}")
-    if not (math.isfinite(gate) and gate >= 0) or not (math.isfinite(screen_damage) and screen_damage >= 0):
-        raise InputError("gate and screen_damage must be finite values >= 0")
+    if not (math.isfinite(gate) and gate >= 0):
+        raise InputError(f"hysteresis gate must be a finite value >= 0 Pa, got {gate!r}")
+    if screen_damage is not None and not (math.isfinite(screen_damage) and screen_damage >= 0):
+        raise InputError(f"screening threshold must be a finite damage >= 0 or None, got {screen_damage!r}")
     if int(chunk_size) < 1:
         raise InputError(f"chunk_size must be >= 1, got {chunk_size}")
     ms_code, ms = _mean_stress_code(mean_stress)
     bound = damage_bound(model, loads, sn_curve, equivalent=equivalent, mean_stress=mean_stress)
-    screened = bound <= screen_damage
+    screened = bound <= screen_damage if screen_damage is not None else np.zeros(bound.shape, dtype=bool)
     live = np.flatnonzero(~screened)
     m = model.n_locations
     damage = bound.copy()

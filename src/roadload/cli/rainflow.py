@@ -203,6 +203,9 @@ def register(app: typer.Typer) -> None:
     fatigue_app = typer.Typer(help="Durability from loads: life per element (seed 002).",
                               no_args_is_help=True)
     fatigue_app.command("life")(life_command)
+    from roadload.cli.fe import add_to  # ``fatigue map``: the finite-element damage map
+
+    add_to(fatigue_app)
     app.add_typer(fatigue_app, name="fatigue")
 
     @app.command("rainflow")

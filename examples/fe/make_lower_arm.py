@@ -129,8 +129,7 @@ def solve(nodes_mm: np.ndarray, tetra: np.ndarray, points: dict[str, np.ndarray]
     from fe_solve import ElasticModel, held_facets
     from skfem import MeshTet
 
-    mesh = MeshTet(np.ascontiguousarray(nodes_mm.T * 1e-3), np.ascontiguousarray(tetra.T)).orient() \
-        if hasattr(MeshTet, "orient") else MeshTet(np.ascontiguousarray(nodes_mm.T * 1e-3), np.ascontiguousarray(tetra.T))
+    mesh = MeshTet(np.ascontiguousarray(nodes_mm.T * 1e-3), np.ascontiguousarray(tetra.T))
     front, rear, outer = (points[k] * 1e-3 for k in ("lca_front", "lca_rear", "lca_outer"))
     axis = (front - rear) / np.linalg.norm(front - rear)
 

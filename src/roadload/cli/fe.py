@@ -50,7 +50,7 @@ def map_command(
 ) -> None:
     """Damage per block and life at every node of a finite-element part (damage.vtu, hotspots.csv,
     summary.json, report.html)."""
-    from roadload import fe
+    from roadload import fe, report
     from roadload.cli.rainflow import parse_mean_stress, parse_sn
 
     curve = parse_sn(sn)
@@ -65,24 +65,12 @@ def map_command(
     result = fe.damage_map(model, histories, curve, equivalent=equivalent, mean_stress=correction,
                            critical=critical, gate=gate, screen_damage=screen_damage, chunk_size=chunk_size,
                            scheduler=scheduler)
-    write_map(out, model, histories, result, curve, block_duration=block, mean_stress=mean_stress, top=top)
+    report.write_damage_map_report(out, model, histories, result, curve, block_duration=block,
+                                   mean_stress=mean_stress, top=top)
     worst = result.info["locations"]
     life = float(result.life_blocks.min()) * block / 3600.0
     typer.echo(f"{worst} {model.location}s, {result.info['screening']['screened']} screened; shortest life "
                f"{'infinite' if life == float('inf') else f'{life:.4g} h'} -> {out}")
-
-
-def write_map(out, model, histories, result, curve, *, block_duration: float, mean_stress: str | None,
-              top: int = 20) -> Path:
-    """The results folder of a damage map with its report page (used by ``roadload run`` too)."""
-    from roadload import fe, report
-
-    def page(folder: Path, summary: dict) -> None:
-        html = report.damage_map_page(model, result, summary, fe.hotspots(model, result, top, block_duration))
-        (folder / "report.html").write_text(html, encoding="utf-8")
-
-    return fe.write_damage_map(out, model, histories, result, curve, block_duration=block_duration,
-                               mean_stress=mean_stress, top=top, extra=page)
 
 
 def add_to(fatigue_app: typer.Typer) -> None:

@@ -14,13 +14,21 @@ with the S-N curves and mean-stress corrections of :mod:`roadload.fatigue`.
 
 from roadload.fe._damage_map import EQUIVALENTS, DamageMap, damage_bound, damage_map
 from roadload.fe._mesh import Mesh, StressField
-from roadload.fe._output import hotspots, write_damage_map
+from roadload.fe._output import hotspots, map_summary, write_damage_map
 from roadload.fe._readers import read_stress_field
+from roadload.fe._section import map_from_section
 from roadload.fe._superposition import plane_normals, screening_bounds, superpose
-from roadload.fe._unit_loads import LoadHistories, UnitLoadModel, read_load_histories, read_unit_loads
+from roadload.fe._unit_loads import (
+    LoadHistories,
+    UnitLoadModel,
+    load_histories_from_signals,
+    read_load_histories,
+    read_unit_loads,
+)
 
 __all__ = [
     "EQUIVALENTS", "DamageMap", "LoadHistories", "Mesh", "StressField", "UnitLoadModel", "damage_bound",
-    "damage_map", "hotspots", "plane_normals", "read_load_histories", "read_stress_field", "read_unit_loads",
-    "screening_bounds", "superpose", "write_damage_map",
+    "damage_map", "hotspots", "load_histories_from_signals", "map_from_section", "map_summary", "plane_normals",
+    "read_load_histories", "read_stress_field", "read_unit_loads", "screening_bounds", "superpose",
+    "write_damage_map",
 ]

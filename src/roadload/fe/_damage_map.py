@@ -163,7 +163,8 @@ def damage_map(model: UnitLoadModel, loads: LoadHistories, sn_curve: fatigue.SNC
     normals = plane_normals() if equivalent == "critical_plane" else None
     normal_out = np.full((m, 3), np.nan) if normals is not None else None
     chunks = [live[i:i + int(chunk_size)] for i in range(0, live.size, int(chunk_size))]
-    task_args = (loads.data, equivalent, float(gate), _sn_vector(sn_curve), ms_code, ms, normals)
+    loads_t = np.ascontiguousarray(loads.data.T)  # channel-major: the kernel sweeps each channel
+    task_args = (loads_t, equivalent, float(gate), _sn_vector(sn_curve), ms_code, ms, normals)
     if scheduler is None:
         results = [_chunk_damage(model.coefficients[c], *task_args) for c in chunks]
     else:
@@ -190,7 +191,7 @@ def damage_map(model: UnitLoadModel, loads: LoadHistories, sn_curve: fatigue.SNC
     return DamageMap(damage, life, largest, normal_out, screened, bound, info)
 
 
-def _chunk_damage(coefficients, loads, equivalent, gate, sn, ms_code, ms, normals):
+def _chunk_damage(coefficients, loads_t, equivalent, gate, sn, ms_code, ms, normals):
     """One chunk on the compiled kernel: (damage, largest range, plane index, failed)."""
     n = coefficients.shape[0]
     damage, largest = np.empty(n), np.empty(n)
@@ -198,9 +199,9 @@ def _chunk_damage(coefficients, loads, equivalent, gate, sn, ms_code, ms, normal
     failed = np.zeros(n, dtype=np.bool_)
     if equivalent == "critical_plane":
         plane_coef = np.ascontiguousarray(np.einsum("pc,mck->mpk", plane_weights(normals), coefficients))
-        _kernel.plane_damage(plane_coef, loads, gate, sn, ms_code, ms, damage, largest, plane, failed)
+        _kernel.plane_damage(plane_coef, loads_t, gate, sn, ms_code, ms, damage, largest, plane, failed)
     else:
-        _kernel.tensor_damage(np.ascontiguousarray(coefficients), loads, _MODES[equivalent], gate, sn,
+        _kernel.tensor_damage(np.ascontiguousarray(coefficients), loads_t, _MODES[equivalent], gate, sn,
                               ms_code, ms, damage, largest, failed)
     return damage, largest, plane, failed
 

@@ -11,7 +11,9 @@ a plateau the extremum), the four-point rule, then the residue counted twice ove
 cycles kept. Damage per cycle is that of :class:`roadload.fatigue.SNCurve` and the mean-stress
 corrections of :mod:`roadload.fatigue`; the tests hold both to the fatigue package's own path.
 
-Layout of one series' state (float64[5]): ``[started, direction, candidate, first, stack_size]``.
+Layout of one series' state (float64[7]): ``[started, direction, candidate, first, -, last step,
+previous sample]`` (direction and candidate for a gate > 0, last step and previous sample for
+gate 0).
 """
 
 from __future__ import annotations
@@ -47,35 +49,47 @@ def _max_abs_principal(xx, yy, zz, xy, yz, zx):
 
 
 @njit(cache=True)
-def _fill(mode, coef, loads, t0, t1, buf):
-    """Equivalent stress of samples ``t0:t1`` into ``buf``: sigma = sum_i coef[:, i] F_i(t)."""
-    k = loads.shape[1]
+def _fill(mode, coef, loads_t, t0, t1, comp, buf):
+    """Equivalent stress of samples ``t0:t1`` into ``buf``: sigma = sum_i coef[:, i] F_i(t).
+
+    ``loads_t`` is channel-major (k, n), so each component is a vectorisable sweep over the
+    block (into ``comp``, (6, block)); the equivalent is a second sweep.
+    """
+    k = loads_t.shape[0]
+    m = t1 - t0
+    rows = 1 if mode == SCALAR else 6
+    for c in range(rows):
+        row = comp[c]
+        a = coef[c, 0]
+        f = loads_t[0]
+        for t in range(m):
+            row[t] = a * f[t0 + t]
+        for i in range(1, k):
+            a = coef[c, i]
+            f = loads_t[i]
+            for t in range(m):
+                row[t] += a * f[t0 + t]
     if mode == SCALAR:
-        for t in range(t0, t1):
-            s = 0.0
-            for i in range(k):
-                s += coef[0, i] * loads[t, i]
-            buf[t - t0] = s
+        first = comp[0]
+        for t in range(m):
+            buf[t] = first[t]
         return
-    for t in range(t0, t1):
-        xx = yy = zz = xy = yz = zx = 0.0
-        for i in range(k):
-            f = loads[t, i]
-            xx += coef[0, i] * f
-            yy += coef[1, i] * f
-            zz += coef[2, i] * f
-            xy += coef[3, i] * f
-            yz += coef[4, i] * f
-            zx += coef[5, i] * f
-        if mode == MAX_ABS_PRINCIPAL:
-            buf[t - t0] = _max_abs_principal(xx, yy, zz, xy, yz, zx)
-            continue
-        vm = math.sqrt(0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2)
-                       + 3.0 * (xy * xy + yz * yz + zx * zx))
-        trace = xx + yy + zz
-        if trace == 0.0:  # pure shear: the sign of the largest-magnitude principal stress
-            trace = _max_abs_principal(xx, yy, zz, xy, yz, zx)
-        buf[t - t0] = -vm if trace < 0.0 else vm
+    xx, yy, zz, xy, yz, zx = comp[0], comp[1], comp[2], comp[3], comp[4], comp[5]
+    if mode == MAX_ABS_PRINCIPAL:
+        for t in range(m):
+            buf[t] = _max_abs_principal(xx[t], yy[t], zz[t], xy[t], yz[t], zx[t])
+        return
+    zero_trace = False
+    for t in range(m):
+        vm = math.sqrt(0.5 * ((xx[t] - yy[t]) ** 2 + (yy[t] - zz[t]) ** 2 + (zz[t] - xx[t]) ** 2)
+                       + 3.0 * (xy[t] * xy[t] + yz[t] * yz[t] + zx[t] * zx[t]))
+        trace = xx[t] + yy[t] + zz[t]
+        buf[t] = -vm if trace < 0.0 else vm
+        zero_trace |= trace == 0.0
+    if zero_trace:  # pure shear: the sign of the largest-magnitude principal stress (rare path)
+        for t in range(m):
+            if xx[t] + yy[t] + zz[t] == 0.0 and _max_abs_principal(xx[t], yy[t], zz[t], xy[t], yz[t], zx[t]) < 0.0:
+                buf[t] = -abs(buf[t])
 
 
 @njit(cache=True, inline="always")
@@ -128,7 +142,7 @@ def _cycle_damage(stress_range, mean, sn, ms_code, ms):
     return 1.0 / n
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _push(v, stack, sn, acc, sn_curve, ms_code, ms):
     """Put turning point ``v`` on the stack, closing cycles by the four-point rule.
 
@@ -158,120 +172,161 @@ def _push(v, stack, sn, acc, sn_curve, ms_code, ms):
 
 
 @njit(cache=True)
-def _grow(stack):
-    bigger = np.empty(2 * stack.shape[0])
+def _grow(stack, needed):
+    bigger = np.empty(max(2 * stack.shape[0], needed))
     bigger[: stack.shape[0]] = stack
     return bigger
 
 
 @njit(cache=True)
-def _feed(buf, m, gate, state, stack, acc, sn_curve, ms_code, ms):
-    """Turning points of ``buf[:m]`` onto the stack; returns the (possibly grown) stack."""
-    sn = int(state[4])
-    direction = state[1]
-    cand = state[2]
-    first = state[3]
+def _turns(buf, m, gate, state, turn):
+    """Turning points of ``buf[:m]`` into ``turn``; returns how many.
+
+    Gate 0: a turning point is the previous sample wherever the step changes sign against the
+    last non-zero step, found without a branch (the candidate is written every time and the
+    count advanced by the 0/1 test). A gate > 0 keeps the running extremum until the signal has
+    moved back from it by more than the gate. Both give the turning points of
+    roadload.fatigue.rainflow (first sample one, the last sample of a plateau the extremum).
+    """
+    n = 0
     j = 0
     if state[0] == 0.0 and m > 0:
-        cand = first = buf[0]
-        direction = 0.0
-        sn = _push(first, stack, sn, acc, sn_curve, ms_code, ms)
         state[0] = 1.0
+        state[2] = state[3] = state[6] = buf[0]
+        state[1] = state[5] = 0.0
+        turn[0] = buf[0]
+        n = 1
         j = 1
+    if gate == 0.0:
+        last = state[5]
+        prev = state[6]
+        for jj in range(j, m):
+            v = buf[jj]
+            step = v - prev
+            turn[n] = prev
+            n += ((step > 0.0) & (last < 0.0)) | ((step < 0.0) & (last > 0.0))
+            last = step if step != 0.0 else last
+            prev = v
+        state[5] = last
+        state[6] = prev
+        return n
+    direction, cand, first = state[1], state[2], state[3]
     for jj in range(j, m):
         v = buf[jj]
-        turn = False
         if direction > 0.0:
             if v >= cand:
                 cand = v
             elif cand - v > gate:
-                turn = True
+                turn[n] = cand
+                n += 1
                 direction = -1.0
+                cand = v
         elif direction < 0.0:
             if v <= cand:
                 cand = v
             elif v - cand > gate:
-                turn = True
+                turn[n] = cand
+                n += 1
                 direction = 1.0
+                cand = v
         elif v - first > gate:
             direction = 1.0
             cand = v
         elif first - v > gate:
             direction = -1.0
             cand = v
-        if turn:
-            if sn + 1 > stack.shape[0]:
-                stack = _grow(stack)
-            sn = _push(cand, stack, sn, acc, sn_curve, ms_code, ms)
-            cand = v
-    state[1] = direction
-    state[2] = cand
-    state[3] = first
-    state[4] = sn
-    return stack
+    state[1], state[2] = direction, cand
+    return n
 
 
 @njit(cache=True)
-def _finish(gate, state, stack, acc, sn_curve, ms_code, ms):
-    """Push the pending extremum, then close the residue as for a repeated block: count the
-    residue followed by itself (four-point rule) and keep the closed cycles."""
-    sn = int(state[4])
-    if state[0] != 0.0 and state[1] != 0.0:
-        if sn + 1 > stack.shape[0]:
-            stack = _grow(stack)
-        sn = _push(state[2], stack, sn, acc, sn_curve, ms_code, ms)
-    if sn < 2:
-        return
-    doubled = np.empty(2 * sn)
-    doubled[:sn] = stack[:sn]
-    doubled[sn:] = stack[:sn]
-    inner = np.zeros(5)
-    inner_stack = np.empty(2 * sn + 1)
-    _feed(doubled, 2 * sn, gate, inner, inner_stack, acc, sn_curve, ms_code, ms)
-    if inner[1] != 0.0:
-        _push(inner[2], inner_stack, int(inner[4]), acc, sn_curve, ms_code, ms)
+def _push_all(turn, n, stack, sn, acc, sn_curve, ms_code, ms):
+    """Turning points ``turn[:n]`` onto the stack (room made by the caller); the four-point rule
+    closes cycles, each adding its damage to ``acc``. Returns the new stack size."""
+    for q in range(n):
+        sn = _push(turn[q], stack, sn, acc, sn_curve, ms_code, ms)
+    return sn
 
 
 @njit(cache=True)
-def _series_damage(mode, coef, loads, gate, sn_curve, ms_code, ms, buf, acc):
-    """Damage of one series over the whole record into ``acc`` (reset here)."""
+def _pending(gate, state):
+    """The extremum not yet pushed when the signal ends (NaN if none)."""
+    if state[0] == 0.0:
+        return np.nan
+    if gate == 0.0:
+        return state[6] if state[5] != 0.0 else np.nan
+    return state[2] if state[1] != 0.0 else np.nan
+
+
+@njit(cache=True)
+def _count(x, gate, acc, sn_curve, ms_code, ms):
+    """Closed cycles of ``x`` (a whole signal) with its last extremum, the stack dropped."""
+    state = np.zeros(7)
+    turn = np.empty(x.shape[0] + 1)
+    stack = np.empty(x.shape[0] + 2)
+    n = _turns(x, x.shape[0], gate, state, turn)
+    sn = _push_all(turn, n, stack, 0, acc, sn_curve, ms_code, ms)
+    last = _pending(gate, state)
+    if last == last:
+        _push(last, stack, sn, acc, sn_curve, ms_code, ms)
+
+
+@njit(cache=True)
+def _series_damage(mode, coef, loads_t, gate, sn_curve, ms_code, ms, comp, buf, turn, acc):
+    """Damage of one series over the whole record into ``acc`` (reset here): the block repeated
+    to failure, its residue closed by counting it twice over and keeping the closed cycles."""
     acc[0] = 0.0
     acc[1] = 0.0
     acc[2] = 0.0
-    state = np.zeros(5)
+    state = np.zeros(7)  # started, direction, candidate, first, -, last step, previous sample
     stack = np.empty(_STACK)
-    n = loads.shape[0]
+    sn = 0
+    n = loads_t.shape[1]
     for t0 in range(0, n, _BLOCK):
         t1 = min(n, t0 + _BLOCK)
-        _fill(mode, coef, loads, t0, t1, buf)
-        stack = _feed(buf, t1 - t0, gate, state, stack, acc, sn_curve, ms_code, ms)
-    _finish(gate, state, stack, acc, sn_curve, ms_code, ms)
+        _fill(mode, coef, loads_t, t0, t1, comp, buf)
+        count = _turns(buf, t1 - t0, gate, state, turn)
+        if sn + count > stack.shape[0]:
+            stack = _grow(stack, sn + count)
+        sn = _push_all(turn, count, stack, sn, acc, sn_curve, ms_code, ms)
+    last = _pending(gate, state)
+    if last == last:
+        if sn + 1 > stack.shape[0]:
+            stack = _grow(stack, sn + 1)
+        sn = _push(last, stack, sn, acc, sn_curve, ms_code, ms)
+    if sn >= 2:
+        doubled = np.empty(2 * sn)
+        doubled[:sn] = stack[:sn]
+        doubled[sn:] = stack[:sn]
+        _count(doubled, gate, acc, sn_curve, ms_code, ms)
 
 
 @njit(cache=True, parallel=True)
-def tensor_damage(coef, loads, mode, gate, sn_curve, ms_code, ms, damage, largest_range, failed):
-    """Damage per block of nodes ``coef`` (m, 6, k) under ``loads`` (n, k), signed equivalent
-    ``mode``; writes ``damage``, ``largest_range`` (Pa) and ``failed`` (static limit reached)."""
+def tensor_damage(coef, loads_t, mode, gate, sn_curve, ms_code, ms, damage, largest_range, failed):
+    """Damage per block of nodes ``coef`` (m, 6, k) under ``loads_t`` (k, n, channel-major),
+    signed equivalent ``mode``; writes ``damage``, ``largest_range`` (Pa) and ``failed`` (a mean
+    stress at the correction's static limit)."""
     for node in prange(coef.shape[0]):
-        buf = np.empty(_BLOCK)
+        comp, buf, turn = np.empty((6, _BLOCK)), np.empty(_BLOCK), np.empty(_BLOCK + 1)
         acc = np.zeros(3)
-        _series_damage(mode, coef[node], loads, gate, sn_curve, ms_code, ms, buf, acc)
+        _series_damage(mode, coef[node], loads_t, gate, sn_curve, ms_code, ms, comp, buf, turn, acc)
         damage[node] = acc[0]
         largest_range[node] = acc[1]
         failed[node] = acc[2] != 0.0
 
 
 @njit(cache=True, parallel=True)
-def plane_damage(plane_coef, loads, gate, sn_curve, ms_code, ms, damage, largest_range, plane, failed):
+def plane_damage(plane_coef, loads_t, gate, sn_curve, ms_code, ms, damage, largest_range, plane, failed):
     """Critical plane: normal-stress coefficients ``plane_coef`` (m, planes, k); per node the
     damage of the worst plane, its largest range and the plane's index."""
     planes = plane_coef.shape[1]
     for node in prange(plane_coef.shape[0]):
-        buf = np.empty(_BLOCK)
+        comp, buf, turn = np.empty((6, _BLOCK)), np.empty(_BLOCK), np.empty(_BLOCK + 1)
         acc = np.zeros(3)
         best, best_range, best_plane, bad = -1.0, 0.0, 0, False
         for p in range(planes):
-            _series_damage(SCALAR, plane_coef[node, p:p + 1, :], loads, gate, sn_curve, ms_code, ms, buf, acc)
+            _series_damage(SCALAR, plane_coef[node, p:p + 1, :], loads_t, gate, sn_curve, ms_code, ms, comp, buf,
+                           turn, acc)
             bad |= acc[2] != 0.0
             if acc[0] > best:
                 best, best_range, best_plane = acc[0], acc[1], p

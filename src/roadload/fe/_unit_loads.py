@@ -185,30 +185,56 @@ def read_load_histories(path: str | Path, channels, table: str = "the unit-load 
     path = Path(path)
     if not path.exists():
         raise InputError(f"loads '{path}' do not exist (give a results folder or a signal file)")
-    columns, rates = [], []
     if path.is_dir():
-        opened: dict[str, signals.Signal] = {}
-        for key in channels:
-            element, dot, name = key.partition(".")
-            file = path / f"loads_{element}.parquet"
-            if not dot or not file.is_file():
-                known = sorted(p.stem[len("loads_"):] for p in path.glob("loads_*.parquet"))
-                raise InputError(f"{table}: key '{key}' is no channel of the loads in {path}; keys are "
-                                 f"element.channel with element one of {', '.join(known) or 'none found'}")
-            sig = opened.setdefault(element, signals.read(file))
-            if name not in sig.names:
-                raise InputError(f"{table}: key '{key}' is no channel of the loads: {file} has "
-                                 f"{', '.join(sig.names)}")
-            columns.append(np.asarray(sig[name], dtype=np.float64))
-            rates.append(sig.rate)
-    else:
-        sig = signals.read(path)
-        for key in channels:
-            if key not in sig.names:
-                raise InputError(f"{table}: key '{key}' is no channel of the loads {path}; channels are "
-                                 f"{', '.join(sig.names)}")
-            columns.append(np.asarray(sig[key], dtype=np.float64))
-            rates.append(sig.rate)
+        elements = {p.stem[len("loads_"):]: p for p in sorted(path.glob("loads_*.parquet"))}
+        wanted = {key.partition(".")[0] for key in channels if key.partition(".")[0] in elements}
+        opened = {element: signals.read(elements[element]) for element in wanted}
+        return load_histories_from_signals(opened, channels, table, source=str(path))
+    sig = signals.read(path)
+    columns, rates = [], []
+    for key in channels:
+        if key not in sig.names:
+            raise InputError(f"{table}: key '{key}' is no channel of the loads {path}; channels are "
+                             f"{', '.join(sig.names)}")
+        columns.append(np.asarray(sig[key], dtype=np.float64))
+        rates.append(sig.rate)
+    return _stack(columns, rates, channels, table, str(path))
+
+
+def load_histories_from_signals(by_element: dict, channels, table: str = "the unit-load table", *,
+                                source: str = "the run's loads") -> LoadHistories:
+    """The histories of ``channels`` (``element.channel``) from load Signals by element name.
+
+    Parameters
+    ----------
+    by_element : mapping of str to roadload.signals.Signal
+        E.g. ``{"lca_outer": signal with fx fy fz ...}`` (N, N m).
+    channels : sequence of str
+        The table's keys.
+    table, source : str
+        Names for messages.
+
+    Returns
+    -------
+    LoadHistories
+    """
+    columns, rates = [], []
+    for key in channels:
+        element, dot, name = key.partition(".")
+        if not dot or element not in by_element:
+            raise InputError(f"{table}: key '{key}' is no channel of the loads in {source}; keys are "
+                             f"element.channel with element one of {', '.join(sorted(by_element)) or 'none found'}")
+        sig = by_element[element]
+        if name not in sig.names:
+            raise InputError(f"{table}: key '{key}' is no channel of the loads: element {element} has "
+                             f"{', '.join(sig.names)}")
+        columns.append(np.asarray(sig[name], dtype=np.float64))
+        rates.append(sig.rate)
+    return _stack(columns, rates, channels, table, source)
+
+
+def _stack(columns, rates, channels, table: str, source: str) -> LoadHistories:
+    path = source
     if len({len(c) for c in columns}) > 1 or len(set(rates)) > 1:
         raise InputError(f"{path}: the load channels of {table} differ in length or sample rate")
     data = np.ascontiguousarray(np.column_stack(columns))

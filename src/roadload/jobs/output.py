@@ -36,5 +36,12 @@ def write_results(result: RunResult, target: str | Path, progress: Progress | No
             frame.to_parquet(folder / f"{name}.parquet", index=False)
         step("writing summary.json", len(names) / (len(names) + 1))
         write_json(folder / "summary.json", summary)
+        if result.fe_map is not None:  # the [fe] damage map in its own folder, with its own page
+            from roadload.report import write_damage_map_report
+
+            step("writing fe/damage.vtu", None)
+            fe_map = dict(result.fe_map)
+            write_damage_map_report(folder / "fe", fe_map.pop("model"), fe_map.pop("loads"), fe_map.pop("result"),
+                                    fe_map.pop("sn_curve"), **fe_map)
         write_report(folder, progress)
     return target

@@ -31,6 +31,8 @@ class RunResult:
     spectra: dict[str, tuple[np.ndarray, np.ndarray, tuple[str, ...]]] = field(default_factory=dict)
     #: tables written as ``<name>.parquet`` beside the signals (e.g. the model's K&C curves)
     tables: dict[str, object] = field(default_factory=dict)
+    #: the finite-element damage map of a job's [fe] section (written to ``fe/``)
+    fe_map: dict | None = None
 
 
 def run_job(job: Job, progress: Progress | None = None) -> RunResult:
@@ -63,6 +65,9 @@ def run_job(job: Job, progress: Progress | None = None) -> RunResult:
         _rainflow(job, result)
     if response is not None and "body_acceleration" in response.names:
         _comfort(response, result)
+    if job.fe is not None:
+        step("damage map")
+        _damage_map(job, result)
     return result
 
 
@@ -266,3 +271,12 @@ def _comfort(response: Signal, result: RunResult) -> None:
 
     metrics = comfort.evaluate(response.select(["body_acceleration"]), axes={"z": "body_acceleration"})
     result.summary["comfort"] = metrics.to_dict()
+
+
+def _damage_map(job: Job, result: RunResult) -> None:
+    """The job's [fe] section on the loads just computed (roadload.fe does the work)."""
+    from roadload import fe
+
+    by_element = {name[len("loads_"):]: sig for name, sig in result.signals.items() if name.startswith("loads_")}
+    result.fe_map = fe.map_from_section(job.fe.model_dump(), by_element, base_dir=job.base_dir)
+    result.summary["fe"] = fe.map_summary(**result.fe_map)

@@ -109,12 +109,26 @@ class Outputs(_Strict):
     plots: bool = True
 
 
+class FESection(_Strict):
+    """Damage map of a finite-element part after the loads ((SuspensionFatigueOpt): load -> FE stress
+    -> S-N -> Miner), run by :func:`roadload.fe.damage_map`; written to ``fe/`` in the results."""
+
+    unit_loads: str = Field(description="unit-load table (TOML), relative to the job file")
+    sn: dict[Literal["k", "sd", "nd", "k2"], Positive] = Field(description="S-N curve in amplitudes, Pa")
+    equivalent: Literal["signed_von_mises", "max_abs_principal", "critical_plane"] = "signed_von_mises"
+    mean_stress: dict[Literal["goodman", "gerber", "morrow", "swt", "walker", "fkm"], NonNegative] | None = None
+    block_duration: Positive | None = Field(None, description="s (default: the loads' duration)")
+    critical: Positive = 1.0
+    screen_damage: NonNegative = 0.0
+
+
 class Job(_Strict):
     name: str = "job"
     source: Annotated[RoadSource | MeasurementSource, Field(discriminator="kind")]
     conditioning: Conditioning = Conditioning()
     model: Annotated[QuarterCarModel | SuspensionModel, Field(discriminator="kind")] | None = None
     outputs: Outputs = Outputs()
+    fe: FESection | None = None
     base_dir: Path = Field(default=Path("."), exclude=True)
 
     def resolve(self, path: str) -> Path:

@@ -5,7 +5,7 @@
 same page. The section renderers take plain data and can be used on their own.
 """
 
-from roadload.report._fe_map import damage_map_page
+from roadload.report._fe_map import damage_map_page, write_damage_map_report
 from roadload.report.build import build_report, read_results, write_report
 from roadload.report.evaluation import comfort_section, kc_section, rainflow_section
 from roadload.report.html import Grid, Section, render_page
@@ -13,4 +13,4 @@ from roadload.report.sections import channels_section, input_section, job_sectio
 
 __all__ = ["Grid", "Section", "build_report", "damage_map_page", "channels_section", "comfort_section", "input_section",
            "job_section", "kc_section", "loads_section", "rainflow_section", "read_results", "render_page",
-           "write_report"]
+           "write_damage_map_report", "write_report"]

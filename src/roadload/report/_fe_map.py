@@ -4,6 +4,7 @@ of its outer surface) and the hot-spot table."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 
@@ -140,3 +141,30 @@ def damage_map_page(model, result, summary: dict, hotspots) -> str:
     ]
     return render_page("Finite-element damage map", f"unit loads {summary['unit_loads']}; loads {summary['loads']}",
                        sections, get_plotlyjs())
+
+
+def write_damage_map_report(out, model, histories, result, curve, *, block_duration: float,
+                            mean_stress: str | None = None, top: int = 20) -> Path:
+    """The results folder of a damage map (roadload.fe.write_damage_map) with report.html.
+
+    Parameters
+    ----------
+    out : path
+        The folder, written atomically.
+    model, histories, result, curve
+        The unit-load model, the load histories, the DamageMap and the S-N curve.
+    block_duration : float
+        Duration of one block, s.
+    mean_stress : str, optional
+        How the correction was given (for the page and the summary).
+    top : int
+        Rows of the hot-spot table.
+    """
+    from roadload import fe
+
+    def page(folder: Path, summary: dict) -> None:
+        html = damage_map_page(model, result, summary, fe.hotspots(model, result, top, block_duration))
+        (folder / "report.html").write_text(html, encoding="utf-8")
+
+    return fe.write_damage_map(out, model, histories, result, curve, block_duration=block_duration,
+                               mean_stress=mean_stress, top=top, extra=page)

@@ -57,6 +57,9 @@ def _fill(mode, coef, loads_t, t0, t1, comp, buf):
     """
     k = loads_t.shape[0]
     m = t1 - t0
+    if k == 3 and mode == SIGNED_VON_MISES:
+        _fill_von_mises3(coef, loads_t, t0, m, buf)
+        return
     rows = 1 if mode == SCALAR else 6
     for c in range(rows):
         row = comp[c]
@@ -90,6 +93,45 @@ def _fill(mode, coef, loads_t, t0, t1, comp, buf):
         for t in range(m):
             if xx[t] + yy[t] + zz[t] == 0.0 and _max_abs_principal(xx[t], yy[t], zz[t], xy[t], yz[t], zx[t]) < 0.0:
                 buf[t] = -abs(buf[t])
+
+
+@njit(cache=True)
+def _fill_von_mises3(coef, loads_t, t0, m, buf):
+    """Signed von Mises of three load channels in one vectorisable sweep (coefficients in
+    registers, no component rows written); same arithmetic as the general path."""
+    a0, a1, a2 = coef[0, 0], coef[0, 1], coef[0, 2]
+    b0, b1, b2 = coef[1, 0], coef[1, 1], coef[1, 2]
+    c0, c1, c2 = coef[2, 0], coef[2, 1], coef[2, 2]
+    d0, d1, d2 = coef[3, 0], coef[3, 1], coef[3, 2]
+    e0, e1, e2 = coef[4, 0], coef[4, 1], coef[4, 2]
+    g0, g1, g2 = coef[5, 0], coef[5, 1], coef[5, 2]
+    f0, f1, f2 = loads_t[0], loads_t[1], loads_t[2]
+    zero_trace = False
+    for t in range(m):
+        x, y, z = f0[t0 + t], f1[t0 + t], f2[t0 + t]
+        xx = a0 * x + a1 * y + a2 * z
+        yy = b0 * x + b1 * y + b2 * z
+        zz = c0 * x + c1 * y + c2 * z
+        xy = d0 * x + d1 * y + d2 * z
+        yz = e0 * x + e1 * y + e2 * z
+        zx = g0 * x + g1 * y + g2 * z
+        vm = math.sqrt(0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2)
+                       + 3.0 * (xy * xy + yz * yz + zx * zx))
+        trace = xx + yy + zz
+        buf[t] = -vm if trace < 0.0 else vm
+        zero_trace |= trace == 0.0
+    if zero_trace:  # pure shear: the sign of the largest-magnitude principal stress (rare path)
+        for t in range(m):
+            x, y, z = f0[t0 + t], f1[t0 + t], f2[t0 + t]
+            xx = a0 * x + a1 * y + a2 * z
+            yy = b0 * x + b1 * y + b2 * z
+            zz = c0 * x + c1 * y + c2 * z
+            if xx + yy + zz == 0.0:
+                xy = d0 * x + d1 * y + d2 * z
+                yz = e0 * x + e1 * y + e2 * z
+                zx = g0 * x + g1 * y + g2 * z
+                if _max_abs_principal(xx, yy, zz, xy, yz, zx) < 0.0:
+                    buf[t] = -abs(buf[t])
 
 
 @njit(cache=True, inline="always")

@@ -11,6 +11,7 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import meshio
 import numpy as np
 import pandas as pd
 import pytest
@@ -18,7 +19,6 @@ import pytest
 from roadload import fatigue, fe, signals
 from roadload.cli import main
 
-meshio = pytest.importorskip("meshio")
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 TABLE = EXAMPLES / "fe" / "lower_arm_unit_loads.toml"
 SN = "k=5,sd=120e6,nd=2e6,k2=5"

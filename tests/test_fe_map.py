@@ -143,7 +143,6 @@ def test_chunks_and_dask_give_the_same_map(random_case):
     base = fe.damage_map(model, loads, SN, equivalent="critical_plane")
     small = fe.damage_map(model, loads, SN, equivalent="critical_plane", chunk_size=5)
     np.testing.assert_array_equal(base.damage, small.damage)
-    pytest.importorskip("dask")
     dasked = fe.damage_map(model, loads, SN, equivalent="critical_plane", chunk_size=7, scheduler="threads")
     np.testing.assert_array_equal(base.damage, dasked.damage)
     np.testing.assert_array_equal(base.critical_normal, dasked.critical_normal)
@@ -163,7 +162,6 @@ def test_bad_map_arguments(random_case):
     with pytest.raises(InputError, match="equivalent 'tresca' is unknown"):
         fe.damage_map(model, loads, SN, equivalent="tresca")
     with pytest.raises(InputError, match="scheduler 'gpu' is unknown"):
-        pytest.importorskip("dask")
         fe.damage_map(model, loads, SN, scheduler="gpu")
     with pytest.raises(InputError, match="static limit"):
         fe.damage_map(model, loads, SN, mean_stress=fatigue.Goodman(ultimate=1e3))

@@ -8,13 +8,12 @@ reference: the reader must give them back, scaled by the stated units.
 
 from __future__ import annotations
 
+import meshio
 import numpy as np
 import pytest
 
 from roadload import fe
 from roadload.errors import InputError, RoadloadError
-
-meshio = pytest.importorskip("meshio")
 
 POINTS = np.array([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]])
 TETRA = [("tetra", np.array([[0, 1, 2, 3]]))]

@@ -24,7 +24,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-pytest.importorskip("skfem")
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples" / "fe"))
 
 from fe_solve import ElasticModel, held_facets  # noqa: E402
@@ -67,7 +66,8 @@ def test_cantilever_root_against_beam_theory():
 
 
 def _plate_with_hole(radius: float, half: float, size: float) -> MeshTri:
-    gmsh = pytest.importorskip("gmsh")
+    import gmsh
+
     gmsh.initialize()
     try:
         gmsh.option.setNumber("General.Terminal", 0)

@@ -60,6 +60,12 @@ def _fill(mode, coef, loads_t, t0, t1, comp, buf):
     if k == 3 and mode == SIGNED_VON_MISES:
         _fill_von_mises3(coef, loads_t, t0, m, buf)
         return
+    if k == 3 and mode == SCALAR:  # a plane's normal stress: same arithmetic as the rows below
+        a0, a1, a2 = coef[0, 0], coef[0, 1], coef[0, 2]
+        f0, f1, f2 = loads_t[0], loads_t[1], loads_t[2]
+        for t in range(m):
+            buf[t] = a0 * f0[t0 + t] + a1 * f1[t0 + t] + a2 * f2[t0 + t]
+        return
     rows = 1 if mode == SCALAR else 6
     for c in range(rows):
         row = comp[c]
@@ -314,9 +320,22 @@ def _count(x, gate, acc, sn_curve, ms_code, ms):
 
 
 @njit(cache=True)
+def _close(gate, state, stack, sn, acc, sn_curve, ms_code, ms):
+    """End of the record: push the pending extremum (``stack`` has room for it), then close the
+    residue as for a repeated block: count it twice over and keep the closed cycles."""
+    last = _pending(gate, state)
+    if last == last:
+        sn = _push(last, stack, sn, acc, sn_curve, ms_code, ms)
+    if sn >= 2:
+        doubled = np.empty(2 * sn)
+        doubled[:sn] = stack[:sn]
+        doubled[sn:] = stack[:sn]
+        _count(doubled, gate, acc, sn_curve, ms_code, ms)
+
+
+@njit(cache=True)
 def _series_damage(mode, coef, loads_t, gate, sn_curve, ms_code, ms, comp, buf, turn, acc):
-    """Damage of one series over the whole record into ``acc`` (reset here): the block repeated
-    to failure, its residue closed by counting it twice over and keeping the closed cycles."""
+    """Damage of one series over the whole record into ``acc`` (reset here)."""
     acc[0] = 0.0
     acc[1] = 0.0
     acc[2] = 0.0
@@ -328,19 +347,17 @@ def _series_damage(mode, coef, loads_t, gate, sn_curve, ms_code, ms, comp, buf, 
         t1 = min(n, t0 + _BLOCK)
         _fill(mode, coef, loads_t, t0, t1, comp, buf)
         count = _turns(buf, t1 - t0, gate, state, turn)
-        if sn + count > stack.shape[0]:
-            stack = _grow(stack, sn + count)
+        if sn + count + 1 > stack.shape[0]:
+            stack = _grow(stack, sn + count + 1)
         sn = _push_all(turn, count, stack, sn, acc, sn_curve, ms_code, ms)
-    last = _pending(gate, state)
-    if last == last:
-        if sn + 1 > stack.shape[0]:
-            stack = _grow(stack, sn + 1)
-        sn = _push(last, stack, sn, acc, sn_curve, ms_code, ms)
-    if sn >= 2:
-        doubled = np.empty(2 * sn)
-        doubled[:sn] = stack[:sn]
-        doubled[sn:] = stack[:sn]
-        _count(doubled, gate, acc, sn_curve, ms_code, ms)
+    _close(gate, state, stack, sn, acc, sn_curve, ms_code, ms)
+
+
+@njit(cache=True)
+def _grow_rows(stacks, needed):
+    bigger = np.empty((stacks.shape[0], max(2 * stacks.shape[1], needed)))
+    bigger[:, : stacks.shape[1]] = stacks
+    return bigger
 
 
 @njit(cache=True, parallel=True)
@@ -360,18 +377,33 @@ def tensor_damage(coef, loads_t, mode, gate, sn_curve, ms_code, ms, damage, larg
 @njit(cache=True, parallel=True)
 def plane_damage(plane_coef, loads_t, gate, sn_curve, ms_code, ms, damage, largest_range, plane, failed):
     """Critical plane: normal-stress coefficients ``plane_coef`` (m, planes, k); per node the
-    damage of the worst plane, its largest range and the plane's index."""
+    damage of the worst plane, its largest range and the plane's index.
+
+    Each time block of the loads is read once per node and serves every plane (it stays in
+    cache); each plane carries its own turning-point state and rainflow stack across blocks.
+    """
     planes = plane_coef.shape[1]
+    n = loads_t.shape[1]
     for node in prange(plane_coef.shape[0]):
         comp, buf, turn = np.empty((6, _BLOCK)), np.empty(_BLOCK), np.empty(_BLOCK + 1)
-        acc = np.zeros(3)
+        states = np.zeros((planes, 7))
+        acc = np.zeros((planes, 3))
+        stacks = np.empty((planes, _STACK))
+        sizes = np.zeros(planes, dtype=np.int64)
+        for t0 in range(0, n, _BLOCK):
+            t1 = min(n, t0 + _BLOCK)
+            for p in range(planes):
+                _fill(SCALAR, plane_coef[node, p:p + 1, :], loads_t, t0, t1, comp, buf)
+                count = _turns(buf, t1 - t0, gate, states[p], turn)
+                if sizes[p] + count + 1 > stacks.shape[1]:
+                    stacks = _grow_rows(stacks, sizes[p] + count + 1)
+                sizes[p] = _push_all(turn, count, stacks[p], sizes[p], acc[p], sn_curve, ms_code, ms)
         best, best_range, best_plane, bad = -1.0, 0.0, 0, False
         for p in range(planes):
-            _series_damage(SCALAR, plane_coef[node, p:p + 1, :], loads_t, gate, sn_curve, ms_code, ms, comp, buf,
-                           turn, acc)
-            bad |= acc[2] != 0.0
-            if acc[0] > best:
-                best, best_range, best_plane = acc[0], acc[1], p
+            _close(gate, states[p], stacks[p], sizes[p], acc[p], sn_curve, ms_code, ms)
+            bad |= acc[p, 2] != 0.0
+            if acc[p, 0] > best:
+                best, best_range, best_plane = acc[p, 0], acc[p, 1], p
         damage[node] = best
         largest_range[node] = best_range
         plane[node] = best_plane

@@ -119,7 +119,7 @@ def _read_frd(path: Path) -> StressField:
         if head == "3C":
             i = _frd_elements(path, lines, i + 1, cells)
             continue
-        if line.startswith(" -4") and line[3:].split()[0].upper() == "STRESS" and stress is None:
+        if line.startswith(" -4") and [w.upper() for w in line[3:].split()[:1]] == ["STRESS"] and stress is None:
             i, stress = _frd_stress(path, lines, i + 1, id_width)
             continue
         i += 1

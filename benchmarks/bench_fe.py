@@ -99,17 +99,19 @@ def main() -> None:
 
     work = args.nodes * args.samples
     wall, cpu, ours = timed(lambda: fe.damage_map(model, loads, SN, screen_damage=None), args.repeat)
-    k = args.baseline_nodes
-    b_wall, b_cpu, theirs = timed(lambda: baseline(model.coefficients[:k], data), 1)
-    scale = args.nodes / k
-    difference = np.median(np.abs(ours.damage[:k] / theirs - 1))
     print("\n== signed von Mises + rainflow + Miner, "
           f"{args.nodes} nodes x {args.samples} samples x 3 channels ==")
-    print(f"roadload.fe           wall {wall:8.3f} s  cpu {cpu:8.3f} s  {work / wall:.3g} node-samples/s")
-    print(f"numpy + rainflow      wall {b_wall * scale:8.3f} s  cpu {b_cpu * scale:8.3f} s  "
-          f"{work / (b_wall * scale):.3g} node-samples/s  (timed on {k} nodes, scaled)")
-    print(f"ratio (baseline / roadload): wall {b_wall * scale / wall:.1f}x, cpu {b_cpu * scale / cpu:.1f}x; "
-          f"damage: median relative difference {difference:.2e} (residue: half cycles vs repeated block)")
+    print(f"roadload.fe           wall {wall:8.3f} s  cpu {cpu:8.3f} s  {work / wall:.3g} node-samples/s "
+          f"({work / cpu:.3g} per CPU second)")
+    k = args.baseline_nodes
+    if k > 0:  # --baseline-nodes 0 leaves the (slow) baseline out
+        b_wall, b_cpu, theirs = timed(lambda: baseline(model.coefficients[:k], data), 1)
+        scale = args.nodes / k
+        difference = np.median(np.abs(ours.damage[:k] / theirs - 1))
+        print(f"numpy + rainflow      wall {b_wall * scale:8.3f} s  cpu {b_cpu * scale:8.3f} s  "
+              f"{work / (b_wall * scale):.3g} node-samples/s  (timed on {k} nodes, scaled)")
+        print(f"ratio (baseline / roadload): wall {b_wall * scale / wall:.1f}x, cpu {b_cpu * scale / cpu:.1f}x; "
+              f"damage: median relative difference {difference:.2e} (residue: half cycles vs repeated block)")
 
     p = args.plane_nodes
     planes = synthetic_model(p)
@@ -117,7 +119,8 @@ def main() -> None:
                              1)
     print(f"\n== critical plane, 138 planes, {p} nodes x {args.samples} samples ==")
     print(f"roadload.fe           wall {p_wall:8.3f} s  cpu {p_cpu:8.3f} s  "
-          f"{p * args.samples / p_wall:.3g} node-samples/s  ({138 * p * args.samples / p_wall:.3g} plane-samples/s)")
+          f"{p * args.samples / p_wall:.3g} node-samples/s  ({138 * p * args.samples / p_wall:.3g} plane-samples/s, "
+          f"{138 * p * args.samples / p_cpu:.3g} per CPU second)")
 
     if args.hours > 0:
         arm = fe.read_unit_loads(EXAMPLE)
@@ -126,7 +129,8 @@ def main() -> None:
         a_wall, a_cpu, result = timed(lambda: fe.damage_map(arm, hour, SN), 1)
         print(f"\n== lower control arm, {arm.n_locations} nodes, {args.hours:g} h at 1 kHz ({samples} samples) ==")
         print(f"roadload.fe           wall {a_wall:8.1f} s  cpu {a_cpu:8.1f} s  "
-              f"{arm.n_locations * samples / a_wall:.3g} node-samples/s; screened "
+              f"{arm.n_locations * samples / a_wall:.3g} node-samples/s ({arm.n_locations * samples / a_cpu:.3g} per "
+              "CPU second); screened "
               f"{result.info['screening']['screened']} nodes; worst damage {result.damage.max():.3g} per block")
     print(f"\nload average after: {os.getloadavg()[0]:.2f}")
 

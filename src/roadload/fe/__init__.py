@@ -8,8 +8,13 @@ with the S-N curves and mean-stress corrections of :mod:`roadload.fatigue`.
 
     model = fe.read_unit_loads("arm_unit_loads.toml")
     loads = fe.read_load_histories("results/belgian_block", model.channels)
-    result = fe.damage_map(model, loads, fatigue.SNCurve(k=5, sd=160e6, nd=2e6), critical=0.8)
-    fe.write_damage_map("arm_damage", model, loads, result)
+    curve = fatigue.SNCurve(k=5, sd=120e6, nd=2e6, k2=5)
+    result = fe.damage_map(model, loads, curve, critical=0.8)
+    fe.write_damage_map("arm_damage", model, loads, result, curve, block_duration=loads.duration)
+
+Screening is provably safe: a node is skipped only when an upper bound of its damage (every
+cycle's amplitude and mean bounded by norms of the unit-load stresses times the load ranges; see
+:func:`screening_bounds`) is at most the stated threshold, and the summary says how many.
 """
 
 from roadload.fe._damage_map import EQUIVALENTS, DamageMap, damage_bound, damage_map

@@ -80,7 +80,19 @@ def _sn_vector(curve: fatigue.SNCurve) -> np.ndarray:
 
 def damage_bound(model: UnitLoadModel, loads: LoadHistories, sn_curve: fatigue.SNCurve, *,
                  equivalent: str, mean_stress=None) -> np.ndarray:
-    """Upper bound of the damage per block at every node (see ``roadload.fe`` screening).
+    """Upper bound of the damage per block at every node: n_samples / N(S_ar(A, M)) with A, M
+    the bounds of every cycle's amplitude and mean (:func:`roadload.fe.screening_bounds`).
+
+    Parameters
+    ----------
+    model : UnitLoadModel
+        Stress per unit load, Pa per N.
+    loads : LoadHistories
+        One block, N.
+    sn_curve : roadload.fatigue.SNCurve
+    equivalent : str
+        One of :data:`EQUIVALENTS`.
+    mean_stress : roadload.fatigue mean-stress correction, optional
 
     Returns
     -------

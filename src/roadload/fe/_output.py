@@ -88,7 +88,21 @@ def _write_vtu(path: Path, model: UnitLoadModel, result: DamageMap) -> None:
 
 def map_summary(model: UnitLoadModel, loads: LoadHistories, result: DamageMap, sn_curve, *,
                 block_duration: float, mean_stress: str | None = None) -> dict:
-    """The facts of a damage map for summary.json (JSON types; an infinite life is null)."""
+    """The facts of a damage map for summary.json (JSON types; an infinite life is null).
+
+    Parameters
+    ----------
+    model, loads, result, sn_curve
+        The unit-load model, the load histories (N), the DamageMap and the S-N curve (Pa).
+    block_duration : float
+        Duration of one block, s.
+    mean_stress : str, optional
+        How the mean-stress correction was given.
+
+    Returns
+    -------
+    dict
+    """
     worst = int(np.argmax(result.damage))
     life = float(result.life_blocks[worst])
     return {

@@ -53,6 +53,8 @@ def map_command(
     from roadload import fe, report
     from roadload.cli.rainflow import parse_mean_stress, parse_sn
 
+    if equivalent not in fe.EQUIVALENTS:
+        raise InputError(f"--equivalent '{equivalent}' is unknown; use one of {', '.join(fe.EQUIVALENTS)}")
     curve = parse_sn(sn)
     correction = parse_mean_stress(mean_stress) if mean_stress else None
     if top < 1:

@@ -187,7 +187,11 @@ def read_load_histories(path: str | Path, channels, table: str = "the unit-load 
         raise InputError(f"loads '{path}' do not exist (give a results folder or a signal file)")
     if path.is_dir():
         elements = {p.stem[len("loads_"):]: p for p in sorted(path.glob("loads_*.parquet"))}
-        wanted = {key.partition(".")[0] for key in channels if key.partition(".")[0] in elements}
+        for key in channels:
+            if key.partition(".")[0] not in elements or not key.partition(".")[1]:
+                raise InputError(f"{table}: key '{key}' is no channel of the loads in {path}; keys are "
+                                 f"element.channel with element one of {', '.join(elements) or 'none found'}")
+        wanted = {key.partition(".")[0] for key in channels}
         opened = {element: signals.read(elements[element]) for element in wanted}
         return load_histories_from_signals(opened, channels, table, source=str(path))
     sig = signals.read(path)

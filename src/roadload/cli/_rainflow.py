@@ -209,6 +209,9 @@ def register(app: typer.Typer) -> None:
     fatigue_app = typer.Typer(help="Durability from loads: rainflow, damage and life per element.",
                               no_args_is_help=True)
     fatigue_app.command("life")(life_command)
+    from roadload.cli._fe import add_to  # ``fatigue map``: the finite-element damage map
+
+    add_to(fatigue_app)
     app.add_typer(fatigue_app, name="fatigue")
 
     @app.command("rainflow")

@@ -23,7 +23,23 @@ _AXES = ("x", "y", "z")
 
 @dataclass
 class RunResult:
-    """Everything a run produced: named signals (each written as one Parquet file) and a summary."""
+    """Everything a run produced: named signals (each written as one Parquet file) and a summary.
+
+    Attributes
+    ----------
+    job : Job
+        The job that was run.
+    signals : dict of str to Signal
+        Named time histories, SI units; each is written as ``<name>.parquet``.
+    summary : dict
+        What ``summary.json`` holds: statistics per channel, rainflow and damage, comfort, model data.
+    spectra : dict of str to (ndarray, ndarray, tuple of str)
+        Welch spectra for the report: frequency (Hz), PSD per channel (unit^2/Hz) and channel names.
+    tables : dict of str to pandas.DataFrame
+        Tables written as ``<name>.parquet`` beside the signals (e.g. the model's K&C curves).
+    fe_map : dict or None
+        The finite-element damage map of the job's ``[fe]`` section (written to ``fe/``), or None.
+    """
 
     job: Job
     signals: dict[str, Signal] = field(default_factory=dict)

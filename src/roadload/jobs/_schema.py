@@ -116,6 +116,28 @@ class FESection(_Strict):
 
 
 class Job(_Strict):
+    """A job file, validated: where the excitation comes from, how it is conditioned, the model, the outputs.
+
+    Attributes
+    ----------
+    name : str
+        The job's name (the default results folder is ``results/<name>``).
+    source : RoadSource or MeasurementSource
+        The excitation: a generated or read road, or a measurement file.
+    conditioning : Conditioning
+        Band-pass (Hz), integration and resampling of a measurement.
+    model : QuarterCarModel or SuspensionModel or None
+        The model driven by the excitation, or None for conditioning only.
+    outputs : Outputs
+        Rainflow channels, S-N data, plots and file options.
+    fe : FESection or None
+        The finite-element damage map made from the loads (the ``[fe]`` section), or None.
+    base_dir : Path
+        The job file's folder: relative paths in the file are resolved against it.
+    job_file : Path or None
+        The job file itself (a results folder may never hold it).
+    """
+
     name: str = "job"
     source: Annotated[RoadSource | MeasurementSource, Field(discriminator="kind")]
     conditioning: Conditioning = Conditioning()

@@ -48,8 +48,8 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None, for
     Raises
     ------
     InputError
-        Before anything is computed, when ``out`` may not be replaced
-        (checked before anything is computed).
+        Before anything is computed, when ``out`` may not be replaced (a folder roadload did not
+        write, without ``force``; the current folder; a folder holding an input).
     """
     from roadload._io import check_results_target
 

@@ -84,6 +84,17 @@ def smooth_bands(n, gd, fraction: int = 3, band: tuple[float, float] = ISO_BAND)
     Bands reach from centre * 2^(-1/(2 fraction)) to centre * 2^(1/(2 fraction)); only bands
     whose centre lies inside ``band`` and that hold at least one estimate are returned.
 
+    Parameters
+    ----------
+    n : array_like of float
+        Spatial frequencies of the PSD estimates, cycles/m, shape ``(m,)``.
+    gd : array_like of float
+        Displacement PSD at ``n``, m^3, shape ``(m,)``.
+    fraction : {1, 3}
+        Octave (1) or third-octave (3) bands.
+    band : tuple of float
+        ``(low, high)`` range of band centres kept, cycles/m; default the ISO 8608 fitting range.
+
     Returns
     -------
     centres : ndarray
@@ -123,6 +134,14 @@ def effective_frequencies(members, waviness: float) -> np.ndarray:
     line at n_eff instead of the nominal centre removes that bias exactly for a straight-line
     PSD of waviness w. With many estimates per band n_eff tends to the band centre (for w = 2
     the continuous band mean of n^-2 is exactly centre^-2, since lower * upper = centre^2).
+
+    Parameters
+    ----------
+    members : list of numpy.ndarray
+        Per band, the spatial frequencies of its PSD estimates, cycles/m (the ``members`` of
+        :func:`smooth_bands`).
+    waviness : float
+        Exponent ``w`` of the line n^-w.
     """
     return np.array([np.mean(m ** (-waviness)) ** (-1.0 / waviness) for m in members])
 
@@ -132,6 +151,15 @@ def fit_line(centres, band_psd, waviness: float | None = 2.0) -> tuple[float, fl
 
     With ``waviness`` given it is held fixed and only Gd(n0) is fitted (ISO 8608
     classification); with ``None`` both are fitted. Returns (Gd(n0) in m^3, w).
+
+    Parameters
+    ----------
+    centres : array_like of float
+        Band frequencies, cycles/m, shape ``(n_bands,)`` (band centres or :func:`effective_frequencies`).
+    band_psd : array_like of float
+        Band-mean displacement PSD at ``centres``, m^3, shape ``(n_bands,)`` (> 0).
+    waviness : float or None
+        Exponent ``w`` held fixed in the fit (ISO 8608: 2), or None to fit it too.
     """
     u = np.log10(np.asarray(centres) / N0)
     v = np.log10(np.asarray(band_psd))

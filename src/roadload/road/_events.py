@@ -20,7 +20,19 @@ from roadload.road._profile import Profile
 
 
 def flat(length: float, dx: float, x0: float = 0.0, two_tracks: bool = False) -> Profile:
-    """A level profile of ``length`` m at spacing ``dx`` m (``round(length/dx) + 1`` samples)."""
+    """A level profile of ``length`` m at spacing ``dx`` m (``round(length/dx) + 1`` samples).
+
+    Parameters
+    ----------
+    length : float
+        Length of the profile, m (> 0).
+    dx : float
+        Sample spacing, m (> 0).
+    x0 : float
+        Position of the first sample, m.
+    two_tracks : bool
+        Give the profile a right track too (also level); default one track.
+    """
     positive(length, "length", "m")
     positive(dx, "dx", "m")
     n = int(round(length / dx)) + 1
@@ -29,7 +41,19 @@ def flat(length: float, dx: float, x0: float = 0.0, two_tracks: bool = False) ->
 
 
 def half_sine(x, start: float, length: float, height: float) -> np.ndarray:
-    """Half-sine bump: h sin(pi (x - start) / length) on [start, start + length]."""
+    """Half-sine bump: h sin(pi (x - start) / length) on [start, start + length].
+
+    Parameters
+    ----------
+    x : array_like of float
+        Positions at which to evaluate, m, shape ``(n,)``.
+    start : float
+        Position where the bump begins, m.
+    length : float
+        Length of the bump along the road, m (> 0).
+    height : float
+        Crest height ``h``, m (negative: a dip).
+    """
     x = _positions(x)
     positive(length, "length", "m")
     u = (x - start) / length
@@ -37,7 +61,23 @@ def half_sine(x, start: float, length: float, height: float) -> np.ndarray:
 
 
 def trapezoid(x, start: float, ramp_up: float, top: float, ramp_down: float, height: float) -> np.ndarray:
-    """Trapezoidal bump: linear ramp up over ``ramp_up`` m, plateau ``top`` m, ramp down ``ramp_down`` m."""
+    """Trapezoidal bump: linear ramp up over ``ramp_up`` m, plateau ``top`` m, ramp down ``ramp_down`` m.
+
+    Parameters
+    ----------
+    x : array_like of float
+        Positions at which to evaluate, m, shape ``(n,)``.
+    start : float
+        Position where the ramp up begins, m.
+    ramp_up : float
+        Length of the rising ramp, m (> 0).
+    top : float
+        Length of the plateau, m (>= 0).
+    ramp_down : float
+        Length of the falling ramp, m (> 0).
+    height : float
+        Height of the plateau, m.
+    """
     x = _positions(x)
     for value, name in ((ramp_up, "ramp_up"), (ramp_down, "ramp_down")):
         positive(value, name, "m")
@@ -55,6 +95,21 @@ def speed_hump(x, start: float, length: float, height: float, shape: str = "circ
     R = (length^2 / 4 + height^2) / (2 height) (the round-top hump of UK practice).
     ``shape='flat_top'``: ramps of (length - plateau) / 2 each either side of a plateau.
     ``shape='sinusoidal'``: h (1 - cos(2 pi (x - start) / length)) / 2.
+
+    Parameters
+    ----------
+    x : array_like of float
+        Positions at which to evaluate, m, shape ``(n,)``.
+    start : float
+        Position where the hump begins, m.
+    length : float
+        Chord (length along the road), m (> 0).
+    height : float
+        Rise at the crest, m (> 0).
+    shape : {'circular', 'flat_top', 'sinusoidal'}
+        Profile of the hump (above).
+    plateau : float
+        Length of the plateau for ``shape='flat_top'``, m, ``0 <= plateau < length``; ignored otherwise.
     """
     x = _positions(x)
     positive(length, "length", "m")
@@ -80,6 +135,19 @@ def pothole(x, start: float, length: float, depth: float, shape: str = "rectangu
     """Pothole of ``length`` m and ``depth`` m (> 0, heights go down).
 
     ``shape='rectangular'``: vertical walls; ``'rounded'``: -depth sin(pi (x - start) / length).
+
+    Parameters
+    ----------
+    x : array_like of float
+        Positions at which to evaluate, m, shape ``(n,)``.
+    start : float
+        Position where the pothole begins, m.
+    length : float
+        Length along the road, m (> 0).
+    depth : float
+        Depth, m (> 0); the returned heights are ``-depth`` at the bottom.
+    shape : {'rectangular', 'rounded'}
+        Vertical walls or a half-sine bowl.
     """
     x = _positions(x)
     positive(length, "length", "m")
@@ -96,6 +164,19 @@ def cleat(x, start: float, width: float, height: float, shape: str = "rectangula
 
     ``shape='rectangular'`` (vertical faces), ``'triangular'`` (apex at mid-width) or
     ``'half_round'`` (a round bar of radius ``width/2`` protruding ``height``).
+
+    Parameters
+    ----------
+    x : array_like of float
+        Positions at which to evaluate, m, shape ``(n,)``.
+    start : float
+        Position of the cleat's leading edge, m.
+    width : float
+        Length of the cleat along the road, m (> 0).
+    height : float
+        Height of the cleat, m (> 0).
+    shape : {'rectangular', 'triangular', 'half_round'}
+        Cross-section of the cleat (above).
     """
     x = _positions(x)
     positive(width, "width", "m")
@@ -110,7 +191,19 @@ def cleat(x, start: float, width: float, height: float, shape: str = "rectangula
 
 
 def step(x, position: float, height: float, ramp: float = 0.0) -> np.ndarray:
-    """Step of ``height`` m (negative: step down) at ``position`` m, optionally ramped over ``ramp`` m."""
+    """Step of ``height`` m (negative: step down) at ``position`` m, optionally ramped over ``ramp`` m.
+
+    Parameters
+    ----------
+    x : array_like of float
+        Positions at which to evaluate, m, shape ``(n,)``.
+    position : float
+        Position where the step (or its ramp) begins, m.
+    height : float
+        Height of the step, m (negative: step down).
+    ramp : float
+        Length over which the height rises linearly, m (>= 0); 0 is a vertical step.
+    """
     x = _positions(x)
     if ramp < 0:
         raise InputError(f"ramp must be >= 0 m; got {ramp}")

@@ -49,6 +49,11 @@ def class_bounds(road_class: str) -> tuple[float, float]:
     """Lower and upper Gd(n0) bound of a class in m^3 (geometric means with the neighbours).
 
     Class A has no lower bound (0) and class H no upper bound (inf).
+
+    Parameters
+    ----------
+    road_class : str
+        ISO 8608 class letter, ``'A'`` to ``'H'`` (case and surrounding spaces ignored).
     """
     value = gd_n0(road_class)
     i = CLASSES.index(str(road_class).strip().upper())
@@ -58,7 +63,13 @@ def class_bounds(road_class: str) -> tuple[float, float]:
 
 
 def class_of(gd_at_n0: float) -> str:
-    """The ISO 8608 class whose interval holds the displacement PSD value ``gd_at_n0`` (m^3) at n0."""
+    """The ISO 8608 class whose interval holds the displacement PSD value ``gd_at_n0`` (m^3) at n0.
+
+    Parameters
+    ----------
+    gd_at_n0 : float
+        Displacement PSD at n0 = 0.1 cycles/m, m^3 (> 0).
+    """
     if not np.isfinite(gd_at_n0) or gd_at_n0 <= 0:
         raise InputError(f"Gd(n0) must be a positive number of m^3; got {gd_at_n0}")
     for name in CLASSES:
@@ -68,7 +79,17 @@ def class_of(gd_at_n0: float) -> str:
 
 
 def psd_line(n, gd_at_n0: float, waviness: float = 2.0) -> np.ndarray:
-    """Gd(n) = Gd(n0) (n/n0)^-w, [Rehnberg2008] eq. (7), in m^3 for n in cycles/m."""
+    """Gd(n) = Gd(n0) (n/n0)^-w, [Rehnberg2008] eq. (7), in m^3 for n in cycles/m.
+
+    Parameters
+    ----------
+    n : float or array_like of float
+        Spatial frequencies, cycles/m (> 0).
+    gd_at_n0 : float
+        Displacement PSD at n0 = 0.1 cycles/m, m^3.
+    waviness : float
+        Exponent ``w`` of the fall-off (ISO 8608: 2).
+    """
     n = np.asarray(n, dtype=float)
     return gd_at_n0 * (n / N0) ** (-waviness)
 
@@ -85,6 +106,15 @@ def isotropic_coherence(n, track_width: float, waviness: float = 2.0) -> np.ndar
 
     with K_nu the modified Bessel function of the second kind; for w = 2 this is s K_1(s).
     The squared magnitude coherence is gamma^2.
+
+    Parameters
+    ----------
+    n : float or array_like of float
+        Spatial frequencies, cycles/m.
+    track_width : float
+        Lateral distance ``B`` between the two wheel tracks, m (> 0).
+    waviness : float
+        Exponent ``w`` of the single-track PSD n^-w (ISO 8608: 2).
     """
     n = np.asarray(n, dtype=float)
     if not np.isfinite(track_width) or track_width <= 0:

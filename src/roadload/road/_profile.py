@@ -147,6 +147,19 @@ def resample(x, z_left, dx: float | None = None, z_right=None, where: str = "pro
 
     Only done when asked (readers call it with ``resample=True``). ``dx`` defaults to the median
     spacing. ``x`` must increase strictly.
+
+    Parameters
+    ----------
+    x : array_like of float
+        Positions along the road, m, shape ``(n,)``, strictly increasing.
+    z_left : array_like of float
+        Heights of the left (or only) track at ``x``, m, shape ``(n,)``.
+    dx : float, optional
+        Spacing of the uniform grid, m; default the median spacing of ``x``. The grid starts at ``x[0]``.
+    z_right : array_like of float, optional
+        Heights of the right track at ``x``, m, shape ``(n,)``; default one track.
+    where : str
+        What the heights are (file name), used to begin an error message.
     """
     x = _as_vector(x, "x")
     _check_finite(x, "x", where)

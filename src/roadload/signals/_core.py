@@ -212,9 +212,24 @@ class Signal:
 def rate_from_time(time: np.ndarray, where: str = "time column", rtol: float = 1e-6) -> float:
     """The sample rate of a time column, which must be strictly increasing and uniform.
 
-    ``rtol`` is the accepted jitter of each interval relative to the median interval (1e-6 covers
+    ``rtol`` is the accepted jitter of each interval relative to the largest time (1e-6 covers
     times written with 6 significant digits at a few thousand samples).
     Raises :class:`~roadload.errors.InputError` naming the first sample that breaks monotonic or uniform time.
+
+    Parameters
+    ----------
+    time : array_like of float
+        Sample times, s, shape ``(n,)`` with ``n >= 2``; strictly increasing.
+    where : str
+        What the times are (file and column), used to begin the error message.
+    rtol : float
+        Accepted deviation of each interval from the median interval, relative to the largest ``|time|``
+        (at least 1e-3 of the median interval is always accepted).
+
+    Returns
+    -------
+    float
+        Sample rate, Hz: one over the median interval.
     """
     time = np.asarray(time, dtype=float)
     if time.size < 2:

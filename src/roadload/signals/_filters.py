@@ -94,7 +94,25 @@ def bandpass(
 
 
 def highpass(sig: Signal, f: float, order: int = 4, channels: Iterable[str] | str | None = None) -> Signal:
-    """Zero-phase Butterworth high-pass, -3 dB at ``f`` (Hz) as applied. See :func:`bandpass`."""
+    """Zero-phase Butterworth high-pass, -3 dB at ``f`` (Hz) as applied. See :func:`bandpass`.
+
+    Parameters
+    ----------
+    sig : Signal
+        The signal to filter.
+    f : float
+        Cut-off in Hz, ``0 < f < rate / 2``: the applied (forward-backward) response is at -3 dB there.
+    order : int
+        Order of the one-pass Butterworth design; the applied zero-phase filter rolls off at
+        ``40 * order`` dB/decade.
+    channels : str or iterable of str, optional
+        Channels to filter; the others are passed on unchanged. Default all.
+
+    Returns
+    -------
+    Signal
+        Same names, units, rate and t0.
+    """
     sig = check_signal(sig, "highpass")
     f = positive_frequency(f, "high-pass cut-off", sig.rate)
     sos = design_sos("highpass", f, sig.rate, positive_int(order, "order"))
@@ -102,7 +120,25 @@ def highpass(sig: Signal, f: float, order: int = 4, channels: Iterable[str] | st
 
 
 def lowpass(sig: Signal, f: float, order: int = 4, channels: Iterable[str] | str | None = None) -> Signal:
-    """Zero-phase Butterworth low-pass, -3 dB at ``f`` (Hz) as applied. See :func:`bandpass`."""
+    """Zero-phase Butterworth low-pass, -3 dB at ``f`` (Hz) as applied. See :func:`bandpass`.
+
+    Parameters
+    ----------
+    sig : Signal
+        The signal to filter.
+    f : float
+        Cut-off in Hz, ``0 < f < rate / 2``: the applied (forward-backward) response is at -3 dB there.
+    order : int
+        Order of the one-pass Butterworth design; the applied zero-phase filter rolls off at
+        ``40 * order`` dB/decade.
+    channels : str or iterable of str, optional
+        Channels to filter; the others are passed on unchanged. Default all.
+
+    Returns
+    -------
+    Signal
+        Same names, units, rate and t0.
+    """
     sig = check_signal(sig, "lowpass")
     f = positive_frequency(f, "low-pass cut-off", sig.rate)
     sos = design_sos("lowpass", f, sig.rate, positive_int(order, "order"))
@@ -114,6 +150,22 @@ def design_sos(kind: str, cutoff, rate: float, order: int) -> np.ndarray:
     application is at -3 dB at ``cutoff`` (Hz; a pair for ``'bandpass'``).
 
     The edge shift is derived in the module docstring. Inputs are trusted (checked by callers).
+
+    Parameters
+    ----------
+    kind : {'lowpass', 'highpass', 'bandpass'}
+        The filter type.
+    cutoff : float or (2,) array_like of float
+        Cut-off in Hz, or the ``(low, high)`` pair for ``'bandpass'``; each below ``rate / 2``.
+    rate : float
+        Sample rate, Hz.
+    order : int
+        Order of the one-pass Butterworth design.
+
+    Returns
+    -------
+    numpy.ndarray
+        Second-order sections, shape ``(n_sections, 6)``, for ``scipy.signal.sosfiltfilt``.
     """
     k = (np.sqrt(2.0) - 1.0) ** (1.0 / (2.0 * order))
     warp = np.tan(np.pi * np.asarray(cutoff, dtype=float) / rate)
@@ -133,7 +185,22 @@ def design_sos(kind: str, cutoff, rate: float, order: int) -> np.ndarray:
 
 
 def zero_phase_response(sos: np.ndarray, f, rate: float) -> np.ndarray:
-    """Magnitude of the forward-backward application of ``sos`` at frequencies ``f`` (Hz): ``|H|^2``."""
+    """Magnitude of the forward-backward application of ``sos`` at frequencies ``f`` (Hz): ``|H|^2``.
+
+    Parameters
+    ----------
+    sos : numpy.ndarray
+        Second-order sections, shape ``(n_sections, 6)`` (as from :func:`design_sos`).
+    f : float or array_like of float
+        Frequencies at which to evaluate, Hz; a scalar is treated as one frequency.
+    rate : float
+        Sample rate the sections were designed for, Hz.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``|H(f)|^2`` (dimensionless), shape ``(len(f),)``.
+    """
     _, h = _sps.sosfreqz(sos, worN=np.atleast_1d(np.asarray(f, dtype=float)), fs=rate)
     return np.abs(h) ** 2
 
@@ -158,7 +225,23 @@ def _apply(sig: Signal, sos: np.ndarray, channels, what: str) -> Signal:
 
 
 def detrend(sig: Signal, kind: str = "linear", channels: Iterable[str] | str | None = None) -> Signal:
-    """Remove the least-squares straight line (``'linear'``) or the mean (``'constant'``)."""
+    """Remove the least-squares straight line (``'linear'``) or the mean (``'constant'``).
+
+    Parameters
+    ----------
+    sig : Signal
+        The signal to detrend.
+    kind : {'linear', 'constant'}
+        ``'linear'`` removes each channel's least-squares straight line (needs at least 2 samples),
+        ``'constant'`` its mean.
+    channels : str or iterable of str, optional
+        Channels to detrend; the others are passed on unchanged. Default all.
+
+    Returns
+    -------
+    Signal
+        Same names, units, rate and t0.
+    """
     sig = check_signal(sig, "detrend")
     if kind not in ("linear", "constant"):
         raise InputError(f"detrend kind must be 'linear' or 'constant'; got {kind!r}")
@@ -178,6 +261,15 @@ def resample(sig: Signal, rate: float, max_denominator: int = 1000) -> Signal:
     that no such fraction meets within 1e-9 (relative) is an error. The anti-aliasing FIR is
     scipy's Kaiser-windowed design (beta 5) at the lower of the two Nyquist frequencies, so
     content above the new Nyquist frequency is removed.
+
+    Parameters
+    ----------
+    sig : Signal
+        The signal to resample (at least 2 samples).
+    rate : float
+        The new sample rate, Hz.
+    max_denominator : int
+        Largest ``down`` of the integer ratio ``up / down`` tried for ``rate / sig.rate``.
 
     Returns
     -------

@@ -79,6 +79,16 @@ def write(path, signal: Signal, **opts) -> None:
 
     RPC III options: ``data_type`` ('SHORT_INTEGER' default, or 'FLOATING_POINT'),
     ``pts_per_frame``, ``frames_per_group``. CSV: ``delimiter``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        File to write; its extension picks the format: ``.csv``/``.txt`` (CSV), ``.rsp``/``.drv``/``.tim``/``.rpc``
+        (RPC III) or ``.parquet``.
+    signal : Signal
+        The signal to write.
+    **opts
+        Format options (above); an option the format does not take is an error.
     """
     path = Path(path)
     if not isinstance(signal, Signal):

@@ -86,6 +86,11 @@ def comfort_reaction(a_v: float) -> tuple[str, ...]:
 
     Ranges overlap, so a value may get two labels (0.55 m/s^2: 'a little uncomfortable' and
     'fairly uncomfortable'), in the standard's order.
+
+    Parameters
+    ----------
+    a_v : float
+        Vibration total value, m/s^2 (>= 0).
     """
     if not (math.isfinite(a_v) and a_v >= 0.0):
         raise InputError(f"vibration total value must be finite and >= 0 m/s^2; got {a_v}")

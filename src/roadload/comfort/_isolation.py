@@ -104,7 +104,14 @@ def transmissibility(x, y, rate: float, nperseg: int | None = None) -> Transmiss
 
 
 def isolation_ratio(t: Transmissibility | np.ndarray) -> np.ndarray:
-    """Vibration isolation ratio in dB, ``-20 lg |T(f)|`` (SuspensionFatigueOpt, Fig. 7, 14): > 0 attenuates."""
+    """Vibration isolation ratio in dB, ``-20 lg |T(f)|`` (SuspensionFatigueOpt, Fig. 7, 14): > 0 attenuates.
+
+    Parameters
+    ----------
+    t : Transmissibility or array_like
+        A transmissibility (its ``response`` is used) or the values T(f) (complex or magnitude),
+        dimensionless.
+    """
     response = t.response if isinstance(t, Transmissibility) else np.asarray(t)
     with np.errstate(divide="ignore"):
         return -20.0 * np.log10(np.abs(response))
@@ -168,6 +175,9 @@ def compare_spectra(model, measured, rate: float, f_range: tuple[float, float] |
         Frequencies (Hz) the bands cover; default from the second PSD line to Nyquist.
     fraction : int
         Bands are 1/fraction octaves (3: one-third octaves).
+    nperseg : int, optional
+        Welch segment length, samples, between 8 and the record length; default the largest power of
+        two not above an eighth of the record length (at least 8).
     """
     x, y = _pair(model, measured, rate)
     nperseg = _segment(x.size, nperseg)
@@ -211,6 +221,8 @@ def compare_response(measured: Transmissibility, model_response, f_range: tuple[
         Frequencies (Hz) the bands cover.
     min_coherence : float
         Lines with a lower coherence are left out (the estimate is not trusted there).
+    fraction : int
+        Bands are 1/fraction octaves (3: one-third octaves).
     """
     model = np.asarray(model_response)
     if model.shape != measured.frequency.shape:

@@ -32,7 +32,13 @@ VDV_RATIO_LIMIT = 1.75
 
 
 def rms(x) -> float:
-    """Weighted r.m.s. a_w = (1/T int a_w^2 dt)^(1/2), ISO 2631-1 clause 6.1 eq. (1). m/s^2."""
+    """Weighted r.m.s. a_w = (1/T int a_w^2 dt)^(1/2), ISO 2631-1 clause 6.1 eq. (1). m/s^2.
+
+    Parameters
+    ----------
+    x : array_like of float
+        Weighted acceleration history a_w(t), m/s^2, shape ``(n,)``.
+    """
     x = np.asarray(x, dtype=float)
     return float(np.sqrt(np.dot(x, x) / x.size))
 
@@ -84,6 +90,17 @@ def running_rms(x, rate: float, tau: float = 1.0, method: str = "linear") -> np.
     tau = 1 s is the standard's recommendation (and [Rehnberg2008] ch. 3: the 1 s running r.m.s. matches
     the felt severity of isolated shocks).
 
+    Parameters
+    ----------
+    x : array_like of float
+        Weighted acceleration history a_w(t), m/s^2, shape ``(n,)``.
+    rate : float
+        Sample rate, Hz.
+    tau : float
+        Integration time, s (> 0).
+    method : {'linear', 'exponential'}
+        Moving window, eq. (2), or exponential averaging, eq. (3).
+
     Returns
     -------
     numpy.ndarray
@@ -101,12 +118,32 @@ def running_rms(x, rate: float, tau: float = 1.0, method: str = "linear") -> np.
 
 
 def mtvv(x, rate: float, tau: float = 1.0, method: str = "linear") -> float:
-    """Maximum transient vibration value max_t0 a_w(t0), ISO 2631-1 clause 6.3.1 eq. (4). m/s^2."""
+    """Maximum transient vibration value max_t0 a_w(t0), ISO 2631-1 clause 6.3.1 eq. (4). m/s^2.
+
+    Parameters
+    ----------
+    x : array_like of float
+        Weighted acceleration history a_w(t), m/s^2, shape ``(n,)``.
+    rate : float
+        Sample rate, Hz.
+    tau : float
+        Integration time of the running r.m.s., s (> 0; the standard recommends 1 s).
+    method : {'linear', 'exponential'}
+        The running r.m.s. of :func:`running_rms`.
+    """
     return float(np.max(running_rms(x, rate, tau, method)))
 
 
 def vdv(x, rate: float) -> float:
-    """Fourth-power vibration dose value (int a_w^4 dt)^(1/4), clause 6.3.2 eq. (5). m/s^1.75."""
+    """Fourth-power vibration dose value (int a_w^4 dt)^(1/4), clause 6.3.2 eq. (5). m/s^1.75.
+
+    Parameters
+    ----------
+    x : array_like of float
+        Weighted acceleration history a_w(t), m/s^2, shape ``(n,)``.
+    rate : float
+        Sample rate, Hz.
+    """
     x = sampled(x, rate, "weighted acceleration")
     scale = float(np.max(np.abs(x)))
     if scale == 0.0:
@@ -117,13 +154,27 @@ def vdv(x, rate: float) -> float:
 
 def msdv(x, rate: float) -> float:
     """Motion sickness dose value (int a_w^2 dt)^(1/2) of the Wf-weighted vertical acceleration,
-    ISO 2631-1 clause 9.2.2. m/s^1.5."""
+    ISO 2631-1 clause 9.2.2. m/s^1.5.
+
+    Parameters
+    ----------
+    x : array_like of float
+        Wf-weighted vertical acceleration history, m/s^2, shape ``(n,)``.
+    rate : float
+        Sample rate, Hz.
+    """
     x = sampled(x, rate, "weighted acceleration")
     return float(np.sqrt(np.dot(x, x) / rate))
 
 
 def crest_factor(x) -> float:
-    """Crest factor ``max |a_w(t)| / a_w``, ISO 2631-1 clause 6.2.1 (dimensionless)."""
+    """Crest factor ``max |a_w(t)| / a_w``, ISO 2631-1 clause 6.2.1 (dimensionless).
+
+    Parameters
+    ----------
+    x : array_like of float
+        Weighted acceleration history a_w(t), m/s^2, shape ``(n,)``; not all zero.
+    """
     x = np.asarray(x, dtype=float)
     value = rms(x)
     if value == 0.0:
@@ -161,7 +212,17 @@ class BasicMethodCheck:
 
 
 def basic_method_check(x, rate: float, tau: float = 1.0) -> BasicMethodCheck:
-    """Crest factor, MTVV / a_w and VDV / (a_w T^(1/4)) of a_w(t) (ISO 2631-1 6.2.1, 6.3.3)."""
+    """Crest factor, MTVV / a_w and VDV / (a_w T^(1/4)) of a_w(t) (ISO 2631-1 6.2.1, 6.3.3).
+
+    Parameters
+    ----------
+    x : array_like of float
+        Weighted acceleration history a_w(t), m/s^2, shape ``(n,)``; not all zero.
+    rate : float
+        Sample rate, Hz.
+    tau : float
+        Integration time of the running r.m.s. behind MTVV, s.
+    """
     x = sampled(x, rate, "weighted acceleration")
     aw = rms(x)
     if aw == 0.0:

@@ -44,6 +44,15 @@ def dynamic_load_coefficient(tyre_force, static_load: float | None = None,
     The road-engineering measure of how much a vehicle's wheel load fluctuates (Sweatman 1983;
     user story 5). ``static_load`` (N) defaults to the mean of the history; a vehicle model's
     response (a Signal with a ``tyre_force`` channel, the dynamic part) needs it given.
+
+    Parameters
+    ----------
+    tyre_force : array_like of float or Signal
+        Vertical tyre-force history, N, shape ``(n,)``; or a Signal holding it in N.
+    static_load : float, optional
+        Static wheel load, N; default the mean of the history.
+    channel : str, optional
+        The tyre-force channel of a Signal; default its only channel, or ``'tyre_force'``.
     """
     force = _force(tyre_force, channel)
     if static_load is None:
@@ -60,6 +69,17 @@ def contact_stress(tyre_force, contact_length: float, tyre_width: float, channel
 
     [Kaka] writes eq. (12) as sigma = F_g / A with F_g = mu_s F_Dvk, then = F_Dvk / (L s); the
     friction factor cancels nowhere, so the right-hand form (vertical load over area) is used.
+
+    Parameters
+    ----------
+    tyre_force : float, array_like of float or Signal
+        Vertical tyre force, N (a value or a history, or a Signal holding it in N).
+    contact_length : float
+        Length L of the contact patch along the road, m (> 0).
+    tyre_width : float
+        Tyre width s, m (> 0).
+    channel : str, optional
+        The tyre-force channel of a Signal; default its only channel, or ``'tyre_force'``.
     """
     force = _force(tyre_force, channel)
     area = positive(contact_length, "contact length", "m") * positive(tyre_width, "tyre width", "m")
@@ -80,6 +100,8 @@ def road_load_ratio(tyre_force, contact_area: float, pavement_strength: float,
     pavement_strength : float
         sigma_o = F_Ao / A_o in Pa, the stress the surface course withstands (eq. 11; [Kaka]
         uses 10 MPa for an asphalt (Lataston) surface).
+    channel : str, optional
+        The tyre-force channel of a Signal; default its only channel, or ``'tyre_force'``.
 
     Returns
     -------

@@ -121,7 +121,13 @@ def daily_dose(dose: float, measured: float, exposure: float) -> float:
 
 
 def equivalent_static_stress(daily_doses: Mapping[str, float]) -> float:
-    """S_ed = (sum_k (m_k D_kd)^6)^(1/6) in MPa over the axes given (ISO 2631-5:2004)."""
+    """S_ed = (sum_k (m_k D_kd)^6)^(1/6) in MPa over the axes given (ISO 2631-5:2004).
+
+    Parameters
+    ----------
+    daily_doses : mapping of str to float
+        Daily dose D_kd per axis, m/s^2, keyed by ``'x'``, ``'y'`` and/or ``'z'``.
+    """
     unknown = set(daily_doses) - set(M_FACTORS)
     if unknown or not daily_doses:
         raise InputError(f"daily doses need axes from x, y, z; got {sorted(daily_doses)}")

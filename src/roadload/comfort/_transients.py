@@ -20,7 +20,15 @@ from roadload.errors import InputError
 
 
 def jerk(x, rate: float) -> np.ndarray:
-    """Jerk da/dt in m/s^3 by second-order central differences (one-sided at the ends)."""
+    """Jerk da/dt in m/s^3 by second-order central differences (one-sided at the ends).
+
+    Parameters
+    ----------
+    x : array_like of float
+        Acceleration history, m/s^2, shape ``(n,)`` with ``n >= 3``.
+    rate : float
+        Sample rate, Hz.
+    """
     return np.gradient(sampled(x, rate, "acceleration", min_samples=3), 1.0 / rate)
 
 

@@ -157,7 +157,15 @@ def weighting_response(name: str, f) -> np.ndarray:
 
 
 def weighting_factor(name: str, f) -> np.ndarray:
-    """Magnitude ``|W(f)|`` of weighting ``name`` at frequencies ``f`` in Hz (see :func:`weighting_response`)."""
+    """Magnitude ``|W(f)|`` of weighting ``name`` at frequencies ``f`` in Hz (see :func:`weighting_response`).
+
+    Parameters
+    ----------
+    name : str
+        The weighting (a key of :data:`WEIGHTINGS`).
+    f : float or array_like of float
+        Frequencies, Hz.
+    """
     return np.abs(weighting_response(name, f))
 
 
@@ -168,6 +176,11 @@ def required_rate(name: str) -> float:
     comfort/health weightings, 0.5 Hz for Wf), for Wf times ``_RATE_MARGIN`` more: Wf falls
     steeply through its upper ISO 8041 transition band (0.4-1 Hz), where at 12 x 0.5 Hz = 6 Hz the
     bilinear warping reaches -25 % against Table 5's -21 % limit; at 8 Hz it is -15 % (tests).
+
+    Parameters
+    ----------
+    name : str
+        The weighting (a key of :data:`WEIGHTINGS`).
     """
     return RATE_FACTOR * parameters(name).band[1] * _RATE_MARGIN.get(name, 1.0)
 
@@ -199,6 +212,13 @@ def design_sos(name: str, rate: float) -> np.ndarray:
 
     One section per analogue factor, bilinear transform pre-warped per polynomial at its corner
     frequency (f1, f2, f4, f5/f6). The gain K is put in the first section.
+
+    Parameters
+    ----------
+    name : str
+        The weighting (a key of :data:`WEIGHTINGS`).
+    rate : float
+        Sample rate, Hz.
     """
     p = parameters(name)
     if not (math.isfinite(rate) and rate > 0.0):
@@ -226,6 +246,15 @@ def digital_error(name: str, rate: float, f) -> np.ndarray:
     rate/2 (the digital low-pass reaches zero there): for Wk at 1 kHz it is -0.12 dB at 80 Hz,
     -0.29 dB at 100 Hz, -1.3 dB at 150 Hz, -3.1 dB at 200 Hz and -inf at 500 Hz. Within the
     weighting's band at rate >= :func:`required_rate` it stays below 0.25 dB.
+
+    Parameters
+    ----------
+    name : str
+        The weighting (a key of :data:`WEIGHTINGS`).
+    rate : float
+        Sample rate of the digital filter, Hz.
+    f : float or array_like of float
+        Frequencies at which to compare, Hz (below ``rate / 2``).
     """
     f = np.asarray(f, dtype=float)
     return 20.0 * np.log10(np.abs(digital_response(name, rate, f)) / weighting_factor(name, f))
@@ -285,6 +314,18 @@ def apply_weighting(x, name: str, rate: float, factor: int | None = None) -> tup
 
     ``factor`` is the integer up-sampling factor (default: the rule of ``upsample_factor``
     for this weighting; 1 filters at ``rate`` whatever it is). See :func:`weight`.
+
+    Parameters
+    ----------
+    x : array_like of float
+        One channel of acceleration, shape ``(n,)``, m/s^2 (rad/s^2 for a rotational axis).
+    name : str
+        The weighting: ``'Wk'``, ``'Wd'``, ``'Wf'``, ``'Wc'``, ``'We'``, ``'Wj'``, ``'Wb'`` or ``'Wm'`` (keys of
+        :data:`WEIGHTINGS`).
+    rate : float
+        Sample rate of ``x``, Hz.
+    factor : int, optional
+        Integer up-sampling factor applied before filtering (above).
     """
     x = np.ascontiguousarray(x, dtype=float)
     if x.ndim != 1:
@@ -297,7 +338,7 @@ def apply_weighting(x, name: str, rate: float, factor: int | None = None) -> tup
 
 
 class WeightingFilter:
-    """A weighting filter with state, for records processed in chunks (DESIGN: large files).
+    """A weighting filter with state, for records processed in chunks (large files).
 
     ``WeightingFilter("Wk", 1000.0).process(chunk)`` returns the weighted chunk; successive calls
     continue the causal filter exactly, so the concatenated output equals :func:`apply_weighting`

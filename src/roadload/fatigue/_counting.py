@@ -121,6 +121,14 @@ def combine(tables, repetitions=None) -> CycleTable:
     (e.g. 300 laps of a Belgian-block road and 20 of a pothole track): the rows are stacked and
     the counts multiplied. From/to values are kept when every table has them; sample indices and
     residues (which belong to one signal each) are dropped.
+
+    Parameters
+    ----------
+    tables : iterable of CycleTable
+        The counted blocks of the mission (at least one).
+    repetitions : array_like of float, optional
+        How many times each block is driven, shape ``(len(tables),)``, finite and >= 0 (need not be
+        whole); default once each.
     """
     tables = list(tables)
     if not tables or not all(isinstance(t, CycleTable) for t in tables):
@@ -328,6 +336,14 @@ def turning_points(x, gate: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Turning points of ``x``: ``(values, sample indices)``; first and last sample included.
 
     Same rule as inside :func:`rainflow` (hysteresis gate, last sample of a plateau).
+
+    Parameters
+    ----------
+    x : array_like of float
+        The signal, shape ``(n,)``, finite (any unit).
+    gate : float
+        Hysteresis gate (signal units, >= 0): a reversal counts only when the signal moves back by
+        more than ``gate`` from the running extremum. 0 keeps every reversal.
     """
     arr = _as_samples(x)
     _check_options("astm", "half", gate)

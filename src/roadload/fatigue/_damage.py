@@ -29,7 +29,15 @@ def _check_table(cycles) -> CycleTable:
 
 
 def equivalent_amplitudes(cycles: CycleTable, mean_stress=None) -> np.ndarray:
-    """Amplitudes S_a = range / 2, corrected to R = -1 by ``mean_stress`` when given (Pa)."""
+    """Amplitudes S_a = range / 2, corrected to R = -1 by ``mean_stress`` when given (Pa).
+
+    Parameters
+    ----------
+    cycles : CycleTable
+        Counted cycles (stress in Pa).
+    mean_stress : optional
+        A mean-stress correction (e.g. ``Goodman(ultimate=...)``); default none (the amplitudes as counted).
+    """
     cycles = _check_table(cycles)
     if mean_stress is None:
         return cycles.amplitudes
@@ -76,7 +84,13 @@ class PalmgrenMiner:
 
 def relative_miner(d_f: float) -> PalmgrenMiner:
     """Relative Miner (SuspensionFatigueOpt, eq. 4): failure at the damage sum D_f found in tests of similar
-    parts under a similar spectrum (Schuetz; Haibach, Betriebsfestigkeit, 2006)."""
+    parts under a similar spectrum (Schuetz; Haibach, Betriebsfestigkeit, 2006).
+
+    Parameters
+    ----------
+    d_f : float
+        The damage sum at failure observed in tests of similar parts (> 0, finite); dimensionless.
+    """
     return PalmgrenMiner(critical=d_f, name="relative Miner")
 
 
@@ -179,7 +193,15 @@ def life(cycles: CycleTable, sn_curve: SNCurve, *, block_duration: float, rule=N
 
 def pseudo_damage(cycles: CycleTable, m: float) -> float:
     """Relative damage sum n_i * range_i^m (unit S-N curve of slope m, no knee): compares
-    channels, roads or designs without a material curve."""
+    channels, roads or designs without a material curve.
+
+    Parameters
+    ----------
+    cycles : CycleTable
+        Counted cycles (any unit; the result is in that unit to the power ``m``).
+    m : float
+        Slope of the unit S-N line (> 0).
+    """
     cycles = _check_table(cycles)
     if not (np.isfinite(m) and m > 0):
         raise InputError(f"slope m must be > 0, got {m!r}")
@@ -188,14 +210,36 @@ def pseudo_damage(cycles: CycleTable, m: float) -> float:
 
 def equivalent_load(cycles: CycleTable, m: float, n_ref: float = 1e6) -> float:
     """Damage-equivalent range: the constant range that does in ``n_ref`` cycles the damage of
-    the counted cycles on an S-N line of slope m, L_eq = (sum n_i L_i^m / n_ref)^(1/m)."""
+    the counted cycles on an S-N line of slope m, L_eq = (sum n_i L_i^m / n_ref)^(1/m).
+
+    Parameters
+    ----------
+    cycles : CycleTable
+        Counted cycles (any unit; the result is a range in that unit).
+    m : float
+        Slope of the S-N line (> 0).
+    n_ref : float
+        Reference number of cycles of the equivalent constant-range load (> 0).
+    """
     if not (np.isfinite(n_ref) and n_ref > 0):
         raise InputError(f"reference cycle number must be > 0, got {n_ref!r}")
     return (pseudo_damage(cycles, m) / n_ref) ** (1.0 / m)
 
 
 def pseudo_damage_per_channel(data, names, m: float, **count_options) -> dict[str, float]:
-    """Pseudo-damage of each column of ``data`` (n, k): counts each channel, returns name -> value."""
+    """Pseudo-damage of each column of ``data`` (n, k): counts each channel, returns name -> value.
+
+    Parameters
+    ----------
+    data : array_like of float
+        Load histories, shape ``(n, k)``: one column per channel.
+    names : sequence of str
+        The ``k`` channel names, in column order.
+    m : float
+        Slope of the unit S-N line (> 0).
+    **count_options
+        Passed to :func:`rainflow` (``method``, ``residue``, ``gate``).
+    """
     from roadload.fatigue._counting import rainflow
 
     arr = np.asarray(data, dtype=np.float64)

@@ -78,6 +78,19 @@ def range_mean_matrix(cycles: CycleTable, range_bins=32, mean_bins=32, *, range_
 
     ``*_bins`` is a number of equal bins over ``*_limits`` (default: the data's extent) or an
     array of edges. Every cycle must fall inside the bins (else InputError: none is dropped).
+
+    Parameters
+    ----------
+    cycles : CycleTable
+        Counted cycles.
+    range_bins : int or array_like of float
+        Number of equal range bins, or the range bin edges (signal units, strictly increasing).
+    mean_bins : int or array_like of float
+        Number of equal mean bins, or the mean bin edges (signal units, strictly increasing).
+    range_limits : tuple of float, optional
+        ``(low, high)`` span of equal range bins, signal units; default the smallest and largest range.
+    mean_limits : tuple of float, optional
+        ``(low, high)`` span of equal mean bins, signal units; default the smallest and largest mean.
     """
     r_edges = _edges(cycles.ranges, range_bins, range_limits, "range")
     m_edges = _edges(cycles.means, mean_bins, mean_limits, "mean")
@@ -93,6 +106,15 @@ def from_to_matrix(cycles: CycleTable, bins=32, *, limits=None) -> CycleMatrix:
 
     One set of edges for both axes (``bins`` a number over ``limits`` or the data's extent, or
     an array of edges). Needs a table with from/to values (as :func:`rainflow` returns).
+
+    Parameters
+    ----------
+    cycles : CycleTable
+        Counted cycles with from/to values (as :func:`rainflow` returns).
+    bins : int or array_like of float
+        Number of equal bins, or the bin edges (signal units, strictly increasing), for both axes.
+    limits : tuple of float, optional
+        ``(low, high)`` span of equal bins, signal units; default the extent of the from and to values.
     """
     if cycles.start is None or cycles.end is None:
         raise InputError("this cycle table has no from/to values (built from ranges and means); "

@@ -180,7 +180,13 @@ PRESETS: dict[str, SNCurve] = {
 
 
 def preset(name: str) -> SNCurve:
-    """A named S-N curve; see :data:`SN_PRESETS` (each carries its source)."""
+    """A named S-N curve; see :data:`SN_PRESETS` (each carries its source).
+
+    Parameters
+    ----------
+    name : str
+        Key of :data:`SN_PRESETS`.
+    """
     try:
         return PRESETS[name]
     except KeyError:

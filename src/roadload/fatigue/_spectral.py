@@ -27,7 +27,17 @@ def _trapezoid(y: np.ndarray, x: np.ndarray) -> float:
 
 
 def spectral_moments(frequency, psd, orders=(0, 1, 2, 4)) -> dict[int, float]:
-    """Moments m_n = integral f^n G(f) df of a one-sided PSD (f in Hz, G in unit^2/Hz)."""
+    """Moments m_n = integral f^n G(f) df of a one-sided PSD (f in Hz, G in unit^2/Hz).
+
+    Parameters
+    ----------
+    frequency : array_like of float
+        Frequencies, Hz, shape ``(n,)`` with ``n >= 2``, >= 0 and strictly increasing.
+    psd : array_like of float
+        One-sided PSD at ``frequency``, unit^2/Hz (Pa^2/Hz for stress), shape ``(n,)``, >= 0.
+    orders : iterable of int
+        The moment orders n to compute.
+    """
     f = np.asarray(frequency, dtype=np.float64)
     g = np.asarray(psd, dtype=np.float64)
     if f.ndim != 1 or f.shape != g.shape or f.size < 2:
@@ -62,7 +72,19 @@ def _grid(scale: float, upper: float, sn: SNCurve) -> np.ndarray:
 
 
 def narrowband_damage(frequency, psd, sn_curve: SNCurve, duration: float) -> float:
-    """Narrow-band damage: D = nu_0 T integral p_Rayleigh(S_a) / N(S_a) dS_a."""
+    """Narrow-band damage: D = nu_0 T integral p_Rayleigh(S_a) / N(S_a) dS_a.
+
+    Parameters
+    ----------
+    frequency : array_like of float
+        Frequencies, Hz, shape ``(n,)``, >= 0 and strictly increasing.
+    psd : array_like of float
+        One-sided stress PSD at ``frequency``, Pa^2/Hz, shape ``(n,)``.
+    sn_curve : SNCurve
+        The S-N curve in stress amplitudes (Pa).
+    duration : float
+        Exposure time T, s (> 0).
+    """
     m = spectral_moments(frequency, psd)
     _check(duration, m)
     sigma = math.sqrt(m[0])
@@ -98,7 +120,19 @@ def dirlik_range_pdf(ranges, moments: dict[int, float]) -> np.ndarray:
 
 
 def dirlik_damage(frequency, psd, sn_curve: SNCurve, duration: float) -> float:
-    """Dirlik damage: D = nu_p T integral p_Dirlik(S) / N(S / 2) dS (S the range)."""
+    """Dirlik damage: D = nu_p T integral p_Dirlik(S) / N(S / 2) dS (S the range).
+
+    Parameters
+    ----------
+    frequency : array_like of float
+        Frequencies, Hz, shape ``(n,)``, >= 0 and strictly increasing.
+    psd : array_like of float
+        One-sided stress PSD at ``frequency``, Pa^2/Hz, shape ``(n,)``.
+    sn_curve : SNCurve
+        The S-N curve in stress amplitudes (Pa).
+    duration : float
+        Exposure time T, s (> 0).
+    """
     m = spectral_moments(frequency, psd)
     _check(duration, m)
     nu_p = math.sqrt(m[4] / m[2])

@@ -85,6 +85,11 @@ def superpose(table: InfluenceTable, loads, load_names=None, elements=None) -> n
         Load histories (N, N m), one column per name in ``load_names`` (default: table order).
     elements : sequence of str, optional
         Subset of elements (default all).
+    table : InfluenceTable
+        The stresses per unit load (Pa per N or per N m).
+    load_names : sequence of str, optional
+        Names of the columns of ``loads``; every load of ``table`` must be among them. Default the
+        table's load order.
 
     Returns
     -------
@@ -114,7 +119,13 @@ def _tensor(stress) -> np.ndarray:
 
 
 def von_mises(stress) -> np.ndarray:
-    """sigma_v = sqrt(((sxx-syy)^2 + (syy-szz)^2 + (szz-sxx)^2) / 2 + 3 (sxy^2 + syz^2 + szx^2))."""
+    """sigma_v = sqrt(((sxx-syy)^2 + (syy-szz)^2 + (szz-sxx)^2) / 2 + 3 (sxy^2 + syz^2 + szx^2)).
+
+    Parameters
+    ----------
+    stress : array_like of float
+        Stress tensors, Pa, shape ``(..., 6)`` with components ``(xx, yy, zz, xy, yz, zx)``.
+    """
     s = _tensor(stress)
     xx, yy, zz, xy, yz, zx = np.moveaxis(s, -1, 0)
     return np.sqrt(0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2) + 3.0 * (xy**2 + yz**2 + zx**2))
@@ -130,7 +141,13 @@ def principal_stresses(stress) -> np.ndarray:
 
 
 def max_abs_principal(stress) -> np.ndarray:
-    """The principal stress of largest magnitude, with its sign."""
+    """The principal stress of largest magnitude, with its sign.
+
+    Parameters
+    ----------
+    stress : array_like of float
+        Stress tensors, Pa, shape ``(..., 6)`` with components ``(xx, yy, zz, xy, yz, zx)``.
+    """
     p = principal_stresses(stress)
     pick = np.where(np.abs(p[..., 0]) > np.abs(p[..., 2]), p[..., 0], p[..., 2])
     return pick
@@ -138,7 +155,13 @@ def max_abs_principal(stress) -> np.ndarray:
 
 def signed_von_mises(stress) -> np.ndarray:
     """Von Mises stress with the sign of the hydrostatic stress (trace); where the trace is zero
-    (pure shear) the sign of the largest-magnitude principal stress."""
+    (pure shear) the sign of the largest-magnitude principal stress.
+
+    Parameters
+    ----------
+    stress : array_like of float
+        Stress tensors, Pa, shape ``(..., 6)`` with components ``(xx, yy, zz, xy, yz, zx)``.
+    """
     s = _tensor(stress)
     trace = s[..., 0] + s[..., 1] + s[..., 2]
     sign = np.sign(trace)
@@ -191,6 +214,32 @@ def life_table(table: InfluenceTable, loads, sn_curve: SNCurve, *, block_duratio
 
     Each element's stress history is counted with ``residue="repeat"`` (the block repeats) and
     the ``rule`` (default Palmgren-Miner, critical sum 1) gives the blocks to failure.
+
+    Parameters
+    ----------
+    table : InfluenceTable
+        The stresses per unit load (Pa per N or per N m).
+    loads : array_like of float
+        Load histories of one block, N or N m, shape ``(n,)`` or ``(n, k)``.
+    sn_curve : SNCurve
+        The S-N curve in stress amplitudes (Pa).
+    block_duration : float
+        Duration of one block, s (> 0).
+    load_names : sequence of str, optional
+        Names of the columns of ``loads``; default the table's load order.
+    rule : PalmgrenMiner or ConsistentMiner, optional
+        Damage rule; default Palmgren-Miner with critical sum 1.
+    equivalent : {'signed_von_mises', 'max_abs_principal'}
+        Signed equivalent stress that turns a tensor history into one channel to count (a scalar
+        table is counted as it is).
+    mean_stress : optional
+        Mean-stress correction (e.g. ``Goodman(ultimate=...)``); default none.
+    speed : float, optional
+        Vehicle speed, m/s, to give the life in km too.
+    elements : sequence of str, optional
+        Elements to evaluate; default all of the table.
+    gate : float
+        Hysteresis gate of the rainflow count, Pa (>= 0).
     """
     if not (np.isfinite(block_duration) and block_duration > 0):
         raise InputError(f"block duration must be a finite time > 0 s, got {block_duration!r}")

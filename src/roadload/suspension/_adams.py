@@ -25,7 +25,13 @@ _BLOCK = re.compile(r"^\s*\[(\w+)\]\s*$")
 
 
 def read_adams_hardpoints(path: str | Path) -> dict[str, np.ndarray]:
-    """Hardpoints (m, ISO 8855, left corner) of an Adams/Car subsystem file."""
+    """Hardpoints (m, ISO 8855, left corner) of an Adams/Car subsystem file.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The Adams/Car subsystem file (``.sub``, TeimOrbit format).
+    """
     path = Path(path)
     try:
         lines = path.read_text(encoding="utf-8", errors="replace").splitlines()
@@ -85,7 +91,15 @@ def _length_factor(path: Path, units: list[tuple[int, str]]) -> float:
 
 
 def hardpoints_table(hardpoints: dict[str, np.ndarray], names=None) -> str:
-    """A TOML ``[hardpoints]`` table in mm (for a model file with ``length_unit = 'mm'``)."""
+    """A TOML ``[hardpoints]`` table in mm (for a model file with ``length_unit = 'mm'``).
+
+    Parameters
+    ----------
+    hardpoints : dict of str to numpy.ndarray
+        Hardpoint name -> position, m, shape ``(3,)`` (as :func:`read_adams_hardpoints` returns).
+    names : collection of str, optional
+        The hardpoints to write; default all.
+    """
     keep = [n for n in hardpoints if names is None or n in names]
     rows = ["[hardpoints]"]
     for name in keep:

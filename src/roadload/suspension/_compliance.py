@@ -37,6 +37,14 @@ def compliance(susp: Suspension, wheel_load, travel=0.0, rack: float = 0.0, at: 
     wheel_load : Fx Fy Fz [Mx My Mz] (N, N m), global, the road's load on the wheel; Fz is taken by
         the rig that holds the wheel height.
     travel : wheel travel(s) from the design position, m.
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`); it needs ``[bushings]``.
+    rack : float
+        Rack displacement from the design position, m (+y).
+    at : {'contact_patch', 'wheel_center'}
+        Where the wheel load acts.
+    side : {'left', 'right'}
+        The corner; the right mirrors the left (y -> -y).
     """
     if not susp.bushings:
         raise ModelError(f"model '{susp.name}' has no [bushings]: compliance needs compliant pivots")

@@ -73,6 +73,8 @@ def kinematics(susp: Suspension | Corner, travel, rack=0.0, wheel_load=None,
         columns are read there; the rate columns (motion ratios, roll centre, anti-dive/squat,
         wheel_load_z, wheel_rate) stay those of the rigid linkage at the same travel. A model
         without bushings is rigid, so its curves do not depend on the load (ModelError).
+    side : {'left', 'right'}
+        The corner to build when ``susp`` is a model (ignored for a built corner).
 
     Raises
     ------

@@ -97,7 +97,21 @@ def condition_number(jac: np.ndarray, wheel_radius: float) -> float:
 
 def kinetostatic_jacobian(susp: Suspension | Corner, travel: float = 0.0, rack: float = 0.0,
                           members=None, side: str = "left") -> tuple[np.ndarray, tuple[str, ...]]:
-    """J and the member names at (travel, rack), so that W = J^T R (Kluziewicz2015, eq. 2)."""
+    """J and the member names at (travel, rack), so that W = J^T R (Kluziewicz2015, eq. 2).
+
+    Parameters
+    ----------
+    susp : Suspension or Corner
+        The corner model (:func:`roadload.suspension.load`) or an already built corner.
+    travel : float
+        Wheel-centre vertical displacement from the design position, m.
+    rack : float
+        Rack displacement from the design position, m (+y).
+    members : sequence of Member, optional
+        The members whose forces make up R; default those of the template (module docstring).
+    side : {'left', 'right'}
+        The corner to build when ``susp`` is a model (ignored for a built corner).
+    """
     corner = susp if isinstance(susp, Corner) else build(susp, side)
     members = default_members(corner.suspension.template) if members is None else tuple(members)
     state = corner_positions(corner, np.array([float(travel)]), np.array([float(rack)]))[0]
@@ -117,6 +131,16 @@ def estimate_wheel_loads(susp: Suspension, forces: Signal, travel, rack=0.0, mem
         travel and rack over the signal's range and interpolated bilinearly: J is smooth, the
         interpolation error is ``~(grid step)^2 |J''|``, below 1e-4 of J for 2 mm steps), or ``auto``
         (grid above 2000 samples).
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`).
+    members : sequence of Member, optional
+        The members whose forces make up R, in the order of ``forces``' channels; default those of the
+        template (module docstring).
+    side : {'left', 'right'}
+        The corner; the right mirrors the left (y -> -y).
+    warn_above : float
+        Condition number of the scaled J above which a :class:`PoorConditioningWarning` is issued
+        (dimensionless).
 
     Returns
     -------

@@ -95,6 +95,18 @@ def static_loads(susp: Suspension, wheel_load, travel: float = 0.0, rack: float 
     wheel_load : Fx Fy Fz [Mx My Mz] (N, N m), global directions, the load of the road on the wheel.
     at : ``wheel_center`` or ``contact_patch``: where the wheel load acts.
     gravity : include the weights of the corner's bodies.
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`).
+    travel : float
+        Wheel-centre vertical displacement from the design position, m.
+    rack : float
+        Rack displacement from the design position, m (+y).
+    side : {'left', 'right'}
+        The corner; the right mirrors the left (y -> -y).
+    frame : {'global', 'parent', 'child', 'joint'}
+        Axes of the reported wrenches (as :func:`roadload.mbs.reactions`).
+    case : str
+        Name of the load case, kept in the result.
     """
     if at not in ("wheel_center", "contact_patch"):
         raise InputError(f"at='{at}': accepted 'wheel_center' or 'contact_patch'")
@@ -125,6 +137,14 @@ def static_load_history(susp: Suspension, wheel_load: Signal, travel, rack=0.0, 
     ----------
     wheel_load : Signal with channels ``fx fy fz`` (and optionally ``mx my mz``), N and N m.
     travel, rack : Signals (first channel) or arrays of one value per sample (m).
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`).
+    at : {'wheel_center', 'contact_patch'}
+        Where the wheel load acts.
+    side : {'left', 'right'}
+        The corner; the right mirrors the left (y -> -y).
+    frame : {'global', 'parent', 'child', 'joint'}
+        Axes of the reported wrenches (as :func:`roadload.mbs.reactions`).
 
     Returns
     -------
@@ -187,6 +207,15 @@ def design_load_cases(susp: Suspension, corner_load: float | None = None,
       outside of the turn (Fy = Fz0 towards the car's centreline) and 3 g bump (Fz = 3 Fz0);
     * ``vertical_6g``: Fz = 6 Fz0; ``longitudinal_6g``: Fx = -6 Fz0 and ``lateral_6g``:
       Fy = 6 Fz0 inboard, each with the static Fz = Fz0 (a tyre needs vertical load to carry them).
+
+    Parameters
+    ----------
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`).
+    corner_load : float, optional
+        Static vertical corner load Fz0, N (> 0); default the model file's ``[vehicle] corner_load``.
+    side : {'left', 'right'}
+        The corner: sets which way is inboard for the lateral loads.
     """
     fz0 = susp.corner_load if corner_load is None else float(corner_load)
     if fz0 is None or not fz0 > 0:
@@ -203,7 +232,19 @@ def design_load_cases(susp: Suspension, corner_load: float | None = None,
 
 def design_loads(susp: Suspension, corner_load: float | None = None, side: str = "left",
                  frame: str = "global") -> dict[str, StaticLoads]:
-    """:func:`static_loads` of each [SuspensionLoadsMethod] design case at the contact patch, design position."""
+    """:func:`static_loads` of each [SuspensionLoadsMethod] design case at the contact patch, design position.
+
+    Parameters
+    ----------
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`).
+    corner_load : float, optional
+        Static vertical corner load Fz0, N (> 0); default the model file's ``[vehicle] corner_load``.
+    side : {'left', 'right'}
+        The corner; the right mirrors the left (y -> -y).
+    frame : {'global', 'parent', 'child', 'joint'}
+        Axes of the reported wrenches (as :func:`roadload.mbs.reactions`).
+    """
     return {name: static_loads(susp, load, at="contact_patch", side=side, frame=frame, case=name)
             for name, load in design_load_cases(susp, corner_load, side).items()}
 

@@ -172,13 +172,27 @@ class Suspension:
 
 
 def load(path: str | Path) -> Suspension:
-    """Read and check a suspension model file; errors name the file and the key."""
+    """Read and check a suspension model file; errors name the file and the key.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The suspension model file (TOML).
+    """
     path = Path(path)
     return from_dict(read_toml(path, "model file"), where=str(path))
 
 
 def from_dict(raw: dict, where: str = "<memory>") -> Suspension:
-    """A :class:`Suspension` from the parsed contents of a model file."""
+    """A :class:`Suspension` from the parsed contents of a model file.
+
+    Parameters
+    ----------
+    raw : dict
+        The parsed contents of a model file (tables as dicts).
+    where : str
+        Where the contents came from (a file name), used to begin an error message.
+    """
     data = validate_file(_File, raw, "model file", where)
     section = data.model
     length = _unit_factor(section.length_unit, "length", where, "model.length_unit")

@@ -24,7 +24,15 @@ from roadload.suspension._templates import build
 
 
 def roll_kinematics(susp: Suspension, roll_angle) -> pd.DataFrame:
-    """Roll camber, roll steer and roll centre over body roll angles (rad)."""
+    """Roll camber, roll steer and roll centre over body roll angles (rad).
+
+    Parameters
+    ----------
+    susp : Suspension
+        A symmetric axle's corner model (:func:`roadload.suspension.load`); its left corner is built.
+    roll_angle : float or array_like of float
+        Body roll angles phi, rad (> 0: left side up, about +x).
+    """
     corner = build(susp)
     phi = np.atleast_1d(np.asarray(roll_angle, dtype=float))
     half_track = float(corner.contact_patch(corner.compiled.initial_state())[1])

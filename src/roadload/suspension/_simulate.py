@@ -172,6 +172,20 @@ def simulate(susp: Suspension, drive: Signal, frame: str = "global", *, side: st
         estimate exceeds it.
     xy : ``auto`` (x/y motions where bushings allow them, else ignored), ``error`` (refuse them
         on a rigid corner) or ``ignore``.
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`).
+    side : {'left', 'right'}
+        The corner; the right mirrors the left (y -> -y).
+    bushings : dict of str to roadload.mbs.Bushing, optional
+        Pivot name -> bushing, in place of the rigid pivots; default the model file's ``[bushings]``.
+    rho_inf : float
+        Spectral radius of the generalized-alpha integrator at infinite frequency, 0 (most numerical
+        damping) to 1 (none).
+    tol : float
+        Newton tolerance on the force residual relative to the largest force (dimensionless).
+    keep_states : bool
+        Keep every step's positions, velocities, accelerations and multipliers in the result
+        (memory grows with the run).
 
     Raises
     ------

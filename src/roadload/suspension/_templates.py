@@ -103,6 +103,15 @@ def spindle_axis(camber: float, toe: float, lateral: float = 1.0) -> np.ndarray:
     """Outboard spin axis for camber (top-out positive) and toe (toe-in positive), ISO 8855.
 
     Left wheel: ``(sin toe cos camber, cos toe cos camber, -sin camber)``; the right one mirrors it.
+
+    Parameters
+    ----------
+    camber : float
+        Camber angle, rad (top-out positive).
+    toe : float
+        Toe angle, rad (toe-in positive).
+    lateral : float
+        +1 for a left wheel, -1 for a right one (mirrors y).
     """
     return np.array([np.sin(toe) * np.cos(camber), lateral * np.cos(toe) * np.cos(camber), -np.sin(camber)])
 
@@ -118,6 +127,12 @@ def build(susp: Suspension, side: str = "left", hold_travel: str = "driver",
         statics with a wheel load; force elements are then left out).
     compliant : put the model file's ``[bushings]`` in place of the rigid pivot joints (the
         model is then no longer fully driven: positions come from statics).
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`).
+    side : {'left', 'right'}
+        The corner; the right mirrors the left hardpoints (y -> -y).
+    spring_length : float, optional
+        Length of the rigid spring link for ``hold_travel='spring'``, m; default its design length.
     """
     if hold_travel not in ("driver", "spring"):
         raise InputError(f"hold_travel must be 'driver' or 'spring', got '{hold_travel}'")

@@ -64,7 +64,21 @@ def _finished_row(path: str, out_dir: Path) -> dict | None:
 
 
 def run_batch(paths, out: str | Path, executor, progress=None) -> pd.DataFrame:
-    """Run every job file (in parallel on ``executor``) and return the summary table (one row each)."""
+    """Run every job file (in parallel on ``executor``) and return the summary table (one row each).
+
+    Parameters
+    ----------
+    paths : iterable of str or pathlib.Path
+        The job files (TOML); their file names (without suffix) must differ.
+    out : str or pathlib.Path
+        Folder that receives one results folder per job, named after the job file. A job whose
+        results folder already holds a ``summary.json`` is not run again (a batch resumes).
+    executor : SerialExecutor or DaskExecutor
+        Where the jobs run (:func:`roadload.study.make_executor`).
+    progress : callable, optional
+        Called as ``progress("batch", done, remaining, failed, total)`` before the first job and after
+        each one finishes; default silent.
+    """
     out = Path(out)
     paths = [str(p) for p in paths]
     stems = [Path(p).stem for p in paths]

@@ -20,6 +20,16 @@ def write_results(result: RunResult, target: str | Path, progress: Progress | No
     """Write every output of ``result`` into the folder ``target`` (atomically) and return it.
 
     ``progress(message, fraction)`` is told of each file written and each report section built.
+
+    Parameters
+    ----------
+    result : RunResult
+        The results of :func:`run_job`.
+    target : str or pathlib.Path
+        The results folder to write (signals and tables as Parquet, ``summary.json``, ``report.html``);
+        it appears whole or not at all.
+    progress : callable, optional
+        Called as ``progress(message, fraction)`` (fraction in [0, 1] or None); default silent.
     """
     from roadload.report import write_report
 

@@ -34,7 +34,15 @@ class RunResult:
 
 
 def run_job(job: Job, progress: Progress | None = None) -> RunResult:
-    """Run every stage of ``job`` and return the results (nothing is written here)."""
+    """Run every stage of ``job`` and return the results (nothing is written here).
+
+    Parameters
+    ----------
+    job : Job
+        A loaded job (:func:`load_job`).
+    progress : callable, optional
+        Called as ``progress(stage)`` with the name of each stage as it starts; default silent.
+    """
     step = progress or (lambda _message: None)
     result = RunResult(job=job)
     result.summary["job"] = {"name": job.name, "source": job.source.kind,

@@ -239,7 +239,25 @@ def torsion_spring(name: str, body_a: str, body_b: str, point, axis, rate: float
                    damping: float = 0.0) -> Bushing:
     """A torsion spring about ``axis`` (N m/rad, N m s/rad): a bushing with only its torsional
     rate, e.g. an anti-roll bar on one corner (the bar's rate referred to the arm's rotation
-    about its pivot axis, k_arm = k_bar x (bar twist per arm rotation)^2)."""
+    about its pivot axis, k_arm = k_bar x (bar twist per arm rotation)^2).
+
+    Parameters
+    ----------
+    name : str
+        Name of the spring (unique in the model).
+    body_a : str
+        The first body (e.g. ``'ground'`` or the chassis).
+    body_b : str
+        The second body (e.g. the arm).
+    point : array_like of float
+        Point on the axis, m, global at the design position, shape ``(3,)``.
+    axis : array_like of float
+        Direction of the torsion axis (the bushing's h axis), global, shape ``(3,)``.
+    rate : float
+        Torsional stiffness, N m/rad (>= 0).
+    damping : float
+        Torsional damping, N m s/rad (>= 0).
+    """
     if not rate >= 0 or not damping >= 0:
         raise ModelError(f"torsion spring '{name}': rate and damping must be >= 0")
     return Bushing(name, body_a, body_b, point, stiffness=[0.0, 0.0, 0.0, 0.0, 0.0, rate],

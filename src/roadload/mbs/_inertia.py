@@ -21,7 +21,17 @@ from roadload.mbs._kernels import _cross, body_frames
 
 @njit(cache=True)
 def mass_matrix(p, masses, inertias):
-    """M (6 nb, 6 nb): block-diagonal ``diag(m I, A J' A^T)`` per body."""
+    """M (6 nb, 6 nb): block-diagonal ``diag(m I, A J' A^T)`` per body.
+
+    Parameters
+    ----------
+    p : numpy.ndarray
+        Euler parameters of the bodies, shape ``(nb, 4)``.
+    masses : numpy.ndarray
+        Body masses, kg, shape ``(nb,)``.
+    inertias : numpy.ndarray
+        Inertia tensors about each centre of mass in body axes, kg m^2, shape ``(nb, 3, 3)``.
+    """
     return mass_matrix_from_frames(body_frames(p), masses, inertias)
 
 
@@ -39,7 +49,17 @@ def mass_matrix_from_frames(frames, masses, inertias):
 
 @njit(cache=True)
 def gyroscopic_forces(p, vel, inertias):
-    """h (6 nb): ``(0, omega x J omega)`` per body, J in global axes."""
+    """h (6 nb): ``(0, omega x J omega)`` per body, J in global axes.
+
+    Parameters
+    ----------
+    p : numpy.ndarray
+        Euler parameters of the bodies, shape ``(nb, 4)``.
+    vel : numpy.ndarray
+        Body velocities ``(v, omega)``, m/s and rad/s in global axes, shape ``(nb, 6)``.
+    inertias : numpy.ndarray
+        Inertia tensors about each centre of mass in body axes, kg m^2, shape ``(nb, 3, 3)``.
+    """
     nb = inertias.shape[0]
     frames = body_frames(p)
     out = np.zeros(6 * nb)
@@ -51,6 +71,18 @@ def gyroscopic_forces(p, vel, inertias):
 
 
 def kinetic_energy(p: np.ndarray, vel: np.ndarray, masses: np.ndarray, inertias: np.ndarray) -> float:
-    """T = 1/2 v^T M v (J)."""
+    """T = 1/2 v^T M v (J).
+
+    Parameters
+    ----------
+    p : numpy.ndarray
+        Euler parameters of the bodies, shape ``(nb, 4)``.
+    vel : numpy.ndarray
+        Body velocities ``(v, omega)``, m/s and rad/s in global axes, shape ``(nb, 6)``.
+    masses : numpy.ndarray
+        Body masses, kg, shape ``(nb,)``.
+    inertias : numpy.ndarray
+        Inertia tensors about each centre of mass in body axes, kg m^2, shape ``(nb, 3, 3)``.
+    """
     v = np.asarray(vel, float).reshape(-1)
     return 0.5 * float(v @ mass_matrix(p, masses, inertias) @ v)

@@ -43,7 +43,19 @@ class StaticSolution:
 
 
 def applied_forces(model: CompiledModel, state: State, loads=(), gravity: bool = True) -> np.ndarray:
-    """Q (6 nb): gravity, two-point elements and bushings (at rest) and point loads."""
+    """Q (6 nb): gravity, two-point elements and bushings (at rest) and point loads.
+
+    Parameters
+    ----------
+    model : CompiledModel
+        The compiled model.
+    state : State
+        Positions and orientations of the bodies (the velocities are taken as zero).
+    loads : sequence of PointLoad
+        Point loads (N, N m) on bodies; default none.
+    gravity : bool
+        Include the bodies' weights (the model's gravity vector, m/s^2).
+    """
     vel = np.zeros((model.nb, 6))
     q = element_forces(state.r, state.p, vel, model.fint, model.fflt)
     add_bushing_forces(q, state.r, vel, kernels.body_frames(state.p), model.bint, model.bflt, model.bcurves)
@@ -214,14 +226,30 @@ def _in_frame(cm, state, element, wrench, frame):
 
 
 def bushing_results(model: Model | CompiledModel, state: State) -> dict[str, np.ndarray]:
-    """Force and moment (global, N and N m) of every bushing ON its body b, at the bushing point."""
+    """Force and moment (global, N and N m) of every bushing ON its body b, at the bushing point.
+
+    Parameters
+    ----------
+    model : Model or CompiledModel
+        The model; a :class:`Model` is compiled first.
+    state : State
+        Positions and orientations of the bodies (at rest: no damping forces).
+    """
     cm = model.compile() if isinstance(model, Model) else model
     wrenches = bushing_wrenches(state.r, state.p, np.zeros((cm.nb, 6)), cm.bint, cm.bflt, cm.bcurves)
     return {b.name: wrenches[k].copy() for k, b in enumerate(cm.bushings)}
 
 
 def element_results(model: Model | CompiledModel, state: State) -> dict[str, tuple[float, float]]:
-    """Length (m) and force (N, compression positive) of every two-point element at rest."""
+    """Length (m) and force (N, compression positive) of every two-point element at rest.
+
+    Parameters
+    ----------
+    model : Model or CompiledModel
+        The model; a :class:`Model` is compiled first.
+    state : State
+        Positions and orientations of the bodies (at rest: no damping forces).
+    """
     cm = model.compile() if isinstance(model, Model) else model
     states = element_states(state.r, state.p, np.zeros((cm.nb, 6)), cm.fint, cm.fflt)
     return {e.name: (float(states[k, 0]), float(states[k, 2])) for k, e in enumerate(cm.elements)}

@@ -62,7 +62,21 @@ _EPS = 1e-6  # the epsilon_x, epsilon_y, epsilon_K guards of 4.E6 / 4.E18 / 4.E2
 
 
 def magic_formula(q, b, c, d, e):
-    """The generic Magic Formula D sin(C atan(B q - E (B q - atan(B q)))) (Rehnberg2008, eq. 3)."""
+    """The generic Magic Formula D sin(C atan(B q - E (B q - atan(B q)))) (Rehnberg2008, eq. 3).
+
+    Parameters
+    ----------
+    q : float or array_like of float
+        The input quantity: longitudinal slip kappa (dimensionless) or slip angle alpha (rad).
+    b : float or array_like of float
+        Stiffness factor B, in 1 over the unit of ``q``.
+    c : float or array_like of float
+        Shape factor C (dimensionless).
+    d : float or array_like of float
+        Peak value D, in the unit of the output (N for a force, N m for a moment).
+    e : float or array_like of float
+        Curvature factor E (dimensionless).
+    """
     bq = b * q
     return d * np.sin(c * np.arctan(bq - e * (bq - np.arctan(bq))))
 

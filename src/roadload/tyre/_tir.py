@@ -134,7 +134,15 @@ def _parse_value(text: str, where: str) -> float | str:
 
 
 def parse_tir(text: str, source: str = "<string>") -> TirFile:
-    """Parse the text of a .tir file; see :func:`read_tir`."""
+    """Parse the text of a .tir file; see :func:`read_tir`.
+
+    Parameters
+    ----------
+    text : str
+        The contents of a Pacejka ``.tir`` tyre property file.
+    source : str
+        Where the text came from (a file name), used to begin an error message with the line.
+    """
     sections: dict[str, dict[str, float | str]] = {}
     table_rows: dict[str, list[list[float]]] = {}
     current: str | None = None

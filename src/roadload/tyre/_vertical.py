@@ -93,6 +93,17 @@ def vertical_force(penetration: float, penetration_rate: float, stiffness: float
 
     ``penetration`` d > 0 when the tyre is compressed (m), ``penetration_rate`` its rate (m/s).
     Returns k d + c d_dot, or 0 when d <= 0 (in the air) or when the damper would pull.
+
+    Parameters
+    ----------
+    penetration : float
+        Tyre compression d, m (> 0 in contact).
+    penetration_rate : float
+        Rate of the compression, m/s.
+    stiffness : float
+        Radial stiffness k, N/m.
+    damping : float
+        Radial damping c, N s/m.
     """
     if penetration <= 0.0:
         return 0.0

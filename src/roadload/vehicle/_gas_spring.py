@@ -42,13 +42,40 @@ def gas_spring_force(deflection: float, area: float, p0: float, v0: float, kappa
     """Force of the gas spring (N, compression positive) at ``deflection`` (m); compiled.
 
     The caller guarantees V0 - A x > 0 (use :meth:`GasSpring.force` for checked input).
+
+    Parameters
+    ----------
+    deflection : float
+        Compression x from the static position, m (positive in compression).
+    area : float
+        Piston area A, m^2.
+    p0 : float
+        Absolute gas pressure at the static position, Pa.
+    v0 : float
+        Gas volume at the static position, m^3.
+    kappa : float
+        Polytropic exponent (1 isothermal, 1.4 adiabatic).
     """
     return p0 * area * (v0 / (v0 - area * deflection)) ** kappa
 
 
 @njit(cache=True)
 def gas_spring_stiffness(deflection: float, area: float, p0: float, v0: float, kappa: float) -> float:
-    """Tangent stiffness dF/dx = kappa p A^2 / V (N/m) at ``deflection`` (m); compiled."""
+    """Tangent stiffness dF/dx = kappa p A^2 / V (N/m) at ``deflection`` (m); compiled.
+
+    Parameters
+    ----------
+    deflection : float
+        Compression x from the static position, m (positive in compression).
+    area : float
+        Piston area A, m^2.
+    p0 : float
+        Absolute gas pressure at the static position, Pa.
+    v0 : float
+        Gas volume at the static position, m^3.
+    kappa : float
+        Polytropic exponent (1 isothermal, 1.4 adiabatic).
+    """
     volume = v0 - area * deflection
     return kappa * p0 * (v0 / volume) ** kappa * area * area / volume
 

@@ -35,7 +35,19 @@ __all__ = ["HalfCar", "BodyModes", "dynamic_index"]
 
 
 def dynamic_index(pitch_inertia: float, mass: float, cg_to_front: float, cg_to_rear: float) -> float:
-    """DI = (Iyy / m) / (a b), [Rehnberg2008] eq. 2 (a = lambda L, b = (1 - lambda) L)."""
+    """DI = (Iyy / m) / (a b), [Rehnberg2008] eq. 2 (a = lambda L, b = (1 - lambda) L).
+
+    Parameters
+    ----------
+    pitch_inertia : float
+        Body pitch moment of inertia Iyy about the centre of gravity, kg m^2 (> 0).
+    mass : float
+        Body (sprung) mass m, kg (> 0).
+    cg_to_front : float
+        Distance a from the centre of gravity to the front axle, m (> 0).
+    cg_to_rear : float
+        Distance b from the centre of gravity to the rear axle, m (> 0).
+    """
     check_positive(
         "dynamic_index",
         pitch_inertia=pitch_inertia,

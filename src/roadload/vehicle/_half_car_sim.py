@@ -183,6 +183,22 @@ def road_under_wheels(
     With ``contact_length`` > 0 the heights are the enveloped (contact-length averaged) profile
     of :func:`roadload.tyre.contact_height`.
 
+    Parameters
+    ----------
+    profile_x : array_like of float
+        Positions along the road, m, shape ``(m,)``, increasing.
+    profile_z : array_like of float
+        Road heights at ``profile_x``, m, shape ``(m,)``.
+    speed : float
+        Constant driving speed, m/s (> 0).
+    rate : float
+        Sample rate of the result, Hz (> 0).
+    wheelbase : float
+        Distance from the rear to the front wheel, m (> 0).
+    contact_length : float
+        Tyre contact length over which the profile is averaged, m; 0 (default) follows the profile at
+        a point.
+
     Returns
     -------
     time, front, rear : arrays (n,)

@@ -52,6 +52,19 @@ def olley_check(
     """Check body frequencies (Hz) against Olley's rules; one :class:`OlleyRule` per rule.
 
     Rules that need a frequency not given (roll, front/rear) are left out of the list.
+
+    Parameters
+    ----------
+    bounce_frequency : float
+        Body bounce frequency, Hz (> 0).
+    pitch_frequency : float
+        Body pitch frequency, Hz (> 0).
+    front_frequency : float, optional
+        Front-end ride frequency, Hz; give it with ``rear_frequency`` to check the flat-ride rule.
+    rear_frequency : float, optional
+        Rear-end ride frequency, Hz; give it with ``front_frequency``.
+    roll_frequency : float, optional
+        Body roll frequency, Hz; given, it enters the limits and the roll rule.
     """
     given = {"bounce_frequency": bounce_frequency, "pitch_frequency": pitch_frequency}
     for name, value in (

@@ -55,6 +55,17 @@ def undamped_frequencies(sprung_mass: float, unsprung_mass: float, spring_stiffn
     ``m1 m2 w^4 - [k1 m2 + (m1 + m2) k2] w^2 + k1 k2 = 0`` (m1 wheel, m2 body, k1 tyre, k2 spring),
     whose roots are ``w^2 = (b -+ sqrt(b^2 - 4 m1 m2 k1 k2)) / (2 m1 m2)``. The small root is
     taken as ``2 k1 k2 / (b + sqrt(...))`` to avoid cancellation.
+
+    Parameters
+    ----------
+    sprung_mass : float
+        Body mass m2 carried by the corner, kg.
+    unsprung_mass : float
+        Wheel (unsprung) mass m1, kg.
+    spring_stiffness : float
+        Suspension spring rate k2, N/m.
+    tyre_stiffness : float
+        Vertical tyre stiffness k1, N/m.
     """
     m1, m2, k1, k2 = unsprung_mass, sprung_mass, tyre_stiffness, spring_stiffness
     a = m1 * m2
@@ -75,6 +86,17 @@ def approximate_frequencies(sprung_mass: float, unsprung_mass: float, spring_sti
     spring and tyre with the body held still, ``sqrt((k + k_t) / m_u) / 2 pi`` (Gillespie,
     *Fundamentals of Vehicle Dynamics*, 1992, ch. 5; Wong, *Theory of Ground Vehicles*, ch. 7).
     They approach :func:`undamped_frequencies` as m_u/m_s and k/k_t go to zero.
+
+    Parameters
+    ----------
+    sprung_mass : float
+        Body mass m_s carried by the corner, kg.
+    unsprung_mass : float
+        Wheel (unsprung) mass m_u, kg.
+    spring_stiffness : float
+        Suspension spring rate k, N/m.
+    tyre_stiffness : float
+        Vertical tyre stiffness k_t, N/m.
     """
     k_series = spring_stiffness * tyre_stiffness / (spring_stiffness + tyre_stiffness)
     body = math.sqrt(k_series / sprung_mass) / (2.0 * math.pi)
@@ -88,6 +110,19 @@ def approximate_damping_ratios(sprung_mass: float, unsprung_mass: float, spring_
 
     Body on its spring, ``c / (2 sqrt(k m_s))``; wheel between spring and tyre with the body
     held still, ``c / (2 sqrt((k + k_t) m_u))`` (Gillespie, ch. 5).
+
+    Parameters
+    ----------
+    sprung_mass : float
+        Body mass m_s carried by the corner, kg.
+    unsprung_mass : float
+        Wheel (unsprung) mass m_u, kg.
+    spring_stiffness : float
+        Suspension spring rate k, N/m.
+    damping : float
+        Damper coefficient c, N s/m.
+    tyre_stiffness : float
+        Vertical tyre stiffness k_t, N/m.
     """
     body = damping / (2.0 * math.sqrt(spring_stiffness * sprung_mass))
     wheel = damping / (2.0 * math.sqrt((spring_stiffness + tyre_stiffness) * unsprung_mass))

@@ -53,7 +53,19 @@ def rig_actuator_force(bore_diameter: float, pressure, efficiency: float = 0.9, 
 
 
 def rig_body_velocity(force, spring_stiffness: float, damping: float, deflection):
-    """Compression velocity of the loaded spring-damper, y' = (F - k2 y) / c (Kaka, eq. 9), m/s."""
+    """Compression velocity of the loaded spring-damper, y' = (F - k2 y) / c (Kaka, eq. 9), m/s.
+
+    Parameters
+    ----------
+    force : float or array_like of float
+        Force F on the spring-damper, N (a value or a history).
+    spring_stiffness : float
+        Spring rate k2, N/m (> 0).
+    damping : float
+        Damper coefficient c, N s/m (> 0).
+    deflection : float or array_like of float
+        Spring compression y, m, of the same shape as ``force`` (or broadcastable).
+    """
     k2 = _inputs.check_number("spring_stiffness", spring_stiffness, unit="N/m")
     c = _inputs.check_number("damping", damping, unit="N*s/m")
     return (np.asarray(force, dtype=float) - k2 * np.asarray(deflection, dtype=float)) / c
@@ -63,7 +75,18 @@ def rig_deflection(force: float, spring_stiffness: float, damping: float, time):
     """Compression y(t) of the spring-damper under a constant force applied at t = 0, m.
 
     The solution of [Kaka] eq. 9 with y(0) = 0: y = F/k2 (1 - exp(-k2 t / c)), the first-order
-    lag with time constant c/k2 that eq. 8 describes (the masses are left out, as in the seed).
+    lag with time constant c/k2 that eq. 8 describes (the masses are left out, as in [Kaka]).
+
+    Parameters
+    ----------
+    force : float
+        Constant force F, N, applied at t = 0.
+    spring_stiffness : float
+        Spring rate k2, N/m (> 0).
+    damping : float
+        Damper coefficient c, N s/m (> 0).
+    time : float or array_like of float
+        Times since the force was applied, s (>= 0).
     """
     k2 = _inputs.check_number("spring_stiffness", spring_stiffness, unit="N/m")
     c = _inputs.check_number("damping", damping, unit="N*s/m")
@@ -79,6 +102,17 @@ def damping_share(damping: float, wheel_velocity, body_velocity, static_load: fl
     ``wheel_velocity`` x' and ``body_velocity`` y' in m/s (scalars or time histories),
     ``static_load`` F_Dv in N (e.g. :attr:`QuarterCar.static_wheel_load`). Returns a fraction
     ([Kaka]: 1000 N s/m * 1.496 m/s / 5660 N = 0.2643, printed as 26.43 %).
+
+    Parameters
+    ----------
+    damping : float
+        Damper coefficient c, N s/m (>= 0).
+    wheel_velocity : float or array_like of float
+        Wheel velocity x', m/s.
+    body_velocity : float or array_like of float
+        Body velocity y', m/s, of the same shape as ``wheel_velocity``.
+    static_load : float
+        Static wheel load F_Dv, N (> 0).
     """
     c = _inputs.check_number("damping", damping, allow_zero=True, unit="N*s/m")
     load = _inputs.check_number("static_load", static_load, unit="N")
@@ -97,6 +131,13 @@ def body_force_response(car, frequency) -> dict[str, np.ndarray]:
     X/F = -(c s + k2) / Delta, Delta the denominator of eq. 5. Keys ``'body'``, ``'wheel'``,
     ``'travel'`` [m/N] and ``'tyre_force'`` = -(k1 + c_t s) X/F [N/N]: a static force F ends up
     whole on the road, with the body down by F (1/k1 + 1/k2).
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The quarter car on the rig.
+    frequency : float or array_like of float
+        Frequencies, Hz (>= 0, at least one).
     """
     f = np.asarray(frequency, dtype=float)
     if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0):
@@ -120,6 +161,16 @@ def rig_simulate(car, force: Signal, initial_state=None) -> Signal:
     (4 values, STATES order) defaults to rest at the unloaded static position. The outputs are
     those of :meth:`QuarterCar.simulate`, with ``tyre_force`` = -k1 x - c_t x' the load the
     actuator adds on the road (load cell of the paper's rig, compression positive).
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The quarter car on the rig.
+    force : Signal
+        With a channel ``body_force`` in a force unit: the actuator force on the body, downward positive.
+    initial_state : array_like of float, optional
+        ``(body_z, wheel_z, body_velocity, wheel_velocity)`` at the first sample, m and m/s; default rest
+        at the unloaded static position.
     """
     from roadload.vehicle.quarter_car._model import OUTPUT_UNITS, OUTPUTS  # here: quarter_car imports this module
 
@@ -144,7 +195,19 @@ def rig_simulate(car, force: Signal, initial_state=None) -> Signal:
 
 def rig_step_response(car, force: float, duration: float, rate: float) -> Signal:
     """Rig response to an actuator force ``force`` [N] switched on at t = 0 (e.g. from
-    :func:`rig_actuator_force`), from rest; the outputs plus the ``body_force`` channel."""
+    :func:`rig_actuator_force`), from rest; the outputs plus the ``body_force`` channel.
+
+    Parameters
+    ----------
+    car : QuarterCar
+        The quarter car on the rig.
+    force : float
+        Actuator force switched on at t = 0, N (downward positive).
+    duration : float
+        Length of the response, s.
+    rate : float
+        Sample rate of the response, Hz.
+    """
     force = float(force)
     if not np.isfinite(force):
         raise InputError(f"force must be a finite number of N; got {force!r}")

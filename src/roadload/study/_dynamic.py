@@ -230,7 +230,13 @@ def chassis_mounts(histories: LoadHistories) -> tuple[str, ...]:
 
 def chassis_force(histories: LoadHistories) -> np.ndarray:
     """(n, 3) force the suspension puts on the chassis, N, global: minus the sum of the forces
-    ON the suspension FROM the ground at every chassis mount (the sign convention of docs/architecture.md)."""
+    ON the suspension FROM the ground at every chassis mount (the sign convention of docs/architecture.md).
+
+    Parameters
+    ----------
+    histories : LoadHistories
+        Load histories of a fixed-chassis run (:func:`roadload.suspension.simulate`) in the global frame.
+    """
     if histories.frame != "global":
         raise InputError("chassis_force needs load histories in the global frame")
     total = np.zeros((histories["wheel_center"].data.shape[0], 3))
@@ -279,6 +285,19 @@ def isolation(susp: Suspension, histories: LoadHistories, drive: Signal, rate: f
     body's acceleration (quarter car: T -> (k + j w c) / (M_s w^2) above the body mode).
     T is the H1 estimate :func:`roadload.comfort.transmissibility` (Welch, ``nperseg`` default
     n / 4 rounded to a power of two); positive VIR where the suspension isolates.
+
+    Parameters
+    ----------
+    susp : Suspension
+        The corner model; its ``[vehicle] corner_load`` (N) gives the sprung mass.
+    histories : LoadHistories
+        Load histories of the run (:func:`roadload.suspension.simulate`, global frame).
+    drive : Signal
+        The drive of the run, with its ``wheel_center_z`` channel (m).
+    rate : float
+        Sample rate of ``histories``, Hz.
+    nperseg : int, optional
+        Welch segment length, samples.
     """
     times = np.asarray(histories["wheel_center"].time)
     _, _, acc = channel_motion(drive, "wheel_center_z", times)

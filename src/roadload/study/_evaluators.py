@@ -78,7 +78,13 @@ class Evaluator(Protocol):
 
 
 def register(kind: str):
-    """Class decorator: make an evaluator class available to study files as ``kind``."""
+    """Class decorator: make an evaluator class available to study files as ``kind``.
+
+    Parameters
+    ----------
+    kind : str
+        The name study files use for the class (``kind = ...`` of an ``[[evaluators]]`` entry).
+    """
     def wrap(cls):
         _REGISTRY[kind] = cls
         cls.kind = kind
@@ -91,7 +97,17 @@ def evaluator_kinds() -> tuple[str, ...]:
 
 
 def make_evaluator(kind: str, name: str, options: dict):
-    """An evaluator of ``kind`` from study-file options (errors name the option)."""
+    """An evaluator of ``kind`` from study-file options (errors name the option).
+
+    Parameters
+    ----------
+    kind : str
+        A registered evaluator kind (:func:`register`).
+    name : str
+        The evaluator's name in the study (names its outputs).
+    options : dict
+        The evaluator's other keys from the study file, passed to its constructor.
+    """
     if kind not in _REGISTRY:
         raise InputError(f"evaluator '{name}': unknown kind '{kind}'; known: {', '.join(evaluator_kinds())}")
     cls = _REGISTRY[kind]
@@ -114,6 +130,13 @@ def bump_stop_forces(susp: Suspension, travel: np.ndarray) -> np.ndarray:
     """Quasi-static bump-stop force (compression positive, N) at each wheel travel (m).
 
     The travel path must start at (or near) the design position: positions are continued along it.
+
+    Parameters
+    ----------
+    susp : Suspension
+        The corner model; it needs a ``[bump_stop]``.
+    travel : numpy.ndarray
+        Wheel travels from the design position, m (bump positive), shape ``(n,)``, starting at or near 0.
     """
     corner = build(susp)
     names = [e.name for e in corner.compiled.elements]

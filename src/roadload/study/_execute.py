@@ -81,7 +81,18 @@ class DaskExecutor:
 
 
 def make_executor(scheduler: str | None = None, workers: int = 2, processes: bool = True):
-    """Serial when ``workers == 1`` and no scheduler is given, otherwise Dask."""
+    """Serial when ``workers == 1`` and no scheduler is given, otherwise Dask.
+
+    Parameters
+    ----------
+    scheduler : str, optional
+        Address of a running Dask scheduler (e.g. ``'tcp://host:8786'``); default a local cluster
+        (or serial for one worker).
+    workers : int
+        Number of local Dask workers, one thread each (>= 1); 1 without a scheduler runs serially.
+    processes : bool
+        Local Dask workers as processes (True) or threads in this process.
+    """
     if scheduler is None and workers == 1:
         return SerialExecutor()
     return DaskExecutor(scheduler, workers, processes)
@@ -102,7 +113,25 @@ def chunked(items: list, executor, chunk: int | None) -> list[list]:
 
 def run_designs(problem: Problem, designs: list[dict], journal: Journal, executor, *, stage: str = "",
                 progress: Progress | None = None, chunk: int | None = None) -> list[Record]:
-    """Records of ``designs`` (same order), evaluating only those the journal does not hold."""
+    """Records of ``designs`` (same order), evaluating only those the journal does not hold.
+
+    Parameters
+    ----------
+    problem : Problem
+        The design problem (variables, evaluators, goals).
+    designs : list of dict
+        Designs to evaluate, each variable name -> value; ``{}`` is the baseline.
+    journal : Journal
+        Holds finished records; designs already in it are not evaluated again, new records are added.
+    executor : SerialExecutor or DaskExecutor
+        Where the evaluations run (:func:`make_executor`).
+    stage : str
+        Name of the stage (``'baseline'``, ``'doe'``, ...), kept in the records and passed to ``progress``.
+    progress : callable, optional
+        Called as ``progress(stage, done, running, failed, total)`` as chunks finish; default silent.
+    chunk : int, optional
+        Designs per task; default ``ceil(n / (4 workers))``, at most 8.
+    """
     keys = [design_hash(d) for d in designs]
     pending, seen = [], set()
     for key, design in zip(keys, designs):

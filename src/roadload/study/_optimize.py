@@ -152,6 +152,18 @@ def minimise(batch: BatchFunction, lower, upper, n_obj: int, n_constr: int, sett
     initial : optional first population (rows), e.g. from a response surface (surrogate variant).
     infill : optional ``infill(X, F, G) -> x`` over everything evaluated so far; from the second
         generation on its point replaces the last offspring (a surrogate's predicted optimum).
+    lower : array_like of float
+        Lower bounds of the variables, shape ``(n_var,)``.
+    upper : array_like of float
+        Upper bounds of the variables, shape ``(n_var,)``.
+    n_obj : int
+        Number of objectives (1 for ``'ga'``; NSGA-II for more).
+    n_constr : int
+        Number of constraints G <= 0.
+    settings : GASettings
+        Algorithm, population, generations and the operators' probabilities.
+    on_generation : callable, optional
+        Called with a ``Generation`` (the best feasible design so far) after each generation.
     """
     from pymoo.core.evaluator import Evaluator
     from pymoo.core.problem import Problem

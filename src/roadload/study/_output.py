@@ -76,7 +76,19 @@ def life_table(changes: pd.DataFrame) -> pd.DataFrame:
 
 
 def write_study(spec: StudySpec, result: StudyResult, records: list[Record], out: str | Path) -> Path:
-    """Write ``OUT/results`` (atomically) and return its path."""
+    """Write ``OUT/results`` (atomically) and return its path.
+
+    Parameters
+    ----------
+    spec : StudySpec
+        The study (:func:`load_study`).
+    result : StudyResult
+        What :func:`run_study` returned.
+    records : list of Record
+        Every evaluation of the study (its journal's records).
+    out : str or pathlib.Path
+        Folder in which ``results`` is written.
+    """
     target = Path(out) / "results"
     table = evaluations_table(spec, records)
     convergence = convergence_table(result, spec)

@@ -92,7 +92,17 @@ class Problem:
 
 
 def evaluate(problem: Problem, design: dict[str, float], stage: str = "") -> Record:
-    """Apply ``design`` to the baseline model, build it and run every evaluator."""
+    """Apply ``design`` to the baseline model, build it and run every evaluator.
+
+    Parameters
+    ----------
+    problem : Problem
+        The design problem (variables, evaluators, goals).
+    design : dict of str to float
+        Variable name -> value (in the variable's unit); ``{}`` is the baseline.
+    stage : str
+        Name of the stage, kept in the record.
+    """
     start = time.perf_counter()
     key = design_hash(design)
     try:

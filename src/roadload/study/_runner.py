@@ -268,7 +268,21 @@ def run_optimisation(spec: StudySpec, journal: Journal, executor, result: StudyR
 
 
 def run_study(spec: StudySpec, journal: Journal, executor, progress=None, on_generation=None) -> StudyResult:
-    """DOE and sensitivity (when the study has [doe]), then the GA (when it has [optimisation])."""
+    """DOE and sensitivity (when the study has [doe]), then the GA (when it has [optimisation]).
+
+    Parameters
+    ----------
+    spec : StudySpec
+        The study (:func:`load_study`).
+    journal : Journal
+        Holds finished records; a study run again resumes from it.
+    executor : SerialExecutor or DaskExecutor
+        Where the evaluations run (:func:`make_executor`).
+    progress : callable, optional
+        Called as ``progress(stage, done, running, failed, total)``; default silent.
+    on_generation : callable, optional
+        Called with each generation's ``Generation`` of the optimisation.
+    """
     result = StudyResult(spec.name, spec.problem.space.names)
     result.baseline = run_designs(spec.problem, [{}], journal, executor, stage="baseline", progress=progress)[0]
     if result.baseline.status != OK:  # the evaluators' set-up is wrong, not a design: stop here

@@ -110,6 +110,22 @@ def make_variable(name: str, data: dict, *, bounds=None, offset=None, scale=None
 
     ``bounds`` are absolute values, ``offset`` is added to the baseline, ``scale`` multiplies it
     (all in ``unit``).
+
+    Parameters
+    ----------
+    name : str
+        The variable: a dotted key path into the model file (``'spring.stiffness'``), a hardpoint
+        coordinate (``'lca_outer.z'``) or ``'damper.scale'`` (a factor on ``damper.damping``).
+    data : dict
+        The parsed model file (the baseline).
+    bounds : (float, float), optional
+        Absolute ``(lower, upper)`` values, in ``unit``.
+    offset : (float, float), optional
+        ``(lower, upper)`` added to the baseline value, in ``unit``.
+    scale : (float, float), optional
+        ``(lower, upper)`` factors on the baseline value.
+    unit : str
+        Unit of the bounds and values (e.g. ``'mm'``, ``'N/m'``); empty: the model file's own unit.
     """
     path, multiplies = resolve_path(name, data)
     base_file = get_path(data, path, name)
@@ -184,6 +200,12 @@ class DesignSpace:
 
 
 def design_hash(design: dict[str, float]) -> str:
-    """Identity of a design: SHA-256 of its variables and exact float values (repr round-trips)."""
+    """Identity of a design: SHA-256 of its variables and exact float values (repr round-trips).
+
+    Parameters
+    ----------
+    design : dict of str to float
+        Design-variable name -> value (in the variable's unit).
+    """
     text = json.dumps({k: repr(float(v)) for k, v in sorted(design.items())}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:24]

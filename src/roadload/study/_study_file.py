@@ -122,12 +122,29 @@ class StudySpec:
 
 
 def load_study(path: str | Path) -> StudySpec:
-    """Read a study file and its model file; errors name the file and the key."""
+    """Read a study file and its model file; errors name the file and the key.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The study file (TOML); its ``study.model`` path is relative to the study file's folder.
+    """
     path = Path(path)
     return study_from_dict(read_toml(path, "study file"), path.resolve().parent, where=str(path))
 
 
 def study_from_dict(raw: dict, base_dir: Path, where: str = "<study>") -> StudySpec:
+    """A study from the parsed contents of a study file (see :func:`load_study`).
+
+    Parameters
+    ----------
+    raw : dict
+        The parsed study file (tables as dicts).
+    base_dir : pathlib.Path
+        Folder against which relative paths (``study.model``, evaluators' files) are resolved.
+    where : str
+        Where the contents came from (a file name), used to begin an error message.
+    """
     data = validate_file(_File, raw, "study file", where)
     model_path = Path(data.study.model)
     model_path = model_path if model_path.is_absolute() else base_dir / model_path

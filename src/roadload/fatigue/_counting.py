@@ -44,6 +44,28 @@ class CycleTable:
     ``start_index``/``end_index`` their sample indices; a table built from ranges and means only
     (a block programme) has them as ``None``. ``residue`` holds the unclosed turning points.
     Units are those of the counted signal (SI inside roadload).
+
+    Parameters
+    ----------
+    ranges : array_like of float
+        Peak-to-valley range of each cycle (>= 0), shape ``(n,)``, in the signal's unit.
+    means : array_like of float
+        Mean of each cycle, shape ``(n,)``, in the signal's unit.
+    counts : array_like of float
+        Count of each row (>= 0): 1 for a full cycle, 0.5 for a half, or the repetitions of a
+        block-programme row; shape ``(n,)``.
+    start : array_like of float, optional
+        Value each cycle runs from, shape ``(n,)``.
+    end : array_like of float, optional
+        Value each cycle runs to, shape ``(n,)``.
+    start_index : array_like of int, optional
+        Sample index of ``start``, shape ``(n,)``.
+    end_index : array_like of int, optional
+        Sample index of ``end``, shape ``(n,)``.
+    residue : array_like of float, optional
+        The turning points left unclosed by the count, in the signal's unit.
+    residue_index : array_like of int, optional
+        Sample indices of ``residue``.
     """
 
     ranges: np.ndarray

@@ -67,6 +67,13 @@ class PalmgrenMiner:
 
     ``critical`` = 1 is Miner's original hypothesis; [SuspensionFatigueOpt] uses a = 0.8. For relative Miner
     (SuspensionFatigueOpt, eq. 4) use :func:`relative_miner` with the experimental D_f.
+
+    Parameters
+    ----------
+    critical : float
+        Damage sum at failure (> 0); 1 is Miner's original hypothesis.
+    name : str
+        Name of the rule in reports.
     """
 
     critical: float = 1.0
@@ -109,6 +116,13 @@ class ConsistentMiner:
     Miner consistent to compare with and no stored public source quoting the formula was found,
     so the tests check the closed form against an independent block-by-block simulation of the
     same model and the bounds Miner elementary <= consistent <= Miner original.
+
+    Parameters
+    ----------
+    critical : float
+        Damage sum at failure, in (0, 1].
+    name : str
+        Name of the rule in reports.
     """
 
     critical: float = 1.0

@@ -51,7 +51,13 @@ def _check_below(mean: np.ndarray, limit: float, what: str) -> None:
 
 @dataclass(frozen=True)
 class Goodman:
-    """S_ar = S_a / (1 - S_m / S_u) (Dowling Eq. 9.16); compressive means kept (linear)."""
+    """S_ar = S_a / (1 - S_m / S_u) (Dowling Eq. 9.16); compressive means kept (linear).
+
+    Parameters
+    ----------
+    ultimate : float
+        Ultimate tensile strength S_u, Pa (> 0).
+    """
 
     ultimate: float
 
@@ -67,7 +73,13 @@ class Goodman:
 @dataclass(frozen=True)
 class Gerber:
     """S_ar = S_a / (1 - (S_m / S_u)^2) for S_m >= 0; S_ar = S_a for compressive means (the
-    parabola would wrongly penalise them)."""
+    parabola would wrongly penalise them).
+
+    Parameters
+    ----------
+    ultimate : float
+        Ultimate tensile strength S_u, Pa (> 0).
+    """
 
     ultimate: float
 
@@ -83,7 +95,13 @@ class Gerber:
 
 @dataclass(frozen=True)
 class Morrow:
-    """S_ar = S_a / (1 - S_m / sigma'_f), sigma'_f the fatigue strength coefficient (Eq. 9.21)."""
+    """S_ar = S_a / (1 - S_m / sigma'_f), sigma'_f the fatigue strength coefficient (Eq. 9.21).
+
+    Parameters
+    ----------
+    fatigue_strength_coefficient : float
+        Fatigue strength coefficient sigma'_f, Pa (> 0).
+    """
 
     fatigue_strength_coefficient: float
 
@@ -108,7 +126,13 @@ class SmithWatsonTopper:
 
 @dataclass(frozen=True)
 class Walker:
-    """S_ar = S_max^(1 - gamma) S_a^gamma (Dowling et al. 2009, Eq. 4); gamma = 0.5 is SWT."""
+    """S_ar = S_max^(1 - gamma) S_a^gamma (Dowling et al. 2009, Eq. 4); gamma = 0.5 is SWT.
+
+    Parameters
+    ----------
+    gamma : float
+        Walker exponent gamma, in (0, 1] (dimensionless; 0.5 is Smith-Watson-Topper).
+    """
 
     gamma: float
 
@@ -147,6 +171,11 @@ class FKMMeanStress:
     and S_ar = S_a S_W / S_A. The regimes join continuously at R = -inf, 0 and 0.5. Regimes I-III
     equal pyLife's ``HaighDiagram.fkm_goodman`` (M2 = M/3); regime IV (constant permissible
     amplitude) is the guideline's and differs from pyLife, which keeps the slope M/3 to R = 1.
+
+    Parameters
+    ----------
+    m : float
+        Mean-stress sensitivity M, in [0, 1) (dimensionless); see :meth:`FKMMeanStress.from_tensile_strength`.
     """
 
     m: float

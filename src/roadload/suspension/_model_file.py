@@ -136,6 +136,56 @@ class Suspension:
 
     ``template`` names the code that turns it into an :mod:`roadload.mbs` model
     (:func:`roadload.suspension.build`).
+
+    Parameters
+    ----------
+    name : str
+        Name of the model (``[model] name``).
+    template : {'double_wishbone', 'macpherson', 'five_link'}
+        The corner template.
+    hardpoints : dict of str to numpy.ndarray
+        Hardpoint name -> position of the left corner, m, ISO 8855 (x forward, y left, z up), shape ``(3,)``.
+    bodies : dict of str to BodyProperties
+        The template's bodies: mass (kg), inertia (kg m^2) and centre of mass (m, or None).
+    spring_stiffness : float
+        Spring rate, N/m.
+    spring_free_length : float
+        Free length of the spring, m (from ``free_length``, or the design length plus preload / rate).
+    spring_lower_body : str
+        Body that carries the spring's lower seat.
+    damping : float
+        Linear damper coefficient, N s/m (0 without a ``[damper]``).
+    damper_lower_body : str
+        Body that carries the damper's lower mount.
+    bump_stop_stiffness : float or None
+        Jounce-bumper rate, N/m; None without a ``[bump_stop]``.
+    bump_stop_clearance : float or None
+        Damper-length travel from the design position to bump-stop contact, m; None without a
+        ``[bump_stop]``.
+    wheel_radius : float
+        Loaded wheel radius (wheel centre to contact patch), m.
+    static_camber : float
+        Camber at the design position, rad (top-out positive).
+    static_toe : float
+        Toe at the design position, rad (toe-in positive).
+    corner_load : float, optional
+        Static vertical wheel load of the corner, N (``[vehicle] corner_load``).
+    wheelbase : float, optional
+        Vehicle wheelbase, m (for anti-dive/anti-squat).
+    cg_height : float, optional
+        Height of the vehicle's centre of gravity, m (for anti-dive/anti-squat).
+    brake_front_fraction : float
+        Share of the braking force on the front axle, in [0, 1] (for anti-dive).
+    axle : {'front', 'rear'}
+        The axle the corner belongs to.
+    source : str
+        Where the data come from (free text of ``[model] source``).
+    path : str
+        The model file read (``'<memory>'`` for a dict).
+    bushings : dict
+        Checked, SI bushing properties per pivot (``[bushings.*]``); empty for rigid pivots.
+    force_curves : dict
+        Checked, SI non-linear spring, damper and stop curves (``[force_curves.*]``); empty when linear.
     """
 
     name: str

@@ -113,6 +113,9 @@ class MagicFormula:
     ----------
     tir : TirFile
         Parsed property file (:func:`roadload.tyre.read_tir`). FITTYP selects the equations.
+    side : {'left', 'right'}, optional
+        The side the tyre is mounted on; one mounted opposite to the file's TYRESIDE is evaluated
+        as its mirror image (y -> -y). Default the file's side (no mirroring).
 
     Attributes
     ----------

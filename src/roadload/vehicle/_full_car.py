@@ -42,6 +42,47 @@ class FullCar:
 
     ``front_antiroll_stiffness`` and ``rear_antiroll_stiffness`` are the bars' roll stiffness
     in N m/rad (0: no bar).
+
+    Parameters
+    ----------
+    sprung_mass : float
+        Body mass m, kg.
+    pitch_inertia : float
+        Body pitch moment of inertia Iyy about the centre of gravity, kg m^2.
+    roll_inertia : float
+        Body roll moment of inertia Ixx about the centre of gravity, kg m^2.
+    cg_to_front : float
+        Distance a from the centre of gravity to the front axle, m.
+    cg_to_rear : float
+        Distance b from the centre of gravity to the rear axle, m; wheelbase L = a + b.
+    front_track : float
+        Front track width, m (the wheels sit at y = +-track / 2).
+    rear_track : float
+        Rear track width, m.
+    front_stiffness : float
+        Suspension spring rate of each front wheel, N/m.
+    rear_stiffness : float
+        Suspension spring rate of each rear wheel, N/m.
+    front_damping : float
+        Suspension damper coefficient of each front wheel, N s/m.
+    rear_damping : float
+        Suspension damper coefficient of each rear wheel, N s/m.
+    front_unsprung_mass : float
+        Unsprung mass of each front wheel, kg.
+    rear_unsprung_mass : float
+        Unsprung mass of each rear wheel, kg.
+    front_tyre_stiffness : float
+        Vertical stiffness of each front tyre, N/m.
+    rear_tyre_stiffness : float
+        Vertical stiffness of each rear tyre, N/m.
+    front_tyre_damping : float
+        Vertical damping of each front tyre, N s/m.
+    rear_tyre_damping : float
+        Vertical damping of each rear tyre, N s/m.
+    front_antiroll_stiffness : float
+        Roll stiffness of the front anti-roll bar, N m/rad (0: no bar).
+    rear_antiroll_stiffness : float
+        Roll stiffness of the rear anti-roll bar, N m/rad (0: no bar).
     """
 
     sprung_mass: float

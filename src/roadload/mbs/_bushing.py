@@ -54,6 +54,14 @@ class Bushing:
         neither ``axis`` nor ``frame`` h is the global z axis (``axis_frame((0, 0, 1))``).
     curves : optional ``{direction: (x, y)}`` with direction in x y z rx ry rz: an extra
         restoring force y(x) (N or N m) added to the linear part (x in m or rad).
+    name : str
+        Name of the bushing (unique in the model).
+    body_a : str
+        The chassis-side body; the bushing frame is fixed to it.
+    body_b : str
+        The other body; the bushing's wrench on it is ``-(K x + C x')`` (module docstring).
+    point : numpy.ndarray
+        Bushing centre, m, global at the design position, shape ``(3,)``.
     """
 
     name: str

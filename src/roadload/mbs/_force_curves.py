@@ -65,6 +65,29 @@ class CurveElement:
 
     ``reference_length`` is L0: free length (spring_curve), contact length (bump_stop_curve),
     engagement length (rebound_stop); unused by damper_curve.
+
+    Parameters
+    ----------
+    name : str
+        Name of the element (unique in the model).
+    kind : {'spring_curve', 'bump_stop_curve', 'rebound_stop', 'damper_curve'}
+        How the table gives the force (module docstring).
+    body_a : str
+        The chassis-side body.
+    point_a : numpy.ndarray
+        Attachment point on ``body_a``, m, global at the design position, shape ``(3,)``.
+    body_b : str
+        The other body.
+    point_b : numpy.ndarray
+        Attachment point on ``body_b``, m, global at the design position, shape ``(3,)``.
+    x : numpy.ndarray
+        Table abscissae, strictly increasing, at least 2: deflection (m) or, for ``damper_curve``,
+        compression velocity (m/s).
+    y : numpy.ndarray
+        Table forces, N (compression positive), same shape as ``x``.
+    reference_length : float
+        L0, m: free length (``spring_curve``), contact length (``bump_stop_curve``), engagement length
+        (``rebound_stop``); unused by ``damper_curve``.
     """
 
     name: str
@@ -92,6 +115,21 @@ class Tyre:
 
     ``radius`` R0 (m) is the unloaded radius measured to the road at height 0 in the design
     position; ``stiffness`` (N/m) and ``damping`` (N s/m) as :func:`roadload.tyre.vertical_force`.
+
+    Parameters
+    ----------
+    name : str
+        Name of the tyre (unique in the model).
+    body : str
+        The body that carries the wheel centre (the upright).
+    wheel_center : numpy.ndarray
+        Wheel centre, m, global at the design position, shape ``(3,)``.
+    radius : float
+        Unloaded radius R0, m, to the road at height 0 in the design position.
+    stiffness : float
+        Vertical stiffness k, N/m.
+    damping : float
+        Vertical damping c, N s/m.
     """
 
     name: str

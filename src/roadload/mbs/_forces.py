@@ -123,6 +123,17 @@ class PointLoad:
 
     ``point`` is global at the design position; the load follows the body (the point moves with
     it, the directions stay global).
+
+    Parameters
+    ----------
+    body : str
+        The body loaded.
+    point : numpy.ndarray
+        Point of application, m, global at the design position, shape ``(3,)``; it moves with the body.
+    force : numpy.ndarray
+        Force, N, global directions, shape ``(3,)``.
+    moment : numpy.ndarray
+        Moment, N m, global directions, shape ``(3,)``; default zero.
     """
 
     body: str

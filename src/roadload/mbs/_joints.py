@@ -181,6 +181,28 @@ class Driver:
     ``function`` (optional) gives s(t) for time-driven analyses; ``velocity`` and ``acceleration``
     its derivatives (central differences of ``function`` when omitted). Without ``function`` the
     driver is a sweep parameter whose value is passed to the solver.
+
+    Parameters
+    ----------
+    name : str
+        Name of the driver (unique in the model).
+    parent : str
+        The body the direction is fixed to (normally ``'ground'``).
+    child : str
+        The body whose point or rotation is prescribed.
+    point : numpy.ndarray
+        The driven point, m, global at the design position, shape ``(3,)``.
+    direction : numpy.ndarray
+        Direction of the coordinate (``'point'``) or the rotation axis (``'angle'``), fixed on the
+        parent, shape ``(3,)``; normalised.
+    kind : {'point', 'angle'}
+        A displacement along ``direction`` (m) or a rotation about it (rad).
+    function : callable, optional
+        ``s(t)``: the prescribed displacement (m or rad) at time t (s); None for a sweep parameter.
+    velocity : callable, optional
+        ``s'(t)``, m/s or rad/s; default central differences of ``function``.
+    acceleration : callable, optional
+        ``s''(t)``, m/s^2 or rad/s^2; default central differences of ``function``.
     """
 
     name: str

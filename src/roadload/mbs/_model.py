@@ -35,7 +35,20 @@ GROUND = "ground"
 @dataclass(frozen=True)
 class Body:
     """A rigid body: mass (kg), centre of mass (m, global at the design position), inertia
-    tensor (kg m^2, about the centre of mass, global axes at the design position)."""
+    tensor (kg m^2, about the centre of mass, global axes at the design position).
+
+    Parameters
+    ----------
+    name : str
+        Name of the body (unique in the model; ``'ground'`` is reserved).
+    mass : float
+        Mass, kg (>= 0).
+    center_of_mass : numpy.ndarray
+        Centre of mass, m, global at the design position, shape ``(3,)``.
+    inertia : numpy.ndarray
+        Inertia tensor about the centre of mass, kg m^2, global axes at the design position, shape
+        ``(3, 3)``, symmetric.
+    """
 
     name: str
     mass: float
@@ -45,7 +58,15 @@ class Body:
 
 @dataclass
 class State:
-    """Configuration: body origins ``r`` (nb, 3) m and Euler parameters ``p`` (nb, 4)."""
+    """Configuration: body origins ``r`` (nb, 3) m and Euler parameters ``p`` (nb, 4).
+
+    Parameters
+    ----------
+    r : numpy.ndarray
+        Body origins (centres of mass), m, global, shape ``(nb, 3)``.
+    p : numpy.ndarray
+        Euler parameters (unit quaternions) of the body orientations, shape ``(nb, 4)``.
+    """
 
     r: np.ndarray
     p: np.ndarray
@@ -56,6 +77,13 @@ class State:
 
 class Model:
     """A multibody model under construction.
+
+    Parameters
+    ----------
+    name : str
+        Name of the model (in messages and reports).
+    gravity : array_like of float
+        Gravitational acceleration, m/s^2, global, shape ``(3,)``; default 9.81 m/s^2 down (-z).
 
     Examples
     --------

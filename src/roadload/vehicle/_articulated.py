@@ -64,7 +64,35 @@ class CriticalSpeeds:
 
 @dataclass(frozen=True)
 class ArticulatedVehicle:
-    """Articulated single-track model (Rehnberg2008, figure 10); SI units, per-axle tyre values."""
+    """Articulated single-track model (Rehnberg2008, figure 10); SI units, per-axle tyre values.
+
+    Parameters
+    ----------
+    front_mass : float
+        Mass m1 of the front frame, kg.
+    front_yaw_inertia : float
+        Yaw moment of inertia I1 of the front frame about its centre of gravity, kg m^2.
+    rear_mass : float
+        Mass m2 of the rear frame, kg.
+    rear_yaw_inertia : float
+        Yaw moment of inertia I2 of the rear frame about its centre of gravity, kg m^2.
+    front_axle_ahead : float
+        Distance l1 of the front axle ahead of the front centre of gravity, m.
+    front_joint_behind : float
+        Distance e1 of the centre joint behind the front centre of gravity, m (>= 0).
+    rear_cg_behind_joint : float
+        Distance e2 of the rear centre of gravity behind the joint, m (>= 0).
+    rear_axle_behind : float
+        Distance l2 of the rear axle behind the rear centre of gravity, m.
+    front_cornering_stiffness : float
+        Cornering stiffness C of the front axle (both tyres), N/rad.
+    rear_cornering_stiffness : float
+        Cornering stiffness C of the rear axle (both tyres), N/rad.
+    steering_stiffness : float
+        Equivalent torsional stiffness K_R of the steering about the articulation angle, N m/rad (>= 0).
+    steering_damping : float
+        Equivalent torsional damping C_R of the steering, N m s/rad (>= 0).
+    """
 
     front_mass: float
     front_yaw_inertia: float

@@ -74,6 +74,67 @@ class DynamicLoad:
 
     Outputs ``<name>`` (N or N m) and with ``damage``: ``<name>_damage`` (per drive block),
     ``<name>_hours``.
+
+    Parameters
+    ----------
+    name : str
+        Name of the evaluator and of its output.
+    element : str
+        The element whose load is evaluated (an output of :func:`roadload.suspension.simulate`).
+    component : {'fx', 'fy', 'fz', 'mx', 'my', 'mz', 'magnitude', 'axial'}
+        The channel of the element: force (N), moment (N m), force magnitude (N) or axial force (N).
+    statistic : {'peak', 'rms'}
+        Peak ``max |x|`` or r.m.s. of the channel.
+    source : {'bumps', 'measurement'}
+        Where the drive comes from.
+    samples : tuple of float
+        Measured wheel-centre samples (m or m/s^2, see ``quantity``); filled by the study file from
+        ``drive_file`` / ``drive_channel``.
+    sample_rate : float
+        Sample rate of ``samples``, Hz.
+    quantity : {'displacement', 'acceleration'}
+        What ``samples`` are: displacement (m) or acceleration (m/s^2, integrated twice).
+    bandpass : (float, float), optional
+        ``(low, high)`` zero-phase band-pass of the measured channel, Hz; default none.
+    order : int
+        Order of the band-pass design.
+    integrate : bool
+        Integrate an acceleration drive twice (it must be true for ``quantity='acceleration'``).
+    bump_height : float
+        Height h of each half-sine bump, m (non-zero).
+    bump_length : float
+        Duration L of each bump, s (> 0).
+    bump_period : float
+        Time from one bump to the next, s (>= ``bump_length``).
+    bump_count : int
+        Number of bumps (>= 1).
+    duration : float, optional
+        Length of the drive, s: a measurement is clipped to it; bumps default to
+        ``0.1 + bump_count * bump_period + 0.3`` s.
+    scale : float
+        Factor on the drive (> 0).
+    fade_in : float
+        Time over which the drive is faded in from the design position, s (>= 0).
+    rate : float
+        Integration rate of the simulation, Hz (> 0).
+    bushings : bool
+        Keep the model file's bushings (true) or make the arm pivots rigid (false).
+    max_error : float
+        Local error estimate above which a step fails, m; 0 turns the error control off.
+    damage : bool
+        Also give the rainflow damage per drive block and the life in hours.
+    sn_slope : float
+        Slope k of the force-based S-N line N = n_ref (F_ref / F_a)^k.
+    sn_load : float
+        Reference force amplitude F_ref of the S-N line, N.
+    sn_cycles : float
+        Cycles n_ref to failure at ``sn_load``.
+    critical_damage : float
+        Damage sum at failure a, in (0, 1] ([SuspensionFatigueOpt]: 0.8).
+    drive_z : tuple of float
+        The conditioned drive, m (filled by ``prepare``; empty before).
+    drive_rate : float
+        Sample rate of ``drive_z``, Hz (filled by ``prepare``).
     """
 
     name: str

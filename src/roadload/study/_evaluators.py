@@ -155,6 +155,15 @@ class BumpStopForce:
     """Jounce-bumper force at wheel travel ``travel`` (m, bump positive), quasi-static (see module).
 
     Output ``<name>`` in N.
+
+    Parameters
+    ----------
+    name : str
+        Name of the evaluator and of its output.
+    travel : float
+        Wheel travel at which the force is taken, m (bump, > 0).
+    points : int
+        Positions of the kinematic sweep from the design position to ``travel``.
     """
 
     name: str
@@ -176,6 +185,15 @@ class PeakStaticLoad:
     """Largest reaction at ``element`` over the [SuspensionLoadsMethod] design load cases (N), quasi-static.
 
     ``component``: ``magnitude`` (``|f|``), ``fx``/``fy``/``fz`` (absolute value) or ``axial``.
+
+    Parameters
+    ----------
+    name : str
+        Name of the evaluator and of its output.
+    element : str
+        The joint or element whose reaction is evaluated.
+    component : {'magnitude', 'fx', 'fy', 'fz', 'axial'}
+        Force magnitude, the absolute value of one global component, or the axial force; N.
     """
 
     name: str
@@ -212,6 +230,21 @@ class CurveError:
     sum_i (c_i - c_target,i)^2 with c in ``unit`` (e.g. arcmin, deg, mm), so the output is in
     unit^2. The target is the baseline's own curve (``prepare``) unless ``target_values`` is given.
     ``travel``: [lowest, highest] wheel travel (m), ``points`` samples.
+
+    Parameters
+    ----------
+    name : str
+        Name of the evaluator and of its output.
+    column : str
+        The K&C column (:data:`roadload.suspension.COLUMNS`), e.g. ``'toe'``.
+    travel : (float, float)
+        Lowest and highest wheel travel of the sweep, m.
+    points : int
+        Samples of the sweep (>= 2).
+    unit : str
+        Unit in which the column is compared (e.g. ``'arcmin'``, ``'deg'``, ``'mm'``).
+    target_values : tuple of float, optional
+        The target curve at the ``points`` travels, in ``unit``; default the baseline's own curve.
     """
 
     name: str
@@ -257,6 +290,25 @@ class BumpStopLife:
     (SuspensionFatigueOpt, eq. 2), life = a / D_block blocks with ``critical_damage`` a
     (SuspensionFatigueOpt, eq. 3, a = 0.8).
     Outputs ``<name>_damage`` (per block) and ``<name>_hours``.
+
+    Parameters
+    ----------
+    name : str
+        Name of the evaluator; its outputs are ``<name>_damage`` and ``<name>_hours``.
+    travel_history : tuple of float
+        Wheel travel of one block, m (bump positive), at least 3 samples.
+    rate : float
+        Sample rate of ``travel_history``, Hz (> 0).
+    sn_slope : float
+        Slope k of the force-based S-N line.
+    sn_load : float
+        Reference force amplitude of the S-N line, N.
+    sn_cycles : float
+        Cycles to failure at ``sn_load``.
+    critical_damage : float
+        Damage sum at failure a, in (0, 1] ([SuspensionFatigueOpt]: 0.8).
+    points : int
+        Positions of the kinematic sweep that gives the force vs travel.
     """
 
     name: str

@@ -36,6 +36,15 @@ class DaskExecutor:
     """Evaluate on Dask: a local cluster (``processes`` workers, one thread each) or ``address``.
 
     The shared object (the problem) is scattered to every worker once; each chunk is one task.
+
+    Parameters
+    ----------
+    address : str, optional
+        Address of a running Dask scheduler (e.g. ``'tcp://host:8786'``); default a local cluster.
+    workers : int
+        Workers of the local cluster, one thread each (>= 1); ignored with ``address``.
+    processes : bool
+        Local workers as processes (True) or threads.
     """
 
     def __init__(self, address: str | None = None, workers: int = 2, processes: bool = True) -> None:

@@ -34,7 +34,16 @@ CREATE TABLE IF NOT EXISTS evaluations (
 
 
 class Journal:
-    """An open journal file (use as a context manager)."""
+    """An open journal file (use as a context manager).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The SQLite journal file (created with its folder when missing).
+    fingerprint : str
+        Identity of the study (variables, bounds, model and evaluators); a journal written by a
+        different study is refused.
+    """
 
     def __init__(self, path: str | Path, fingerprint: str) -> None:
         self.path = Path(path)

@@ -35,7 +35,27 @@ BatchFunction = Callable[[np.ndarray, int], tuple[np.ndarray, np.ndarray]]
 
 @dataclass(frozen=True)
 class GASettings:
-    """GA / NSGA-II settings (``population`` individuals, ``generations``, probabilities)."""
+    """GA / NSGA-II settings (``population`` individuals, ``generations``, probabilities).
+
+    Parameters
+    ----------
+    algorithm : {'ga', 'nsga2'}
+        Single-objective GA or NSGA-II (several objectives).
+    population : int
+        Individuals per generation (>= 2).
+    generations : int
+        Number of generations (>= 1).
+    crossover : float
+        Probability of simulated binary crossover (SBX), in [0, 1].
+    mutation : float
+        Probability that polynomial mutation changes a variable, in [0, 1].
+    eta_crossover : float
+        Distribution index of SBX (larger: children nearer their parents).
+    eta_mutation : float
+        Distribution index of polynomial mutation (larger: smaller steps).
+    seed : int
+        Seed of the random generator (same seed, same run).
+    """
 
     algorithm: str = "ga"
     population: int = 40

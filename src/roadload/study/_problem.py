@@ -23,7 +23,19 @@ OK, FAILED = "ok", "failed"
 
 @dataclass(frozen=True)
 class Goal:
-    """An objective (``sense`` min/max) or a constraint (``lower`` <= output <= ``upper``) on an output."""
+    """An objective (``sense`` min/max) or a constraint (``lower`` <= output <= ``upper``) on an output.
+
+    Parameters
+    ----------
+    output : str
+        Name of an evaluator output.
+    sense : {'min', 'max'}
+        For an objective: minimise or maximise the output.
+    lower : float, optional
+        For a constraint: smallest accepted value, in the output's unit.
+    upper : float, optional
+        For a constraint: largest accepted value, in the output's unit.
+    """
 
     output: str
     sense: str = "min"
@@ -33,7 +45,25 @@ class Goal:
 
 @dataclass(frozen=True)
 class Record:
-    """One finished evaluation (what the journal stores)."""
+    """One finished evaluation (what the journal stores).
+
+    Parameters
+    ----------
+    hash : str
+        Identity of the design (:func:`design_hash`).
+    design : dict of str to float
+        Variable name -> value (in the variable's unit); ``{}`` for the baseline.
+    status : {'ok', 'failed'}
+        Whether every evaluator gave a finite output.
+    outputs : dict of str to float
+        Output name -> value (empty for a failed design).
+    reason : str
+        Why the design failed (error type and message); empty when it did not.
+    wall_time : float
+        Time the evaluation took, s.
+    stage : str
+        The stage that asked for the design (``'baseline'``, ``'doe'``, ...).
+    """
 
     hash: str
     design: dict[str, float]
@@ -46,7 +76,21 @@ class Record:
 
 @dataclass(frozen=True)
 class Problem:
-    """What to evaluate on each design; evaluators already prepared (``prepare``) on the baseline."""
+    """What to evaluate on each design; evaluators already prepared (``prepare``) on the baseline.
+
+    Parameters
+    ----------
+    space : DesignSpace
+        The design variables over the baseline model.
+    evaluators : tuple
+        The evaluators, each prepared on the baseline (``prepare``).
+    objectives : tuple of Goal
+        The objectives.
+    constraints : tuple of Goal
+        The constraints; default none.
+    where : str
+        Where the problem comes from (the study file), used to begin an error message.
+    """
 
     space: DesignSpace
     evaluators: tuple

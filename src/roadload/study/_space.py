@@ -36,6 +36,25 @@ class Variable:
     """One design variable: where it lives in the model data, its bounds and its unit.
 
     ``lower``/``upper`` and ``baseline`` are in ``unit`` (absolute values, not offsets).
+
+    Parameters
+    ----------
+    name : str
+        Name of the variable in the study file (e.g. ``'lca_outer.z'``).
+    path : tuple
+        Key path to the value in the model data.
+    lower : float
+        Lower bound, in ``unit``.
+    upper : float
+        Upper bound, in ``unit``.
+    baseline : float
+        Value of the baseline model, in ``unit`` (1 for a factor).
+    unit : str
+        Unit of the bounds and values; empty: the model file's own unit.
+    to_file : float
+        Factor from ``unit`` to the model file's unit.
+    multiplies : bool
+        The variable is a factor on the baseline value (``damper.scale``) rather than the value.
     """
 
     name: str
@@ -146,7 +165,15 @@ def make_variable(name: str, data: dict, *, bounds=None, offset=None, scale=None
 
 @dataclass(frozen=True)
 class DesignSpace:
-    """The variables of a study over the baseline model data (the parsed model file)."""
+    """The variables of a study over the baseline model data (the parsed model file).
+
+    Parameters
+    ----------
+    variables : tuple of Variable
+        The design variables, in order.
+    baseline_data : dict
+        The parsed baseline model file that designs modify.
+    """
 
     variables: tuple[Variable, ...]
     baseline_data: dict

@@ -150,6 +150,11 @@ def eurocode3_detail(category_mpa: float) -> SNCurve:
     The category is the stress *range* at 2e6 cycles in MPa (slope m = 3); the constant-amplitude
     fatigue limit is at 5e6 cycles (range 0.737 of the category), slope m = 5 down to the
     cut-off at 1e8 cycles (0.549 of the limit). Returned in amplitudes, Pa.
+
+    Parameters
+    ----------
+    category_mpa : float
+        Detail category: the stress range at 2e6 cycles, MPa (e.g. 71, 160).
     """
     return _eurocode_curve(category_mpa, 3.0, 5.0, f"EN 1993-1-9 detail category {category_mpa:g}",
                            "EN 1993-1-9:2005, 7.1 and Fig. 7.1 (ranges halved to amplitudes)")
@@ -166,6 +171,15 @@ def eurocode9_detail(category_mpa: float, m1: float, m2: float) -> SNCurve:
     The detail categories and slopes of the aluminium details (EN 1999-1-3 Annex J tables) are
     not built in: they could not be checked against a stored copy of the standard, so read
     Delta sigma_C, m1 and m2 for the detail from the standard and pass them here.
+
+    Parameters
+    ----------
+    category_mpa : float
+        Detail category Delta sigma_C: the stress range at 2e6 cycles, MPa.
+    m1 : float
+        Slope m1 of the curve up to N_D = 5e6 cycles (through the category at N_C = 2e6), > 0.
+    m2 : float
+        Slope m2 of the curve from N_D = 5e6 to the cut-off at N_L = 1e8 cycles, > 0.
     """
     return _eurocode_curve(category_mpa, m1, m2,
                            f"EN 1999-1-3 detail category {category_mpa:g}-{m1:g} (m2 = {m2:g})",

@@ -37,7 +37,13 @@ GD_N0 = {name: 16e-6 * 4.0**i for i, name in enumerate(CLASSES)}
 
 
 def gd_n0(road_class: str) -> float:
-    """The geometric-mean Gd(n0) of an ISO 8608 class ``'A'``-``'H'`` in m^3."""
+    """The geometric-mean Gd(n0) of an ISO 8608 class ``'A'``-``'H'`` in m^3.
+
+    Parameters
+    ----------
+    road_class : str
+        ISO 8608 class letter, ``'A'`` to ``'H'`` (case and surrounding spaces ignored).
+    """
     key = str(road_class).strip().upper()
     if key not in GD_N0:
         raise InputError(f"unknown ISO 8608 road class {road_class!r}; "

@@ -141,7 +141,15 @@ def _body(table: dict, where: str) -> BodyData:
 
 
 def parse_wheel_loader(data: dict, where: str = "wheel loader model") -> WheelLoaderSpec:
-    """Validate the tables of a wheel-loader model (see the bundled example for the keys)."""
+    """Validate the tables of a wheel-loader model (see the bundled example for the keys).
+
+    Parameters
+    ----------
+    data : dict
+        The parsed model file (tables as dicts).
+    where : str
+        What the data are (file name), used to begin an error message.
+    """
     veh = _section(data, "vehicle", where)
     w = f"{where} [vehicle]"
     bodies_t = _section(data, "bodies", where)
@@ -192,7 +200,13 @@ def parse_wheel_loader(data: dict, where: str = "wheel loader model") -> WheelLo
 
 
 def load_wheel_loader(path: str | Path) -> WheelLoaderSpec:
-    """Read and validate a wheel-loader model file (TOML)."""
+    """Read and validate a wheel-loader model file (TOML).
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The wheel-loader model file (TOML).
+    """
     path = Path(path)
     return parse_wheel_loader(read_toml(path, "wheel-loader model file"), str(path))
 
@@ -256,6 +270,8 @@ def build_wheel_loader(spec: WheelLoaderSpec, *, suspended: bool = False, loaded
         half car.
     horizontal_tyre_scale : float
         Factor on the tyres' horizontal stiffness and damping (1 = model file).
+    spec : WheelLoaderSpec
+        The validated model file (:func:`load_wheel_loader`).
     """
     if gas_spring not in GAS_MODES:
         raise InputError(f"gas_spring '{gas_spring}' unknown; accepted: {', '.join(GAS_MODES)}")
@@ -353,7 +369,15 @@ def static_strut_loads(spec: WheelLoaderSpec, bodies: dict) -> tuple[float, floa
     """Static load (N) carried by the front and by the rear suspension (both struts together):
     the weight of the sprung bodies (frames, boom, cab) split by the lever rule between the
     axle lines x = 0 and x = -L (the articulation carries pitch moment, so the sprung bodies
-    act as one rigid body in the vertical plane)."""
+    act as one rigid body in the vertical plane).
+
+    Parameters
+    ----------
+    spec : WheelLoaderSpec
+        The validated model file (its wheelbase).
+    bodies : dict of str to BodyData
+        The bodies by name; ``front_frame``, ``rear_frame``, ``boom`` and ``cab`` are the sprung ones.
+    """
     sprung = combine([bodies[n] for n in ("front_frame", "rear_frame", "boom", "cab")])
     weight = sprung.mass * GRAVITY
     front = weight * (sprung.center_of_mass[0] + spec.wheelbase) / spec.wheelbase
@@ -375,7 +399,15 @@ def _cylinder_preload(boom: BodyData, support: dict) -> float:
 
 def vehicle_properties(spec: WheelLoaderSpec, loaded: bool = False) -> dict:
     """Whole-vehicle mass (kg), CG distance behind the front axle a (m), CG height (m), pitch
-    inertia Iyy about the CG (kg m^2) and dynamic index DI = Iyy / (m a b) (Rehnberg2008, eq. 8)."""
+    inertia Iyy about the CG (kg m^2) and dynamic index DI = Iyy / (m a b) (Rehnberg2008, eq. 8).
+
+    Parameters
+    ----------
+    spec : WheelLoaderSpec
+        The validated model file.
+    loaded : bool
+        Include the payload.
+    """
     parts = [spec.bodies[n] for n in BODY_NAMES] + ([spec.payload] if loaded else [])
     whole = combine(parts)
     a = -float(whole.center_of_mass[0])

@@ -35,7 +35,13 @@ TWO_PI = 2.0 * np.pi
 
 def static_state(wl: WheelLoader) -> tuple[State, np.ndarray]:
     """Static equilibrium on a flat road (state, multipliers); the start is the design position
-    lowered by the mean tyre deflection so every tyre is in contact."""
+    lowered by the mean tyre deflection so every tyre is in contact.
+
+    Parameters
+    ----------
+    wl : WheelLoader
+        A built wheel loader (:func:`build_wheel_loader`).
+    """
     cm = wl.system.model
     start = cm.initial_state()
     sink = cm.masses.sum() * GRAVITY / (4.0 * wl.spec.tyres["vertical_stiffness"])
@@ -55,7 +61,13 @@ class Linearised:
 
 
 def linearise(wl: WheelLoader) -> Linearised:
-    """Independent-coordinate M, C, K of the wheel loader about its static equilibrium."""
+    """Independent-coordinate M, C, K of the wheel loader about its static equilibrium.
+
+    Parameters
+    ----------
+    wl : WheelLoader
+        A built wheel loader (:func:`build_wheel_loader`).
+    """
     system = wl.system
     cm, tabs = system.model, system.tabs
     state, lam = static_state(wl)
@@ -95,7 +107,15 @@ class RideModes:
 
 
 def ride_modes(wl: WheelLoader, lin: Linearised | None = None) -> RideModes:
-    """Bounce, pitch and roll frequencies of the linearised model (undamped, K phi = w^2 M phi)."""
+    """Bounce, pitch and roll frequencies of the linearised model (undamped, K phi = w^2 M phi).
+
+    Parameters
+    ----------
+    wl : WheelLoader
+        A built wheel loader (:func:`build_wheel_loader`).
+    lin : Linearised, optional
+        Its linearisation (:func:`linearise`), to reuse one already computed.
+    """
     lin = linearise(wl) if lin is None else lin
     omega2, phi = linalg.eigh(lin.stiffness, lin.mass)
     if np.any(omega2 < -1e-6 * np.max(np.abs(omega2))):
@@ -144,7 +164,16 @@ def equivalent_half_car(wl: WheelLoader, *, unsprung: bool = False) -> HalfCar:
     """The half car (Rehnberg2008, fig. 8) of the same vehicle: sprung mass, Iyy about its CG and a, b
     of the sprung bodies; per axle the suspension stiffness (both gas springs' linear stiffness,
     [Rehnberg2008] eq. 5) in series with the two tyres (``unsprung=False``), or the axle masses on
-    their tyres (``unsprung=True``). Unsuspended: the whole vehicle on its tyres."""
+    their tyres (``unsprung=True``). Unsuspended: the whole vehicle on its tyres.
+
+    Parameters
+    ----------
+    wl : WheelLoader
+        A built wheel loader (:func:`build_wheel_loader`).
+    unsprung : bool
+        For a suspended loader: keep the axle masses on their tyres (4-DOF half car) instead of the
+        suspension and tyres in series.
+    """
     spec = wl.spec
     cm = wl.system.model
     m_s, com, inertia = combine_from_model(wl, cm.initial_state())
@@ -173,7 +202,13 @@ def single_track(wl: WheelLoader) -> ArticulatedVehicle:
     """The articulated single-track reduction (Rehnberg2008, fig. 10) of the same vehicle: the front
     unit is the front frame, boom (with payload when loaded) and front axle, the rear unit the
     rear frame, cab and rear axle; yaw inertias about each unit's CG; per-axle cornering
-    stiffness two tyres' worth; K_R, C_R of the steering."""
+    stiffness two tyres' worth; K_R, C_R of the steering.
+
+    Parameters
+    ----------
+    wl : WheelLoader
+        A built wheel loader (:func:`build_wheel_loader`).
+    """
     spec, cm = wl.spec, wl.system.model
 
     def unit(names):

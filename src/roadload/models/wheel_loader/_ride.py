@@ -53,7 +53,21 @@ class RideRun:
 def ride_run(wl: WheelLoader, profile: Profile, speed: float, *, step: float = 0.004,
              duration: float | None = None) -> RideRun:
     """Simulate one run at ``speed`` (m/s) with step ``step`` (s) over the profile (or its first
-    ``duration`` seconds)."""
+    ``duration`` seconds).
+
+    Parameters
+    ----------
+    wl : WheelLoader
+        A built wheel loader (:func:`build_wheel_loader`).
+    profile : roadload.road.Profile
+        A two-track road profile, m.
+    speed : float
+        Constant forward speed, m/s (> 0).
+    step : float
+        Integration time step, s; also the sample interval of the results.
+    duration : float, optional
+        Simulate only the first ``duration`` s; default the whole profile.
+    """
     if not speed > 0:
         raise InputError(f"speed must be > 0 m/s, got {speed}")
     z, zd = road_inputs(wl, profile, speed, step)
@@ -118,7 +132,21 @@ def summary(wl: WheelLoader, seat: Signal, tyre_fz: np.ndarray, strut_lengths: d
 def comparison(variants: dict, profile: Profile, speeds, *, step: float = 0.004,
                duration: float | None = None) -> pd.DataFrame:
     """One row per (variant, speed km/h) with the columns of a :class:`RideRun`'s ``values``; ``variants`` maps a
-    label to a built :class:`WheelLoader`."""
+    label to a built :class:`WheelLoader`.
+
+    Parameters
+    ----------
+    variants : dict of str to WheelLoader
+        Label -> built wheel loader (e.g. :func:`standard_variants`).
+    profile : roadload.road.Profile
+        A two-track road profile, m.
+    speeds : iterable of float
+        Forward speeds, m/s (the table gives km/h).
+    step : float
+        Integration time step, s.
+    duration : float, optional
+        Simulate only the first ``duration`` s of each run; default the whole profile.
+    """
     rows = []
     for label, wl in variants.items():
         for speed in speeds:
@@ -130,7 +158,13 @@ def comparison(variants: dict, profile: Profile, speeds, *, step: float = 0.004,
 def standard_variants(spec: WheelLoaderSpec) -> dict:
     """The comparison set: unsuspended and suspended (constant-mass gas spring), unloaded and
     loaded; the loaded constant-volume spring; and the suspended loader without its anti-roll
-    springs (Rehnberg2008: a lower roll stiffness lowers the lateral acceleration further)."""
+    springs (Rehnberg2008: a lower roll stiffness lowers the lateral acceleration further).
+
+    Parameters
+    ----------
+    spec : WheelLoaderSpec
+        The validated model file.
+    """
     soft = replace(spec, struts={end: replace(s, roll_stiffness=0.0) for end, s in spec.struts.items()})
     return {
         "unsuspended unloaded": build_wheel_loader(spec),
@@ -146,7 +180,13 @@ def standard_variants(spec: WheelLoaderSpec) -> dict:
 def modes_table(variants: dict) -> pd.DataFrame:
     """Bounce, pitch and roll frequencies (Hz) of each variant's linearised model, the equivalent
     half car's bounce and pitch, Olley's rules, and the single-track critical speeds (km/h,
-    searched up to 60 km/h; NaN: stable there)."""
+    searched up to 60 km/h; NaN: stable there).
+
+    Parameters
+    ----------
+    variants : dict of str to WheelLoader
+        Label -> built wheel loader (e.g. :func:`standard_variants`).
+    """
     rows = []
     for label, wl in variants.items():
         modes = ride_modes(wl)

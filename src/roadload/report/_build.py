@@ -40,6 +40,11 @@ _TITLES = {
 def read_results(folder: str | Path) -> tuple[dict, dict[str, Signal], str]:
     """The summary, the result signals by name and summary.json's text of a results folder.
 
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        A results folder written by ``roadload run --out`` (:func:`roadload.jobs.write_results`).
+
     Raises
     ------
     InputError
@@ -77,6 +82,15 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
 
     ``units`` names display units (e.g. ``["kN", "mm"]``), each replacing the SI unit of its
     dimension in charts and tables (as ``roadload report --units kN,mm``); default SI.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        A job's results folder, or a study's output folder.
+    progress : callable, optional
+        Called as ``progress(message, fraction)`` as each section is built; default silent.
+    units : sequence of str
+        Display units (above); default SI.
     """
     step = progress or (lambda _message, _fraction=None: None)
     folder = Path(folder)
@@ -125,7 +139,17 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
 
 def write_report(folder: str | Path, progress: Progress | None = None, units: Sequence[str] = ()) -> Path:
     """Build the report of ``folder`` and write it (atomically) as ``folder/report.html``; for a
-    study's output folder ``OUT``, as ``OUT/results/report.html``."""
+    study's output folder ``OUT``, as ``OUT/results/report.html``.
+
+    Parameters
+    ----------
+    folder : str or pathlib.Path
+        A job's results folder, or a study's output folder ``OUT``.
+    progress : callable, optional
+        Called as ``progress(message, fraction)`` as each section is built; default silent.
+    units : sequence of str
+        Display units (e.g. ``["kN", "mm"]``), each replacing the SI unit of its dimension; default SI.
+    """
     folder = Path(folder)
     page = build_report(folder, progress, units)
     target = (study.study_results(folder) or folder) / REPORT_NAME

@@ -37,7 +37,18 @@ KC_CURVES = (
 def kc_section(frame, title: str = "", units: DisplayUnits | None = None) -> Section | None:
     """K&C curves of a kinematics table (:func:`roadload.suspension.kinematics`), against wheel
     travel, or against rack travel when the wheel travel does not vary. Lengths, forces and
-    rates in SI or the given display units; angles in degrees."""
+    rates in SI or the given display units; angles in degrees.
+
+    Parameters
+    ----------
+    frame : pandas.DataFrame or None
+        A kinematics table (columns of :func:`roadload.suspension.kinematics`); None or fewer than two
+        rows gives no section.
+    title : str
+        Label put before the section's note (e.g. the model's name); default none.
+    units : DisplayUnits, optional
+        Display units for lengths, forces and rates; default SI.
+    """
     if frame is None or len(frame) < 2:
         return None
     units = units or DisplayUnits({})
@@ -76,6 +87,15 @@ def rainflow_section(rainflow: dict, channels: dict[str, Signal], plots: bool = 
     channel each); ``plots`` False leaves the tables only. The
     damage-equivalent range at 10^6 cycles is S_eq = (D / 10^6)^(1/k) (the constant range that
     does the same damage on an S-N line of slope k).
+
+    Parameters
+    ----------
+    rainflow : dict
+        The summary's rainflow block.
+    channels : dict of str to Signal
+        The counted time histories by name, one channel each.
+    plots : bool
+        Include the matrices and spectra (False: tables only).
     """
     from roadload import fatigue
 
@@ -157,7 +177,15 @@ def spinal_table(spinal: dict | None) -> str | None:
 def comfort_section(comfort: dict | None, running: Signal | None = None) -> Section | None:
     """ISO 2631-1 metrics per axis, the Annex C comfort reaction and the Annex B health zone; the
     ISO 2631-5 spinal dose when the summary holds it; the 1 s running r.m.s. when ``running``
-    (channels ``running_rms_<axis>``) is given, MTVV (its maximum) marked."""
+    (channels ``running_rms_<axis>``) is given, MTVV (its maximum) marked.
+
+    Parameters
+    ----------
+    comfort : dict or None
+        The summary's comfort block (ISO 2631 metrics per axis and overall); None gives no section.
+    running : Signal, optional
+        Running r.m.s. histories, channels ``running_rms_<axis>``, m/s^2.
+    """
     if not comfort or not comfort.get("axes"):
         return None
     rows = []

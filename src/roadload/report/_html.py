@@ -93,7 +93,20 @@ _INIT = """
 
 
 def render_page(title: str, subtitle: str, sections: list[Section], plotly_js: str | None) -> str:
-    """The whole page. ``plotly_js`` is the plotly.js source (needed when any section has charts)."""
+    """The whole page. ``plotly_js`` is the plotly.js source (needed when any section has charts).
+
+    Parameters
+    ----------
+    title : str
+        Page title and heading.
+    subtitle : str
+        Line under the heading.
+    sections : list of Section
+        The sections, in page order; their chart ids must be unique.
+    plotly_js : str or None
+        Source of plotly.js embedded in the page (the page works offline); needed when a section has
+        charts.
+    """
     charts = {chart.id: chart.spec() for section in sections for chart in section.charts()}
     if len(charts) != sum(len(s.charts()) for s in sections):
         raise ValueError("chart ids must be unique within a report")

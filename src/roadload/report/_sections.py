@@ -57,7 +57,14 @@ def _model_parameters(model: dict) -> dict:
 
 
 def job_section(summary: dict) -> Section:
-    """Job, source (road or measurement), conditioning and model: parameters, modes, DLC."""
+    """Job, source (road or measurement), conditioning and model: parameters, modes, DLC.
+
+    Parameters
+    ----------
+    summary : dict
+        The results folder's summary (its ``job``, ``road``/``measurement``, ``conditioning`` and
+        ``model`` blocks).
+    """
     job = summary.get("job", {})
     blocks = [table(["job", "source", "model"], [[str(job.get("name", "")), str(job.get("source", "")),
                                                   str(job.get("model") or "none")]])]
@@ -90,7 +97,15 @@ def psd_of(sig: Signal):
 
 
 def input_section(groups: dict[str, Signal], summary: dict) -> Section | None:
-    """The input signal before and after conditioning (time and PSD), or the road excitation."""
+    """The input signal before and after conditioning (time and PSD), or the road excitation.
+
+    Parameters
+    ----------
+    groups : dict of str to Signal
+        The result signals by name (``measured``, ``conditioned`` or the road excitation).
+    summary : dict
+        The results folder's summary (its ``conditioning`` block).
+    """
     band = summary.get("conditioning", {}).get("bandpass_hz")
     if "measured" in groups:
         before = groups["measured"]
@@ -152,7 +167,15 @@ def element_groups(sig: Signal) -> list[tuple[str, list[str]]]:
 
 def loads_section(groups: dict[str, Signal], titles: dict[str, str] | None = None) -> Section | None:
     """Load histories of every element with peaks marked; vectors as x, y, z and magnitude
-    panels (SuspensionLoadsMethod, figures 9-11)."""
+    panels (SuspensionLoadsMethod, figures 9-11).
+
+    Parameters
+    ----------
+    groups : dict of str to Signal
+        The result signals by name; every element's load history is shown.
+    titles : dict of str to str, optional
+        Heading per result name, in place of the name.
+    """
     from roadload.report import _loads as loads
 
     titles = titles or {}
@@ -199,7 +222,14 @@ def loads_section(groups: dict[str, Signal], titles: dict[str, str] | None = Non
 
 
 def channels_section(channels: dict) -> Section | None:
-    """Min, max, peak, mean and RMS of every channel (SI units)."""
+    """Min, max, peak, mean and RMS of every channel (SI units).
+
+    Parameters
+    ----------
+    channels : dict
+        The summary's channel statistics: result name -> channel name -> ``unit``, ``min``, ``max``,
+        ``peak``, ``mean``, ``rms``.
+    """
     rows = []
     for group, stats in channels.items():
         for name, s in stats.items():

@@ -158,7 +158,47 @@ class AxisResult:
 
 @dataclass(frozen=True)
 class ComfortResult:
-    """The result of :func:`evaluate`; ``to_dict()`` gives plain JSON-able values."""
+    """The result of :func:`evaluate`; ``to_dict()`` gives plain JSON-able values.
+
+    Attributes
+    ----------
+    posture : str
+        The posture evaluated (a key of :data:`POSTURES`).
+    duration : float
+        Length of the record, s.
+    axes : dict of str to AxisResult
+        Per axis (``x``, ``y``, ``z``, ``rx``, ...): channel, weighting, a_w, peak, crest factor, MTVV,
+        VDV and the basic-method check.
+    vibration_total_value : float
+        Comfort vector sum a_v = (sum (k a_w)^2)^(1/2), m/s^2 (clause 6.5).
+    vdv_total : float
+        (sum (k VDV)^4)^(1/4), m/s^1.75 (clause 6.5 / 8.2.3).
+    comfort_reaction : tuple of str
+        The Annex C labels of ``vibration_total_value``.
+    health_value : float or None
+        Largest k_health a_w over the axes, m/s^2 (clause 7.2.3); None when the posture has no
+        health factors.
+    health_axis : str or None
+        The axis of ``health_value``.
+    health_vector_sum : float or None
+        (sum (k_health a_w)^2)^(1/2), m/s^2 (clause 7.2.3, note).
+    health_zone : HealthZone or None
+        Annex B caution zone of ``health_value`` for the exposure time, eq. (B.1).
+    health_zone_b2 : HealthZone or None
+        The same with the time dependence of eq. (B.2).
+    health_zone_vdv : HealthZone or None
+        Annex B caution zone of the largest k_health VDV, m/s^1.75.
+    msdv_z : float or None
+        Motion sickness dose value of the Wf-weighted z axis, m/s^1.5 (clause 9.2.2); None without z.
+    running : dict of str to numpy.ndarray
+        Per axis, the linear 1 s running r.m.s. of the weighted acceleration, m/s^2, shape ``(n,)``.
+    rate : float
+        Sample rate of the weighted histories, Hz.
+    t0 : float
+        Time of the first sample, s.
+    spinal : SpinalDose or None
+        ISO 2631-5 spinal dose, computed only where the basic method is not sufficient.
+    """
 
     posture: str
     duration: float

@@ -31,6 +31,17 @@ class Transmissibility:
 
     frequency : Hz; response : complex T(f) (output unit per input unit); coherence : gamma^2 in
     [0, 1]; n_averages : number of Welch segments (sets the random error, see :meth:`Transmissibility.random_error`).
+
+    Attributes
+    ----------
+    frequency : numpy.ndarray
+        Frequencies, Hz, shape ``(n,)``.
+    response : numpy.ndarray
+        Complex T(f), output unit per input unit, shape ``(n,)``.
+    coherence : numpy.ndarray
+        Ordinary coherence gamma^2 in [0, 1], shape ``(n,)``.
+    n_averages : int
+        Number of Welch segments averaged.
     """
 
     frequency: np.ndarray
@@ -147,7 +158,23 @@ def band_levels(f, psd, edges) -> np.ndarray:
 @dataclass(frozen=True)
 class SpectrumComparison:
     """Model against measurement (SuspensionFatigueOpt, Fig. 6): PSDs on one grid, their coherence, and the
-    band level error 10 lg(MS_model / MS_measured) in dB per band (NaN where a band is empty)."""
+    band level error 10 lg(MS_model / MS_measured) in dB per band (NaN where a band is empty).
+
+    Attributes
+    ----------
+    frequency : numpy.ndarray
+        Frequencies of the PSD lines, Hz, shape ``(n,)``.
+    psd_model : numpy.ndarray
+        PSD of the model signal, unit^2/Hz, shape ``(n,)``.
+    psd_measured : numpy.ndarray
+        PSD of the measured signal, unit^2/Hz, shape ``(n,)``.
+    coherence : numpy.ndarray
+        Coherence of model and measurement in [0, 1], shape ``(n,)``.
+    band_edges : numpy.ndarray
+        Edges of the fractional-octave bands, Hz, shape ``(n_bands + 1,)``.
+    band_error_db : numpy.ndarray
+        Band level error 10 lg(MS_model / MS_measured), dB, shape ``(n_bands,)``.
+    """
 
     frequency: np.ndarray
     psd_model: np.ndarray

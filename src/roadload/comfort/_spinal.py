@@ -186,7 +186,31 @@ def _strength(intercept, slope, ages, static) -> np.ndarray:
 
 @dataclass(frozen=True)
 class SpinalDose:
-    """ISO 2631-5 result of :func:`spinal_dose` (doses m/s^2, stresses MPa)."""
+    """ISO 2631-5 result of :func:`spinal_dose` (doses m/s^2, stresses MPa).
+
+    Attributes
+    ----------
+    measured_duration : float
+        Duration t_m of the record, s.
+    exposure_time : float
+        Daily exposure t_d, s.
+    dose : dict of str to float
+        Acceleration dose D_k per axis, m/s^2 (2004 models).
+    daily_dose : dict of str to float
+        Daily dose D_kd per axis, m/s^2.
+    peaks : dict of str to int
+        Number of response peaks per axis.
+    sed : float
+        Equivalent static compression stress S_ed over the axes measured, MPa.
+    sed_axes : tuple of str
+        The axes that entered ``sed``.
+    sed_verdict : {'low', 'moderate', 'high'}
+        Probability of an adverse health effect: below 0.5 MPa low, above 0.8 MPa high.
+    daily_dose_z_2018 : float or None
+        Vertical daily dose D_zd of ISO 2631-5:2018 (with its factor 1.07), m/s^2; None without z.
+    compressive_stress_z_2018 : float or None
+        Daily compressive stress S_d = 0.029 D_zd (male, Annex C of the 2018 revision), MPa.
+    """
 
     measured_duration: float            # t_m, s
     exposure_time: float                # t_d, s

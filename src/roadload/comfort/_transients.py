@@ -39,6 +39,19 @@ class RideDiagram:
     ``transient`` and ``stationary`` are mean squares (m^2/s^4): each class's sum of int a^2 dt over
     its segments, divided by the record duration, so that transient + stationary = a_rms^2.
     ``segment_starts`` are the sample indices where segments begin; ``is_transient`` per segment.
+
+    Attributes
+    ----------
+    transient : float
+        Mean square of the transient segments, m^2/s^4.
+    stationary : float
+        Mean square of the stationary segments, m^2/s^4.
+    threshold : float
+        Swing ``factor * a_rms`` above which a segment is transient, m/s^2.
+    segment_starts : numpy.ndarray
+        Sample index at which each segment begins, shape ``(n_segments,)``.
+    is_transient : numpy.ndarray
+        Whether each segment is transient, bool, shape ``(n_segments,)``.
     """
 
     transient: float

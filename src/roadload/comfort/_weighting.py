@@ -343,6 +343,13 @@ class WeightingFilter:
     ``WeightingFilter("Wk", 1000.0).process(chunk)`` returns the weighted chunk; successive calls
     continue the causal filter exactly, so the concatenated output equals :func:`apply_weighting`
     of the whole record. Streaming does not resample: ``rate`` must reach :func:`required_rate`.
+
+    Parameters
+    ----------
+    name : str
+        The weighting (a key of :data:`WEIGHTINGS`).
+    rate : float
+        Sample rate of the chunks, Hz; at least :func:`required_rate` of the weighting.
     """
 
     def __init__(self, name: str, rate: float) -> None:

@@ -159,7 +159,19 @@ class ConsistentMiner:
 
 @dataclass(frozen=True)
 class Life:
-    """Life from a block repeated to failure (SuspensionFatigueOpt, Table 1 gives hours)."""
+    """Life from a block repeated to failure (SuspensionFatigueOpt, Table 1 gives hours).
+
+    Attributes
+    ----------
+    damage_per_block : float
+        Palmgren-Miner damage sum of one block (dimensionless).
+    blocks : float
+        Repetitions of the block to failure (``inf`` for no damage).
+    seconds : float
+        Life, s.
+    distance : float or None
+        Life as distance driven, m, when a speed was given.
+    """
 
     damage_per_block: float
     blocks: float

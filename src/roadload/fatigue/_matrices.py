@@ -20,6 +20,19 @@ class CycleMatrix:
 
     ``row_edges`` and ``col_edges`` are the bin edges (signal units); ``row`` and ``col`` name
     the axes ("range"/"mean" or "from"/"to").
+
+    Attributes
+    ----------
+    counts : numpy.ndarray
+        Summed cycle counts per cell (half cycles add 0.5), shape ``(n_rows, n_cols)``.
+    row_edges : numpy.ndarray
+        Bin edges of the rows, signal units, shape ``(n_rows + 1,)``.
+    col_edges : numpy.ndarray
+        Bin edges of the columns, signal units, shape ``(n_cols + 1,)``.
+    row : str
+        What the rows bin: ``'range'`` or ``'from'``.
+    col : str
+        What the columns bin: ``'mean'`` or ``'to'``.
     """
 
     counts: np.ndarray

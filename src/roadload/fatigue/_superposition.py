@@ -30,7 +30,18 @@ STRESS_COMPONENTS = ("xx", "yy", "zz", "xy", "yz", "zx")
 @dataclass(frozen=True, eq=False)
 class InfluenceTable:
     """Stress per unit load: ``coefficients[e, i]`` (scalar) or ``coefficients[e, :, i]``
-    (six tensor components) for element ``elements[e]`` and load channel ``loads[i]``."""
+    (six tensor components) for element ``elements[e]`` and load channel ``loads[i]``.
+
+    Attributes
+    ----------
+    elements : tuple of str
+        Element names (unique), ``m`` of them.
+    loads : tuple of str
+        Load-channel names (unique), ``k`` of them.
+    coefficients : numpy.ndarray
+        Stress per unit load, Pa per N (or per N m): shape ``(m, k)`` for a scalar stress or
+        ``(m, 6, k)`` for the tensor components ``(xx, yy, zz, xy, yz, zx)``.
+    """
 
     elements: tuple[str, ...]
     loads: tuple[str, ...]
@@ -189,7 +200,21 @@ def element_stress_history(table: InfluenceTable, loads, load_names=None, *, ele
 
 @dataclass(frozen=True, eq=False)
 class LifeTable:
-    """Life per element (SuspensionFatigueOpt, Table 1): damage per block, blocks, hours, km."""
+    """Life per element (SuspensionFatigueOpt, Table 1): damage per block, blocks, hours, km.
+
+    Attributes
+    ----------
+    elements : tuple of str
+        The elements evaluated, ``m`` of them.
+    damage_per_block : numpy.ndarray
+        Damage sum of one block per element, shape ``(m,)``.
+    blocks : numpy.ndarray
+        Blocks to failure per element, shape ``(m,)``.
+    hours : numpy.ndarray
+        Life per element, h, shape ``(m,)``.
+    kilometres : numpy.ndarray or None
+        Life per element as distance, km, shape ``(m,)``, when a speed was given.
+    """
 
     elements: tuple[str, ...]
     damage_per_block: np.ndarray

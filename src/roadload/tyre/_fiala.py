@@ -39,7 +39,21 @@ __all__ = ["FialaTyre", "FialaForces"]
 
 @dataclass(frozen=True)
 class FialaForces:
-    """Forces and moments of the Fiala model (N, N m) and the friction coefficient used."""
+    """Forces and moments of the Fiala model (N, N m) and the friction coefficient used.
+
+    Attributes
+    ----------
+    fx : numpy.ndarray
+        Longitudinal force, N (ISO-W axes).
+    fy : numpy.ndarray
+        Lateral force, N.
+    mz : numpy.ndarray
+        Aligning moment, N m.
+    my : numpy.ndarray
+        Rolling-resistance moment, N m.
+    mu : numpy.ndarray
+        Friction coefficient used (between mu_min and mu_max).
+    """
 
     fx: np.ndarray
     fy: np.ndarray

@@ -93,6 +93,27 @@ class MFForces:
     dFy0/dalpha (N/rad), the friction coefficients ``mux``, ``muy``, and the two parts of the
     aligning moment: the pneumatic trail ``trail`` t (m, 4.E73) and the residual torque ``mzr``
     (N m, 4.E75), Mz = -t Fy' + Mzr + s Fx.
+
+    Attributes
+    ----------
+    fx : numpy.ndarray
+        Longitudinal force, N (ISO-W axes).
+    fy : numpy.ndarray
+        Lateral force, N.
+    mz : numpy.ndarray
+        Aligning moment, N m.
+    kxk : numpy.ndarray
+        Longitudinal slip stiffness dFx0/dkappa, N.
+    kya : numpy.ndarray
+        Cornering stiffness dFy0/dalpha, N/rad.
+    mux : numpy.ndarray
+        Longitudinal friction coefficient.
+    muy : numpy.ndarray
+        Lateral friction coefficient.
+    trail : numpy.ndarray
+        Pneumatic trail t, m.
+    mzr : numpy.ndarray
+        Residual torque Mzr, N m.
     """
 
     fx: np.ndarray

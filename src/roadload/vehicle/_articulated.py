@@ -44,7 +44,21 @@ _V1, _R1, _W, _D = range(4)
 class StabilityScan:
     """Eigenvalues over speed: ``eigenvalues[i]`` (4, complex) at ``speeds[i]``; the largest real
     part among the oscillatory (``|Im| > 0``) and among the real eigenvalues (-inf when none), and
-    det A, whose sign change marks a real eigenvalue through zero (folding)."""
+    det A, whose sign change marks a real eigenvalue through zero (folding).
+
+    Attributes
+    ----------
+    speeds : numpy.ndarray
+        Forward speeds, m/s, shape ``(n,)``.
+    eigenvalues : numpy.ndarray
+        Eigenvalues at each speed, 1/s, complex, shape ``(n, 4)``.
+    max_real_oscillatory : numpy.ndarray
+        Largest real part among the oscillatory eigenvalues at each speed, 1/s, shape ``(n,)``.
+    max_real_divergent : numpy.ndarray
+        Largest real part among the real eigenvalues at each speed, 1/s (-inf when none), shape ``(n,)``.
+    determinant : numpy.ndarray
+        det A at each speed, shape ``(n,)``.
+    """
 
     speeds: np.ndarray
     eigenvalues: np.ndarray
@@ -56,7 +70,15 @@ class StabilityScan:
 @dataclass(frozen=True)
 class CriticalSpeeds:
     """Lowest speeds (m/s) in the searched range at which the snaking (oscillatory) and the
-    folding (divergent) modes become unstable; None when they stay stable there."""
+    folding (divergent) modes become unstable; None when they stay stable there.
+
+    Attributes
+    ----------
+    snaking : float or None
+        Lowest unstable speed of the oscillatory snaking mode, m/s; None when stable in the range.
+    folding : float or None
+        Lowest unstable speed of the divergent folding mode, m/s; None when stable in the range.
+    """
 
     snaking: float | None
     folding: float | None

@@ -65,6 +65,17 @@ class BodyModes:
     ``*_node`` is the position x (m, forward of the centre of gravity) of the point that does not
     move in that mode (inf for pure heave). The pitch mode is the one whose node lies nearer to
     the centre of gravity.
+
+    Attributes
+    ----------
+    bounce_frequency : float
+        Undamped frequency of the bounce mode, Hz.
+    pitch_frequency : float
+        Undamped frequency of the pitch mode, Hz.
+    bounce_node : float
+        Node x of the bounce mode, m forward of the centre of gravity (inf for pure heave).
+    pitch_node : float
+        Node x of the pitch mode, m forward of the centre of gravity.
     """
 
     bounce_frequency: float

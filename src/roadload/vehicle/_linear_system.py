@@ -77,7 +77,25 @@ def frequency_response_matrix(
 @dataclass(frozen=True)
 class StateSpace:
     """x' = A x + B u, y = C x + D u with x = [q, q'], u = [w, w'] (road heights then their
-    rates) and y = q; ``states``, ``inputs``, ``outputs`` name the rows/columns."""
+    rates) and y = q; ``states``, ``inputs``, ``outputs`` name the rows/columns.
+
+    Attributes
+    ----------
+    a : numpy.ndarray
+        State matrix A, shape ``(2 n, 2 n)`` for n coordinates.
+    b : numpy.ndarray
+        Input matrix B, shape ``(2 n, 2 m)`` for m road inputs.
+    c : numpy.ndarray
+        Output matrix C, shape ``(n, 2 n)`` (the outputs are the coordinates q).
+    d : numpy.ndarray
+        Feed-through matrix D (zero), shape ``(n, 2 m)``.
+    states : tuple of str
+        Names of the states: the coordinates, then ``<name>_rate``.
+    inputs : tuple of str
+        Names of the inputs: the road heights (m), then their rates (m/s).
+    outputs : tuple of str
+        Names of the outputs (the coordinates; m or rad).
+    """
 
     a: np.ndarray
     b: np.ndarray

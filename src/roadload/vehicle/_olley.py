@@ -28,7 +28,21 @@ MAX_RELATIVE_DIFFERENCE = 0.20
 
 @dataclass(frozen=True)
 class OlleyRule:
-    """Outcome of one rule: ``value`` compared with ``limit``; ``passed`` True when it holds."""
+    """Outcome of one rule: ``value`` compared with ``limit``; ``passed`` True when it holds.
+
+    Attributes
+    ----------
+    name : str
+        The rule (``max_frequency``, ``min_frequency``, ``pitch_bounce_ratio``, ``roll_close``, ``flat_ride``).
+    passed : bool
+        Whether the rule holds.
+    value : float
+        The value checked: a frequency (Hz), a relative difference or the front/rear frequency ratio.
+    limit : float
+        The limit it is checked against, in the unit of ``value``.
+    description : str
+        The rule in words.
+    """
 
     name: str
     passed: bool

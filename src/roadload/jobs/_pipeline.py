@@ -23,7 +23,21 @@ _AXES = ("x", "y", "z")
 
 @dataclass
 class RunResult:
-    """Everything a run produced: named signals (each written as one Parquet file) and a summary."""
+    """Everything a run produced: named signals (each written as one Parquet file) and a summary.
+
+    Attributes
+    ----------
+    job : Job
+        The job that was run.
+    signals : dict of str to Signal
+        Result name -> signal (excitation, response, load histories), each written as one Parquet file.
+    summary : dict
+        JSON-able summary: job, source, model parameters, channel statistics, comfort, rainflow.
+    spectra : dict of str to tuple
+        Result name -> ``(frequency Hz, PSD unit^2/Hz per channel, channel names)``.
+    tables : dict of str to pandas.DataFrame
+        Tables written as ``<name>.parquet`` beside the signals (e.g. the model's K&C curves).
+    """
 
     job: Job
     signals: dict[str, Signal] = field(default_factory=dict)

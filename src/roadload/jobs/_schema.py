@@ -103,6 +103,25 @@ class Outputs(_Strict):
 
 
 class Job(_Strict):
+    """A validated job file: where the excitation comes from, how it is conditioned, the model it
+    drives and what is evaluated (:func:`load_job`).
+
+    Attributes
+    ----------
+    name : str
+        Name of the job (in the report and the summary).
+    source : RoadSource or MeasurementSource
+        The excitation: an ISO 8608 random road at a speed, or a measured wheel-centre signal.
+    conditioning : Conditioning
+        Band-pass and integration of a measured channel.
+    model : QuarterCarModel or SuspensionModel, optional
+        The model the excitation drives; None evaluates the excitation only.
+    outputs : Outputs
+        Rainflow channels, the S-N slope of the pseudo-damage, plots.
+    base_dir : pathlib.Path
+        Folder of the job file, against which its relative paths resolve.
+    """
+
     name: str = "job"
     source: Annotated[RoadSource | MeasurementSource, Field(discriminator="kind")]
     conditioning: Conditioning = Conditioning()

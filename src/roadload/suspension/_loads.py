@@ -32,7 +32,27 @@ WRENCH = ("fx", "fy", "fz", "mx", "my", "mz")
 
 @dataclass(frozen=True)
 class StaticLoads:
-    """Reactions of one static load case (N, N m) at the joint points, in ``frame``."""
+    """Reactions of one static load case (N, N m) at the joint points, in ``frame``.
+
+    Attributes
+    ----------
+    case : str
+        Name of the load case (empty when not named).
+    travel : float
+        Wheel travel of the position, m.
+    rack : float
+        Rack position, m.
+    at : {'wheel_center', 'contact_patch'}
+        Where the wheel load acted.
+    wheel_load : numpy.ndarray
+        The wheel load ``Fx Fy Fz Mx My Mz``, N and N m, global, shape ``(6,)``.
+    forces : dict of str to numpy.ndarray
+        Element or joint name -> wrench ``fx fy fz mx my mz`` (N, N m) in ``frame``, shape ``(6,)``.
+    axial : dict of str to float
+        Axial forces, N: ``tierod`` tension and ``spring`` compression (positive).
+    frame : str
+        Axes of the wrenches in ``forces``.
+    """
 
     case: str
     travel: float

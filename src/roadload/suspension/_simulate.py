@@ -55,6 +55,21 @@ class LoadHistories(Mapping):
     ``monitor`` holds the constraint drift per step (``position_residual`` m or rad,
     ``velocity_residual`` m/s or rad/s) and the Newton iterations; ``ignored`` the drive
     channels the model cannot take (see the module docstring).
+
+    Attributes
+    ----------
+    signals : dict of str to Signal
+        Element name -> its load history (``fx fy fz`` N, ``mx my mz`` N m, ``magnitude`` N and, for a
+        link or force element, ``axial`` N).
+    frame : str
+        Axes of the histories (``'global'``, ``'body'`` or ``'joint'``).
+    monitor : Signal
+        Per step: ``position_residual`` (m or rad), ``velocity_residual`` (m/s or rad/s),
+        ``newton_iterations`` and ``error_estimate`` (m or rad).
+    ignored : tuple of str
+        Drive channels the model could not take.
+    result : DynamicResult, optional
+        The raw result of the integration.
     """
 
     signals: dict[str, Signal]

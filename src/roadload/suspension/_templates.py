@@ -60,7 +60,34 @@ Z_AXIS, Y_AXIS = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
 
 @dataclass(frozen=True)
 class Corner:
-    """One corner as an mbs model plus what the K&C and load analyses need to read it."""
+    """One corner as an mbs model plus what the K&C and load analyses need to read it.
+
+    Attributes
+    ----------
+    suspension : Suspension
+        The corner model it was built from.
+    side : {'left', 'right'}
+        The corner built.
+    model : roadload.mbs.Model
+        The multibody model.
+    compiled : roadload.mbs.CompiledModel
+        Its compiled form.
+    hardpoints : dict of str to numpy.ndarray
+        Hardpoints of this side, m, global at the design position.
+    spindle_local : numpy.ndarray
+        Outboard spin axis of the wheel in the upright's frame (the design position's global axes),
+        shape ``(3,)``.
+    kingpin : tuple of (str, numpy.ndarray)
+        Two ``(body, design point)`` pairs (m) on the steering axis, lower then upper.
+    lateral : float
+        +1 for the left corner, -1 for the right.
+    spring_element : str or None
+        Name of the spring element (None when the spring is a rigid link).
+    damper_element : str or None
+        Name of the damper element (None when the spring is a rigid link).
+    steered : bool
+        The corner has a rack driver (a second driven coordinate after the travel).
+    """
 
     suspension: Suspension
     side: str

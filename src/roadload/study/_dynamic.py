@@ -318,7 +318,23 @@ def sprung_mass(susp: Suspension, histories: LoadHistories) -> float:
 
 @dataclass(frozen=True)
 class Isolation:
-    """Transmissibility and isolation ratio of one design (see :func:`isolation`)."""
+    """Transmissibility and isolation ratio of one design (see :func:`isolation`).
+
+    Attributes
+    ----------
+    transmissibility : Transmissibility
+        H1 estimate from the wheel-centre acceleration to ``F_cz / M_s``.
+    ratio_db : numpy.ndarray
+        Vibration isolation ratio -20 lg ``|T(f)|``, dB, at ``transmissibility.frequency``.
+    input_acceleration : numpy.ndarray
+        Wheel-centre vertical acceleration of the drive, m/s^2, shape ``(n,)``.
+    chassis_force_z : numpy.ndarray
+        Vertical force on the chassis, N, shape ``(n,)``.
+    sprung_mass : float
+        The corner's sprung mass M_s, kg.
+    rate : float
+        Sample rate of the histories, Hz.
+    """
 
     transmissibility: Transmissibility
     ratio_db: np.ndarray

@@ -133,6 +133,27 @@ class Generation:
 
 @dataclass
 class OptimisationResult:
+    """What :func:`minimise` found.
+
+    Attributes
+    ----------
+    x : numpy.ndarray
+        The best feasible design of the last generation, in the coordinates of ``lower``/``upper``,
+        shape ``(n_var,)`` (nan when none is feasible).
+    f : numpy.ndarray
+        Its objective values, shape ``(n_obj,)``.
+    g : numpy.ndarray
+        Its constraint values (G <= 0 feasible), shape ``(n_constr,)``.
+    history : list of Generation
+        One entry per generation: the best feasible design so far and its values.
+    pareto_x : numpy.ndarray, optional
+        NSGA-II: the non-dominated designs, shape ``(n_pareto, n_var)``; None for the GA.
+    pareto_f : numpy.ndarray, optional
+        NSGA-II: their objective values, shape ``(n_pareto, n_obj)``; None for the GA.
+    population_x : numpy.ndarray, optional
+        The final population, shape ``(population, n_var)``.
+    """
+
     x: np.ndarray
     f: np.ndarray
     g: np.ndarray

@@ -34,7 +34,35 @@ from roadload.study._study_file import StudySpec
 
 @dataclass
 class StudyResult:
-    """What a study found; every evaluation itself is in the journal."""
+    """What a study found; every evaluation itself is in the journal.
+
+    Attributes
+    ----------
+    name : str
+        Name of the study.
+    variables : tuple of str
+        Names of the design variables.
+    doe_records : list of Record
+        Records of the design of experiments.
+    morris_records : list of Record
+        Records of the Morris trajectories (``sensitivity = 'morris'``).
+    main_effects : dict
+        Output -> variable -> main effect of the DOE (in the output's unit, over the variable's range).
+    sensitivity : dict
+        Output -> index name (e.g. ``mu_star``) -> variable -> value, from Morris or Sobol.
+    ranking : list of (str, float)
+        Variables ranked by their sensitivity score, most influential first.
+    selected : tuple of str
+        The variables kept for the optimisation.
+    response_surfaces : dict
+        Output -> quadratic response surface fitted to the evaluated designs.
+    optimisation : OptimisationResult, optional
+        Result of the GA; None without ``[optimisation]``.
+    baseline : Record, optional
+        Record of the baseline design.
+    best : Record, optional
+        Record of the best design found.
+    """
 
     name: str
     variables: tuple[str, ...]

@@ -109,7 +109,27 @@ class _File(_Strict):
 
 @dataclass(frozen=True)
 class StudySpec:
-    """A checked study: the problem to evaluate and the DOE / GA settings."""
+    """A checked study: the problem to evaluate and the DOE / GA settings.
+
+    Attributes
+    ----------
+    name : str
+        Name of the study.
+    path : str
+        The study file read.
+    seed : int
+        Seed of the DOE and the GA.
+    problem : Problem
+        Variables, evaluators, objectives and constraints.
+    doe : optional
+        The ``[doe]`` settings; None without one.
+    optimisation : optional
+        The ``[optimisation]`` settings; None without one.
+    ga : GASettings, optional
+        The GA settings derived from ``[optimisation]``.
+    fingerprint : str
+        Identity of the study (variables, bounds, model, evaluators) that its journal must match.
+    """
 
     name: str
     path: str

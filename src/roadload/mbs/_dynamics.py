@@ -38,7 +38,21 @@ CHANNELS = ("fx", "fy", "fz", "mx", "my", "mz", "axial")
 @dataclass(frozen=True)
 class DynamicSystem:
     """A model plus the elements only the dynamics knows (curve elements, tyres); ``bushings``
-    are the compiled model's (one table for statics and dynamics)."""
+    are the compiled model's (one table for statics and dynamics).
+
+    Attributes
+    ----------
+    model : CompiledModel
+        The compiled model (its bushings included).
+    curve_elements : tuple of CurveElement
+        The non-linear two-point elements.
+    bushings : tuple of Bushing
+        The bushings of the compiled model.
+    tyres : tuple of Tyre
+        The vertical point-follower tyres.
+    tabs : tuple
+        The flat tables the integration kernel reads (built by :meth:`DynamicSystem.build`).
+    """
 
     model: CompiledModel
     curve_elements: tuple[CurveElement, ...]
@@ -96,6 +110,31 @@ class DynamicResult:
     local error estimate m or rad);
     ``states``/``accelerations``/``multipliers`` when asked for (keep_states=True):
     states[k, b] = (r(3), p(4), v(3), omega(3)).
+
+    Attributes
+    ----------
+    system : DynamicSystem
+        The system integrated.
+    time : numpy.ndarray
+        Times of the steps, s, shape ``(n_steps + 1,)``.
+    names : tuple of str
+        The outputs (joints, drivers, elements, bushings, tyres).
+    loads : numpy.ndarray
+        ``(fx fy fz mx my mz axial)`` per step and output (N, N m), in ``frame``, shape
+        ``(n_steps + 1, n_outputs, 7)``.
+    monitor : numpy.ndarray
+        Per step: ``max |Phi|`` (m or rad), ``max |Phi_q v - nu|`` (m/s or rad/s), Newton iterations,
+        local error estimate (m or rad); shape ``(n_steps + 1, 4)``.
+    frame : str
+        Axes of ``loads``.
+    states : numpy.ndarray, optional
+        Per step and body ``(r(3), p(4), v(3), omega(3))``, shape ``(n_steps + 1, nb, 13)``; with
+        ``keep_states=True`` only.
+    accelerations : numpy.ndarray, optional
+        Per step the body accelerations ``(a, alpha)``, shape ``(n_steps + 1, 6 nb)``; with
+        ``keep_states=True`` only.
+    multipliers : numpy.ndarray, optional
+        Per step the Lagrange multipliers, shape ``(n_steps + 1, m)``; with ``keep_states=True`` only.
     """
 
     system: DynamicSystem

@@ -26,7 +26,27 @@ RANK_TOLERANCE = 1e-8  # of a unit-normalised row: far above round-off (1e-15), 
 
 @dataclass(frozen=True)
 class DofReport:
-    """Mobility of a model: Gruebler count, rank count and the redundant joint equations."""
+    """Mobility of a model: Gruebler count, rank count and the redundant joint equations.
+
+    Attributes
+    ----------
+    bodies : int
+        Number of moving bodies nb.
+    joint_equations : int
+        Number of joint constraint equations.
+    gruebler : int
+        Gruebler count of the degrees of freedom, ``6 nb - joint_equations``.
+    rank : int
+        Rank of the joint constraint Jacobian at the checked position.
+    dof : int
+        Degrees of freedom from the rank, ``6 nb - rank``.
+    drivers : int
+        Number of drivers.
+    redundant : tuple of (str, str)
+        The redundant joint equations, ``(joint, equation)``.
+    redundant_drivers : tuple of str
+        Drivers that do not raise the rank (they repeat a constraint or another driver).
+    """
 
     bodies: int
     joint_equations: int

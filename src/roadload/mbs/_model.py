@@ -207,6 +207,58 @@ class CompiledModel:
 
     ``rows[k] = (element name, equation name)`` names each constraint row; joint rows come first,
     then one row per driver (in the order the drivers were added).
+
+    Attributes
+    ----------
+    name : str
+        Name of the model.
+    body_names : tuple of str
+        Body names; body ``b`` of every table is ``body_names[b]`` (-1 is the ground).
+    masses : numpy.ndarray
+        Body masses, kg, shape ``(nb,)``.
+    inertias : numpy.ndarray
+        Inertia tensors about each centre of mass in body axes, kg m^2, shape ``(nb, 3, 3)``.
+    r0 : numpy.ndarray
+        Body origins (centres of mass) at the design position, m, shape ``(nb, 3)``.
+    p0 : numpy.ndarray
+        Euler parameters at the design position (identity), shape ``(nb, 4)``.
+    pint : numpy.ndarray
+        Constraint primitives, int, shape ``(n_prim, 5)``: ``[kind, body_i, body_j, row, driver]``.
+    pflt : numpy.ndarray
+        Their body-frame vectors and constant, shape ``(n_prim, 16)``:
+        ``[a_i(3), a_j(3), u_i(3), v_j(3), w_i(3), c]`` (m).
+    m : int
+        Number of constraint rows (joints and drivers).
+    n_joint_rows : int
+        Number of joint rows (they come first).
+    rows : tuple of (str, str)
+        ``(element name, equation name)`` of each constraint row.
+    joint_rows : dict of str to slice
+        Joint name -> its rows.
+    driver_rows : dict of str to int
+        Driver name -> its row.
+    joints : tuple of Joint
+        The joints, in the order added.
+    drivers : tuple of Driver
+        The drivers, in the order added.
+    fint : numpy.ndarray
+        Two-point force elements, int, shape ``(n_el, 3)``: ``[kind, body_a, body_b]``.
+    fflt : numpy.ndarray
+        Their body-frame points and constants, shape ``(n_el, 10)``:
+        ``[pa(3), pb(3), k, L0, c, unused]`` (m, N/m, m, N s/m).
+    elements : tuple of ForceElement
+        The force elements, in the order added.
+    gravity : numpy.ndarray
+        Gravitational acceleration, m/s^2, global, shape ``(3,)``.
+    bint : numpy.ndarray
+        Bushings, int, shape ``(n_bushing, 14)``: ``[a, b, start_0..5, n_0..5]`` of the curve tables.
+    bflt : numpy.ndarray
+        Bushing points, frame and matrices, shape ``(n_bushing, 87)``:
+        ``[pa(3), pb(3), F(9), K(36), C(36)]``.
+    bcurves : numpy.ndarray
+        The bushings' curve tables, x values then y values, concatenated.
+    bushings : tuple of Bushing
+        The bushings, in the order added.
     """
 
     name: str

@@ -32,7 +32,23 @@ FRAMES = ("global", "parent", "child", "joint")
 
 @dataclass(frozen=True)
 class StaticSolution:
-    """Equilibrium configuration, multipliers (one per constraint row) and the residual norms."""
+    """Equilibrium configuration, multipliers (one per constraint row) and the residual norms.
+
+    Attributes
+    ----------
+    state : State
+        The equilibrium configuration.
+    multipliers : numpy.ndarray
+        Lagrange multipliers, one per constraint row (the constraint forces, N or N m), shape ``(m,)``.
+    drive : numpy.ndarray
+        The driver values held, m or rad.
+    loads : tuple of PointLoad
+        The point loads applied.
+    force_residual : float
+        Largest absolute force residual at the solution, N or N m.
+    constraint_residual : float
+        Largest absolute constraint residual at the solution, m or rad.
+    """
 
     state: State
     multipliers: np.ndarray

@@ -16,14 +16,30 @@ from roadload.report._charts import Chart
 
 @dataclass(frozen=True)
 class Grid:
-    """Charts side by side (two columns on a laptop screen, one on a narrow one)."""
+    """Charts side by side (two columns on a laptop screen, one on a narrow one).
+
+    Parameters
+    ----------
+    charts : tuple of Chart
+        The charts, in reading order.
+    """
 
     charts: tuple[Chart, ...]
 
 
 @dataclass
 class Section:
-    """A report section: an anchor id, a heading and its blocks (HTML text, charts or grids)."""
+    """A report section: an anchor id, a heading and its blocks (HTML text, charts or grids).
+
+    Parameters
+    ----------
+    id : str
+        Anchor id of the section in the page (unique).
+    title : str
+        Heading of the section.
+    blocks : list
+        The contents in order: HTML text (str), charts (``Chart``) or :class:`Grid` objects.
+    """
 
     id: str
     title: str

@@ -68,6 +68,18 @@ GAS_MODES = ("constant_mass", "constant_volume")
 
 @dataclass(frozen=True)
 class BodyData:
+    """Mass properties of one body of the model file.
+
+    Attributes
+    ----------
+    mass : float
+        Mass, kg.
+    center_of_mass : numpy.ndarray
+        Centre of mass, m, global at the design position, shape ``(3,)``.
+    inertia : numpy.ndarray
+        Moments of inertia ``(Ixx, Iyy, Izz)`` about the centre of mass, global axes, kg m^2, shape ``(3,)``.
+    """
+
     mass: float
     center_of_mass: np.ndarray
     inertia: np.ndarray  # (3,) Ixx Iyy Izz
@@ -75,6 +87,24 @@ class BodyData:
 
 @dataclass(frozen=True)
 class StrutData:
+    """One axle's gas-spring struts (``[suspension.front]`` or ``[suspension.rear]``).
+
+    Attributes
+    ----------
+    piston_diameter : float
+        Piston diameter of each strut, m.
+    precharge_pressure : float
+        Accumulator precharge pressure, Pa (absolute).
+    precharge_volume : float
+        Accumulator gas volume at the precharge pressure, m^3.
+    polytropic_exponent : float
+        Polytropic exponent kappa of the gas (1 isothermal, 1.4 adiabatic).
+    damping : float
+        Damper coefficient per strut, N s/m.
+    roll_stiffness : float
+        Anti-roll torsion spring on the axle's roll pivot, N m/rad (0: none).
+    """
+
     piston_diameter: float
     precharge_pressure: float
     precharge_volume: float
@@ -85,7 +115,45 @@ class StrutData:
 
 @dataclass(frozen=True)
 class WheelLoaderSpec:
-    """The contents of a wheel-loader model file (SI units, design-position global coordinates)."""
+    """The contents of a wheel-loader model file (SI units, design-position global coordinates).
+
+    Attributes
+    ----------
+    name : str
+        Name of the machine.
+    wheelbase : float
+        Wheelbase, m (front axle at x = 0, rear axle at x = -wheelbase).
+    track : float
+        Track width, tyre centre to centre, m.
+    wheel_radius : float
+        Unloaded tyre radius, m.
+    articulation : numpy.ndarray
+        Centre (steering) joint position, m, shape ``(3,)``.
+    rear_pivot_height : float
+        Height of the oscillating rear axle's pivot axis (along x), m.
+    seat : numpy.ndarray
+        Seat reference point on the cab (the ISO 2631-1 measuring point), m, shape ``(3,)``.
+    bodies : dict of str to BodyData
+        Mass properties per body (frames, axles, boom, cab).
+    payload : BodyData
+        The payload carried by the boom in the loaded variants.
+    tyres : dict of str to float
+        ``vertical_stiffness`` (N/m), ``vertical_damping`` (N s/m), ``longitudinal_stiffness`` and
+        ``lateral_stiffness`` (N/m), ``horizontal_damping`` (N s/m), ``cornering_stiffness`` (N/rad),
+        each per tyre.
+    steering : dict of str to float
+        ``stiffness`` K_R (N m/rad) and ``damping`` C_R (N m s/rad) of the steering about the centre joint.
+    boom_support : dict
+        ``pivot``, ``cylinder_frame``, ``cylinder_boom`` points (m) and the lift cylinder's ``stiffness``
+        (N/m) and ``damping`` (N s/m).
+    cab_mounts : dict
+        ``points`` (m, at least 3) and per-mount ``stiffness`` and ``damping`` (6 values each, global
+        axes: N/m, N m/rad and N s/m, N m s/rad).
+    suspension : dict of str to float
+        ``guide_mass`` (kg), ``spring_half_track`` and ``strut_top_height`` (m) of the suspended axles.
+    struts : dict of str to StrutData
+        ``'front'`` and ``'rear'`` gas-spring struts.
+    """
 
     name: str
     wheelbase: float
@@ -227,7 +295,29 @@ def combine(parts: list[BodyData]) -> BodyData:
 
 @dataclass(frozen=True)
 class WheelLoader:
-    """A built variant: the multibody system and what the analyses need to read it."""
+    """A built variant: the multibody system and what the analyses need to read it.
+
+    Attributes
+    ----------
+    spec : WheelLoaderSpec
+        The model file it was built from.
+    suspended : bool
+        Both axles on gas springs (True) or the unsuspended machine.
+    loaded : bool
+        The payload is carried.
+    gas_spring : {'constant_mass', 'constant_volume'}
+        How the springs were re-levelled to the loaded axle loads.
+    model : roadload.mbs.Model
+        The multibody model.
+    system : roadload.mbs.DynamicSystem
+        The system integrated (with tyres, bushings and gas-spring curves).
+    sprung_bodies : tuple of str
+        The bodies carried by the suspension.
+    struts : dict of str to GasSpring
+        Element name -> gas spring at the static position.
+    axle_loads : (float, float)
+        Static sprung load on the front and on the rear struts, N per axle.
+    """
 
     spec: WheelLoaderSpec
     suspended: bool

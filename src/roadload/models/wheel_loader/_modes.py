@@ -51,7 +51,22 @@ def static_state(wl: WheelLoader) -> tuple[State, np.ndarray]:
 
 @dataclass(frozen=True)
 class Linearised:
-    """M, C, K in independent coordinates (basis ``null``: q = null @ x, 6 nb rows)."""
+    """M, C, K in independent coordinates (basis ``null``: q = null @ x, 6 nb rows).
+
+    Attributes
+    ----------
+    mass : numpy.ndarray
+        Mass matrix in the independent coordinates x, shape ``(n_dof, n_dof)``.
+    damping : numpy.ndarray
+        Damping matrix in x, shape ``(n_dof, n_dof)``.
+    stiffness : numpy.ndarray
+        Stiffness matrix in x, shape ``(n_dof, n_dof)``.
+    null : numpy.ndarray
+        Orthonormal basis of the null space of the constraint Jacobian, q = null @ x, shape
+        ``(6 nb, n_dof)``.
+    state : roadload.mbs.State
+        The static equilibrium linearised about.
+    """
 
     mass: np.ndarray
     damping: np.ndarray
@@ -93,7 +108,23 @@ def linearise(wl: WheelLoader) -> Linearised:
 
 @dataclass(frozen=True)
 class RideModes:
-    """Undamped natural frequencies (Hz, ascending), mode shapes (6 nb rows) and the named modes."""
+    """Undamped natural frequencies (Hz, ascending), mode shapes (6 nb rows) and the named modes.
+
+    Attributes
+    ----------
+    frequencies : numpy.ndarray
+        Undamped natural frequencies, Hz, ascending.
+    shapes : numpy.ndarray
+        Mode shapes, one column per frequency, 6 nb rows.
+    bounce : float
+        Frequency of the bounce mode, Hz.
+    pitch : float
+        Frequency of the pitch mode, Hz.
+    roll : float
+        Frequency of the roll mode, Hz.
+    shares : dict of str to float
+        Mode name -> sprung-energy share of that motion in the mode chosen for it.
+    """
 
     frequencies: np.ndarray
     shapes: np.ndarray

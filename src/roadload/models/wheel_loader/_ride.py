@@ -41,7 +41,21 @@ def road_inputs(wl: WheelLoader, profile: Profile, speed: float, step: float) ->
 @dataclass(frozen=True)
 class RideRun:
     """One run: the seat signal (ax ay az roll_acc pitch_acc, cab axes, SI), the tyre loads
-    (n, 4) N, the strut lengths (m) per gas spring, the summary values and the raw result."""
+    (n, 4) N, the strut lengths (m) per gas spring, the summary values and the raw result.
+
+    Attributes
+    ----------
+    seat : Signal
+        Seat accelerations ``ax ay az`` (m/s^2) and ``roll_acc pitch_acc`` (rad/s^2), cab axes.
+    tyre_fz : numpy.ndarray
+        Vertical tyre forces, N, shape ``(n, 4)`` (front left, front right, rear left, rear right).
+    strut_lengths : dict of str to numpy.ndarray
+        Gas-spring name -> strut length per step, m.
+    values : dict
+        The run's summary values (ISO 2631-1 at the seat, wheel-load fluctuation, strut travel).
+    result : roadload.mbs.DynamicResult
+        The raw result of the integration.
+    """
 
     seat: Signal
     tyre_fz: np.ndarray

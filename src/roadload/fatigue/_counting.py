@@ -108,7 +108,19 @@ class CycleTable:
 
     @classmethod
     def from_start_end(cls, start, end, counts, **extra) -> CycleTable:
-        """Table from the values each cycle runs from and to."""
+        """Table from the values each cycle runs from and to.
+
+        Parameters
+        ----------
+        start : array_like of float
+            Value each cycle runs from, shape ``(n,)``.
+        end : array_like of float
+            Value each cycle runs to, shape ``(n,)``.
+        counts : array_like of float
+            Count of each cycle (1 or 0.5), shape ``(n,)``.
+        **extra
+            Further fields of :class:`CycleTable` (``start_index``, ``end_index``, ``residue``, ...).
+        """
         start = np.asarray(start, dtype=np.float64)
         end = np.asarray(end, dtype=np.float64)
         return cls(np.abs(end - start), 0.5 * (start + end), counts, start=start, end=end, **extra)
@@ -264,7 +276,13 @@ class RainflowCounter:
         self._seen = 0
 
     def feed(self, chunk) -> RainflowCounter:
-        """Count the next chunk of samples (1-D array, signal units)."""
+        """Count the next chunk of samples (1-D array, signal units).
+
+        Parameters
+        ----------
+        chunk : array_like of float
+            The next samples of the signal, shape ``(m,)``, finite, signal units.
+        """
         x = _as_samples(chunk, "chunk")
         self._buffers = _kernel.scan(x, self._seen, self.gate, self._astm, self._state, *self._buffers)
         self._raise_if_bad()

@@ -84,7 +84,17 @@ class PalmgrenMiner:
             raise InputError(f"critical damage sum must be a finite value > 0, got {self.critical!r}")
 
     def blocks_to_failure(self, cycles: CycleTable, sn_curve: SNCurve, *, mean_stress=None) -> float:
-        """Repetitions of the counted block until D = critical; ``inf`` for no damage."""
+        """Repetitions of the counted block until D = critical; ``inf`` for no damage.
+
+        Parameters
+        ----------
+        cycles : CycleTable
+            Counted cycles of one block (stress in Pa).
+        sn_curve : SNCurve
+            The S-N curve in amplitudes (Pa).
+        mean_stress : optional
+            A mean-stress correction (e.g. ``Goodman(ultimate=...)``); default none.
+        """
         d = damage(cycles, sn_curve, mean_stress=mean_stress)
         return math.inf if d == 0.0 else self.critical / d
 
@@ -134,6 +144,18 @@ class ConsistentMiner:
                              f"got {self.critical!r}")
 
     def blocks_to_failure(self, cycles: CycleTable, sn_curve: SNCurve, *, mean_stress=None) -> float:
+        """Repetitions of the counted block until the damage reaches ``critical`` (the closed form
+        above); ``inf`` when no amplitude reaches the knee.
+
+        Parameters
+        ----------
+        cycles : CycleTable
+            Counted cycles of one block (stress in Pa).
+        sn_curve : SNCurve
+            The S-N curve in amplitudes (Pa); its slope below the knee and cut-off are not used.
+        mean_stress : optional
+            A mean-stress correction (e.g. ``Goodman(ultimate=...)``); default none.
+        """
         amplitudes = equivalent_amplitudes(cycles, mean_stress)
         live = (amplitudes > 0) & (cycles.counts > 0)
         s, n = amplitudes[live], cycles.counts[live]

@@ -65,6 +65,15 @@ class Goodman:
         positive(self.ultimate, "Goodman ultimate strength", "Pa")
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, m = _arrays(amplitude, mean)
         _check_below(m, self.ultimate, "ultimate strength")
         return a / (1.0 - m / self.ultimate)
@@ -87,6 +96,15 @@ class Gerber:
         positive(self.ultimate, "Gerber ultimate strength", "Pa")
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, m = _arrays(amplitude, mean)
         _check_below(m, self.ultimate, "ultimate strength")
         tensile = np.maximum(m, 0.0)
@@ -109,6 +127,15 @@ class Morrow:
         positive(self.fatigue_strength_coefficient, "Morrow fatigue strength coefficient", "Pa")
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, m = _arrays(amplitude, mean)
         _check_below(m, self.fatigue_strength_coefficient, "fatigue strength coefficient")
         return a / (1.0 - m / self.fatigue_strength_coefficient)
@@ -119,6 +146,15 @@ class SmithWatsonTopper:
     """S_ar = sqrt(S_max S_a), S_max = S_m + S_a (Eq. 9.18); 0 (no damage) when S_max <= 0."""
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, m = _arrays(amplitude, mean)
         s_max = np.maximum(m + a, 0.0)
         return np.sqrt(s_max * a)
@@ -141,6 +177,15 @@ class Walker:
             raise InputError(f"Walker gamma must lie in (0, 1], got {self.gamma!r}")
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, m = _arrays(amplitude, mean)
         s_max = np.maximum(m + a, 0.0)
         return s_max ** (1.0 - self.gamma) * a**self.gamma
@@ -187,7 +232,15 @@ class FKMMeanStress:
     @classmethod
     def from_tensile_strength(cls, rm: float, material: str = "steel") -> FKMMeanStress:
         """M = a_M 1e-3 R_m + b_M (R_m in Pa here, MPa in the guideline); see
-        ``FKM_MATERIAL_CONSTANTS`` for the groups and their source."""
+        ``FKM_MATERIAL_CONSTANTS`` for the groups and their source.
+
+        Parameters
+        ----------
+        rm : float
+            Ultimate tensile strength R_m, Pa (> 0).
+        material : {'steel', 'cast_steel', 'wrought_aluminium'}
+            The FKM material group.
+        """
         try:
             a_m, b_m = FKM_MATERIAL_CONSTANTS[material]
         except KeyError:
@@ -197,6 +250,15 @@ class FKMMeanStress:
         return cls(m=max(a_m * 1e-3 * positive(rm, "tensile strength R_m", "Pa") / 1e6 + b_m, 0.0))
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, s_m = _arrays(amplitude, mean)
         m = self.m
         out = np.zeros(a.shape)

@@ -79,15 +79,41 @@ class SNCurve:
     @classmethod
     def miner(cls, variant: str, k: float, sd: float, nd: float, **kwargs) -> SNCurve:
         """Curve for a Miner variant: 'original' (k2 = inf), 'elementary' (k2 = k), 'haibach'
-        (k2 = 2k - 1)."""
+        (k2 = 2k - 1).
+
+        Parameters
+        ----------
+        variant : {'original', 'elementary', 'haibach'}
+            Slope below the knee: none (no damage, k2 = inf), k, or 2k - 1.
+        k : float
+            Slope above the knee.
+        sd : float
+            Stress amplitude at the knee S_D, Pa.
+        nd : float
+            Cycles at the knee N_D.
+        **kwargs
+            Further fields of :class:`SNCurve` (``n_cutoff``, ``name``, ``source``).
+        """
         return cls(k=k, sd=sd, nd=nd, k2=_variant_slope(variant, k), **kwargs)
 
     def variant(self, variant: str) -> SNCurve:
-        """The same curve above the knee with the slope below it of a Miner variant."""
+        """The same curve above the knee with the slope below it of a Miner variant.
+
+        Parameters
+        ----------
+        variant : {'original', 'elementary', 'haibach'}
+            Slope below the knee: none (k2 = inf), k, or 2k - 1.
+        """
         return replace(self, k2=_variant_slope(variant, self.k))
 
     def cycles(self, amplitude) -> np.ndarray:
-        """Cycles to failure N at stress amplitude(s) S_a (Pa); ``inf`` where no damage."""
+        """Cycles to failure N at stress amplitude(s) S_a (Pa); ``inf`` where no damage.
+
+        Parameters
+        ----------
+        amplitude : float or array_like of float
+            Stress amplitudes S_a, Pa.
+        """
         s = np.asarray(amplitude, dtype=np.float64)
         ratio = np.divide(s, self.sd)
         with np.errstate(divide="ignore", over="ignore"):
@@ -104,7 +130,13 @@ class SNCurve:
 
     def amplitude(self, cycles) -> np.ndarray:
         """Stress amplitude S_a (Pa) at N cycles (inverse of :meth:`cycles`; S_D beyond the
-        knee for an endurance limit)."""
+        knee for an endurance limit).
+
+        Parameters
+        ----------
+        cycles : float or array_like of float
+            Cycle numbers N (> 0).
+        """
         n = np.asarray(cycles, dtype=np.float64)
         if np.any(n <= 0):
             raise InputError("cycle numbers must be > 0")

@@ -59,7 +59,19 @@ class Profile:
     # ------------------------------------------------------------------ construction
     @classmethod
     def from_heights(cls, z_left, dx: float, x0: float = 0.0, z_right=None) -> Profile:
-        """A profile from heights (m) at spacing ``dx`` (m) starting at ``x0`` (m)."""
+        """A profile from heights (m) at spacing ``dx`` (m) starting at ``x0`` (m).
+
+        Parameters
+        ----------
+        z_left : array_like of float
+            Heights of the left (or only) track, m, shape ``(n,)``.
+        dx : float
+            Sample spacing, m (> 0).
+        x0 : float
+            Position of the first sample, m.
+        z_right : array_like of float, optional
+            Heights of the right track, m, shape ``(n,)``; default one track.
+        """
         positive(dx, "dx", "m")
         n = np.asarray(z_left).shape[0]
         return cls(x0 + dx * np.arange(n), z_left, z_right)
@@ -93,7 +105,13 @@ class Profile:
         return ("left", "right") if self.two_tracks else ("left",)
 
     def track(self, name: str) -> np.ndarray:
-        """Heights of track ``'left'`` or ``'right'`` in m."""
+        """Heights of track ``'left'`` or ``'right'`` in m.
+
+        Parameters
+        ----------
+        name : {'left', 'right'}
+            The track.
+        """
         if name == "left":
             return self.z_left
         if name == "right":
@@ -112,11 +130,27 @@ class Profile:
 
     # ------------------------------------------------------------------ operations
     def with_heights(self, z_left, z_right=None) -> Profile:
-        """The same positions with other heights (m)."""
+        """The same positions with other heights (m).
+
+        Parameters
+        ----------
+        z_left : array_like of float
+            Heights of the left (or only) track, m, shape ``(n,)``.
+        z_right : array_like of float, optional
+            Heights of the right track, m, shape ``(n,)``; default one track.
+        """
         return Profile(self.x, z_left, z_right)
 
     def add(self, dz, track: str = "both") -> Profile:
-        """Heights ``dz`` (m, shape (n,)) added to one track (``'left'``/``'right'``) or to all."""
+        """Heights ``dz`` (m, shape (n,)) added to one track (``'left'``/``'right'``) or to all.
+
+        Parameters
+        ----------
+        dz : array_like of float
+            Heights to add, m, shape ``(n,)`` (one per sample of the profile).
+        track : {'both', 'left', 'right'}
+            The track to add them to; ``'both'`` adds to every track there is.
+        """
         dz = _as_vector(dz, "dz")
         if dz.size != self.n_samples:
             raise InputError(f"added heights have {dz.size} samples but the profile has {self.n_samples}")
@@ -131,7 +165,15 @@ class Profile:
         return Profile(self.x, left, right)
 
     def slice(self, start: float | None = None, stop: float | None = None) -> Profile:
-        """Samples with ``start <= x <= stop`` (m)."""
+        """Samples with ``start <= x <= stop`` (m).
+
+        Parameters
+        ----------
+        start : float, optional
+            First position kept, m; default the start of the profile.
+        stop : float, optional
+            Last position kept, m; default the end of the profile.
+        """
         tol = 1e-9 * self.dx
         lo = 0 if start is None else int(np.searchsorted(self.x, start - tol, side="left"))
         hi = self.n_samples if stop is None else int(np.searchsorted(self.x, stop + tol, side="right"))

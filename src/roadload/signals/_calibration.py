@@ -59,6 +59,13 @@ class Calibration:
 
         ``values`` is an array, or a Signal whose ``channels`` (default all) are converted and
         given the reference unit (when known).
+
+        Parameters
+        ----------
+        values : array_like of float or Signal
+            Measured values (in the sensor's unit), or a Signal.
+        channels : str or iterable of str, optional
+            For a Signal: the channels to convert; default all.
         """
         if isinstance(values, Signal):
             names = (

@@ -75,7 +75,19 @@ class Signal:
         units: Mapping[str, str] | None = None,
         t0: float = 0.0,
     ) -> Signal:
-        """Build a Signal from a mapping of channel name to samples (all of one length)."""
+        """Build a Signal from a mapping of channel name to samples (all of one length).
+
+        Parameters
+        ----------
+        channels : mapping of str to array_like of float
+            Channel name -> samples, all of one length n; the order gives the column order.
+        rate : float
+            Sample rate, Hz.
+        units : mapping of str to str, optional
+            Channel name -> unit (e.g. ``'m/s^2'``); a channel not listed is dimensionless (``'1'``).
+        t0 : float
+            Time of the first sample, s.
+        """
         if not channels:
             raise InputError("a signal needs at least one channel; got none")
         lengths = {name: len(values) for name, values in channels.items()}
@@ -95,6 +107,15 @@ class Signal:
         """Build a Signal from a DataFrame whose index is time in s (or with ``rate`` given).
 
         Units are taken from ``units``, else from ``frame.attrs['units']``, else dimensionless.
+
+        Parameters
+        ----------
+        frame : pandas.DataFrame
+            One column per channel; its index is time in s unless ``rate`` is given.
+        rate : float, optional
+            Sample rate, Hz; default from the (uniform) time index.
+        units : mapping of str to str, optional
+            Column name -> unit; default ``frame.attrs['units']``.
         """
         index = np.asarray(frame.index, dtype=float)
         if rate is None:
@@ -139,7 +160,13 @@ class Signal:
 
     # ------------------------------------------------------------------ channel access
     def index(self, name: str) -> int:
-        """Column of channel ``name``; an unknown name is an error listing the names there are."""
+        """Column of channel ``name``; an unknown name is an error listing the names there are.
+
+        Parameters
+        ----------
+        name : str
+            A channel name.
+        """
         try:
             return self.names.index(name)
         except ValueError:
@@ -154,15 +181,35 @@ class Signal:
         return name in self.names
 
     def unit(self, name: str) -> str:
+        """The unit of channel ``name``.
+
+        Parameters
+        ----------
+        name : str
+            A channel name.
+        """
         return self.units[self.index(name)]
 
     def select(self, names: Iterable[str]) -> Signal:
-        """A Signal with only the named channels, in the order given."""
+        """A Signal with only the named channels, in the order given.
+
+        Parameters
+        ----------
+        names : str or iterable of str
+            The channels to keep, in the order wanted.
+        """
         names = [names] if isinstance(names, str) else list(names)
         cols = [self.index(n) for n in names]
         return Signal(self.data[:, cols], self.rate, tuple(names), tuple(self.units[c] for c in cols), self.t0)
 
     def rename(self, mapping: Mapping[str, str]) -> Signal:
+        """A Signal with channels renamed (``{old: new}``); the others keep their names.
+
+        Parameters
+        ----------
+        mapping : mapping of str to str
+            Old name -> new name; every old name must be a channel.
+        """
         for old in mapping:
             self.index(old)
         names = tuple(mapping.get(n, n) for n in self.names)
@@ -170,7 +217,21 @@ class Signal:
 
     def with_data(self, data, names: Sequence[str] | None = None, units: Sequence[str] | None = None,
                   rate: float | None = None, t0: float | None = None) -> Signal:
-        """A new Signal with other samples and, where given, other names, units, rate or t0."""
+        """A new Signal with other samples and, where given, other names, units, rate or t0.
+
+        Parameters
+        ----------
+        data : array_like of float
+            The new samples, shape ``(n, k)`` (or ``(n,)`` for one channel).
+        names : sequence of str, optional
+            The channel names; default the current ones.
+        units : sequence of str, optional
+            The units; default the current ones.
+        rate : float, optional
+            The sample rate, Hz; default the current one.
+        t0 : float, optional
+            Time of the first sample, s; default the current one.
+        """
         return Signal(
             data,
             self.rate if rate is None else rate,
@@ -180,7 +241,13 @@ class Signal:
         )
 
     def merge(self, other: Signal) -> Signal:
-        """The channels of both signals side by side (same rate, length and start time)."""
+        """The channels of both signals side by side (same rate, length and start time).
+
+        Parameters
+        ----------
+        other : Signal
+            A signal of the same rate, length and start time.
+        """
         if other.rate != self.rate or other.n_samples != self.n_samples or not np.isclose(other.t0, self.t0):
             raise InputError(
                 f"cannot merge signals of different sampling: {self!r} and {other!r}"
@@ -189,7 +256,15 @@ class Signal:
                       self.units + other.units, self.t0)
 
     def slice_time(self, start: float | None = None, stop: float | None = None) -> Signal:
-        """Samples with ``start <= t < stop`` (s)."""
+        """Samples with ``start <= t < stop`` (s).
+
+        Parameters
+        ----------
+        start : float, optional
+            First time kept, s; default the start of the signal.
+        stop : float, optional
+            Time before which the slice ends, s; default the end of the signal.
+        """
         t = self.time
         lo = 0 if start is None else int(np.searchsorted(t, start - 1e-9 * self.dt, side="left"))
         hi = self.n_samples if stop is None else int(np.searchsorted(t, stop - 1e-9 * self.dt, side="left"))

@@ -151,7 +151,13 @@ class ArticulatedVehicle:
                 raise InputError(f"ArticulatedVehicle: {name} must be finite")
 
     def matrices(self, speed: float) -> tuple[np.ndarray, np.ndarray]:
-        """E and A of E x' = A x at forward speed ``speed`` (m/s, > 0)."""
+        """E and A of E x' = A x at forward speed ``speed`` (m/s, > 0).
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed u, m/s (> 0).
+        """
         check_positive("ArticulatedVehicle", speed=speed)
         u = speed
         e = np.eye(4)
@@ -197,12 +203,24 @@ class ArticulatedVehicle:
         return big_e, big_a
 
     def state_matrix(self, speed: float) -> np.ndarray:
-        """x' = A(u) x with x = [v1, r1, omega, delta]."""
+        """x' = A(u) x with x = [v1, r1, omega, delta].
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed u, m/s (> 0).
+        """
         big_e, big_a = self.matrices(speed)
         return np.linalg.solve(big_e, big_a)
 
     def eigenvalues(self, speed: float) -> np.ndarray:
-        """Eigenvalues (1/s) at ``speed``, sorted by real part, largest first."""
+        """Eigenvalues (1/s) at ``speed``, sorted by real part, largest first.
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed u, m/s (> 0).
+        """
         lam = np.linalg.eigvals(self.state_matrix(speed))
         return lam[np.argsort(-lam.real)]
 
@@ -215,7 +233,13 @@ class ArticulatedVehicle:
         return osc, div
 
     def scan(self, speeds) -> StabilityScan:
-        """Eigenvalues and the largest real parts of each mode class over ``speeds`` (m/s)."""
+        """Eigenvalues and the largest real parts of each mode class over ``speeds`` (m/s).
+
+        Parameters
+        ----------
+        speeds : array_like of float
+            Forward speeds, m/s (> 0), shape ``(n,)``.
+        """
         speeds = np.asarray(speeds, dtype=np.float64)
         if speeds.ndim != 1 or speeds.size == 0 or np.any(~(speeds > 0.0)):
             raise InputError("ArticulatedVehicle.scan: speeds must be a 1-D array of values > 0 m/s")
@@ -233,6 +257,17 @@ class ArticulatedVehicle:
         Snaking: the largest real part of the complex (oscillatory) eigenvalues turns positive.
         Folding: a real eigenvalue crosses zero, i.e. det A(u) changes sign. Both found by a grid
         scan for the first sign change, then bisection on that sign.
+
+        Parameters
+        ----------
+        max_speed : float
+            Upper end of the searched range, m/s.
+        min_speed : float
+            Lower end of the searched range, m/s (> 0).
+        samples : int
+            Speeds of the grid scan before the bisection (>= 2).
+        tolerance : float
+            Width to which the bisection narrows each critical speed, m/s.
         """
         check_positive("ArticulatedVehicle.critical_speeds", max_speed=max_speed, min_speed=min_speed)
         if not max_speed > min_speed or samples < 2:

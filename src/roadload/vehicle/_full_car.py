@@ -234,7 +234,13 @@ class FullCar:
 
     def frequency_response(self, frequency) -> np.ndarray:
         """H (n_f, 7, 4): complex response of each coordinate to a unit height at each corner
-        (order fl, fr, rl, rr)."""
+        (order fl, fr, rl, rr).
+
+        Parameters
+        ----------
+        frequency : float or array_like of float
+            Frequencies, Hz, shape ``(n_f,)``.
+        """
         k, k_in = self._stiffness()
         c, c_in = self._damping()
         return frequency_response_matrix(self.mass_matrix(), c, k, k_in, c_in, frequency)
@@ -270,7 +276,19 @@ class FullCar:
 
     def response_psd(self, frequency, speed: float, road_psd, coherence=1.0) -> dict[str, np.ndarray]:
         """Auto-PSD of each coordinate (m^2/Hz or rad^2/Hz) for the random road of
-        :meth:`road_cross_spectrum`: S_q = H S_w H^H (diagonal)."""
+        :meth:`road_cross_spectrum`: S_q = H S_w H^H (diagonal).
+
+        Parameters
+        ----------
+        frequency : array_like of float
+            Temporal frequencies, Hz, shape ``(n_f,)``.
+        speed : float
+            Forward speed, m/s (> 0); the rear wheels lag by L / speed.
+        road_psd : float or array_like of float
+            One-track road displacement PSD in the time domain, m^2/Hz, at ``frequency``.
+        coherence : float or array_like of float
+            Real left/right cross-spectrum ratio in [0, 1] (1: identical tracks).
+        """
         h = self.frequency_response(frequency)
         s_in = self.road_cross_spectrum(frequency, speed, road_psd, coherence)
         s_q = np.einsum("fij,fjk,flk->fil", h, s_in, np.conj(h))

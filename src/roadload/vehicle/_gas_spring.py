@@ -125,6 +125,19 @@ class GasSpring:
         ``piston_diameter`` (m): p0 = N / A, V0 = V_pre (p_pre / p0)^(1/kappa) (eq. 4).
 
         [Rehnberg2008] figure 16: 7 l, 9 bar, 75 kN, 0.125 m.
+
+        Parameters
+        ----------
+        piston_diameter : float
+            Piston diameter, m (> 0).
+        precharge_pressure : float
+            Accumulator precharge pressure, Pa (absolute, > 0).
+        precharge_volume : float
+            Accumulator gas volume at the precharge pressure, m^3 (> 0).
+        static_force : float
+            Static load on the spring, N; it must give at least the precharge pressure on the piston.
+        polytropic_exponent : float
+            Polytropic exponent kappa (1 isothermal, 1.4 adiabatic).
         """
         if not (piston_diameter > 0.0 and precharge_pressure > 0.0 and precharge_volume > 0.0):
             raise InputError("GasSpring.from_precharge: diameter, pressure and volume must be > 0")
@@ -166,21 +179,45 @@ class GasSpring:
         return x
 
     def volume(self, deflection) -> np.ndarray:
-        """Gas volume V = V0 - A x (m^3)."""
+        """Gas volume V = V0 - A x (m^3).
+
+        Parameters
+        ----------
+        deflection : float or array_like of float
+            Compression x from the static position, m (positive in compression).
+        """
         return self.static_volume - self.piston_area * self._deflection(deflection)
 
     def pressure(self, deflection) -> np.ndarray:
-        """Gas pressure p = p0 (V0 / V)^kappa (Pa), eq. 4."""
+        """Gas pressure p = p0 (V0 / V)^kappa (Pa), eq. 4.
+
+        Parameters
+        ----------
+        deflection : float or array_like of float
+            Compression x from the static position, m (positive in compression).
+        """
         return (
             self.static_pressure * (self.static_volume / self.volume(deflection)) ** self.polytropic_exponent
         )
 
     def force(self, deflection) -> np.ndarray:
-        """Spring force F = p A (N, compression positive) at deflection x (m, compression positive)."""
+        """Spring force F = p A (N, compression positive) at deflection x (m, compression positive).
+
+        Parameters
+        ----------
+        deflection : float or array_like of float
+            Compression x from the static position, m (positive in compression).
+        """
         return self.pressure(deflection) * self.piston_area
 
     def stiffness(self, deflection) -> np.ndarray:
-        """Tangent stiffness dF/dx = kappa p A^2 / V (N/m)."""
+        """Tangent stiffness dF/dx = kappa p A^2 / V (N/m).
+
+        Parameters
+        ----------
+        deflection : float or array_like of float
+            Compression x from the static position, m (positive in compression).
+        """
         return (
             self.polytropic_exponent
             * self.pressure(deflection)
@@ -193,6 +230,13 @@ class GasSpring:
 
         ``mode="constant_mass"``: oil added, same gas: p' = N'/A, V' = V0 (p0/p')^(1/kappa).
         ``mode="constant_volume"``: gas added: p' = N'/A, V' = V0.
+
+        Parameters
+        ----------
+        static_force : float
+            The new static load N', N (> 0).
+        mode : {'constant_mass', 'constant_volume'}
+            How the spring is re-levelled (above).
         """
         if not static_force > 0.0:
             raise InputError(f"GasSpring.at_load: static_force must be > 0 N, got {static_force!r}")

@@ -253,7 +253,13 @@ class HalfCar:
         return float(f_front), float(f_rear)
 
     def olley_check(self, roll_frequency: float | None = None) -> list[OlleyRule]:
-        """Olley's ride rules (Rehnberg2008, section 4.1) on this car's body and end frequencies."""
+        """Olley's ride rules (Rehnberg2008, section 4.1) on this car's body and end frequencies.
+
+        Parameters
+        ----------
+        roll_frequency : float, optional
+            Body roll frequency, Hz, from another model; given, it enters the limits and the roll rule.
+        """
         modes = self.body_modes()
         f_front, f_rear = self.end_frequencies()
         return olley_check(
@@ -311,6 +317,15 @@ class HalfCar:
         displacement PSD ``road_psd`` (m^2/Hz in the time domain, at ``frequency``): ``|H|^2`` S.
 
         Accelerations follow as (2 pi f)^4 times the displacement PSD.
+
+        Parameters
+        ----------
+        frequency : float or array_like of float
+            Temporal frequencies, Hz.
+        speed : float
+            Forward speed v, m/s (> 0).
+        road_psd : float or array_like of float
+            One-track road displacement PSD in the time domain, m^2/Hz, at ``frequency``.
         """
         f = np.atleast_1d(np.asarray(frequency, dtype=np.float64))
         psd = np.broadcast_to(np.asarray(road_psd, dtype=np.float64), f.shape)

@@ -118,6 +118,11 @@ class QuarterCar:
         m_u/m_s = 0.15: Sayers, Gillespie & Queiroz, *The International Road Roughness Experiment*,
         World Bank Technical Paper 45/46 (1986), and ASTM E1926. Body mode about 1.2 Hz, wheel hop
         about 11 Hz.
+
+        Parameters
+        ----------
+        sprung_mass : float
+            Body mass m_s carried by the corner, kg (> 0).
         """
         ms = _inputs.check_number("sprung_mass", sprung_mass, unit="kg")
         return cls(sprung_mass=ms, unsprung_mass=_GOLDEN_CAR["mass_ratio"] * ms,
@@ -214,6 +219,11 @@ class QuarterCar:
         product written out below (they reduce to eq. 3 and 5 for c_t = 0). From them
         ``'travel'`` = Y/U - X/U [m/m], ``'tyre_force'`` = (k1 + c_t s)(1 - X/U) [N/m] and
         ``'body_acceleration'`` = s^2 Y/U [(m/s^2)/m].
+
+        Parameters
+        ----------
+        frequency : float or array_like of float
+            Frequencies, Hz (>= 0, at least one).
         """
         f = np.asarray(frequency, dtype=float)
         if f.size == 0 or not np.all(np.isfinite(f)) or np.any(f < 0):
@@ -232,7 +242,13 @@ class QuarterCar:
 
     def body_force_response(self, frequency) -> dict[str, np.ndarray]:
         """Responses to a unit downward force on the body ([Kaka]'s rig, eq. 14-15); see
-        :func:`roadload.vehicle.quarter_car.body_force_response`."""
+        :func:`roadload.vehicle.quarter_car.body_force_response`.
+
+        Parameters
+        ----------
+        frequency : float or array_like of float
+            Frequencies, Hz (>= 0, at least one).
+        """
         return _rig.body_force_response(self, frequency)
 
     def eigen(self) -> tuple[Mode, Mode]:
@@ -256,6 +272,11 @@ class QuarterCar:
         samples. The discrete state is xi = x - (B_rate + Gamma1) road_z (Gamma1 the hold matrix of
         the input B_q of ``_discretised``), not the physical state; from static equilibrium on
         a road that starts at 0 it starts at 0.
+
+        Parameters
+        ----------
+        rate : float
+            Sample rate, Hz (> 0).
         """
         rate = _inputs.check_number("rate", rate, unit="Hz")
         ad, bd, cd, dd, _ = _discretised(self, 1.0 / rate)
@@ -303,6 +324,15 @@ class QuarterCar:
         The step is exact (the road is constant after t = 0, so the hold adds nothing). A tyre
         damper passes the velocity impulse c_t * height into the wheel: it starts with velocity
         c_t height / m_u. The returned Signal has the outputs and the ``road_z`` channel.
+
+        Parameters
+        ----------
+        height : float
+            Height of the road step, m.
+        duration : float
+            Length of the response, s.
+        rate : float
+            Sample rate, Hz.
         """
         road = _inputs.step_road(height, duration, rate)
         x0 = np.array([0.0, 0.0, 0.0, self.tyre_damping * float(height) / self.unsprung_mass])
@@ -315,6 +345,24 @@ class QuarterCar:
 
         The wheel meets the obstacle at ``speed`` [m/s] after ``lead_in`` [m]; ``duration``
         defaults to the crossing plus 2 s. Returns the outputs and the ``road_z`` channel.
+
+        Parameters
+        ----------
+        speed : float
+            Constant forward speed, m/s (> 0).
+        rate : float
+            Sample rate, Hz.
+        height : float, optional
+            Height of the half-sine bump, m (with ``length``).
+        length : float, optional
+            Length of the bump along the road, m (with ``height``).
+        profile : callable, optional
+            ``z = profile(x)``: road height (m) at distance x (m) from the start of the obstacle, in place of
+            the bump.
+        duration : float, optional
+            Length of the response, s; default the crossing plus 2 s.
+        lead_in : float
+            Distance driven before the obstacle, m (>= 0).
         """
         road = _inputs.obstacle_road(speed, rate, height=height, length=length, profile=profile,
                                      duration=duration, lead_in=lead_in)
@@ -326,6 +374,11 @@ class QuarterCar:
 
         ``tyre_force`` is a Signal with a ``tyre_force`` channel [N] (e.g. from :meth:`simulate`)
         or an array of tyre force [N]; the static load is :attr:`static_wheel_load`.
+
+        Parameters
+        ----------
+        tyre_force : Signal or array_like of float
+            A Signal with a ``tyre_force`` channel (N), or the tyre-force history, N.
         """
         force = tyre_force["tyre_force"] if isinstance(tyre_force, Signal) else tyre_force
         return load_coefficient(force, self.static_wheel_load)
@@ -338,6 +391,16 @@ class QuarterCar:
         G_d(n) in m^3 (ISO 8608), converted by f = n v, G(f) = G_d(n) / v. The integral is the
         trapezoid rule over the grid given, so the grid must cover the band where
         ``|H_F|^2 G`` carries the variance (for an ISO 8608 road, a few tenths of a Hz to ~100 Hz).
+
+        Parameters
+        ----------
+        frequency : array_like of float
+            Frequencies, Hz, or spatial frequencies n, cycles/m, with ``speed``; increasing, shape ``(m,)``.
+        road_psd : array_like of float
+            One-sided road displacement PSD at ``frequency``: m^2/Hz, or G_d(n) in m^3 with ``speed``;
+            >= 0, shape ``(m,)``.
+        speed : float, optional
+            Driving speed, m/s, when the PSD is spatial.
         """
         n = np.asarray(frequency, dtype=float).reshape(-1)
         psd = np.asarray(road_psd, dtype=float).reshape(-1)

@@ -127,7 +127,13 @@ class NonlinearQuarterCar:
 
     # ------------------------------------------------------------------ model
     def damper_force_at(self, velocity) -> np.ndarray:
-        """Damper force [N, tension positive] at extension velocity ``velocity`` [m/s]."""
+        """Damper force [N, tension positive] at extension velocity ``velocity`` [m/s].
+
+        Parameters
+        ----------
+        velocity : float or array_like of float
+            Extension velocity of the damper, m/s.
+        """
         v = np.asarray(velocity, dtype=float)
         table_v, table_f = self._curve_velocity, self._curve_force
         inside = np.interp(v, table_v, table_f)
@@ -141,7 +147,13 @@ class NonlinearQuarterCar:
         return self.car.static_wheel_load
 
     def dynamic_load_coefficient(self, tyre_force) -> float:
-        """std(tyre force) / static wheel load, as :meth:`QuarterCar.dynamic_load_coefficient`."""
+        """std(tyre force) / static wheel load, as :meth:`QuarterCar.dynamic_load_coefficient`.
+
+        Parameters
+        ----------
+        tyre_force : Signal or array_like of float
+            A Signal with a ``tyre_force`` channel (N), or the tyre-force history, N.
+        """
         return self.car.dynamic_load_coefficient(tyre_force)
 
     def _parameters(self) -> np.ndarray:
@@ -221,7 +233,19 @@ class NonlinearQuarterCar:
     def step_response(
         self, height: float, duration: float, rate: float, steps_per_sample: int | None = None
     ) -> Signal:
-        """Response to a road step of ``height`` [m] at t = 0 from rest (see QuarterCar.step_response)."""
+        """Response to a road step of ``height`` [m] at t = 0 from rest (see QuarterCar.step_response).
+
+        Parameters
+        ----------
+        height : float
+            Height of the road step, m.
+        duration : float
+            Length of the response, s.
+        rate : float
+            Sample rate, Hz.
+        steps_per_sample : int, optional
+            RK4 steps per sample; default the fewest that keep the step <= :meth:`max_step`.
+        """
         road = _inputs.step_road(height, duration, rate)
         x0 = np.array([0.0, 0.0, 0.0, self.car.tyre_damping * float(height) / self.car.unsprung_mass])
         out = self.simulate(road, initial_state=x0, steps_per_sample=steps_per_sample)
@@ -239,7 +263,28 @@ class NonlinearQuarterCar:
         lead_in: float = 0.0,
         steps_per_sample: int | None = None,
     ) -> Signal:
-        """Response to a half-sine bump or a ``profile(x)`` (see :meth:`QuarterCar.obstacle_response`)."""
+        """Response to a half-sine bump or a ``profile(x)`` (see :meth:`QuarterCar.obstacle_response`).
+
+        Parameters
+        ----------
+        speed : float
+            Constant forward speed, m/s (> 0).
+        rate : float
+            Sample rate, Hz.
+        height : float, optional
+            Height of the half-sine bump, m (with ``length``).
+        length : float, optional
+            Length of the bump along the road, m (with ``height``).
+        profile : callable, optional
+            ``z = profile(x)``: road height (m) at distance x (m) from the start of the obstacle, in place of
+            the bump.
+        duration : float, optional
+            Length of the response, s; default the crossing plus 2 s.
+        lead_in : float
+            Distance driven before the obstacle, m (>= 0).
+        steps_per_sample : int, optional
+            RK4 steps per sample; default the fewest that keep the step <= :meth:`max_step`.
+        """
         road = _inputs.obstacle_road(
             speed, rate, height=height, length=length, profile=profile, duration=duration, lead_in=lead_in
         )

@@ -100,7 +100,13 @@ class FialaTyre:
     @classmethod
     def from_tir(cls, tir: TirFile) -> FialaTyre:
         """Parameters of an Adams/Tire Fiala property file ([PARAMETER] CSLIP, CALPHA, UMAX,
-        UMIN, ROLLING_RESISTANCE; [DIMENSION] WIDTH), converted to SI with the file's [UNITS]."""
+        UMIN, ROLLING_RESISTANCE; [DIMENSION] WIDTH), converted to SI with the file's [UNITS].
+
+        Parameters
+        ----------
+        tir : TirFile
+            A parsed Fiala property file (:func:`roadload.tyre.read_tir`).
+        """
         if tir.model != "FIALA":
             raise FileFormatError(f"{tir.source}: not a Fiala property file (PROPERTY_FILE_FORMAT = 'FIALA')")
         length, force, angle = tir.units["LENGTH"], tir.units["FORCE"], tir.units["ANGLE"]
@@ -125,13 +131,31 @@ class FialaTyre:
             raise FileFormatError(f"{tir.source}: {exc}") from exc
 
     def friction(self, kappa, alpha) -> np.ndarray:
-        """mu interpolated between mu_max and mu_min by the comprehensive slip."""
+        """mu interpolated between mu_max and mu_min by the comprehensive slip.
+
+        Parameters
+        ----------
+        kappa : float or array_like of float
+            Longitudinal slip ratio (dimensionless).
+        alpha : float or array_like of float
+            Slip angle, rad.
+        """
         slip = np.minimum(1.0, np.sqrt(np.asarray(kappa) ** 2 + np.tan(np.asarray(alpha)) ** 2))
         return self.mu_max - (self.mu_max - self.mu_min) * slip
 
     def forces(self, fz, kappa, alpha) -> FialaForces:
         """Fx, Fy, Mz, My at load ``fz`` (N, >= 0), slip ratio ``kappa`` and slip angle
-        ``alpha`` (rad, ``|alpha|`` < pi/2). Arrays broadcast against each other."""
+        ``alpha`` (rad, ``|alpha|`` < pi/2). Arrays broadcast against each other.
+
+        Parameters
+        ----------
+        fz : float or array_like of float
+            Vertical load, N (>= 0).
+        kappa : float or array_like of float
+            Longitudinal slip ratio (dimensionless; > 0 driving).
+        alpha : float or array_like of float
+            Slip angle, rad, ``|alpha| < pi/2``.
+        """
         fz, kappa, alpha = np.broadcast_arrays(*(np.asarray(v, dtype=np.float64) for v in (fz, kappa, alpha)))
         if np.any(fz < 0.0) or not np.all(np.isfinite(fz)):
             raise InputError("FialaTyre.forces: fz must be finite and >= 0 N")

@@ -218,11 +218,23 @@ class MagicFormula:
 
     # -- coefficient access: scaling factors default to 1, coefficients to 0 ----------------
     def c(self, name: str) -> float:
-        """A Magic Formula coefficient; 0 when the file does not give it."""
+        """A Magic Formula coefficient; 0 when the file does not give it.
+
+        Parameters
+        ----------
+        name : str
+            Name of the coefficient in the file (e.g. ``'PCX1'``).
+        """
         return self._p.get(name, 0.0)
 
     def s(self, name: str) -> float:
-        """A scaling factor (LMUY, LKY, ...); 1 when the file does not give it."""
+        """A scaling factor (LMUY, LKY, ...); 1 when the file does not give it.
+
+        Parameters
+        ----------
+        name : str
+            Name of the scaling factor in the file (e.g. ``'LMUY'``).
+        """
         return self._p.get(name, 1.0)
 
     @property
@@ -388,7 +400,21 @@ class MagicFormula:
         return arrays, shape
 
     def fx0(self, fz, kappa, gamma=0.0, pressure=None, *, limits: str = "ignore") -> np.ndarray:
-        """Pure longitudinal force Fx0(kappa) (N), 4.E9 (even in gamma: no mirroring needed)."""
+        """Pure longitudinal force Fx0(kappa) (N), 4.E9 (even in gamma: no mirroring needed).
+
+        Parameters
+        ----------
+        fz : float or array_like of float
+            Vertical load, N (> 0).
+        kappa : float or array_like of float
+            Longitudinal slip ratio (dimensionless; > 0 driving).
+        gamma : float or array_like of float
+            Inclination (camber) angle, rad.
+        pressure : float or array_like of float, optional
+            Inflation pressure, Pa (MF 6.1 only); default the file's INFLPRES.
+        limits : {'ignore', 'clamp', 'raise'}
+            What to do with inputs outside the file's validity ranges (see :meth:`MagicFormula.forces`).
+        """
         (fz, kappa, _, gamma), shape = self._inputs(fz, kappa, 0.0, gamma)
         lim = self._apply_limits(limits, fz=fz, kappa=kappa, gamma=gamma)
         fz, kappa, gamma = lim["fz"], lim["kappa"], lim["gamma"]
@@ -398,7 +424,24 @@ class MagicFormula:
     def fy0(
         self, fz, alpha, gamma=0.0, pressure=None, *, limits: str = "ignore", alpha_star: bool = False
     ) -> np.ndarray:
-        """Pure lateral force Fy0(alpha) (N), 4.E19 (``alpha_star`` as in :meth:`forces`)."""
+        """Pure lateral force Fy0(alpha) (N), 4.E19 (``alpha_star`` as in :meth:`forces`).
+
+        Parameters
+        ----------
+        fz : float or array_like of float
+            Vertical load, N (> 0).
+        alpha : float or array_like of float
+            Slip angle, rad (> 0 gives Fy < 0, ISO-W).
+        gamma : float or array_like of float
+            Inclination (camber) angle, rad.
+        pressure : float or array_like of float, optional
+            Inflation pressure, Pa (MF 6.1 only); default the file's INFLPRES.
+        limits : {'ignore', 'clamp', 'raise'}
+            What to do with inputs outside the file's validity ranges (see :meth:`MagicFormula.forces`).
+        alpha_star : bool
+            Use alpha* = tan(alpha) and gamma* = sin(gamma) in the slip and camber terms (see
+            :meth:`MagicFormula.forces`).
+        """
         (fz, _, alpha, gamma), shape = self._inputs(fz, 0.0, alpha, gamma)
         lim = self._apply_limits(limits, fz=fz, alpha=alpha, gamma=gamma)
         fz, alpha, gamma = lim["fz"], lim["alpha"], lim["gamma"]
@@ -434,6 +477,23 @@ class MagicFormula:
         torque peak Dr carries cos(alpha*) as MFeval writes 4.E47.
         A tyre used on the other side than TYRESIDE is evaluated as the mirror image:
         Fy(alpha, gamma) -> -Fy(-alpha, -gamma), Mz likewise, Fx(-alpha, -gamma).
+
+        Parameters
+        ----------
+        fz : float or array_like of float
+            Vertical load, N (> 0).
+        kappa : float or array_like of float
+            Longitudinal slip ratio (dimensionless; > 0 driving).
+        alpha : float or array_like of float
+            Slip angle, rad (> 0 gives Fy < 0, ISO-W).
+        gamma : float or array_like of float
+            Inclination (camber) angle, rad.
+        pressure : float or array_like of float, optional
+            Inflation pressure, Pa (MF 6.1 only); default the file's INFLPRES.
+        limits : {'ignore', 'clamp', 'raise'}
+            What to do with inputs outside the file's validity ranges (above).
+        alpha_star : bool
+            Use alpha* = tan(alpha) and gamma* = sin(gamma) in the slip and camber terms (above).
         """
         (fz, kappa, alpha, gamma), shape = self._inputs(fz, kappa, alpha, gamma)
         load_scale = self._low_load_scale(fz, limits)
@@ -478,11 +538,31 @@ class MagicFormula:
     def cornering_stiffness(self, fz, gamma=0.0, pressure=None) -> np.ndarray:
         """Linear-tyre cornering stiffness C_alpha = -dFy0/dalpha at the load ``fz`` (N/rad,
         positive for a normal tyre): -K_ya of 4.E25, for the linear single-track models (which
-        take F_y = -C_alpha alpha)."""
+        take F_y = -C_alpha alpha).
+
+        Parameters
+        ----------
+        fz : float or array_like of float
+            Vertical load, N (> 0).
+        gamma : float or array_like of float
+            Inclination (camber) angle, rad.
+        pressure : float or array_like of float, optional
+            Inflation pressure, Pa (MF 6.1 only); default the file's INFLPRES.
+        """
         return -self.forces(fz, 0.0, 0.0, gamma, pressure).kya
 
     def slip_stiffness(self, fz, gamma=0.0, pressure=None) -> np.ndarray:
-        """Longitudinal slip stiffness C_kappa = dFx0/dkappa = K_xk (4.E15) at the load ``fz`` (N)."""
+        """Longitudinal slip stiffness C_kappa = dFx0/dkappa = K_xk (4.E15) at the load ``fz`` (N).
+
+        Parameters
+        ----------
+        fz : float or array_like of float
+            Vertical load, N (> 0).
+        gamma : float or array_like of float
+            Inclination (camber) angle, rad.
+        pressure : float or array_like of float, optional
+            Inflation pressure, Pa (MF 6.1 only); default the file's INFLPRES.
+        """
         return self.forces(fz, 0.0, 0.0, gamma, pressure).kxk
 
     # -- aligning moment -------------------------------------------------------------------

@@ -116,6 +116,17 @@ class TirFile:
         return flat
 
     def get(self, section: str, key: str, default: float | str | None = None) -> float | str | None:
+        """The value of ``key`` in ``[section]`` as written in the file (a number or a string); ``default`` when absent.
+
+        Parameters
+        ----------
+        section : str
+            Section name without brackets, upper case (e.g. ``'MODEL'``).
+        key : str
+            Key, upper case (e.g. ``'TYRESIDE'``).
+        default : float or str, optional
+            The value returned when the section or key is absent.
+        """
         return self.sections.get(section, {}).get(key, default)
 
 

@@ -141,7 +141,15 @@ class VerticalTyre:
     @classmethod
     def from_tir(cls, tir: TirFile, contact_length: float = 0.0) -> VerticalTyre:
         """Vertical stiffness, damping and free radius of a .tir file: [VERTICAL] of a Magic
-        Formula file or [PARAMETER] of a Fiala file, converted to SI with its [UNITS]."""
+        Formula file or [PARAMETER] of a Fiala file, converted to SI with its [UNITS].
+
+        Parameters
+        ----------
+        tir : TirFile
+            A parsed Magic Formula or Fiala property file (:func:`roadload.tyre.read_tir`).
+        contact_length : float
+            Contact length for the enveloping road height, m; 0 (default) for a point follower.
+        """
         section = "PARAMETER" if tir.model == "FIALA" else "VERTICAL"
         length, force, time = tir.units["LENGTH"], tir.units["FORCE"], tir.units["TIME"]
         values = tir.sections.get(section, {})
@@ -159,7 +167,17 @@ class VerticalTyre:
         )
 
     def road_height(self, profile_x, profile_z, x) -> np.ndarray:
-        """Road height the tyre sees at positions ``x`` (m)."""
+        """Road height the tyre sees at positions ``x`` (m).
+
+        Parameters
+        ----------
+        profile_x : array_like of float
+            Positions of the road profile, m, shape ``(m,)``, increasing.
+        profile_z : array_like of float
+            Road heights at ``profile_x``, m, shape ``(m,)``.
+        x : float or array_like of float
+            Positions of the contact centre, m.
+        """
         if self.contact_length > 0.0:
             return contact_height(
                 profile_x, profile_z, x, method="envelope", contact_length=self.contact_length
@@ -167,7 +185,15 @@ class VerticalTyre:
         return contact_height(profile_x, profile_z, x, method="point")
 
     def force(self, penetration, penetration_rate=0.0) -> np.ndarray:
-        """Vectorised radial force (N) for arrays of penetration (m) and its rate (m/s)."""
+        """Vectorised radial force (N) for arrays of penetration (m) and its rate (m/s).
+
+        Parameters
+        ----------
+        penetration : float or array_like of float
+            Tyre compression d, m (> 0 in contact).
+        penetration_rate : float or array_like of float
+            Rate of the compression, m/s.
+        """
         d, v = np.broadcast_arrays(np.asarray(penetration, float), np.asarray(penetration_rate, float))
         f = self.stiffness * d + self.damping * v
         return np.where((d > 0.0) & (f > 0.0), f, 0.0)

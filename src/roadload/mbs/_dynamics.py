@@ -63,7 +63,19 @@ class DynamicSystem:
     @classmethod
     def build(cls, model: Model | CompiledModel, curve_elements=(), bushings=(), tyres=()) -> DynamicSystem:
         """The system of ``model`` (its bushings included) plus ``curve_elements``, further
-        ``bushings`` (:class:`roadload.mbs.Bushing`, added to the model's tables) and ``tyres``."""
+        ``bushings`` (:class:`roadload.mbs.Bushing`, added to the model's tables) and ``tyres``.
+
+        Parameters
+        ----------
+        model : Model or CompiledModel
+            The model; a :class:`Model` is compiled first.
+        curve_elements : iterable of CurveElement
+            Non-linear two-point elements.
+        bushings : iterable of Bushing
+            Bushings added to the model's own.
+        tyres : iterable of Tyre
+            Vertical point-follower tyres.
+        """
         cm = model.compile() if isinstance(model, Model) else model
         index = {name: k for k, name in enumerate(cm.body_names)}
         index[GROUND] = -1
@@ -148,12 +160,26 @@ class DynamicResult:
     multipliers: np.ndarray | None = None
 
     def load(self, name: str) -> np.ndarray:
+        """The history of output ``name``: (fx fy fz mx my mz axial) per step, shape ``(n_steps + 1, 7)``.
+
+        Parameters
+        ----------
+        name : str
+            An output name (a joint, driver, element, bushing or tyre).
+        """
         try:
             return self.loads[:, self.names.index(name)]
         except ValueError:
             raise InputError(f"no output '{name}'; outputs: {', '.join(self.names)}") from None
 
     def state(self, k: int) -> State:
+        """The configuration at step ``k`` (needs ``keep_states=True``).
+
+        Parameters
+        ----------
+        k : int
+            Step index.
+        """
         if self.states is None:
             raise InputError("the run kept no states: simulate(..., keep_states=True)")
         return State(self.states[k, :, 0:3].copy(), self.states[k, :, 3:7].copy())

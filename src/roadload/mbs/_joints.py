@@ -129,6 +129,13 @@ class Joint:
         """(kind, 16 floats) per primitive; ``to_*`` map global points/directions to body frames.
 
         ``to_x(point=None, direction=None)`` returns the body-frame vector.
+
+        Parameters
+        ----------
+        to_parent : callable
+            ``to_parent(point=None, direction=None)``: the parent-frame vector of a global point or direction.
+        to_child : callable
+            The same for the child frame.
         """
         f, g, h = self.frame.T
         point_p, point_c = to_parent(point=self.point), to_child(point=self.point)
@@ -222,6 +229,17 @@ class Driver:
         object.__setattr__(self, "direction", _unit(self.direction, f"driver '{self.name}' direction"))
 
     def primitive(self, to_parent, to_child, index: int) -> tuple[int, np.ndarray]:
+        """(kind, 16 floats) of the driver's constraint primitive; ``to_*`` as in :meth:`Joint.primitives`.
+
+        Parameters
+        ----------
+        to_parent : callable
+            ``to_parent(point=None, direction=None)``: the parent-frame vector of a global point or direction.
+        to_child : callable
+            The same for the child frame.
+        index : int
+            Index of the driver among the model's drivers.
+        """
         row = np.zeros(16)
         if self.kind == "point":
             row[0:3] = to_parent(point=self.point)
@@ -235,7 +253,15 @@ class Driver:
         return ANGLE, row
 
     def state(self, time: float, step: float = 1e-4) -> tuple[float, float, float]:
-        """(s, s', s'') at ``time`` from ``function`` (a ModelError if there is none)."""
+        """(s, s', s'') at ``time`` from ``function`` (a ModelError if there is none).
+
+        Parameters
+        ----------
+        time : float
+            Time, s.
+        step : float
+            Step of the central differences when ``velocity`` or ``acceleration`` is not given, s.
+        """
         if self.function is None:
             raise ModelError(f"driver '{self.name}' has no function of time; give its value instead")
         fun = self.function

@@ -103,6 +103,20 @@ class Model:
         self._compiled: CompiledModel | None = None
 
     def add_body(self, name: str, mass: float, center_of_mass, inertia=None) -> Body:
+        """Add a rigid body; its origin is its centre of mass.
+
+        Parameters
+        ----------
+        name : str
+            Name of the body (unique; ``'ground'`` is reserved).
+        mass : float
+            Mass, kg (>= 0).
+        center_of_mass : array_like of float
+            Centre of mass, m, global at the design position, shape ``(3,)``.
+        inertia : array_like of float, optional
+            Inertia tensor about the centre of mass, kg m^2, global axes at the design position: shape
+            ``(3, 3)`` symmetric, or ``(3,)`` for the diagonal; default zero.
+        """
         if name == GROUND or name in self.bodies:
             raise ModelError(f"model '{self.name}': body name '{name}' is used twice or reserved")
         com = np.asarray(center_of_mass, dtype=float).reshape(3)
@@ -119,7 +133,23 @@ class Model:
         return body
 
     def add_joint(self, name: str, kind: str, parent: str, child: str, point, **options) -> Joint:
-        """Add a joint (see :class:`roadload.mbs.Joint` for the kinds and options)."""
+        """Add a joint (see :class:`roadload.mbs.Joint` for the kinds and options).
+
+        Parameters
+        ----------
+        name : str
+            Name of the joint (unique in the model).
+        kind : str
+            One of ``spherical universal revolute cylindrical translational inline fixed distance``.
+        parent : str
+            Parent body (``'ground'`` for the ground).
+        child : str
+            Child body; reactions are reported on it from the parent.
+        point : array_like of float
+            Joint point, m, global at the design position, shape ``(3,)``.
+        **options
+            ``axis``, ``axis_child``, ``point_child``, ``length`` as the kind needs them (:class:`Joint`).
+        """
         self._check_names(name, parent, child)
         joint = Joint(name, kind, parent, child, np.asarray(point, dtype=float), **options)
         self.joints.append(joint)
@@ -128,7 +158,29 @@ class Model:
 
     def add_driver(self, name: str, parent: str, child: str, point, direction, kind: str = "point",
                    function=None, velocity=None, acceleration=None) -> Driver:
-        """Add a driver (see :class:`roadload.mbs.Driver`)."""
+        """Add a driver (see :class:`roadload.mbs.Driver`).
+
+        Parameters
+        ----------
+        name : str
+            Name of the driver (unique in the model).
+        parent : str
+            The body the direction is fixed to (normally ``'ground'``).
+        child : str
+            The body whose point or rotation is prescribed.
+        point : array_like of float
+            The driven point, m, global at the design position, shape ``(3,)``.
+        direction : array_like of float
+            Direction of the coordinate or the rotation axis, fixed on the parent, shape ``(3,)``.
+        kind : {'point', 'angle'}
+            A displacement along ``direction`` (m) or a rotation about it (rad).
+        function : callable, optional
+            ``s(t)``, m or rad at time t (s); None for a driver whose value is passed to the solver.
+        velocity : callable, optional
+            ``s'(t)``, m/s or rad/s; default central differences of ``function``.
+        acceleration : callable, optional
+            ``s''(t)``, m/s^2 or rad/s^2; default central differences of ``function``.
+        """
         self._check_names(name, parent, child)
         driver = Driver(name, parent, child, np.asarray(point, dtype=float), np.asarray(direction, float),
                         kind, function, velocity, acceleration)
@@ -143,6 +195,30 @@ class Model:
 
         For a spring, give ``free_length`` or ``preload`` (force at the design length, N); for a
         bump stop ``free_length`` is the length at first contact.
+
+        Parameters
+        ----------
+        name : str
+            Name of the element (unique in the model).
+        kind : {'spring', 'bump_stop', 'damper'}
+            The element.
+        body_a : str
+            Body of the first end.
+        point_a : array_like of float
+            First end, m, global at the design position, shape ``(3,)``.
+        body_b : str
+            Body of the second end.
+        point_b : array_like of float
+            Second end, m, global at the design position, shape ``(3,)``.
+        stiffness : float
+            Spring or bump-stop rate, N/m.
+        free_length : float, optional
+            Free length of a spring, or length at first contact of a bump stop, m; default from
+            ``preload`` (spring) or the design length.
+        preload : float
+            Spring force at the design length, N (compression positive), used when ``free_length`` is not given.
+        damping : float
+            Damper coefficient, N s/m.
         """
         self._check_names(name, body_a, body_b)
         if kind not in ELEMENT_KINDS:
@@ -176,6 +252,14 @@ class Model:
             rotation matrix with columns f, g, h.
         curves : optional ``{direction: (deflection, force)}``, direction in x y z rx ry rz: a
             non-linear restoring force added to the linear part.
+        name : str
+            Name of the bushing (unique in the model).
+        body_a : str
+            The chassis-side body; it carries the bushing frame.
+        body_b : str
+            The other body.
+        point : array_like of float
+            Bushing centre, m, global at the design position, shape ``(3,)``.
         """
         self._check_names(name, body_a, body_b)
         bushing = Bushing(name, body_a, body_b, point, stiffness, np.zeros(6) if damping is None else damping,
@@ -290,7 +374,13 @@ class CompiledModel:
         return len(self.body_names)
 
     def index(self, body: str) -> int:
-        """Body index (-1 for the ground)."""
+        """Body index (-1 for the ground).
+
+        Parameters
+        ----------
+        body : str
+            A body name (``'ground'`` gives -1).
+        """
         if body == GROUND:
             return -1
         try:
@@ -303,23 +393,57 @@ class CompiledModel:
         return State(self.r0.copy(), self.p0.copy())
 
     def local(self, body: str, point) -> np.ndarray:
-        """Body-frame vector of a global design-position point on ``body``."""
+        """Body-frame vector of a global design-position point on ``body``.
+
+        Parameters
+        ----------
+        body : str
+            A body name.
+        point : array_like of float
+            A point, m, global at the design position, shape ``(3,)``.
+        """
         b = self.index(body)
         return np.asarray(point, float) - (self.r0[b] if b >= 0 else 0.0)
 
     def point(self, state: State, body: str, local) -> np.ndarray:
-        """Current global position of a body-frame point."""
+        """Current global position of a body-frame point.
+
+        Parameters
+        ----------
+        state : State
+            The configuration.
+        body : str
+            A body name (``'ground'``: the point is global).
+        local : array_like of float
+            The point in the body frame, m, shape ``(3,)`` (from :meth:`CompiledModel.local`).
+        """
         b = self.index(body)
         if b < 0:
             return np.asarray(local, float).copy()
         return state.r[b] + body_frames(state.p[b:b + 1])[0] @ np.asarray(local, float)
 
     def rotation(self, state: State, body: str) -> np.ndarray:
+        """Rotation matrix (body to global axes) of ``body`` in ``state``; the identity for the ground.
+
+        Parameters
+        ----------
+        state : State
+            The configuration.
+        body : str
+            A body name.
+        """
         b = self.index(body)
         return np.eye(3) if b < 0 else body_frames(state.p[b:b + 1])[0]
 
     @classmethod
     def build(cls, model: Model) -> CompiledModel:
+        """The flat tables of ``model`` (what :meth:`Model.compile` returns).
+
+        Parameters
+        ----------
+        model : Model
+            The model to compile (at least one body).
+        """
         names = tuple(model.bodies)
         if not names:
             raise ModelError(f"model '{model.name}' has no bodies")
@@ -380,7 +504,13 @@ class CompiledModel:
 
     def with_bushings(self, bushings) -> CompiledModel:
         """This model with more bushings (:class:`roadload.mbs.Bushing`): the tables are
-        rebuilt from all of them, so every solver sees one set."""
+        rebuilt from all of them, so every solver sees one set.
+
+        Parameters
+        ----------
+        bushings : iterable of Bushing
+            The bushings to add.
+        """
         bushings = (*self.bushings, *bushings)
         index = {n: k for k, n in enumerate(self.body_names)}
         index[GROUND] = -1
@@ -391,7 +521,15 @@ class CompiledModel:
         return replace(self, bint=bint, bflt=bflt, bcurves=bcurves, bushings=tuple(bushings))
 
     def load_forces(self, state: State, loads: list[PointLoad]) -> np.ndarray:
-        """Generalised forces (6 nb) of point loads at the current configuration."""
+        """Generalised forces (6 nb) of point loads at the current configuration.
+
+        Parameters
+        ----------
+        state : State
+            The configuration.
+        loads : list of PointLoad
+            The point loads (N, N m); loads on the ground are ignored.
+        """
         q = np.zeros(6 * self.nb)
         for load in loads:
             b = self.index(load.body)

@@ -362,7 +362,13 @@ class WeightingFilter:
         self._state = np.zeros((self._sos.shape[0], 2))
 
     def process(self, chunk) -> np.ndarray:
-        """Weight the next chunk of samples (1-D array) and keep the filter state."""
+        """Weight the next chunk of samples (1-D array) and keep the filter state.
+
+        Parameters
+        ----------
+        chunk : array_like of float
+            The next samples, shape ``(m,)``, m/s^2 (rad/s^2 for a rotational axis).
+        """
         x = np.asarray(chunk, dtype=float)
         if x.ndim != 1:
             raise InputError(f"a chunk must be a 1-D array of samples; got shape {x.shape}")

@@ -130,7 +130,13 @@ class Job(_Strict):
     base_dir: Path = Field(default=Path("."), exclude=True)
 
     def resolve(self, path: str) -> Path:
-        """A path from the job file, relative to the job file's folder."""
+        """A path from the job file, relative to the job file's folder.
+
+        Parameters
+        ----------
+        path : str
+            A path as written in the job file.
+        """
         p = Path(path)
         return p if p.is_absolute() else self.base_dir / p
 

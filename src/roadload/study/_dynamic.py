@@ -173,6 +173,13 @@ class DynamicLoad:
 
     # -- set-up -----------------------------------------------------------------------------
     def prepare(self, baseline: Suspension) -> DynamicLoad:
+        """The evaluator ready for the study: checked, its drive conditioned once into ``drive_z``.
+
+        Parameters
+        ----------
+        baseline : Suspension
+            The baseline model of the study; it must have ``element``.
+        """
         where = f"evaluator '{self.name}'"
         if self.component not in COMPONENTS:
             raise InputError(f"{where}: component '{self.component}': accepted {', '.join(COMPONENTS)}")
@@ -225,12 +232,29 @@ class DynamicLoad:
         return fade_drive(drive, self.fade_in)
 
     def histories(self, susp: Suspension, outputs=None, keep_states: bool = False) -> LoadHistories:
-        """Every element's load history (global frame) of ``susp`` under the drive."""
+        """Every element's load history (global frame) of ``susp`` under the drive.
+
+        Parameters
+        ----------
+        susp : Suspension
+            The corner model of a design.
+        outputs : iterable of str, optional
+            Elements to report; default all.
+        keep_states : bool
+            Keep every step's states in the result (for :func:`isolation`).
+        """
         model = susp if self.bushings else replace(susp, bushings={})
         return simulate(model, self.drive(), rate=self.rate, outputs=outputs,
                         max_error=self.max_error, keep_states=keep_states)
 
     def channel(self, histories: LoadHistories) -> np.ndarray:
+        """The ``component`` channel of ``element`` from the load histories, N or N m.
+
+        Parameters
+        ----------
+        histories : LoadHistories
+            Load histories of a run (:meth:`DynamicLoad.histories`).
+        """
         sig = histories[self.element]
         if self.component not in sig.names:
             raise InputError(f"evaluator '{self.name}': element '{self.element}' has no '{self.component}' "

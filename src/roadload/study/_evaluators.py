@@ -171,6 +171,13 @@ class BumpStopForce:
     points: int = 9
 
     def prepare(self, baseline: Suspension) -> BumpStopForce:
+        """The evaluator checked against the baseline model (this one, or an error naming the option).
+
+        Parameters
+        ----------
+        baseline : Suspension
+            The baseline model of the study.
+        """
         if not self.travel > 0:
             raise InputError(f"evaluator '{self.name}': travel must be > 0 m (bump), got {self.travel}")
         return self
@@ -201,6 +208,13 @@ class PeakStaticLoad:
     component: str = "magnitude"
 
     def prepare(self, baseline: Suspension) -> PeakStaticLoad:
+        """The evaluator checked against the baseline model (this one, or an error naming the option).
+
+        Parameters
+        ----------
+        baseline : Suspension
+            The baseline model of the study.
+        """
         if self.component not in ("magnitude", "fx", "fy", "fz", "axial"):
             raise InputError(f"evaluator '{self.name}': component '{self.component}': accepted magnitude, "
                              "fx, fy, fz, axial")
@@ -258,9 +272,23 @@ class CurveError:
         return np.linspace(self.travel[0], self.travel[1], self.points)
 
     def curve(self, susp: Suspension) -> np.ndarray:
+        """The K&C column over the sweep, in ``unit``, shape ``(points,)``.
+
+        Parameters
+        ----------
+        susp : Suspension
+            The corner model of a design.
+        """
         return kinematics(susp, self.grid())[self.column].to_numpy() / _unit_factor(self.unit, self.name)
 
     def prepare(self, baseline: Suspension) -> CurveError:
+        """The evaluator ready for the study: checked, and with the baseline's curve as target unless one was given.
+
+        Parameters
+        ----------
+        baseline : Suspension
+            The baseline model of the study.
+        """
         if self.column not in COLUMNS:
             raise InputError(f"evaluator '{self.name}': column '{self.column}' is not a K&C curve; "
                              f"known: {', '.join(COLUMNS)}")
@@ -324,6 +352,13 @@ class BumpStopLife:
         return (f"{self.name}_damage", f"{self.name}_hours")
 
     def prepare(self, baseline: Suspension) -> BumpStopLife:
+        """The evaluator checked (travel history, rate, critical damage); an error names the option.
+
+        Parameters
+        ----------
+        baseline : Suspension
+            The baseline model of the study.
+        """
         history = np.asarray(self.travel_history, dtype=float)
         if history.size < 3 or not np.all(np.isfinite(history)):
             raise InputError(f"evaluator '{self.name}': travel_history needs >= 3 finite samples (m)")

@@ -25,6 +25,19 @@ class SerialExecutor:
     workers = 1
 
     def map_chunks(self, function, shared, chunks, extra):
+        """``function(shared, chunk, *extra)`` for each chunk in turn, yielded in order.
+
+        Parameters
+        ----------
+        function : callable
+            Called as ``function(shared, chunk, *extra)``; returns one chunk's results.
+        shared : object
+            The object every call shares (the problem).
+        chunks : iterable of list
+            The chunks of work (lists of designs).
+        extra : tuple
+            Further arguments of every call.
+        """
         for chunk in chunks:
             yield function(shared, chunk, *extra)
 
@@ -67,6 +80,19 @@ class DaskExecutor:
         self._scattered: dict[int, tuple] = {}
 
     def map_chunks(self, function, shared, chunks, extra):
+        """``function(shared, chunk, *extra)`` for each chunk as one Dask task, yielded as they finish (not in order).
+
+        Parameters
+        ----------
+        function : callable
+            Called as ``function(shared, chunk, *extra)`` on a worker; returns one chunk's results.
+        shared : object
+            The object every call shares (the problem), scattered to the workers once.
+        chunks : iterable of list
+            The chunks of work (lists of designs).
+        extra : tuple
+            Further arguments of every call.
+        """
         from distributed import as_completed
 
         remote = self._remote(shared)

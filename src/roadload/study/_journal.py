@@ -77,10 +77,23 @@ class Journal:
         return len(self._cache)
 
     def get(self, key: str) -> Record | None:
+        """The record of the design with hash ``key``; None when the journal does not hold it.
+
+        Parameters
+        ----------
+        key : str
+            A design hash (:func:`design_hash`).
+        """
         return self._cache.get(key)
 
     def add(self, record: Record) -> None:
-        """Commit one result (its own transaction); a hash already present is kept as it is."""
+        """Commit one result (its own transaction); a hash already present is kept as it is.
+
+        Parameters
+        ----------
+        record : Record
+            The finished evaluation.
+        """
         if record.hash in self._cache:
             return
         self._write(
@@ -96,6 +109,15 @@ class Journal:
         return [Record(h, json.loads(d), s, json.loads(o), r, w, st) for h, d, s, o, r, w, st in rows]
 
     def set_meta(self, key: str, value) -> None:
+        """Store a JSON-able value under ``key`` in the journal's meta table (replacing any before).
+
+        Parameters
+        ----------
+        key : str
+            Name of the entry.
+        value : object
+            A JSON-able value.
+        """
         self._write("INSERT OR REPLACE INTO meta VALUES (?, ?)", (key, json.dumps(value)))
 
     def _write(self, sql: str, values: tuple) -> None:
@@ -109,5 +131,14 @@ class Journal:
         self._db.execute("COMMIT")
 
     def meta(self, key: str, default=None):
+        """The value stored under ``key`` by :meth:`Journal.set_meta`, or ``default``.
+
+        Parameters
+        ----------
+        key : str
+            Name of the entry.
+        default : object, optional
+            Returned when there is no such entry.
+        """
         row = self._db.execute("SELECT value FROM meta WHERE key=?", (key,)).fetchone()
         return default if row is None else json.loads(row[0])

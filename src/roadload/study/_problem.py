@@ -112,15 +112,34 @@ class Problem:
         return tuple(n for e in self.evaluators for n in output_names(e))
 
     def with_space(self, space: DesignSpace) -> Problem:
+        """The same problem over another design space (e.g. a :meth:`DesignSpace.subspace`).
+
+        Parameters
+        ----------
+        space : DesignSpace
+            The new design space.
+        """
         return Problem(space, self.evaluators, self.objectives, self.constraints, self.where)
 
     def objective_values(self, outputs: dict) -> np.ndarray:
-        """Objectives as minimisation values (a maximised output is negated); nan when missing."""
+        """Objectives as minimisation values (a maximised output is negated); nan when missing.
+
+        Parameters
+        ----------
+        outputs : dict of str to float
+            A record's outputs.
+        """
         return np.array([(-1.0 if g.sense == "max" else 1.0) * outputs.get(g.output, np.nan)
                          for g in self.objectives])
 
     def constraint_values(self, outputs: dict) -> np.ndarray:
-        """Constraint violations g <= 0 (pymoo's convention), one per bound."""
+        """Constraint violations g <= 0 (pymoo's convention), one per bound.
+
+        Parameters
+        ----------
+        outputs : dict of str to float
+            A record's outputs.
+        """
         values = []
         for g in self.constraints:
             v = outputs.get(g.output, np.nan)

@@ -67,7 +67,15 @@ class Variable:
     multiplies: bool = False
 
     def file_value(self, value: float, base_file_value: float) -> float:
-        """The number written into the model data for ``value`` (in ``unit``)."""
+        """The number written into the model data for ``value`` (in ``unit``).
+
+        Parameters
+        ----------
+        value : float
+            The variable's value, in ``unit`` (a factor for a multiplying variable).
+        base_file_value : float
+            The baseline value in the model file's unit (what a factor multiplies).
+        """
         if self.multiplies:
             return base_file_value * value
         return value * self.to_file
@@ -195,7 +203,13 @@ class DesignSpace:
         return np.array([v.baseline for v in self.variables])
 
     def subspace(self, names) -> DesignSpace:
-        """The space of ``names`` only; the other variables stay at the baseline."""
+        """The space of ``names`` only; the other variables stay at the baseline.
+
+        Parameters
+        ----------
+        names : iterable of str
+            The variables to keep (each a variable of this space).
+        """
         chosen = [v for v in self.variables if v.name in set(names)]
         missing = sorted(set(names) - {v.name for v in chosen})
         if missing:
@@ -203,21 +217,46 @@ class DesignSpace:
         return DesignSpace(tuple(chosen), self.baseline_data)
 
     def from_unit(self, u: np.ndarray) -> np.ndarray:
-        """Designs from points of the unit cube [0, 1]^d (rows)."""
+        """Designs from points of the unit cube [0, 1]^d (rows).
+
+        Parameters
+        ----------
+        u : array_like of float
+            Points of the unit cube, shape ``(n, d)`` (or ``(d,)``), one column per variable.
+        """
         return self.lower + np.asarray(u, dtype=float) * (self.upper - self.lower)
 
     def to_unit(self, x: np.ndarray) -> np.ndarray:
+        """Points of the unit cube [0, 1]^d from designs (the inverse of :meth:`DesignSpace.from_unit`).
+
+        Parameters
+        ----------
+        x : array_like of float
+            Variable values in their units, shape ``(n, d)`` (or ``(d,)``).
+        """
         return (np.asarray(x, dtype=float) - self.lower) / (self.upper - self.lower)
 
     def design(self, x) -> dict[str, float]:
-        """A design as {variable name: value in its unit}."""
+        """A design as {variable name: value in its unit}.
+
+        Parameters
+        ----------
+        x : array_like of float
+            One value per variable, in its unit, shape ``(d,)``.
+        """
         x = np.asarray(x, dtype=float).reshape(-1)
         if x.size != len(self.variables):
             raise InputError(f"a design needs {len(self.variables)} values ({', '.join(self.names)}), got {x.size}")
         return {v.name: float(value) for v, value in zip(self.variables, x)}
 
     def apply(self, design: dict[str, float]) -> dict:
-        """A deep copy of the baseline model data with ``design`` written in."""
+        """A deep copy of the baseline model data with ``design`` written in.
+
+        Parameters
+        ----------
+        design : dict of str to float
+            Variable name -> value in its unit; variables not given keep their baseline value.
+        """
         data = copy.deepcopy(self.baseline_data)
         for v in self.variables:
             if v.name in design:

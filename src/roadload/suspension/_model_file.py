@@ -213,7 +213,13 @@ class Suspension:
     force_curves: dict = field(default_factory=dict)
 
     def hardpoints_for(self, side: str = "left") -> dict[str, np.ndarray]:
-        """Hardpoints of ``side``; the right side mirrors the left (y -> -y)."""
+        """Hardpoints of ``side``; the right side mirrors the left (y -> -y).
+
+        Parameters
+        ----------
+        side : {'left', 'right'}
+            The corner.
+        """
         if side == "left":
             return dict(self.hardpoints)
         if side == "right":

@@ -102,25 +102,62 @@ class Corner:
     steered: bool = True
 
     def drive(self, travel: float, rack: float = 0.0) -> list[float]:
-        """Driver values in the model's order (travel, and rack when the corner is steered)."""
+        """Driver values in the model's order (travel, and rack when the corner is steered).
+
+        Parameters
+        ----------
+        travel : float
+            Wheel travel from the design position, m.
+        rack : float
+            Rack displacement from the design position, m.
+        """
         return [travel, rack] if self.steered else [travel]
 
     def unit_travel_rate(self) -> list[float]:
         return self.drive(1.0, 0.0)
 
     def point(self, state: mbs.State, body: str, design_point) -> np.ndarray:
-        """Current global position of a point given at the design position on ``body``."""
+        """Current global position of a point given at the design position on ``body``.
+
+        Parameters
+        ----------
+        state : roadload.mbs.State
+            The configuration.
+        body : str
+            The body the point is fixed to.
+        design_point : array_like of float
+            The point at the design position, m, global, shape ``(3,)``.
+        """
         return self.compiled.point(state, body, self.compiled.local(body, design_point))
 
     def wheel_center(self, state: mbs.State) -> np.ndarray:
+        """Current global position of the wheel centre, m.
+
+        Parameters
+        ----------
+        state : roadload.mbs.State
+            The configuration.
+        """
         return self.point(state, "upright", self.hardpoints["wheel_center"])
 
     def spindle(self, state: mbs.State) -> np.ndarray:
-        """Unit spin axis of the wheel, pointing outboard."""
+        """Unit spin axis of the wheel, pointing outboard.
+
+        Parameters
+        ----------
+        state : roadload.mbs.State
+            The configuration.
+        """
         return self.compiled.rotation(state, "upright") @ self.spindle_local
 
     def contact_patch(self, state: mbs.State) -> np.ndarray:
-        """Lowest point of the wheel circle (radius ``wheel_radius``) at this position."""
+        """Lowest point of the wheel circle (radius ``wheel_radius``) at this position.
+
+        Parameters
+        ----------
+        state : roadload.mbs.State
+            The configuration.
+        """
         s = self.spindle(state)
         down = -Z_AXIS + s[2] * s
         return self.wheel_center(state) + self.suspension.wheel_radius * down / np.linalg.norm(down)

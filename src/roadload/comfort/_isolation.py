@@ -31,6 +31,17 @@ class Transmissibility:
 
     frequency : Hz; response : complex T(f) (output unit per input unit); coherence : gamma^2 in
     [0, 1]; n_averages : number of Welch segments (sets the random error, see :meth:`Transmissibility.random_error`).
+
+    Attributes
+    ----------
+    frequency : numpy.ndarray
+        Frequencies, Hz, shape ``(n,)``.
+    response : numpy.ndarray
+        Complex T(f), output unit per input unit, shape ``(n,)``.
+    coherence : numpy.ndarray
+        Ordinary coherence gamma^2 in [0, 1], shape ``(n,)``.
+    n_averages : int
+        Number of Welch segments averaged.
     """
 
     frequency: np.ndarray
@@ -104,7 +115,14 @@ def transmissibility(x, y, rate: float, nperseg: int | None = None) -> Transmiss
 
 
 def isolation_ratio(t: Transmissibility | np.ndarray) -> np.ndarray:
-    """Vibration isolation ratio in dB, ``-20 lg |T(f)|`` (SuspensionFatigueOpt, Fig. 7, 14): > 0 attenuates."""
+    """Vibration isolation ratio in dB, ``-20 lg |T(f)|`` (SuspensionFatigueOpt, Fig. 7, 14): > 0 attenuates.
+
+    Parameters
+    ----------
+    t : Transmissibility or array_like
+        A transmissibility (its ``response`` is used) or the values T(f) (complex or magnitude),
+        dimensionless.
+    """
     response = t.response if isinstance(t, Transmissibility) else np.asarray(t)
     with np.errstate(divide="ignore"):
         return -20.0 * np.log10(np.abs(response))
@@ -140,7 +158,23 @@ def band_levels(f, psd, edges) -> np.ndarray:
 @dataclass(frozen=True)
 class SpectrumComparison:
     """Model against measurement (SuspensionFatigueOpt, Fig. 6): PSDs on one grid, their coherence, and the
-    band level error 10 lg(MS_model / MS_measured) in dB per band (NaN where a band is empty)."""
+    band level error 10 lg(MS_model / MS_measured) in dB per band (NaN where a band is empty).
+
+    Attributes
+    ----------
+    frequency : numpy.ndarray
+        Frequencies of the PSD lines, Hz, shape ``(n,)``.
+    psd_model : numpy.ndarray
+        PSD of the model signal, unit^2/Hz, shape ``(n,)``.
+    psd_measured : numpy.ndarray
+        PSD of the measured signal, unit^2/Hz, shape ``(n,)``.
+    coherence : numpy.ndarray
+        Coherence of model and measurement in [0, 1], shape ``(n,)``.
+    band_edges : numpy.ndarray
+        Edges of the fractional-octave bands, Hz, shape ``(n_bands + 1,)``.
+    band_error_db : numpy.ndarray
+        Band level error 10 lg(MS_model / MS_measured), dB, shape ``(n_bands,)``.
+    """
 
     frequency: np.ndarray
     psd_model: np.ndarray
@@ -168,6 +202,9 @@ def compare_spectra(model, measured, rate: float, f_range: tuple[float, float] |
         Frequencies (Hz) the bands cover; default from the second PSD line to Nyquist.
     fraction : int
         Bands are 1/fraction octaves (3: one-third octaves).
+    nperseg : int, optional
+        Welch segment length, samples, between 8 and the record length; default the largest power of
+        two not above an eighth of the record length (at least 8).
     """
     x, y = _pair(model, measured, rate)
     nperseg = _segment(x.size, nperseg)
@@ -211,6 +248,8 @@ def compare_response(measured: Transmissibility, model_response, f_range: tuple[
         Frequencies (Hz) the bands cover.
     min_coherence : float
         Lines with a lower coherence are left out (the estimate is not trusted there).
+    fraction : int
+        Bands are 1/fraction octaves (3: one-third octaves).
     """
     model = np.asarray(model_response)
     if model.shape != measured.frequency.shape:

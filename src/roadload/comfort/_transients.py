@@ -20,7 +20,15 @@ from roadload.errors import InputError
 
 
 def jerk(x, rate: float) -> np.ndarray:
-    """Jerk da/dt in m/s^3 by second-order central differences (one-sided at the ends)."""
+    """Jerk da/dt in m/s^3 by second-order central differences (one-sided at the ends).
+
+    Parameters
+    ----------
+    x : array_like of float
+        Acceleration history, m/s^2, shape ``(n,)`` with ``n >= 3``.
+    rate : float
+        Sample rate, Hz.
+    """
     return np.gradient(sampled(x, rate, "acceleration", min_samples=3), 1.0 / rate)
 
 
@@ -31,6 +39,19 @@ class RideDiagram:
     ``transient`` and ``stationary`` are mean squares (m^2/s^4): each class's sum of int a^2 dt over
     its segments, divided by the record duration, so that transient + stationary = a_rms^2.
     ``segment_starts`` are the sample indices where segments begin; ``is_transient`` per segment.
+
+    Attributes
+    ----------
+    transient : float
+        Mean square of the transient segments, m^2/s^4.
+    stationary : float
+        Mean square of the stationary segments, m^2/s^4.
+    threshold : float
+        Swing ``factor * a_rms`` above which a segment is transient, m/s^2.
+    segment_starts : numpy.ndarray
+        Sample index at which each segment begins, shape ``(n_segments,)``.
+    is_transient : numpy.ndarray
+        Whether each segment is transient, bool, shape ``(n_segments,)``.
     """
 
     transient: float

@@ -44,6 +44,28 @@ class CycleTable:
     ``start_index``/``end_index`` their sample indices; a table built from ranges and means only
     (a block programme) has them as ``None``. ``residue`` holds the unclosed turning points.
     Units are those of the counted signal (SI inside roadload).
+
+    Parameters
+    ----------
+    ranges : array_like of float
+        Peak-to-valley range of each cycle (>= 0), shape ``(n,)``, in the signal's unit.
+    means : array_like of float
+        Mean of each cycle, shape ``(n,)``, in the signal's unit.
+    counts : array_like of float
+        Count of each row (>= 0): 1 for a full cycle, 0.5 for a half, or the repetitions of a
+        block-programme row; shape ``(n,)``.
+    start : array_like of float, optional
+        Value each cycle runs from, shape ``(n,)``.
+    end : array_like of float, optional
+        Value each cycle runs to, shape ``(n,)``.
+    start_index : array_like of int, optional
+        Sample index of ``start``, shape ``(n,)``.
+    end_index : array_like of int, optional
+        Sample index of ``end``, shape ``(n,)``.
+    residue : array_like of float, optional
+        The turning points left unclosed by the count, in the signal's unit.
+    residue_index : array_like of int, optional
+        Sample indices of ``residue``.
     """
 
     ranges: np.ndarray
@@ -86,7 +108,19 @@ class CycleTable:
 
     @classmethod
     def from_start_end(cls, start, end, counts, **extra) -> CycleTable:
-        """Table from the values each cycle runs from and to."""
+        """Table from the values each cycle runs from and to.
+
+        Parameters
+        ----------
+        start : array_like of float
+            Value each cycle runs from, shape ``(n,)``.
+        end : array_like of float
+            Value each cycle runs to, shape ``(n,)``.
+        counts : array_like of float
+            Count of each cycle (1 or 0.5), shape ``(n,)``.
+        **extra
+            Further fields of :class:`CycleTable` (``start_index``, ``end_index``, ``residue``, ...).
+        """
         start = np.asarray(start, dtype=np.float64)
         end = np.asarray(end, dtype=np.float64)
         return cls(np.abs(end - start), 0.5 * (start + end), counts, start=start, end=end, **extra)
@@ -121,6 +155,14 @@ def combine(tables, repetitions=None) -> CycleTable:
     (e.g. 300 laps of a Belgian-block road and 20 of a pothole track): the rows are stacked and
     the counts multiplied. From/to values are kept when every table has them; sample indices and
     residues (which belong to one signal each) are dropped.
+
+    Parameters
+    ----------
+    tables : iterable of CycleTable
+        The counted blocks of the mission (at least one).
+    repetitions : array_like of float, optional
+        How many times each block is driven, shape ``(len(tables),)``, finite and >= 0 (need not be
+        whole); default once each.
     """
     tables = list(tables)
     if not tables or not all(isinstance(t, CycleTable) for t in tables):
@@ -234,7 +276,13 @@ class RainflowCounter:
         self._seen = 0
 
     def feed(self, chunk) -> RainflowCounter:
-        """Count the next chunk of samples (1-D array, signal units)."""
+        """Count the next chunk of samples (1-D array, signal units).
+
+        Parameters
+        ----------
+        chunk : array_like of float
+            The next samples of the signal, shape ``(m,)``, finite, signal units.
+        """
         x = _as_samples(chunk, "chunk")
         self._buffers = _kernel.scan(x, self._seen, self.gate, self._astm, self._state, *self._buffers)
         self._raise_if_bad()
@@ -328,6 +376,14 @@ def turning_points(x, gate: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Turning points of ``x``: ``(values, sample indices)``; first and last sample included.
 
     Same rule as inside :func:`rainflow` (hysteresis gate, last sample of a plateau).
+
+    Parameters
+    ----------
+    x : array_like of float
+        The signal, shape ``(n,)``, finite (any unit).
+    gate : float
+        Hysteresis gate (signal units, >= 0): a reversal counts only when the signal moves back by
+        more than ``gate`` from the running extremum. 0 keeps every reversal.
     """
     arr = _as_samples(x)
     _check_options("astm", "half", gate)

@@ -51,7 +51,13 @@ def _check_below(mean: np.ndarray, limit: float, what: str) -> None:
 
 @dataclass(frozen=True)
 class Goodman:
-    """S_ar = S_a / (1 - S_m / S_u) (Dowling Eq. 9.16); compressive means kept (linear)."""
+    """S_ar = S_a / (1 - S_m / S_u) (Dowling Eq. 9.16); compressive means kept (linear).
+
+    Parameters
+    ----------
+    ultimate : float
+        Ultimate tensile strength S_u, Pa (> 0).
+    """
 
     ultimate: float
 
@@ -59,6 +65,15 @@ class Goodman:
         positive(self.ultimate, "Goodman ultimate strength", "Pa")
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, m = _arrays(amplitude, mean)
         _check_below(m, self.ultimate, "ultimate strength")
         return a / (1.0 - m / self.ultimate)
@@ -67,7 +82,13 @@ class Goodman:
 @dataclass(frozen=True)
 class Gerber:
     """S_ar = S_a / (1 - (S_m / S_u)^2) for S_m >= 0; S_ar = S_a for compressive means (the
-    parabola would wrongly penalise them)."""
+    parabola would wrongly penalise them).
+
+    Parameters
+    ----------
+    ultimate : float
+        Ultimate tensile strength S_u, Pa (> 0).
+    """
 
     ultimate: float
 
@@ -75,6 +96,15 @@ class Gerber:
         positive(self.ultimate, "Gerber ultimate strength", "Pa")
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, m = _arrays(amplitude, mean)
         _check_below(m, self.ultimate, "ultimate strength")
         tensile = np.maximum(m, 0.0)
@@ -83,7 +113,13 @@ class Gerber:
 
 @dataclass(frozen=True)
 class Morrow:
-    """S_ar = S_a / (1 - S_m / sigma'_f), sigma'_f the fatigue strength coefficient (Eq. 9.21)."""
+    """S_ar = S_a / (1 - S_m / sigma'_f), sigma'_f the fatigue strength coefficient (Eq. 9.21).
+
+    Parameters
+    ----------
+    fatigue_strength_coefficient : float
+        Fatigue strength coefficient sigma'_f, Pa (> 0).
+    """
 
     fatigue_strength_coefficient: float
 
@@ -91,6 +127,15 @@ class Morrow:
         positive(self.fatigue_strength_coefficient, "Morrow fatigue strength coefficient", "Pa")
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, m = _arrays(amplitude, mean)
         _check_below(m, self.fatigue_strength_coefficient, "fatigue strength coefficient")
         return a / (1.0 - m / self.fatigue_strength_coefficient)
@@ -101,6 +146,15 @@ class SmithWatsonTopper:
     """S_ar = sqrt(S_max S_a), S_max = S_m + S_a (Eq. 9.18); 0 (no damage) when S_max <= 0."""
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, m = _arrays(amplitude, mean)
         s_max = np.maximum(m + a, 0.0)
         return np.sqrt(s_max * a)
@@ -108,7 +162,13 @@ class SmithWatsonTopper:
 
 @dataclass(frozen=True)
 class Walker:
-    """S_ar = S_max^(1 - gamma) S_a^gamma (Dowling et al. 2009, Eq. 4); gamma = 0.5 is SWT."""
+    """S_ar = S_max^(1 - gamma) S_a^gamma (Dowling et al. 2009, Eq. 4); gamma = 0.5 is SWT.
+
+    Parameters
+    ----------
+    gamma : float
+        Walker exponent gamma, in (0, 1] (dimensionless; 0.5 is Smith-Watson-Topper).
+    """
 
     gamma: float
 
@@ -117,6 +177,15 @@ class Walker:
             raise InputError(f"Walker gamma must lie in (0, 1], got {self.gamma!r}")
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, m = _arrays(amplitude, mean)
         s_max = np.maximum(m + a, 0.0)
         return s_max ** (1.0 - self.gamma) * a**self.gamma
@@ -147,6 +216,11 @@ class FKMMeanStress:
     and S_ar = S_a S_W / S_A. The regimes join continuously at R = -inf, 0 and 0.5. Regimes I-III
     equal pyLife's ``HaighDiagram.fkm_goodman`` (M2 = M/3); regime IV (constant permissible
     amplitude) is the guideline's and differs from pyLife, which keeps the slope M/3 to R = 1.
+
+    Parameters
+    ----------
+    m : float
+        Mean-stress sensitivity M, in [0, 1) (dimensionless); see :meth:`FKMMeanStress.from_tensile_strength`.
     """
 
     m: float
@@ -158,7 +232,15 @@ class FKMMeanStress:
     @classmethod
     def from_tensile_strength(cls, rm: float, material: str = "steel") -> FKMMeanStress:
         """M = a_M 1e-3 R_m + b_M (R_m in Pa here, MPa in the guideline); see
-        ``FKM_MATERIAL_CONSTANTS`` for the groups and their source."""
+        ``FKM_MATERIAL_CONSTANTS`` for the groups and their source.
+
+        Parameters
+        ----------
+        rm : float
+            Ultimate tensile strength R_m, Pa (> 0).
+        material : {'steel', 'cast_steel', 'wrought_aluminium'}
+            The FKM material group.
+        """
         try:
             a_m, b_m = FKM_MATERIAL_CONSTANTS[material]
         except KeyError:
@@ -168,6 +250,15 @@ class FKMMeanStress:
         return cls(m=max(a_m * 1e-3 * positive(rm, "tensile strength R_m", "Pa") / 1e6 + b_m, 0.0))
 
     def equivalent_amplitude(self, amplitude, mean) -> np.ndarray:
+        """The equivalent fully reversed amplitude S_ar, Pa, of cycles of amplitude S_a and mean S_m.
+
+        Parameters
+        ----------
+        amplitude : array_like of float
+            Stress amplitudes S_a, Pa (>= 0).
+        mean : array_like of float
+            Mean stresses S_m, Pa, broadcastable with ``amplitude``.
+        """
         a, s_m = _arrays(amplitude, mean)
         m = self.m
         out = np.zeros(a.shape)

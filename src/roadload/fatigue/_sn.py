@@ -79,15 +79,41 @@ class SNCurve:
     @classmethod
     def miner(cls, variant: str, k: float, sd: float, nd: float, **kwargs) -> SNCurve:
         """Curve for a Miner variant: 'original' (k2 = inf), 'elementary' (k2 = k), 'haibach'
-        (k2 = 2k - 1)."""
+        (k2 = 2k - 1).
+
+        Parameters
+        ----------
+        variant : {'original', 'elementary', 'haibach'}
+            Slope below the knee: none (no damage, k2 = inf), k, or 2k - 1.
+        k : float
+            Slope above the knee.
+        sd : float
+            Stress amplitude at the knee S_D, Pa.
+        nd : float
+            Cycles at the knee N_D.
+        **kwargs
+            Further fields of :class:`SNCurve` (``n_cutoff``, ``name``, ``source``).
+        """
         return cls(k=k, sd=sd, nd=nd, k2=_variant_slope(variant, k), **kwargs)
 
     def variant(self, variant: str) -> SNCurve:
-        """The same curve above the knee with the slope below it of a Miner variant."""
+        """The same curve above the knee with the slope below it of a Miner variant.
+
+        Parameters
+        ----------
+        variant : {'original', 'elementary', 'haibach'}
+            Slope below the knee: none (k2 = inf), k, or 2k - 1.
+        """
         return replace(self, k2=_variant_slope(variant, self.k))
 
     def cycles(self, amplitude) -> np.ndarray:
-        """Cycles to failure N at stress amplitude(s) S_a (Pa); ``inf`` where no damage."""
+        """Cycles to failure N at stress amplitude(s) S_a (Pa); ``inf`` where no damage.
+
+        Parameters
+        ----------
+        amplitude : float or array_like of float
+            Stress amplitudes S_a, Pa.
+        """
         s = np.asarray(amplitude, dtype=np.float64)
         ratio = np.divide(s, self.sd)
         with np.errstate(divide="ignore", over="ignore"):
@@ -104,7 +130,13 @@ class SNCurve:
 
     def amplitude(self, cycles) -> np.ndarray:
         """Stress amplitude S_a (Pa) at N cycles (inverse of :meth:`cycles`; S_D beyond the
-        knee for an endurance limit)."""
+        knee for an endurance limit).
+
+        Parameters
+        ----------
+        cycles : float or array_like of float
+            Cycle numbers N (> 0).
+        """
         n = np.asarray(cycles, dtype=np.float64)
         if np.any(n <= 0):
             raise InputError("cycle numbers must be > 0")
@@ -150,6 +182,11 @@ def eurocode3_detail(category_mpa: float) -> SNCurve:
     The category is the stress *range* at 2e6 cycles in MPa (slope m = 3); the constant-amplitude
     fatigue limit is at 5e6 cycles (range 0.737 of the category), slope m = 5 down to the
     cut-off at 1e8 cycles (0.549 of the limit). Returned in amplitudes, Pa.
+
+    Parameters
+    ----------
+    category_mpa : float
+        Detail category: the stress range at 2e6 cycles, MPa (e.g. 71, 160).
     """
     return _eurocode_curve(category_mpa, 3.0, 5.0, f"EN 1993-1-9 detail category {category_mpa:g}",
                            "EN 1993-1-9:2005, 7.1 and Fig. 7.1 (ranges halved to amplitudes)")
@@ -166,6 +203,15 @@ def eurocode9_detail(category_mpa: float, m1: float, m2: float) -> SNCurve:
     The detail categories and slopes of the aluminium details (EN 1999-1-3 Annex J tables) are
     not built in: they could not be checked against a stored copy of the standard, so read
     Delta sigma_C, m1 and m2 for the detail from the standard and pass them here.
+
+    Parameters
+    ----------
+    category_mpa : float
+        Detail category Delta sigma_C: the stress range at 2e6 cycles, MPa.
+    m1 : float
+        Slope m1 of the curve up to N_D = 5e6 cycles (through the category at N_C = 2e6), > 0.
+    m2 : float
+        Slope m2 of the curve from N_D = 5e6 to the cut-off at N_L = 1e8 cycles, > 0.
     """
     return _eurocode_curve(category_mpa, m1, m2,
                            f"EN 1999-1-3 detail category {category_mpa:g}-{m1:g} (m2 = {m2:g})",
@@ -180,7 +226,13 @@ PRESETS: dict[str, SNCurve] = {
 
 
 def preset(name: str) -> SNCurve:
-    """A named S-N curve; see :data:`SN_PRESETS` (each carries its source)."""
+    """A named S-N curve; see :data:`SN_PRESETS` (each carries its source).
+
+    Parameters
+    ----------
+    name : str
+        Key of :data:`SN_PRESETS`.
+    """
     try:
         return PRESETS[name]
     except KeyError:

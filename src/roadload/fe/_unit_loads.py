@@ -151,7 +151,19 @@ def _read_toml(path: Path) -> dict:
 @dataclass(frozen=True, eq=False)
 class LoadHistories:
     """The load channels of a unit-load table as one array: ``data[:, j]`` for ``channels[j]``
-    (N or N m), uniformly sampled at ``rate`` Hz."""
+    (N or N m), uniformly sampled at ``rate`` Hz.
+
+    Attributes
+    ----------
+    channels : tuple of str
+        The unit-load table's channel keys (``element.channel`` or a signal channel name), in its order.
+    data : numpy.ndarray
+        Load histories, shape (samples, channels), N or N m.
+    rate : float
+        Sample rate, Hz.
+    source : str
+        Where the histories were read from (named in messages and the summary).
+    """
 
     channels: tuple[str, ...]
     data: np.ndarray

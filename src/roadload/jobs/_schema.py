@@ -148,7 +148,13 @@ class Job(_Strict):
     job_file: Path | None = Field(default=None, exclude=True)
 
     def resolve(self, path: str) -> Path:
-        """A path from the job file, relative to the job file's folder."""
+        """A path from the job file, relative to the job file's folder.
+
+        Parameters
+        ----------
+        path : str
+            A path as written in the job file.
+        """
         p = Path(path)
         return p if p.is_absolute() else self.base_dir / p
 

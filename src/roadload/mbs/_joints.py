@@ -129,6 +129,13 @@ class Joint:
         """(kind, 16 floats) per primitive; ``to_*`` map global points/directions to body frames.
 
         ``to_x(point=None, direction=None)`` returns the body-frame vector.
+
+        Parameters
+        ----------
+        to_parent : callable
+            ``to_parent(point=None, direction=None)``: the parent-frame vector of a global point or direction.
+        to_child : callable
+            The same for the child frame.
         """
         f, g, h = self.frame.T
         point_p, point_c = to_parent(point=self.point), to_child(point=self.point)
@@ -181,6 +188,28 @@ class Driver:
     ``function`` (optional) gives s(t) for time-driven analyses; ``velocity`` and ``acceleration``
     its derivatives (central differences of ``function`` when omitted). Without ``function`` the
     driver is a sweep parameter whose value is passed to the solver.
+
+    Parameters
+    ----------
+    name : str
+        Name of the driver (unique in the model).
+    parent : str
+        The body the direction is fixed to (normally ``'ground'``).
+    child : str
+        The body whose point or rotation is prescribed.
+    point : numpy.ndarray
+        The driven point, m, global at the design position, shape ``(3,)``.
+    direction : numpy.ndarray
+        Direction of the coordinate (``'point'``) or the rotation axis (``'angle'``), fixed on the
+        parent, shape ``(3,)``; normalised.
+    kind : {'point', 'angle'}
+        A displacement along ``direction`` (m) or a rotation about it (rad).
+    function : callable, optional
+        ``s(t)``: the prescribed displacement (m or rad) at time t (s); None for a sweep parameter.
+    velocity : callable, optional
+        ``s'(t)``, m/s or rad/s; default central differences of ``function``.
+    acceleration : callable, optional
+        ``s''(t)``, m/s^2 or rad/s^2; default central differences of ``function``.
     """
 
     name: str
@@ -200,6 +229,17 @@ class Driver:
         object.__setattr__(self, "direction", _unit(self.direction, f"driver '{self.name}' direction"))
 
     def primitive(self, to_parent, to_child, index: int) -> tuple[int, np.ndarray]:
+        """(kind, 16 floats) of the driver's constraint primitive; ``to_*`` as in :meth:`Joint.primitives`.
+
+        Parameters
+        ----------
+        to_parent : callable
+            ``to_parent(point=None, direction=None)``: the parent-frame vector of a global point or direction.
+        to_child : callable
+            The same for the child frame.
+        index : int
+            Index of the driver among the model's drivers.
+        """
         row = np.zeros(16)
         if self.kind == "point":
             row[0:3] = to_parent(point=self.point)
@@ -213,7 +253,15 @@ class Driver:
         return ANGLE, row
 
     def state(self, time: float, step: float = 1e-4) -> tuple[float, float, float]:
-        """(s, s', s'') at ``time`` from ``function`` (a ModelError if there is none)."""
+        """(s, s', s'') at ``time`` from ``function`` (a ModelError if there is none).
+
+        Parameters
+        ----------
+        time : float
+            Time, s.
+        step : float
+            Step of the central differences when ``velocity`` or ``acceleration`` is not given, s.
+        """
         if self.function is None:
             raise ModelError(f"driver '{self.name}' has no function of time; give its value instead")
         fun = self.function

@@ -32,7 +32,23 @@ FRAMES = ("global", "parent", "child", "joint")
 
 @dataclass(frozen=True)
 class StaticSolution:
-    """Equilibrium configuration, multipliers (one per constraint row) and the residual norms."""
+    """Equilibrium configuration, multipliers (one per constraint row) and the residual norms.
+
+    Attributes
+    ----------
+    state : State
+        The equilibrium configuration.
+    multipliers : numpy.ndarray
+        Lagrange multipliers, one per constraint row (the constraint forces, N or N m), shape ``(m,)``.
+    drive : numpy.ndarray
+        The driver values held, m or rad.
+    loads : tuple of PointLoad
+        The point loads applied.
+    force_residual : float
+        Largest absolute force residual at the solution, N or N m.
+    constraint_residual : float
+        Largest absolute constraint residual at the solution, m or rad.
+    """
 
     state: State
     multipliers: np.ndarray
@@ -43,7 +59,19 @@ class StaticSolution:
 
 
 def applied_forces(model: CompiledModel, state: State, loads=(), gravity: bool = True) -> np.ndarray:
-    """Q (6 nb): gravity, two-point elements and bushings (at rest) and point loads."""
+    """Q (6 nb): gravity, two-point elements and bushings (at rest) and point loads.
+
+    Parameters
+    ----------
+    model : CompiledModel
+        The compiled model.
+    state : State
+        Positions and orientations of the bodies (the velocities are taken as zero).
+    loads : sequence of PointLoad
+        Point loads (N, N m) on bodies; default none.
+    gravity : bool
+        Include the bodies' weights (the model's gravity vector, m/s^2).
+    """
     vel = np.zeros((model.nb, 6))
     q = element_forces(state.r, state.p, vel, model.fint, model.fflt)
     add_bushing_forces(q, state.r, vel, kernels.body_frames(state.p), model.bint, model.bflt, model.bcurves)
@@ -214,14 +242,30 @@ def _in_frame(cm, state, element, wrench, frame):
 
 
 def bushing_results(model: Model | CompiledModel, state: State) -> dict[str, np.ndarray]:
-    """Force and moment (global, N and N m) of every bushing ON its body b, at the bushing point."""
+    """Force and moment (global, N and N m) of every bushing ON its body b, at the bushing point.
+
+    Parameters
+    ----------
+    model : Model or CompiledModel
+        The model; a :class:`Model` is compiled first.
+    state : State
+        Positions and orientations of the bodies (at rest: no damping forces).
+    """
     cm = model.compile() if isinstance(model, Model) else model
     wrenches = bushing_wrenches(state.r, state.p, np.zeros((cm.nb, 6)), cm.bint, cm.bflt, cm.bcurves)
     return {b.name: wrenches[k].copy() for k, b in enumerate(cm.bushings)}
 
 
 def element_results(model: Model | CompiledModel, state: State) -> dict[str, tuple[float, float]]:
-    """Length (m) and force (N, compression positive) of every two-point element at rest."""
+    """Length (m) and force (N, compression positive) of every two-point element at rest.
+
+    Parameters
+    ----------
+    model : Model or CompiledModel
+        The model; a :class:`Model` is compiled first.
+    state : State
+        Positions and orientations of the bodies (at rest: no damping forces).
+    """
     cm = model.compile() if isinstance(model, Model) else model
     states = element_states(state.r, state.p, np.zeros((cm.nb, 6)), cm.fint, cm.fflt)
     return {e.name: (float(states[k, 0]), float(states[k, 2])) for k, e in enumerate(cm.elements)}

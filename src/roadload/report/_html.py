@@ -16,14 +16,30 @@ from roadload.report._charts import Chart
 
 @dataclass(frozen=True)
 class Grid:
-    """Charts side by side (two columns on a laptop screen, one on a narrow one)."""
+    """Charts side by side (two columns on a laptop screen, one on a narrow one).
+
+    Parameters
+    ----------
+    charts : tuple of Chart
+        The charts, in reading order.
+    """
 
     charts: tuple[Chart, ...]
 
 
 @dataclass
 class Section:
-    """A report section: an anchor id, a heading and its blocks (HTML text, charts or grids)."""
+    """A report section: an anchor id, a heading and its blocks (HTML text, charts or grids).
+
+    Parameters
+    ----------
+    id : str
+        Anchor id of the section in the page (unique).
+    title : str
+        Heading of the section.
+    blocks : list
+        The contents in order: HTML text (str), charts (``Chart``) or :class:`Grid` objects.
+    """
 
     id: str
     title: str
@@ -93,7 +109,20 @@ _INIT = """
 
 
 def render_page(title: str, subtitle: str, sections: list[Section], plotly_js: str | None) -> str:
-    """The whole page. ``plotly_js`` is the plotly.js source (needed when any section has charts)."""
+    """The whole page. ``plotly_js`` is the plotly.js source (needed when any section has charts).
+
+    Parameters
+    ----------
+    title : str
+        Page title and heading.
+    subtitle : str
+        Line under the heading.
+    sections : list of Section
+        The sections, in page order; their chart ids must be unique.
+    plotly_js : str or None
+        Source of plotly.js embedded in the page (the page works offline); needed when a section has
+        charts.
+    """
     charts = {chart.id: chart.spec() for section in sections for chart in section.charts()}
     if len(charts) != sum(len(s.charts()) for s in sections):
         raise ValueError("chart ids must be unique within a report")

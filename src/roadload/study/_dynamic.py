@@ -74,6 +74,67 @@ class DynamicLoad:
 
     Outputs ``<name>`` (N or N m) and with ``damage``: ``<name>_damage`` (per drive block),
     ``<name>_hours``.
+
+    Parameters
+    ----------
+    name : str
+        Name of the evaluator and of its output.
+    element : str
+        The element whose load is evaluated (an output of :func:`roadload.suspension.simulate`).
+    component : {'fx', 'fy', 'fz', 'mx', 'my', 'mz', 'magnitude', 'axial'}
+        The channel of the element: force (N), moment (N m), force magnitude (N) or axial force (N).
+    statistic : {'peak', 'rms'}
+        Peak ``max |x|`` or r.m.s. of the channel.
+    source : {'bumps', 'measurement'}
+        Where the drive comes from.
+    samples : tuple of float
+        Measured wheel-centre samples (m or m/s^2, see ``quantity``); filled by the study file from
+        ``drive_file`` / ``drive_channel``.
+    sample_rate : float
+        Sample rate of ``samples``, Hz.
+    quantity : {'displacement', 'acceleration'}
+        What ``samples`` are: displacement (m) or acceleration (m/s^2, integrated twice).
+    bandpass : (float, float), optional
+        ``(low, high)`` zero-phase band-pass of the measured channel, Hz; default none.
+    order : int
+        Order of the band-pass design.
+    integrate : bool
+        Integrate an acceleration drive twice (it must be true for ``quantity='acceleration'``).
+    bump_height : float
+        Height h of each half-sine bump, m (non-zero).
+    bump_length : float
+        Duration L of each bump, s (> 0).
+    bump_period : float
+        Time from one bump to the next, s (>= ``bump_length``).
+    bump_count : int
+        Number of bumps (>= 1).
+    duration : float, optional
+        Length of the drive, s: a measurement is clipped to it; bumps default to
+        ``0.1 + bump_count * bump_period + 0.3`` s.
+    scale : float
+        Factor on the drive (> 0).
+    fade_in : float
+        Time over which the drive is faded in from the design position, s (>= 0).
+    rate : float
+        Integration rate of the simulation, Hz (> 0).
+    bushings : bool
+        Keep the model file's bushings (true) or make the arm pivots rigid (false).
+    max_error : float
+        Local error estimate above which a step fails, m; 0 turns the error control off.
+    damage : bool
+        Also give the rainflow damage per drive block and the life in hours.
+    sn_slope : float
+        Slope k of the force-based S-N line N = n_ref (F_ref / F_a)^k.
+    sn_load : float
+        Reference force amplitude F_ref of the S-N line, N.
+    sn_cycles : float
+        Cycles n_ref to failure at ``sn_load``.
+    critical_damage : float
+        Damage sum at failure a, in (0, 1] ([SuspensionFatigueOpt]: 0.8).
+    drive_z : tuple of float
+        The conditioned drive, m (filled by ``prepare``; empty before).
+    drive_rate : float
+        Sample rate of ``drive_z``, Hz (filled by ``prepare``).
     """
 
     name: str
@@ -112,6 +173,13 @@ class DynamicLoad:
 
     # -- set-up -----------------------------------------------------------------------------
     def prepare(self, baseline: Suspension) -> DynamicLoad:
+        """The evaluator ready for the study: checked, its drive conditioned once into ``drive_z``.
+
+        Parameters
+        ----------
+        baseline : Suspension
+            The baseline model of the study; it must have ``element``.
+        """
         where = f"evaluator '{self.name}'"
         if self.component not in COMPONENTS:
             raise InputError(f"{where}: component '{self.component}': accepted {', '.join(COMPONENTS)}")
@@ -164,12 +232,29 @@ class DynamicLoad:
         return fade_drive(drive, self.fade_in)
 
     def histories(self, susp: Suspension, outputs=None, keep_states: bool = False) -> LoadHistories:
-        """Every element's load history (global frame) of ``susp`` under the drive."""
+        """Every element's load history (global frame) of ``susp`` under the drive.
+
+        Parameters
+        ----------
+        susp : Suspension
+            The corner model of a design.
+        outputs : iterable of str, optional
+            Elements to report; default all.
+        keep_states : bool
+            Keep every step's states in the result (for :func:`isolation`).
+        """
         model = susp if self.bushings else replace(susp, bushings={})
         return simulate(model, self.drive(), rate=self.rate, outputs=outputs,
                         max_error=self.max_error, keep_states=keep_states)
 
     def channel(self, histories: LoadHistories) -> np.ndarray:
+        """The ``component`` channel of ``element`` from the load histories, N or N m.
+
+        Parameters
+        ----------
+        histories : LoadHistories
+            Load histories of a run (:meth:`DynamicLoad.histories`).
+        """
         sig = histories[self.element]
         if self.component not in sig.names:
             raise InputError(f"evaluator '{self.name}': element '{self.element}' has no '{self.component}' "
@@ -230,7 +315,13 @@ def chassis_mounts(histories: LoadHistories) -> tuple[str, ...]:
 
 def chassis_force(histories: LoadHistories) -> np.ndarray:
     """(n, 3) force the suspension puts on the chassis, N, global: minus the sum of the forces
-    ON the suspension FROM the ground at every chassis mount (the sign convention of docs/architecture.md)."""
+    ON the suspension FROM the ground at every chassis mount (the sign convention of docs/architecture.md).
+
+    Parameters
+    ----------
+    histories : LoadHistories
+        Load histories of a fixed-chassis run (:func:`roadload.suspension.simulate`) in the global frame.
+    """
     if histories.frame != "global":
         raise InputError("chassis_force needs load histories in the global frame")
     total = np.zeros((histories["wheel_center"].data.shape[0], 3))
@@ -251,7 +342,23 @@ def sprung_mass(susp: Suspension, histories: LoadHistories) -> float:
 
 @dataclass(frozen=True)
 class Isolation:
-    """Transmissibility and isolation ratio of one design (see :func:`isolation`)."""
+    """Transmissibility and isolation ratio of one design (see :func:`isolation`).
+
+    Attributes
+    ----------
+    transmissibility : Transmissibility
+        H1 estimate from the wheel-centre acceleration to ``F_cz / M_s``.
+    ratio_db : numpy.ndarray
+        Vibration isolation ratio -20 lg ``|T(f)|``, dB, at ``transmissibility.frequency``.
+    input_acceleration : numpy.ndarray
+        Wheel-centre vertical acceleration of the drive, m/s^2, shape ``(n,)``.
+    chassis_force_z : numpy.ndarray
+        Vertical force on the chassis, N, shape ``(n,)``.
+    sprung_mass : float
+        The corner's sprung mass M_s, kg.
+    rate : float
+        Sample rate of the histories, Hz.
+    """
 
     transmissibility: Transmissibility
     ratio_db: np.ndarray
@@ -279,6 +386,19 @@ def isolation(susp: Suspension, histories: LoadHistories, drive: Signal, rate: f
     body's acceleration (quarter car: T -> (k + j w c) / (M_s w^2) above the body mode).
     T is the H1 estimate :func:`roadload.comfort.transmissibility` (Welch, ``nperseg`` default
     n / 4 rounded to a power of two); positive VIR where the suspension isolates.
+
+    Parameters
+    ----------
+    susp : Suspension
+        The corner model; its ``[vehicle] corner_load`` (N) gives the sprung mass.
+    histories : LoadHistories
+        Load histories of the run (:func:`roadload.suspension.simulate`, global frame).
+    drive : Signal
+        The drive of the run, with its ``wheel_center_z`` channel (m).
+    rate : float
+        Sample rate of ``histories``, Hz.
+    nperseg : int, optional
+        Welch segment length, samples.
     """
     times = np.asarray(histories["wheel_center"].time)
     _, _, acc = channel_motion(drive, "wheel_center_z", times)

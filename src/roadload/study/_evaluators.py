@@ -78,7 +78,13 @@ class Evaluator(Protocol):
 
 
 def register(kind: str):
-    """Class decorator: make an evaluator class available to study files as ``kind``."""
+    """Class decorator: make an evaluator class available to study files as ``kind``.
+
+    Parameters
+    ----------
+    kind : str
+        The name study files use for the class (``kind = ...`` of an ``[[evaluators]]`` entry).
+    """
     def wrap(cls):
         _REGISTRY[kind] = cls
         cls.kind = kind
@@ -91,7 +97,17 @@ def evaluator_kinds() -> tuple[str, ...]:
 
 
 def make_evaluator(kind: str, name: str, options: dict):
-    """An evaluator of ``kind`` from study-file options (errors name the option)."""
+    """An evaluator of ``kind`` from study-file options (errors name the option).
+
+    Parameters
+    ----------
+    kind : str
+        A registered evaluator kind (:func:`register`).
+    name : str
+        The evaluator's name in the study (names its outputs).
+    options : dict
+        The evaluator's other keys from the study file, passed to its constructor.
+    """
     if kind not in _REGISTRY:
         raise InputError(f"evaluator '{name}': unknown kind '{kind}'; known: {', '.join(evaluator_kinds())}")
     cls = _REGISTRY[kind]
@@ -114,6 +130,13 @@ def bump_stop_forces(susp: Suspension, travel: np.ndarray) -> np.ndarray:
     """Quasi-static bump-stop force (compression positive, N) at each wheel travel (m).
 
     The travel path must start at (or near) the design position: positions are continued along it.
+
+    Parameters
+    ----------
+    susp : Suspension
+        The corner model; it needs a ``[bump_stop]``.
+    travel : numpy.ndarray
+        Wheel travels from the design position, m (bump positive), shape ``(n,)``, starting at or near 0.
     """
     corner = build(susp)
     names = [e.name for e in corner.compiled.elements]
@@ -132,6 +155,15 @@ class BumpStopForce:
     """Jounce-bumper force at wheel travel ``travel`` (m, bump positive), quasi-static (see module).
 
     Output ``<name>`` in N.
+
+    Parameters
+    ----------
+    name : str
+        Name of the evaluator and of its output.
+    travel : float
+        Wheel travel at which the force is taken, m (bump, > 0).
+    points : int
+        Positions of the kinematic sweep from the design position to ``travel``.
     """
 
     name: str
@@ -139,6 +171,13 @@ class BumpStopForce:
     points: int = 9
 
     def prepare(self, baseline: Suspension) -> BumpStopForce:
+        """The evaluator checked against the baseline model (this one, or an error naming the option).
+
+        Parameters
+        ----------
+        baseline : Suspension
+            The baseline model of the study.
+        """
         if not self.travel > 0:
             raise InputError(f"evaluator '{self.name}': travel must be > 0 m (bump), got {self.travel}")
         return self
@@ -153,6 +192,15 @@ class PeakStaticLoad:
     """Largest reaction at ``element`` over the [SuspensionLoadsMethod] design load cases (N), quasi-static.
 
     ``component``: ``magnitude`` (``|f|``), ``fx``/``fy``/``fz`` (absolute value) or ``axial``.
+
+    Parameters
+    ----------
+    name : str
+        Name of the evaluator and of its output.
+    element : str
+        The joint or element whose reaction is evaluated.
+    component : {'magnitude', 'fx', 'fy', 'fz', 'axial'}
+        Force magnitude, the absolute value of one global component, or the axial force; N.
     """
 
     name: str
@@ -160,6 +208,13 @@ class PeakStaticLoad:
     component: str = "magnitude"
 
     def prepare(self, baseline: Suspension) -> PeakStaticLoad:
+        """The evaluator checked against the baseline model (this one, or an error naming the option).
+
+        Parameters
+        ----------
+        baseline : Suspension
+            The baseline model of the study.
+        """
         if self.component not in ("magnitude", "fx", "fy", "fz", "axial"):
             raise InputError(f"evaluator '{self.name}': component '{self.component}': accepted magnitude, "
                              "fx, fy, fz, axial")
@@ -189,6 +244,21 @@ class CurveError:
     sum_i (c_i - c_target,i)^2 with c in ``unit`` (e.g. arcmin, deg, mm), so the output is in
     unit^2. The target is the baseline's own curve (``prepare``) unless ``target_values`` is given.
     ``travel``: [lowest, highest] wheel travel (m), ``points`` samples.
+
+    Parameters
+    ----------
+    name : str
+        Name of the evaluator and of its output.
+    column : str
+        The K&C column (:data:`roadload.suspension.COLUMNS`), e.g. ``'toe'``.
+    travel : (float, float)
+        Lowest and highest wheel travel of the sweep, m.
+    points : int
+        Samples of the sweep (>= 2).
+    unit : str
+        Unit in which the column is compared (e.g. ``'arcmin'``, ``'deg'``, ``'mm'``).
+    target_values : tuple of float, optional
+        The target curve at the ``points`` travels, in ``unit``; default the baseline's own curve.
     """
 
     name: str
@@ -202,9 +272,23 @@ class CurveError:
         return np.linspace(self.travel[0], self.travel[1], self.points)
 
     def curve(self, susp: Suspension) -> np.ndarray:
+        """The K&C column over the sweep, in ``unit``, shape ``(points,)``.
+
+        Parameters
+        ----------
+        susp : Suspension
+            The corner model of a design.
+        """
         return kinematics(susp, self.grid())[self.column].to_numpy() / _unit_factor(self.unit, self.name)
 
     def prepare(self, baseline: Suspension) -> CurveError:
+        """The evaluator ready for the study: checked, and with the baseline's curve as target unless one was given.
+
+        Parameters
+        ----------
+        baseline : Suspension
+            The baseline model of the study.
+        """
         if self.column not in COLUMNS:
             raise InputError(f"evaluator '{self.name}': column '{self.column}' is not a K&C curve; "
                              f"known: {', '.join(COLUMNS)}")
@@ -234,6 +318,25 @@ class BumpStopLife:
     (SuspensionFatigueOpt, eq. 2), life = a / D_block blocks with ``critical_damage`` a
     (SuspensionFatigueOpt, eq. 3, a = 0.8).
     Outputs ``<name>_damage`` (per block) and ``<name>_hours``.
+
+    Parameters
+    ----------
+    name : str
+        Name of the evaluator; its outputs are ``<name>_damage`` and ``<name>_hours``.
+    travel_history : tuple of float
+        Wheel travel of one block, m (bump positive), at least 3 samples.
+    rate : float
+        Sample rate of ``travel_history``, Hz (> 0).
+    sn_slope : float
+        Slope k of the force-based S-N line.
+    sn_load : float
+        Reference force amplitude of the S-N line, N.
+    sn_cycles : float
+        Cycles to failure at ``sn_load``.
+    critical_damage : float
+        Damage sum at failure a, in (0, 1] ([SuspensionFatigueOpt]: 0.8).
+    points : int
+        Positions of the kinematic sweep that gives the force vs travel.
     """
 
     name: str
@@ -249,6 +352,13 @@ class BumpStopLife:
         return (f"{self.name}_damage", f"{self.name}_hours")
 
     def prepare(self, baseline: Suspension) -> BumpStopLife:
+        """The evaluator checked (travel history, rate, critical damage); an error names the option.
+
+        Parameters
+        ----------
+        baseline : Suspension
+            The baseline model of the study.
+        """
         history = np.asarray(self.travel_history, dtype=float)
         if history.size < 3 or not np.all(np.isfinite(history)):
             raise InputError(f"evaluator '{self.name}': travel_history needs >= 3 finite samples (m)")

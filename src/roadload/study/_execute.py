@@ -25,6 +25,19 @@ class SerialExecutor:
     workers = 1
 
     def map_chunks(self, function, shared, chunks, extra):
+        """``function(shared, chunk, *extra)`` for each chunk in turn, yielded in order.
+
+        Parameters
+        ----------
+        function : callable
+            Called as ``function(shared, chunk, *extra)``; returns one chunk's results.
+        shared : object
+            The object every call shares (the problem).
+        chunks : iterable of list
+            The chunks of work (lists of designs).
+        extra : tuple
+            Further arguments of every call.
+        """
         for chunk in chunks:
             yield function(shared, chunk, *extra)
 
@@ -36,6 +49,15 @@ class DaskExecutor:
     """Evaluate on Dask: a local cluster (``processes`` workers, one thread each) or ``address``.
 
     The shared object (the problem) is scattered to every worker once; each chunk is one task.
+
+    Parameters
+    ----------
+    address : str, optional
+        Address of a running Dask scheduler (e.g. ``'tcp://host:8786'``); default a local cluster.
+    workers : int
+        Workers of the local cluster, one thread each (>= 1); ignored with ``address``.
+    processes : bool
+        Local workers as processes (True) or threads.
     """
 
     def __init__(self, address: str | None = None, workers: int = 2, processes: bool = True) -> None:
@@ -58,6 +80,19 @@ class DaskExecutor:
         self._scattered: dict[int, tuple] = {}
 
     def map_chunks(self, function, shared, chunks, extra):
+        """``function(shared, chunk, *extra)`` for each chunk as one Dask task, yielded as they finish (not in order).
+
+        Parameters
+        ----------
+        function : callable
+            Called as ``function(shared, chunk, *extra)`` on a worker; returns one chunk's results.
+        shared : object
+            The object every call shares (the problem), scattered to the workers once.
+        chunks : iterable of list
+            The chunks of work (lists of designs).
+        extra : tuple
+            Further arguments of every call.
+        """
         from distributed import as_completed
 
         remote = self._remote(shared)
@@ -81,7 +116,18 @@ class DaskExecutor:
 
 
 def make_executor(scheduler: str | None = None, workers: int = 2, processes: bool = True):
-    """Serial when ``workers == 1`` and no scheduler is given, otherwise Dask."""
+    """Serial when ``workers == 1`` and no scheduler is given, otherwise Dask.
+
+    Parameters
+    ----------
+    scheduler : str, optional
+        Address of a running Dask scheduler (e.g. ``'tcp://host:8786'``); default a local cluster
+        (or serial for one worker).
+    workers : int
+        Number of local Dask workers, one thread each (>= 1); 1 without a scheduler runs serially.
+    processes : bool
+        Local Dask workers as processes (True) or threads in this process.
+    """
     if scheduler is None and workers == 1:
         return SerialExecutor()
     return DaskExecutor(scheduler, workers, processes)
@@ -102,7 +148,25 @@ def chunked(items: list, executor, chunk: int | None) -> list[list]:
 
 def run_designs(problem: Problem, designs: list[dict], journal: Journal, executor, *, stage: str = "",
                 progress: Progress | None = None, chunk: int | None = None) -> list[Record]:
-    """Records of ``designs`` (same order), evaluating only those the journal does not hold."""
+    """Records of ``designs`` (same order), evaluating only those the journal does not hold.
+
+    Parameters
+    ----------
+    problem : Problem
+        The design problem (variables, evaluators, goals).
+    designs : list of dict
+        Designs to evaluate, each variable name -> value; ``{}`` is the baseline.
+    journal : Journal
+        Holds finished records; designs already in it are not evaluated again, new records are added.
+    executor : SerialExecutor or DaskExecutor
+        Where the evaluations run (:func:`make_executor`).
+    stage : str
+        Name of the stage (``'baseline'``, ``'doe'``, ...), kept in the records and passed to ``progress``.
+    progress : callable, optional
+        Called as ``progress(stage, done, running, failed, total)`` as chunks finish; default silent.
+    chunk : int, optional
+        Designs per task; default ``ceil(n / (4 workers))``, at most 8.
+    """
     keys = [design_hash(d) for d in designs]
     pending, seen = [], set()
     for key, design in zip(keys, designs):

@@ -35,7 +35,27 @@ BatchFunction = Callable[[np.ndarray, int], tuple[np.ndarray, np.ndarray]]
 
 @dataclass(frozen=True)
 class GASettings:
-    """GA / NSGA-II settings (``population`` individuals, ``generations``, probabilities)."""
+    """GA / NSGA-II settings (``population`` individuals, ``generations``, probabilities).
+
+    Parameters
+    ----------
+    algorithm : {'ga', 'nsga2'}
+        Single-objective GA or NSGA-II (several objectives).
+    population : int
+        Individuals per generation (>= 2).
+    generations : int
+        Number of generations (>= 1).
+    crossover : float
+        Probability of simulated binary crossover (SBX), in [0, 1].
+    mutation : float
+        Probability that polynomial mutation changes a variable, in [0, 1].
+    eta_crossover : float
+        Distribution index of SBX (larger: children nearer their parents).
+    eta_mutation : float
+        Distribution index of polynomial mutation (larger: smaller steps).
+    seed : int
+        Seed of the random generator (same seed, same run).
+    """
 
     algorithm: str = "ga"
     population: int = 40
@@ -113,6 +133,27 @@ class Generation:
 
 @dataclass
 class OptimisationResult:
+    """What :func:`minimise` found.
+
+    Attributes
+    ----------
+    x : numpy.ndarray
+        The best feasible design of the last generation, in the coordinates of ``lower``/``upper``,
+        shape ``(n_var,)`` (nan when none is feasible).
+    f : numpy.ndarray
+        Its objective values, shape ``(n_obj,)``.
+    g : numpy.ndarray
+        Its constraint values (G <= 0 feasible), shape ``(n_constr,)``.
+    history : list of Generation
+        One entry per generation: the best feasible design so far and its values.
+    pareto_x : numpy.ndarray, optional
+        NSGA-II: the non-dominated designs, shape ``(n_pareto, n_var)``; None for the GA.
+    pareto_f : numpy.ndarray, optional
+        NSGA-II: their objective values, shape ``(n_pareto, n_obj)``; None for the GA.
+    population_x : numpy.ndarray, optional
+        The final population, shape ``(population, n_var)``.
+    """
+
     x: np.ndarray
     f: np.ndarray
     g: np.ndarray
@@ -152,6 +193,18 @@ def minimise(batch: BatchFunction, lower, upper, n_obj: int, n_constr: int, sett
     initial : optional first population (rows), e.g. from a response surface (surrogate variant).
     infill : optional ``infill(X, F, G) -> x`` over everything evaluated so far; from the second
         generation on its point replaces the last offspring (a surrogate's predicted optimum).
+    lower : array_like of float
+        Lower bounds of the variables, shape ``(n_var,)``.
+    upper : array_like of float
+        Upper bounds of the variables, shape ``(n_var,)``.
+    n_obj : int
+        Number of objectives (1 for ``'ga'``; NSGA-II for more).
+    n_constr : int
+        Number of constraints G <= 0.
+    settings : GASettings
+        Algorithm, population, generations and the operators' probabilities.
+    on_generation : callable, optional
+        Called with a ``Generation`` (the best feasible design so far) after each generation.
     """
     from pymoo.core.evaluator import Evaluator
     from pymoo.core.problem import Problem

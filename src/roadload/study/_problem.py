@@ -23,7 +23,19 @@ OK, FAILED = "ok", "failed"
 
 @dataclass(frozen=True)
 class Goal:
-    """An objective (``sense`` min/max) or a constraint (``lower`` <= output <= ``upper``) on an output."""
+    """An objective (``sense`` min/max) or a constraint (``lower`` <= output <= ``upper``) on an output.
+
+    Parameters
+    ----------
+    output : str
+        Name of an evaluator output.
+    sense : {'min', 'max'}
+        For an objective: minimise or maximise the output.
+    lower : float, optional
+        For a constraint: smallest accepted value, in the output's unit.
+    upper : float, optional
+        For a constraint: largest accepted value, in the output's unit.
+    """
 
     output: str
     sense: str = "min"
@@ -33,7 +45,25 @@ class Goal:
 
 @dataclass(frozen=True)
 class Record:
-    """One finished evaluation (what the journal stores)."""
+    """One finished evaluation (what the journal stores).
+
+    Parameters
+    ----------
+    hash : str
+        Identity of the design (:func:`design_hash`).
+    design : dict of str to float
+        Variable name -> value (in the variable's unit); ``{}`` for the baseline.
+    status : {'ok', 'failed'}
+        Whether every evaluator gave a finite output.
+    outputs : dict of str to float
+        Output name -> value (empty for a failed design).
+    reason : str
+        Why the design failed (error type and message); empty when it did not.
+    wall_time : float
+        Time the evaluation took, s.
+    stage : str
+        The stage that asked for the design (``'baseline'``, ``'doe'``, ...).
+    """
 
     hash: str
     design: dict[str, float]
@@ -46,7 +76,21 @@ class Record:
 
 @dataclass(frozen=True)
 class Problem:
-    """What to evaluate on each design; evaluators already prepared (``prepare``) on the baseline."""
+    """What to evaluate on each design; evaluators already prepared (``prepare``) on the baseline.
+
+    Parameters
+    ----------
+    space : DesignSpace
+        The design variables over the baseline model.
+    evaluators : tuple
+        The evaluators, each prepared on the baseline (``prepare``).
+    objectives : tuple of Goal
+        The objectives.
+    constraints : tuple of Goal
+        The constraints; default none.
+    where : str
+        Where the problem comes from (the study file), used to begin an error message.
+    """
 
     space: DesignSpace
     evaluators: tuple
@@ -68,15 +112,34 @@ class Problem:
         return tuple(n for e in self.evaluators for n in output_names(e))
 
     def with_space(self, space: DesignSpace) -> Problem:
+        """The same problem over another design space (e.g. a :meth:`DesignSpace.subspace`).
+
+        Parameters
+        ----------
+        space : DesignSpace
+            The new design space.
+        """
         return Problem(space, self.evaluators, self.objectives, self.constraints, self.where)
 
     def objective_values(self, outputs: dict) -> np.ndarray:
-        """Objectives as minimisation values (a maximised output is negated); nan when missing."""
+        """Objectives as minimisation values (a maximised output is negated); nan when missing.
+
+        Parameters
+        ----------
+        outputs : dict of str to float
+            A record's outputs.
+        """
         return np.array([(-1.0 if g.sense == "max" else 1.0) * outputs.get(g.output, np.nan)
                          for g in self.objectives])
 
     def constraint_values(self, outputs: dict) -> np.ndarray:
-        """Constraint violations g <= 0 (pymoo's convention), one per bound."""
+        """Constraint violations g <= 0 (pymoo's convention), one per bound.
+
+        Parameters
+        ----------
+        outputs : dict of str to float
+            A record's outputs.
+        """
         values = []
         for g in self.constraints:
             v = outputs.get(g.output, np.nan)
@@ -92,7 +155,17 @@ class Problem:
 
 
 def evaluate(problem: Problem, design: dict[str, float], stage: str = "") -> Record:
-    """Apply ``design`` to the baseline model, build it and run every evaluator."""
+    """Apply ``design`` to the baseline model, build it and run every evaluator.
+
+    Parameters
+    ----------
+    problem : Problem
+        The design problem (variables, evaluators, goals).
+    design : dict of str to float
+        Variable name -> value (in the variable's unit); ``{}`` is the baseline.
+    stage : str
+        Name of the stage, kept in the record.
+    """
     start = time.perf_counter()
     key = design_hash(design)
     try:

@@ -34,7 +34,35 @@ from roadload.study._study_file import StudySpec
 
 @dataclass
 class StudyResult:
-    """What a study found; every evaluation itself is in the journal."""
+    """What a study found; every evaluation itself is in the journal.
+
+    Attributes
+    ----------
+    name : str
+        Name of the study.
+    variables : tuple of str
+        Names of the design variables.
+    doe_records : list of Record
+        Records of the design of experiments.
+    morris_records : list of Record
+        Records of the Morris trajectories (``sensitivity = 'morris'``).
+    main_effects : dict
+        Output -> variable -> main effect of the DOE (in the output's unit, over the variable's range).
+    sensitivity : dict
+        Output -> index name (e.g. ``mu_star``) -> variable -> value, from Morris or Sobol.
+    ranking : list of (str, float)
+        Variables ranked by their sensitivity score, most influential first.
+    selected : tuple of str
+        The variables kept for the optimisation.
+    response_surfaces : dict
+        Output -> quadratic response surface fitted to the evaluated designs.
+    optimisation : OptimisationResult, optional
+        Result of the GA; None without ``[optimisation]``.
+    baseline : Record, optional
+        Record of the baseline design.
+    best : Record, optional
+        Record of the best design found.
+    """
 
     name: str
     variables: tuple[str, ...]
@@ -268,7 +296,21 @@ def run_optimisation(spec: StudySpec, journal: Journal, executor, result: StudyR
 
 
 def run_study(spec: StudySpec, journal: Journal, executor, progress=None, on_generation=None) -> StudyResult:
-    """DOE and sensitivity (when the study has [doe]), then the GA (when it has [optimisation])."""
+    """DOE and sensitivity (when the study has [doe]), then the GA (when it has [optimisation]).
+
+    Parameters
+    ----------
+    spec : StudySpec
+        The study (:func:`load_study`).
+    journal : Journal
+        Holds finished records; a study run again resumes from it.
+    executor : SerialExecutor or DaskExecutor
+        Where the evaluations run (:func:`make_executor`).
+    progress : callable, optional
+        Called as ``progress(stage, done, running, failed, total)``; default silent.
+    on_generation : callable, optional
+        Called with each generation's ``Generation`` of the optimisation.
+    """
     result = StudyResult(spec.name, spec.problem.space.names)
     result.baseline = run_designs(spec.problem, [{}], journal, executor, stage="baseline", progress=progress)[0]
     if result.baseline.status != OK:  # the evaluators' set-up is wrong, not a design: stop here

@@ -36,6 +36,25 @@ class Variable:
     """One design variable: where it lives in the model data, its bounds and its unit.
 
     ``lower``/``upper`` and ``baseline`` are in ``unit`` (absolute values, not offsets).
+
+    Parameters
+    ----------
+    name : str
+        Name of the variable in the study file (e.g. ``'lca_outer.z'``).
+    path : tuple
+        Key path to the value in the model data.
+    lower : float
+        Lower bound, in ``unit``.
+    upper : float
+        Upper bound, in ``unit``.
+    baseline : float
+        Value of the baseline model, in ``unit`` (1 for a factor).
+    unit : str
+        Unit of the bounds and values; empty: the model file's own unit.
+    to_file : float
+        Factor from ``unit`` to the model file's unit.
+    multiplies : bool
+        The variable is a factor on the baseline value (``damper.scale``) rather than the value.
     """
 
     name: str
@@ -48,7 +67,15 @@ class Variable:
     multiplies: bool = False
 
     def file_value(self, value: float, base_file_value: float) -> float:
-        """The number written into the model data for ``value`` (in ``unit``)."""
+        """The number written into the model data for ``value`` (in ``unit``).
+
+        Parameters
+        ----------
+        value : float
+            The variable's value, in ``unit`` (a factor for a multiplying variable).
+        base_file_value : float
+            The baseline value in the model file's unit (what a factor multiplies).
+        """
         if self.multiplies:
             return base_file_value * value
         return value * self.to_file
@@ -110,6 +137,22 @@ def make_variable(name: str, data: dict, *, bounds=None, offset=None, scale=None
 
     ``bounds`` are absolute values, ``offset`` is added to the baseline, ``scale`` multiplies it
     (all in ``unit``).
+
+    Parameters
+    ----------
+    name : str
+        The variable: a dotted key path into the model file (``'spring.stiffness'``), a hardpoint
+        coordinate (``'lca_outer.z'``) or ``'damper.scale'`` (a factor on ``damper.damping``).
+    data : dict
+        The parsed model file (the baseline).
+    bounds : (float, float), optional
+        Absolute ``(lower, upper)`` values, in ``unit``.
+    offset : (float, float), optional
+        ``(lower, upper)`` added to the baseline value, in ``unit``.
+    scale : (float, float), optional
+        ``(lower, upper)`` factors on the baseline value.
+    unit : str
+        Unit of the bounds and values (e.g. ``'mm'``, ``'N/m'``); empty: the model file's own unit.
     """
     path, multiplies = resolve_path(name, data)
     base_file = get_path(data, path, name)
@@ -130,7 +173,15 @@ def make_variable(name: str, data: dict, *, bounds=None, offset=None, scale=None
 
 @dataclass(frozen=True)
 class DesignSpace:
-    """The variables of a study over the baseline model data (the parsed model file)."""
+    """The variables of a study over the baseline model data (the parsed model file).
+
+    Parameters
+    ----------
+    variables : tuple of Variable
+        The design variables, in order.
+    baseline_data : dict
+        The parsed baseline model file that designs modify.
+    """
 
     variables: tuple[Variable, ...]
     baseline_data: dict
@@ -152,7 +203,13 @@ class DesignSpace:
         return np.array([v.baseline for v in self.variables])
 
     def subspace(self, names) -> DesignSpace:
-        """The space of ``names`` only; the other variables stay at the baseline."""
+        """The space of ``names`` only; the other variables stay at the baseline.
+
+        Parameters
+        ----------
+        names : iterable of str
+            The variables to keep (each a variable of this space).
+        """
         chosen = [v for v in self.variables if v.name in set(names)]
         missing = sorted(set(names) - {v.name for v in chosen})
         if missing:
@@ -160,21 +217,46 @@ class DesignSpace:
         return DesignSpace(tuple(chosen), self.baseline_data)
 
     def from_unit(self, u: np.ndarray) -> np.ndarray:
-        """Designs from points of the unit cube [0, 1]^d (rows)."""
+        """Designs from points of the unit cube [0, 1]^d (rows).
+
+        Parameters
+        ----------
+        u : array_like of float
+            Points of the unit cube, shape ``(n, d)`` (or ``(d,)``), one column per variable.
+        """
         return self.lower + np.asarray(u, dtype=float) * (self.upper - self.lower)
 
     def to_unit(self, x: np.ndarray) -> np.ndarray:
+        """Points of the unit cube [0, 1]^d from designs (the inverse of :meth:`DesignSpace.from_unit`).
+
+        Parameters
+        ----------
+        x : array_like of float
+            Variable values in their units, shape ``(n, d)`` (or ``(d,)``).
+        """
         return (np.asarray(x, dtype=float) - self.lower) / (self.upper - self.lower)
 
     def design(self, x) -> dict[str, float]:
-        """A design as {variable name: value in its unit}."""
+        """A design as {variable name: value in its unit}.
+
+        Parameters
+        ----------
+        x : array_like of float
+            One value per variable, in its unit, shape ``(d,)``.
+        """
         x = np.asarray(x, dtype=float).reshape(-1)
         if x.size != len(self.variables):
             raise InputError(f"a design needs {len(self.variables)} values ({', '.join(self.names)}), got {x.size}")
         return {v.name: float(value) for v, value in zip(self.variables, x)}
 
     def apply(self, design: dict[str, float]) -> dict:
-        """A deep copy of the baseline model data with ``design`` written in."""
+        """A deep copy of the baseline model data with ``design`` written in.
+
+        Parameters
+        ----------
+        design : dict of str to float
+            Variable name -> value in its unit; variables not given keep their baseline value.
+        """
         data = copy.deepcopy(self.baseline_data)
         for v in self.variables:
             if v.name in design:
@@ -184,6 +266,12 @@ class DesignSpace:
 
 
 def design_hash(design: dict[str, float]) -> str:
-    """Identity of a design: SHA-256 of its variables and exact float values (repr round-trips)."""
+    """Identity of a design: SHA-256 of its variables and exact float values (repr round-trips).
+
+    Parameters
+    ----------
+    design : dict of str to float
+        Design-variable name -> value (in the variable's unit).
+    """
     text = json.dumps({k: repr(float(v)) for k, v in sorted(design.items())}, sort_keys=True)
     return hashlib.sha256(text.encode()).hexdigest()[:24]

@@ -109,7 +109,27 @@ class _File(_Strict):
 
 @dataclass(frozen=True)
 class StudySpec:
-    """A checked study: the problem to evaluate and the DOE / GA settings."""
+    """A checked study: the problem to evaluate and the DOE / GA settings.
+
+    Attributes
+    ----------
+    name : str
+        Name of the study.
+    path : str
+        The study file read.
+    seed : int
+        Seed of the DOE and the GA.
+    problem : Problem
+        Variables, evaluators, objectives and constraints.
+    doe : optional
+        The ``[doe]`` settings; None without one.
+    optimisation : optional
+        The ``[optimisation]`` settings; None without one.
+    ga : GASettings, optional
+        The GA settings derived from ``[optimisation]``.
+    fingerprint : str
+        Identity of the study (variables, bounds, model, evaluators) that its journal must match.
+    """
 
     name: str
     path: str
@@ -122,12 +142,29 @@ class StudySpec:
 
 
 def load_study(path: str | Path) -> StudySpec:
-    """Read a study file and its model file; errors name the file and the key."""
+    """Read a study file and its model file; errors name the file and the key.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+        The study file (TOML); its ``study.model`` path is relative to the study file's folder.
+    """
     path = Path(path)
     return study_from_dict(read_toml(path, "study file"), path.resolve().parent, where=str(path))
 
 
 def study_from_dict(raw: dict, base_dir: Path, where: str = "<study>") -> StudySpec:
+    """A study from the parsed contents of a study file (see :func:`load_study`).
+
+    Parameters
+    ----------
+    raw : dict
+        The parsed study file (tables as dicts).
+    base_dir : pathlib.Path
+        Folder against which relative paths (``study.model``, evaluators' files) are resolved.
+    where : str
+        Where the contents came from (a file name), used to begin an error message.
+    """
     data = validate_file(_File, raw, "study file", where)
     model_path = Path(data.study.model)
     model_path = model_path if model_path.is_absolute() else base_dir / model_path

@@ -55,6 +55,21 @@ class LoadHistories(Mapping):
     ``monitor`` holds the constraint drift per step (``position_residual`` m or rad,
     ``velocity_residual`` m/s or rad/s) and the Newton iterations; ``ignored`` the drive
     channels the model cannot take (see the module docstring).
+
+    Attributes
+    ----------
+    signals : dict of str to Signal
+        Element name -> its load history (``fx fy fz`` N, ``mx my mz`` N m, ``magnitude`` N and, for a
+        link or force element, ``axial`` N).
+    frame : str
+        Axes of the histories (``'global'``, ``'body'`` or ``'joint'``).
+    monitor : Signal
+        Per step: ``position_residual`` (m or rad), ``velocity_residual`` (m/s or rad/s),
+        ``newton_iterations`` and ``error_estimate`` (m or rad).
+    ignored : tuple of str
+        Drive channels the model could not take.
+    result : DynamicResult, optional
+        The raw result of the integration.
     """
 
     signals: dict[str, Signal]
@@ -172,6 +187,20 @@ def simulate(susp: Suspension, drive: Signal, frame: str = "global", *, side: st
         estimate exceeds it.
     xy : ``auto`` (x/y motions where bushings allow them, else ignored), ``error`` (refuse them
         on a rigid corner) or ``ignore``.
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`).
+    side : {'left', 'right'}
+        The corner; the right mirrors the left (y -> -y).
+    bushings : dict of str to roadload.mbs.Bushing, optional
+        Pivot name -> bushing, in place of the rigid pivots; default the model file's ``[bushings]``.
+    rho_inf : float
+        Spectral radius of the generalized-alpha integrator at infinite frequency, 0 (most numerical
+        damping) to 1 (none).
+    tol : float
+        Newton tolerance on the force residual relative to the largest force (dimensionless).
+    keep_states : bool
+        Keep every step's positions, velocities, accelerations and multipliers in the result
+        (memory grows with the run).
 
     Raises
     ------

@@ -60,7 +60,34 @@ Z_AXIS, Y_AXIS = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
 
 @dataclass(frozen=True)
 class Corner:
-    """One corner as an mbs model plus what the K&C and load analyses need to read it."""
+    """One corner as an mbs model plus what the K&C and load analyses need to read it.
+
+    Attributes
+    ----------
+    suspension : Suspension
+        The corner model it was built from.
+    side : {'left', 'right'}
+        The corner built.
+    model : roadload.mbs.Model
+        The multibody model.
+    compiled : roadload.mbs.CompiledModel
+        Its compiled form.
+    hardpoints : dict of str to numpy.ndarray
+        Hardpoints of this side, m, global at the design position.
+    spindle_local : numpy.ndarray
+        Outboard spin axis of the wheel in the upright's frame (the design position's global axes),
+        shape ``(3,)``.
+    kingpin : tuple of (str, numpy.ndarray)
+        Two ``(body, design point)`` pairs (m) on the steering axis, lower then upper.
+    lateral : float
+        +1 for the left corner, -1 for the right.
+    spring_element : str or None
+        Name of the spring element (None when the spring is a rigid link).
+    damper_element : str or None
+        Name of the damper element (None when the spring is a rigid link).
+    steered : bool
+        The corner has a rack driver (a second driven coordinate after the travel).
+    """
 
     suspension: Suspension
     side: str
@@ -75,25 +102,62 @@ class Corner:
     steered: bool = True
 
     def drive(self, travel: float, rack: float = 0.0) -> list[float]:
-        """Driver values in the model's order (travel, and rack when the corner is steered)."""
+        """Driver values in the model's order (travel, and rack when the corner is steered).
+
+        Parameters
+        ----------
+        travel : float
+            Wheel travel from the design position, m.
+        rack : float
+            Rack displacement from the design position, m.
+        """
         return [travel, rack] if self.steered else [travel]
 
     def unit_travel_rate(self) -> list[float]:
         return self.drive(1.0, 0.0)
 
     def point(self, state: mbs.State, body: str, design_point) -> np.ndarray:
-        """Current global position of a point given at the design position on ``body``."""
+        """Current global position of a point given at the design position on ``body``.
+
+        Parameters
+        ----------
+        state : roadload.mbs.State
+            The configuration.
+        body : str
+            The body the point is fixed to.
+        design_point : array_like of float
+            The point at the design position, m, global, shape ``(3,)``.
+        """
         return self.compiled.point(state, body, self.compiled.local(body, design_point))
 
     def wheel_center(self, state: mbs.State) -> np.ndarray:
+        """Current global position of the wheel centre, m.
+
+        Parameters
+        ----------
+        state : roadload.mbs.State
+            The configuration.
+        """
         return self.point(state, "upright", self.hardpoints["wheel_center"])
 
     def spindle(self, state: mbs.State) -> np.ndarray:
-        """Unit spin axis of the wheel, pointing outboard."""
+        """Unit spin axis of the wheel, pointing outboard.
+
+        Parameters
+        ----------
+        state : roadload.mbs.State
+            The configuration.
+        """
         return self.compiled.rotation(state, "upright") @ self.spindle_local
 
     def contact_patch(self, state: mbs.State) -> np.ndarray:
-        """Lowest point of the wheel circle (radius ``wheel_radius``) at this position."""
+        """Lowest point of the wheel circle (radius ``wheel_radius``) at this position.
+
+        Parameters
+        ----------
+        state : roadload.mbs.State
+            The configuration.
+        """
         s = self.spindle(state)
         down = -Z_AXIS + s[2] * s
         return self.wheel_center(state) + self.suspension.wheel_radius * down / np.linalg.norm(down)
@@ -103,6 +167,15 @@ def spindle_axis(camber: float, toe: float, lateral: float = 1.0) -> np.ndarray:
     """Outboard spin axis for camber (top-out positive) and toe (toe-in positive), ISO 8855.
 
     Left wheel: ``(sin toe cos camber, cos toe cos camber, -sin camber)``; the right one mirrors it.
+
+    Parameters
+    ----------
+    camber : float
+        Camber angle, rad (top-out positive).
+    toe : float
+        Toe angle, rad (toe-in positive).
+    lateral : float
+        +1 for a left wheel, -1 for a right one (mirrors y).
     """
     return np.array([np.sin(toe) * np.cos(camber), lateral * np.cos(toe) * np.cos(camber), -np.sin(camber)])
 
@@ -118,6 +191,12 @@ def build(susp: Suspension, side: str = "left", hold_travel: str = "driver",
         statics with a wheel load; force elements are then left out).
     compliant : put the model file's ``[bushings]`` in place of the rigid pivot joints (the
         model is then no longer fully driven: positions come from statics).
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`).
+    side : {'left', 'right'}
+        The corner; the right mirrors the left hardpoints (y -> -y).
+    spring_length : float, optional
+        Length of the rigid spring link for ``hold_travel='spring'``, m; default its design length.
     """
     if hold_travel not in ("driver", "spring"):
         raise InputError(f"hold_travel must be 'driver' or 'spring', got '{hold_travel}'")

@@ -116,6 +116,17 @@ class TirFile:
         return flat
 
     def get(self, section: str, key: str, default: float | str | None = None) -> float | str | None:
+        """The value of ``key`` in ``[section]`` as written in the file (a number or a string); ``default`` when absent.
+
+        Parameters
+        ----------
+        section : str
+            Section name without brackets, upper case (e.g. ``'MODEL'``).
+        key : str
+            Key, upper case (e.g. ``'TYRESIDE'``).
+        default : float or str, optional
+            The value returned when the section or key is absent.
+        """
         return self.sections.get(section, {}).get(key, default)
 
 
@@ -134,7 +145,15 @@ def _parse_value(text: str, where: str) -> float | str:
 
 
 def parse_tir(text: str, source: str = "<string>") -> TirFile:
-    """Parse the text of a .tir file; see :func:`read_tir`."""
+    """Parse the text of a .tir file; see :func:`read_tir`.
+
+    Parameters
+    ----------
+    text : str
+        The contents of a Pacejka ``.tir`` tyre property file.
+    source : str
+        Where the text came from (a file name), used to begin an error message with the line.
+    """
     sections: dict[str, dict[str, float | str]] = {}
     table_rows: dict[str, list[list[float]]] = {}
     current: str | None = None

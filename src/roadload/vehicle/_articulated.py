@@ -44,7 +44,21 @@ _V1, _R1, _W, _D = range(4)
 class StabilityScan:
     """Eigenvalues over speed: ``eigenvalues[i]`` (4, complex) at ``speeds[i]``; the largest real
     part among the oscillatory (``|Im| > 0``) and among the real eigenvalues (-inf when none), and
-    det A, whose sign change marks a real eigenvalue through zero (folding)."""
+    det A, whose sign change marks a real eigenvalue through zero (folding).
+
+    Attributes
+    ----------
+    speeds : numpy.ndarray
+        Forward speeds, m/s, shape ``(n,)``.
+    eigenvalues : numpy.ndarray
+        Eigenvalues at each speed, 1/s, complex, shape ``(n, 4)``.
+    max_real_oscillatory : numpy.ndarray
+        Largest real part among the oscillatory eigenvalues at each speed, 1/s, shape ``(n,)``.
+    max_real_divergent : numpy.ndarray
+        Largest real part among the real eigenvalues at each speed, 1/s (-inf when none), shape ``(n,)``.
+    determinant : numpy.ndarray
+        det A at each speed, shape ``(n,)``.
+    """
 
     speeds: np.ndarray
     eigenvalues: np.ndarray
@@ -56,7 +70,15 @@ class StabilityScan:
 @dataclass(frozen=True)
 class CriticalSpeeds:
     """Lowest speeds (m/s) in the searched range at which the snaking (oscillatory) and the
-    folding (divergent) modes become unstable; None when they stay stable there."""
+    folding (divergent) modes become unstable; None when they stay stable there.
+
+    Attributes
+    ----------
+    snaking : float or None
+        Lowest unstable speed of the oscillatory snaking mode, m/s; None when stable in the range.
+    folding : float or None
+        Lowest unstable speed of the divergent folding mode, m/s; None when stable in the range.
+    """
 
     snaking: float | None
     folding: float | None
@@ -64,7 +86,35 @@ class CriticalSpeeds:
 
 @dataclass(frozen=True)
 class ArticulatedVehicle:
-    """Articulated single-track model (Rehnberg2008, figure 10); SI units, per-axle tyre values."""
+    """Articulated single-track model (Rehnberg2008, figure 10); SI units, per-axle tyre values.
+
+    Parameters
+    ----------
+    front_mass : float
+        Mass m1 of the front frame, kg.
+    front_yaw_inertia : float
+        Yaw moment of inertia I1 of the front frame about its centre of gravity, kg m^2.
+    rear_mass : float
+        Mass m2 of the rear frame, kg.
+    rear_yaw_inertia : float
+        Yaw moment of inertia I2 of the rear frame about its centre of gravity, kg m^2.
+    front_axle_ahead : float
+        Distance l1 of the front axle ahead of the front centre of gravity, m.
+    front_joint_behind : float
+        Distance e1 of the centre joint behind the front centre of gravity, m (>= 0).
+    rear_cg_behind_joint : float
+        Distance e2 of the rear centre of gravity behind the joint, m (>= 0).
+    rear_axle_behind : float
+        Distance l2 of the rear axle behind the rear centre of gravity, m.
+    front_cornering_stiffness : float
+        Cornering stiffness C of the front axle (both tyres), N/rad.
+    rear_cornering_stiffness : float
+        Cornering stiffness C of the rear axle (both tyres), N/rad.
+    steering_stiffness : float
+        Equivalent torsional stiffness K_R of the steering about the articulation angle, N m/rad (>= 0).
+    steering_damping : float
+        Equivalent torsional damping C_R of the steering, N m s/rad (>= 0).
+    """
 
     front_mass: float
     front_yaw_inertia: float
@@ -101,7 +151,13 @@ class ArticulatedVehicle:
                 raise InputError(f"ArticulatedVehicle: {name} must be finite")
 
     def matrices(self, speed: float) -> tuple[np.ndarray, np.ndarray]:
-        """E and A of E x' = A x at forward speed ``speed`` (m/s, > 0)."""
+        """E and A of E x' = A x at forward speed ``speed`` (m/s, > 0).
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed u, m/s (> 0).
+        """
         check_positive("ArticulatedVehicle", speed=speed)
         u = speed
         e = np.eye(4)
@@ -147,12 +203,24 @@ class ArticulatedVehicle:
         return big_e, big_a
 
     def state_matrix(self, speed: float) -> np.ndarray:
-        """x' = A(u) x with x = [v1, r1, omega, delta]."""
+        """x' = A(u) x with x = [v1, r1, omega, delta].
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed u, m/s (> 0).
+        """
         big_e, big_a = self.matrices(speed)
         return np.linalg.solve(big_e, big_a)
 
     def eigenvalues(self, speed: float) -> np.ndarray:
-        """Eigenvalues (1/s) at ``speed``, sorted by real part, largest first."""
+        """Eigenvalues (1/s) at ``speed``, sorted by real part, largest first.
+
+        Parameters
+        ----------
+        speed : float
+            Forward speed u, m/s (> 0).
+        """
         lam = np.linalg.eigvals(self.state_matrix(speed))
         return lam[np.argsort(-lam.real)]
 
@@ -165,7 +233,13 @@ class ArticulatedVehicle:
         return osc, div
 
     def scan(self, speeds) -> StabilityScan:
-        """Eigenvalues and the largest real parts of each mode class over ``speeds`` (m/s)."""
+        """Eigenvalues and the largest real parts of each mode class over ``speeds`` (m/s).
+
+        Parameters
+        ----------
+        speeds : array_like of float
+            Forward speeds, m/s (> 0), shape ``(n,)``.
+        """
         speeds = np.asarray(speeds, dtype=np.float64)
         if speeds.ndim != 1 or speeds.size == 0 or np.any(~(speeds > 0.0)):
             raise InputError("ArticulatedVehicle.scan: speeds must be a 1-D array of values > 0 m/s")
@@ -183,6 +257,17 @@ class ArticulatedVehicle:
         Snaking: the largest real part of the complex (oscillatory) eigenvalues turns positive.
         Folding: a real eigenvalue crosses zero, i.e. det A(u) changes sign. Both found by a grid
         scan for the first sign change, then bisection on that sign.
+
+        Parameters
+        ----------
+        max_speed : float
+            Upper end of the searched range, m/s.
+        min_speed : float
+            Lower end of the searched range, m/s (> 0).
+        samples : int
+            Speeds of the grid scan before the bisection (>= 2).
+        tolerance : float
+            Width to which the bisection narrows each critical speed, m/s.
         """
         check_positive("ArticulatedVehicle.critical_speeds", max_speed=max_speed, min_speed=min_speed)
         if not max_speed > min_speed or samples < 2:

@@ -42,6 +42,47 @@ class FullCar:
 
     ``front_antiroll_stiffness`` and ``rear_antiroll_stiffness`` are the bars' roll stiffness
     in N m/rad (0: no bar).
+
+    Parameters
+    ----------
+    sprung_mass : float
+        Body mass m, kg.
+    pitch_inertia : float
+        Body pitch moment of inertia Iyy about the centre of gravity, kg m^2.
+    roll_inertia : float
+        Body roll moment of inertia Ixx about the centre of gravity, kg m^2.
+    cg_to_front : float
+        Distance a from the centre of gravity to the front axle, m.
+    cg_to_rear : float
+        Distance b from the centre of gravity to the rear axle, m; wheelbase L = a + b.
+    front_track : float
+        Front track width, m (the wheels sit at y = +-track / 2).
+    rear_track : float
+        Rear track width, m.
+    front_stiffness : float
+        Suspension spring rate of each front wheel, N/m.
+    rear_stiffness : float
+        Suspension spring rate of each rear wheel, N/m.
+    front_damping : float
+        Suspension damper coefficient of each front wheel, N s/m.
+    rear_damping : float
+        Suspension damper coefficient of each rear wheel, N s/m.
+    front_unsprung_mass : float
+        Unsprung mass of each front wheel, kg.
+    rear_unsprung_mass : float
+        Unsprung mass of each rear wheel, kg.
+    front_tyre_stiffness : float
+        Vertical stiffness of each front tyre, N/m.
+    rear_tyre_stiffness : float
+        Vertical stiffness of each rear tyre, N/m.
+    front_tyre_damping : float
+        Vertical damping of each front tyre, N s/m.
+    rear_tyre_damping : float
+        Vertical damping of each rear tyre, N s/m.
+    front_antiroll_stiffness : float
+        Roll stiffness of the front anti-roll bar, N m/rad (0: no bar).
+    rear_antiroll_stiffness : float
+        Roll stiffness of the rear anti-roll bar, N m/rad (0: no bar).
     """
 
     sprung_mass: float
@@ -193,7 +234,13 @@ class FullCar:
 
     def frequency_response(self, frequency) -> np.ndarray:
         """H (n_f, 7, 4): complex response of each coordinate to a unit height at each corner
-        (order fl, fr, rl, rr)."""
+        (order fl, fr, rl, rr).
+
+        Parameters
+        ----------
+        frequency : float or array_like of float
+            Frequencies, Hz, shape ``(n_f,)``.
+        """
         k, k_in = self._stiffness()
         c, c_in = self._damping()
         return frequency_response_matrix(self.mass_matrix(), c, k, k_in, c_in, frequency)
@@ -229,7 +276,19 @@ class FullCar:
 
     def response_psd(self, frequency, speed: float, road_psd, coherence=1.0) -> dict[str, np.ndarray]:
         """Auto-PSD of each coordinate (m^2/Hz or rad^2/Hz) for the random road of
-        :meth:`road_cross_spectrum`: S_q = H S_w H^H (diagonal)."""
+        :meth:`road_cross_spectrum`: S_q = H S_w H^H (diagonal).
+
+        Parameters
+        ----------
+        frequency : array_like of float
+            Temporal frequencies, Hz, shape ``(n_f,)``.
+        speed : float
+            Forward speed, m/s (> 0); the rear wheels lag by L / speed.
+        road_psd : float or array_like of float
+            One-track road displacement PSD in the time domain, m^2/Hz, at ``frequency``.
+        coherence : float or array_like of float
+            Real left/right cross-spectrum ratio in [0, 1] (1: identical tracks).
+        """
         h = self.frequency_response(frequency)
         s_in = self.road_cross_spectrum(frequency, speed, road_psd, coherence)
         s_q = np.einsum("fij,fjk,flk->fil", h, s_in, np.conj(h))

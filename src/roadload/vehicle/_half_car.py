@@ -35,7 +35,19 @@ __all__ = ["HalfCar", "BodyModes", "dynamic_index"]
 
 
 def dynamic_index(pitch_inertia: float, mass: float, cg_to_front: float, cg_to_rear: float) -> float:
-    """DI = (Iyy / m) / (a b), [Rehnberg2008] eq. 2 (a = lambda L, b = (1 - lambda) L)."""
+    """DI = (Iyy / m) / (a b), [Rehnberg2008] eq. 2 (a = lambda L, b = (1 - lambda) L).
+
+    Parameters
+    ----------
+    pitch_inertia : float
+        Body pitch moment of inertia Iyy about the centre of gravity, kg m^2 (> 0).
+    mass : float
+        Body (sprung) mass m, kg (> 0).
+    cg_to_front : float
+        Distance a from the centre of gravity to the front axle, m (> 0).
+    cg_to_rear : float
+        Distance b from the centre of gravity to the rear axle, m (> 0).
+    """
     check_positive(
         "dynamic_index",
         pitch_inertia=pitch_inertia,
@@ -53,6 +65,17 @@ class BodyModes:
     ``*_node`` is the position x (m, forward of the centre of gravity) of the point that does not
     move in that mode (inf for pure heave). The pitch mode is the one whose node lies nearer to
     the centre of gravity.
+
+    Attributes
+    ----------
+    bounce_frequency : float
+        Undamped frequency of the bounce mode, Hz.
+    pitch_frequency : float
+        Undamped frequency of the pitch mode, Hz.
+    bounce_node : float
+        Node x of the bounce mode, m forward of the centre of gravity (inf for pure heave).
+    pitch_node : float
+        Node x of the pitch mode, m forward of the centre of gravity.
     """
 
     bounce_frequency: float
@@ -230,7 +253,13 @@ class HalfCar:
         return float(f_front), float(f_rear)
 
     def olley_check(self, roll_frequency: float | None = None) -> list[OlleyRule]:
-        """Olley's ride rules (Rehnberg2008, section 4.1) on this car's body and end frequencies."""
+        """Olley's ride rules (Rehnberg2008, section 4.1) on this car's body and end frequencies.
+
+        Parameters
+        ----------
+        roll_frequency : float, optional
+            Body roll frequency, Hz, from another model; given, it enters the limits and the roll rule.
+        """
         modes = self.body_modes()
         f_front, f_rear = self.end_frequencies()
         return olley_check(
@@ -288,6 +317,15 @@ class HalfCar:
         displacement PSD ``road_psd`` (m^2/Hz in the time domain, at ``frequency``): ``|H|^2`` S.
 
         Accelerations follow as (2 pi f)^4 times the displacement PSD.
+
+        Parameters
+        ----------
+        frequency : float or array_like of float
+            Temporal frequencies, Hz.
+        speed : float
+            Forward speed v, m/s (> 0).
+        road_psd : float or array_like of float
+            One-track road displacement PSD in the time domain, m^2/Hz, at ``frequency``.
         """
         f = np.atleast_1d(np.asarray(frequency, dtype=np.float64))
         psd = np.broadcast_to(np.asarray(road_psd, dtype=np.float64), f.shape)

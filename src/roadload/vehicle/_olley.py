@@ -28,7 +28,21 @@ MAX_RELATIVE_DIFFERENCE = 0.20
 
 @dataclass(frozen=True)
 class OlleyRule:
-    """Outcome of one rule: ``value`` compared with ``limit``; ``passed`` True when it holds."""
+    """Outcome of one rule: ``value`` compared with ``limit``; ``passed`` True when it holds.
+
+    Attributes
+    ----------
+    name : str
+        The rule (``max_frequency``, ``min_frequency``, ``pitch_bounce_ratio``, ``roll_close``, ``flat_ride``).
+    passed : bool
+        Whether the rule holds.
+    value : float
+        The value checked: a frequency (Hz), a relative difference or the front/rear frequency ratio.
+    limit : float
+        The limit it is checked against, in the unit of ``value``.
+    description : str
+        The rule in words.
+    """
 
     name: str
     passed: bool
@@ -52,6 +66,19 @@ def olley_check(
     """Check body frequencies (Hz) against Olley's rules; one :class:`OlleyRule` per rule.
 
     Rules that need a frequency not given (roll, front/rear) are left out of the list.
+
+    Parameters
+    ----------
+    bounce_frequency : float
+        Body bounce frequency, Hz (> 0).
+    pitch_frequency : float
+        Body pitch frequency, Hz (> 0).
+    front_frequency : float, optional
+        Front-end ride frequency, Hz; give it with ``rear_frequency`` to check the flat-ride rule.
+    rear_frequency : float, optional
+        Rear-end ride frequency, Hz; give it with ``front_frequency``.
+    roll_frequency : float, optional
+        Body roll frequency, Hz; given, it enters the limits and the roll rule.
     """
     given = {"bounce_frequency": bounce_frequency, "pitch_frequency": pitch_frequency}
     for name, value in (

@@ -66,7 +66,7 @@ the multipliers of a dynamic step (``multipliers=``).
 """
 
 from roadload.mbs._bushing import Bushing, torsion_spring
-from roadload.mbs._dynamics import DynamicResult, DynamicSystem
+from roadload.mbs._dynamics import DynamicResult, DynamicSystem, TimeLoop
 from roadload.mbs._force_curves import CurveElement, Tyre
 from roadload.mbs._forces import ForceElement, PointLoad
 from roadload.mbs._inertia import gyroscopic_forces, kinetic_energy, mass_matrix
@@ -101,5 +101,5 @@ __all__ = [
     "degrees_of_freedom",
     "driver_values", "element_results", "gyroscopic_forces", "kinetic_energy", "mass_matrix", "reactions",
     "sensitivity", "solve_acceleration", "solve_kinematics", "solve_motion", "solve_position",
-    "solve_statics", "solve_velocity", "sweep_positions", "torsion_spring",
+    "solve_statics", "solve_velocity", "sweep_positions", "TimeLoop", "torsion_spring",
 ]

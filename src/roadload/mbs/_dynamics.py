@@ -257,12 +257,177 @@ def output_table(system: DynamicSystem, frame: str, names=None):
     return tuple(it[0] for it in items), oint, oflt
 
 
+class TimeLoop:
+    """The generalized-alpha time loop of a :class:`DynamicSystem`, run block by block.
+
+    ``TimeLoop.start(...)`` finds the consistent start (as :func:`simulate` does) and returns the
+    loop with the outputs of step 0; each :meth:`advance` integrates the next block of steps from
+    the carried state and returns that block's outputs. The state (positions, velocities, the
+    pseudo-accelerations, the predictor's history, the iteration matrix's LU factors and the
+    step counter that schedules its rebuilds) is carried whole, so any split into blocks gives
+    :func:`simulate`'s one-block result bit for bit, and a caller can stop between blocks (an
+    interrupt flag) with every finished block's outputs valid.
+
+    Attributes
+    ----------
+    steps_done : int
+        Steps integrated so far (step 0 is the start).
+    time : float
+        Time of the last integrated step, s.
+    names : tuple of str
+        The output items, in the order of the loads' second axis.
+    """
+
+    def __init__(self, system, step, t0, names, oint, oflt, params, state):
+        self.system, self.step, self.t0 = system, float(step), float(t0)
+        self.names, self._oint, self._oflt = names, oint, oflt
+        self._params, self._state = params, state
+
+    @classmethod
+    def start(cls, system: DynamicSystem, step: float, drive=None, road=None, *, t0: float = 0.0,
+              frame: str = "global", outputs=None, rho_inf: float = 0.8, tol: float = 1e-8, max_iter: int = 25,
+              refresh: int = 1000, state: State | None = None, equilibrate: bool = True, velocity=None,
+              max_error: float = 0.0) -> tuple[TimeLoop, np.ndarray, np.ndarray]:
+        """The consistent start at t0 and the outputs of step 0.
+
+        Parameters
+        ----------
+        system : DynamicSystem
+        step : float
+            Time step, s.
+        drive : (s, s', s'') arrays of at least 2 rows (steps 0 and 1) by n_drivers (SI): the
+            start uses row 0 and the jerk estimate row 1.
+        road : (z, z') arrays of at least 2 rows by n_tyres (m, m/s).
+        t0, frame, outputs, rho_inf, tol, max_iter, refresh, state, equilibrate, velocity, max_error
+            As for :func:`simulate`.
+
+        Returns
+        -------
+        loop : TimeLoop
+        loads : ndarray (1, items, 7)
+            Step 0's outputs (fx fy fz mx my mz axial).
+        monitor : ndarray (1, 4)
+            Step 0's monitor row.
+        """
+        cm = system.model
+        if not (step > 0 and np.isfinite(step)):
+            raise InputError(f"step must be > 0 s, got {step}")
+        if not 0.0 <= rho_inf <= 1.0:
+            raise InputError(f"rho_inf must be in [0, 1], got {rho_inf}")
+        report = degrees_of_freedom(cm)
+        if report.redundant or report.redundant_drivers:
+            raise ModelError(f"model '{cm.name}': redundant constraints {report.redundant} / drivers "
+                             f"{report.redundant_drivers}: the multipliers would not be unique")
+        s, sd, sdd = _drive_arrays(1, system.n_drivers, None if drive is None else [d[:2] for d in drive], "drive")
+        road_z, road_v = _road_arrays(system, 1, None if road is None else [x[:2] for x in road])
+        names, oint, oflt = output_table(system, frame, outputs)
+        if equilibrate:
+            state, _ = equilibrium(system, s[0], (road_z[0], road_v[0]), state)
+        else:
+            if state is None:
+                raise InputError("equilibrate=False needs the starting state")
+            state = assemble(cm, state, s[0])
+        vel = consistent_velocity(system, state, sd[0], velocity)
+        acc, lam, ok = integrator.initial_accelerations(state.r, state.p, vel, cm.pint, cm.pflt, cm.m,
+                                                        system.tabs, sdd[0], road_z[0], road_v[0])
+        if not ok:
+            raise SolverError(f"model '{cm.name}': singular mass/constraint matrix at t = {t0:.6g} s "
+                              f"(a body without mass in a free direction, or a lock-up)")
+        am, af, beta, gamma = integrator.alpha_parameters(rho_inf)
+        # Arnold & Bruels (2007) sec. 4: start the pseudo-acceleration at q''(t0 + (am - af) h), the
+        # jerk from the index-1 accelerations one step ahead on the Taylor-extrapolated state
+        r1, p1 = kernels.apply_increment(state.r, state.p, step * vel.reshape(-1) + 0.5 * step**2 * acc)
+        acc1, _, ok1 = integrator.initial_accelerations(r1, p1, vel + step * acc.reshape(cm.nb, 6), cm.pint,
+                                                        cm.pflt, cm.m, system.tabs, sdd[1], road_z[1], road_v[1])
+        a0 = acc + (am - af) * (acc1 - acc) if ok1 else acc.copy()
+        out = np.zeros((1, len(names), 7))
+        monitor = np.zeros((1, 4))
+        integrator.first_outputs(state.r, state.p, vel, lam, cm.pint, cm.pflt, system.tabs, s[0], sd[0],
+                                 road_z[0], road_v[0], oint, oflt, out[0], monitor[0])
+        params = (float(step), am, af, beta, gamma, float(tol), int(max_iter), int(refresh), float(max_error))
+        loop = cls(system, step, t0, names, oint, oflt, params,
+                   integrator.new_state(state.r, state.p, vel, acc, a0, lam))
+        return loop, out, monitor
+
+    @property
+    def steps_done(self) -> int:
+        return int(self._state[-1][0])
+
+    @property
+    def time(self) -> float:
+        return self.t0 + self.steps_done * self.step
+
+    def current_state(self) -> tuple[State, np.ndarray]:
+        """(positions, velocities (nb, 6)) at the last integrated step (copies)."""
+        r, p, v = self._state[0], self._state[1], self._state[2]
+        return State(r.copy(), p.copy()), v.reshape(-1, 6).copy()
+
+    def advance(self, drive=None, road=None, *, out: np.ndarray | None = None, monitor: np.ndarray | None = None,
+                keep=None) -> tuple[np.ndarray, np.ndarray]:
+        """Integrate the next block of steps from the carried state.
+
+        Parameters
+        ----------
+        drive : (s, s') arrays (n, n_drivers): the drivers' values and rates at the block's steps
+            ``steps_done + 1 .. steps_done + n`` (SI; s enters the loop, s' only the velocity
+            residual of the monitor).
+        road : (z, z') arrays (n, n_tyres): road height and rate under each tyre, m and m/s.
+        out, monitor : optional preallocated (n, items, 7) and (n, 4) arrays to write into.
+        keep : optional (states (n, nb, 13), accelerations (n, 6 nb), multipliers (n, m)) to fill.
+
+        Returns
+        -------
+        loads : ndarray (n, items, 7)
+            fx fy fz mx my mz axial of every output item at every step of the block.
+        monitor : ndarray (n, 4)
+            max |Phi|, max |Phi_q v - nu|, Newton iterations, local error estimate per step.
+
+        Raises
+        ------
+        SolverError
+            As :func:`simulate`; the loop's state is then the one at the block's start.
+        """
+        system = self.system
+        cm = system.model
+        if drive is None:
+            n = None if road is None else np.asarray(road[0]).shape[0]
+        else:
+            n = np.asarray(drive[0]).shape[0]
+        if not n:
+            raise InputError("advance needs a block of at least one step (drive or road arrays)")
+        s, sd = _drive_arrays(n - 1, system.n_drivers, None if drive is None else (drive[0], drive[1]), "drive")[:2]
+        road_z, road_v = _road_arrays(system, n - 1, road)
+        out = np.zeros((n, len(self.names), 7)) if out is None else out
+        monitor = np.zeros((n, 4)) if monitor is None else monitor
+        if keep is None:
+            keep = (np.zeros((0, cm.nb, 13)), np.zeros((0, 6 * cm.nb)), np.zeros((0, cm.m)))
+        h, am, af, beta, gamma, tol, max_iter, refresh, max_error = self._params
+        status, k, row = integrator.advance(*self._state, cm.pint, cm.pflt, cm.m, system.tabs, s, sd, road_z, road_v,
+                                            h, am, af, beta, gamma, tol, max_iter, refresh, self._oint, self._oflt,
+                                            out, monitor, *keep, max_error)
+        if status != integrator.OK:
+            raise SolverError(_failure(system, status, k, row, self.t0 + k * h, h))
+        return out, monitor
+
+
+def _road_arrays(system: DynamicSystem, n_steps: int, road):
+    nt = max(1, len(system.tyres))
+    if road is None:
+        if system.tyres:
+            raise InputError("the model has tyres: give road = (z, z') arrays")
+        zeros = np.zeros((n_steps + 1, nt))
+        return zeros, zeros
+    return tuple(np.ascontiguousarray(np.asarray(x, float).reshape(n_steps + 1, nt)) for x in road)
+
+
 def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=None, *,
              t0: float = 0.0, frame: str = "global", outputs=None, rho_inf: float = 0.8,
              tol: float = 1e-8, max_iter: int = 25, refresh: int = 1000, keep_states: bool = False,
              state: State | None = None, equilibrate: bool = True, velocity=None,
              max_error: float = 0.0) -> DynamicResult:
     """Integrate ``n_steps`` steps of size ``step`` (s) from the static equilibrium at t0.
+
+    One :class:`TimeLoop` advanced in one block.
 
     Parameters
     ----------
@@ -293,54 +458,29 @@ def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=
     cm = system.model
     if not (step > 0 and np.isfinite(step)) or n_steps < 1:
         raise InputError(f"step must be > 0 s and n_steps >= 1, got {step}, {n_steps}")
-    if not 0.0 <= rho_inf <= 1.0:
-        raise InputError(f"rho_inf must be in [0, 1], got {rho_inf}")
-    report = degrees_of_freedom(cm)
-    if report.redundant or report.redundant_drivers:
-        raise ModelError(f"model '{cm.name}': redundant constraints {report.redundant} / drivers "
-                         f"{report.redundant_drivers}: the multipliers would not be unique")
     s, sd, sdd = _drive_arrays(n_steps, system.n_drivers, drive, "drive")
-    nt = max(1, len(system.tyres))
-    if road is None:
-        if system.tyres:
-            raise InputError("the model has tyres: give road = (z, z') arrays")
-        road_z = road_v = np.zeros((n_steps + 1, nt))
-    else:
-        road_z, road_v = (np.ascontiguousarray(np.asarray(x, float).reshape(n_steps + 1, nt)) for x in road)
-    names, oint, oflt = output_table(system, frame, outputs)
-    if equilibrate:
-        state, _ = equilibrium(system, s[0], (road_z[0], road_v[0]), state)
-    else:
-        if state is None:
-            raise InputError("equilibrate=False needs the starting state")
-        state = assemble(cm, state, s[0])
-    vel = consistent_velocity(system, state, sd[0], velocity)
-    acc, lam, ok = integrator.initial_accelerations(state.r, state.p, vel, cm.pint, cm.pflt, cm.m,
-                                                    system.tabs, sdd[0], road_z[0], road_v[0])
-    if not ok:
-        raise SolverError(f"model '{cm.name}': singular mass/constraint matrix at t = {t0:.6g} s "
-                          f"(a body without mass in a free direction, or a lock-up)")
-    am, af, beta, gamma = integrator.alpha_parameters(rho_inf)
-    # Arnold & Bruels (2007) sec. 4: start the pseudo-acceleration at q''(t0 + (am - af) h), the
-    # jerk from the index-1 accelerations one step ahead on the Taylor-extrapolated state
-    r1, p1 = kernels.apply_increment(state.r, state.p, step * vel.reshape(-1) + 0.5 * step**2 * acc)
-    acc1, _, ok1 = integrator.initial_accelerations(r1, p1, vel + step * acc.reshape(cm.nb, 6), cm.pint,
-                                                    cm.pflt, cm.m, system.tabs, sdd[1], road_z[1], road_v[1])
-    a0 = acc + (am - af) * (acc1 - acc) if ok1 else acc.copy()
-    out = np.zeros((n_steps + 1, len(names), 7))
+    road_z, road_v = _road_arrays(system, n_steps, road)
+    loop, first, first_monitor = TimeLoop.start(
+        system, step, (s, sd, sdd), (road_z, road_v), t0=t0, frame=frame, outputs=outputs, rho_inf=rho_inf,
+        tol=tol, max_iter=max_iter, refresh=refresh, state=state, equilibrate=equilibrate, velocity=velocity,
+        max_error=max_error)
+    out = np.zeros((n_steps + 1, len(loop.names), 7))
     monitor = np.zeros((n_steps + 1, 4))
+    out[0], monitor[0] = first[0], first_monitor[0]
     rows = n_steps + 1 if keep_states else 0
     keep_q = np.zeros((rows, cm.nb, 13))
     keep_acc = np.zeros((rows, 6 * cm.nb))
     keep_lam = np.zeros((rows, cm.m))
-    status, k, row = integrator.integrate(
-        state.r, state.p, vel, acc, a0, lam, cm.pint, cm.pflt, cm.m, system.tabs, s, sd, sdd, road_z, road_v,
-        float(step), am, af, beta, gamma, float(tol), int(max_iter), int(refresh), oint, oflt, out,
-        monitor, keep_q, keep_acc, keep_lam, float(max_error))
-    if status != integrator.OK:
-        raise SolverError(_failure(system, status, k, row, t0 + k * step, step))
+    if keep_states:
+        start, vel = loop.current_state()
+        keep_q[0, :, 0:3], keep_q[0, :, 3:7], keep_q[0, :, 7:13] = start.r, start.p, vel
+        keep_acc[0], keep_lam[0] = loop._state[4], loop._state[5]
+        keep = (keep_q[1:], keep_acc[1:], keep_lam[1:])
+    else:
+        keep = (keep_q, keep_acc, keep_lam)
+    loop.advance((s[1:], sd[1:]), (road_z[1:], road_v[1:]), out=out[1:], monitor=monitor[1:], keep=keep)
     time = t0 + step * np.arange(n_steps + 1)
-    return DynamicResult(system, time, names, out, monitor, frame,
+    return DynamicResult(system, time, loop.names, out, monitor, frame,
                          keep_q if keep_states else None, keep_acc if keep_states else None,
                          keep_lam if keep_states else None)
 

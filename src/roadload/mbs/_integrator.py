@@ -275,42 +275,86 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
         out[k, 6] = axial
 
 
-@njit(cache=True)
-def integrate(r, p, vel, acc, a0, lam, pint, pflt, m, tabs, drive, drive_vel, drive_acc, road_z, road_v,
-              h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt, out, monitor,
-              keep_q, keep_acc, keep_lam, max_error):
-    """Advance ``drive.shape[0] - 1`` steps of size h from a consistent state at step 0.
+def new_state(r, p, vel, acc, a0, lam) -> tuple:
+    """The carried state of the time loop at step 0 (see :func:`advance`): a tuple of arrays.
 
-    ``acc`` is q''(t0), ``a0`` the starting pseudo-acceleration (Arnold & Bruels 2007, sec. 4:
-    q''(t0 + (alpha_m - alpha_f) h) avoids the O(h) start-up error of the multipliers).
-    Writes the outputs of step k into ``out[k]`` (items, 7) and ``monitor[k]`` = (max |Phi|,
-    max |Phi_q v - nu|, Newton iterations, local error estimate); when ``keep_*`` have rows, the states
-    (r, p, v per body), the accelerations and multipliers too. The predictor extrapolates q''
-    and lambda quadratically from the three previous steps (fewer modified-Newton iterations than
-    the linear extrapolation: 1.8 instead of 2.1 a step on the corner of bench_dynamics).
+    (r (nb, 3), p (nb, 4), v (6 nb), a (6 nb) pseudo-acceleration, q'' (6 nb), lambda (m), q'' and
+    lambda one and two steps back, the LU factors of the iteration matrix and its pivots, and the
+    counters (steps done, LU present, Newton iterations of the last step)). Everything the loop
+    reads from one step to the next is in it, so blocks in sequence give the one-block result
+    bit for bit."""
+    nb = r.shape[0]
+    n, m = 6 * nb, lam.shape[0]
+    acc = np.ascontiguousarray(acc, dtype=float).copy()
+    lam = np.ascontiguousarray(lam, dtype=float).copy()
+    return (np.ascontiguousarray(r, dtype=float).copy(), np.ascontiguousarray(p, dtype=float).copy(),
+            np.ascontiguousarray(vel, dtype=float).reshape(-1).copy(), np.asarray(a0, float).copy(),
+            acc, lam, acc.copy(), lam.copy(), acc.copy(), lam.copy(), np.zeros((n + m, n + m)),
+            np.arange(n + m), np.zeros(3, dtype=np.int64))
+
+
+@njit(cache=True)
+def first_outputs(r, p, vel, lam, pint, pflt, tabs, drive0, drive_vel0, road_z0, road_v0, oint, oflt,
+                  out0, monitor0):
+    """Outputs (items, 7) and monitor row of step 0, the consistent start."""
+    m = lam.shape[0]
+    frames = body_frames(p)
+    jac = np.zeros((m, 6 * r.shape[0]))
+    phi = np.zeros(m)
+    t = np.zeros((12, 3))
+    wr = np.zeros(6)
+    fastpath.constraints_into(r, frames, pint, pflt, drive0, phi, jac, t)
+    extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z0, road_v0, out0, t, wr)
+    _monitor(phi, vel, jac, pint, m, drive_vel0, monitor0, 0)
+
+
+@njit(cache=True)
+def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, st_lamp2, st_lu, st_piv,
+            counters, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
+            h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt, out, monitor,
+            keep_q, keep_acc, keep_lam, max_error):
+    """Advance ``drive.shape[0]`` steps of size h from the carried state (:func:`new_state`).
+
+    Row j of ``drive``, ``drive_vel``, ``road_z``, ``road_v`` are the values at step
+    ``counters[0] + 1 + j`` (step 0 is the start); the outputs of that step go into ``out[j]``
+    (items, 7) and ``monitor[j]`` = (max |Phi|, max |Phi_q v - nu|, Newton iterations, local error
+    estimate), and when ``keep_*`` have rows the states (r, p, v per body), the accelerations and
+    multipliers too. The state arrays are updated in place at the end of the block (not on a
+    failure: they then hold the state at the block's start).
+
+    ``a`` is the pseudo-acceleration, started at q''(t0 + (alpha_m - alpha_f) h) (Arnold & Bruels
+    2007, sec. 4: avoids the O(h) start-up error of the multipliers). The predictor
+    extrapolates q'' and lambda quadratically from the three previous steps (fewer modified-Newton
+    iterations than the linear extrapolation: 1.8 instead of 2.1 a step on the corner of
+    bench_dynamics).
 
     Local error estimate (Zienkiewicz & Xie 1991, for Newmark-type schemes):
     ``e = h^2 |beta - 1/6| max |a_{n+1} - a_n|`` (m or rad). Error control (optional): with
     ``max_error > 0`` a step whose estimate exceeds it stops the run (status 4) at that step.
 
     Returns (status, step, row): status 0 ok, 1 singular iteration matrix, 2 no convergence,
-    3 non-finite, 4 error estimate above max_error; ``row`` the equation with the largest
-    residual (0..6nb-1 forces, then constraint rows).
+    3 non-finite, 4 error estimate above max_error; ``step`` the global step number reached;
+    ``row`` the equation with the largest residual (0..6nb-1 forces, then constraint rows).
     """
     masses, inertia = tabs[0], tabs[1]
-    nb = r.shape[0]
+    nb = st_r.shape[0]
     n = 6 * nb
-    steps = drive.shape[0] - 1
+    k0 = counters[0]
+    steps = drive.shape[0]
     gp = h * gamma * (1.0 - af) / (1.0 - am)
     bp = h * h * beta * (1.0 - af) / (1.0 - am)
-    # state and buffers (allocated once)
-    r, p = r.copy(), p.copy()
-    vflat = vel.reshape(-1).copy()
-    a = a0.copy()
-    acc = acc.copy()
-    lam = lam.copy()
-    acc_prev, lam_prev = acc.copy(), lam.copy()
-    acc_prev2, lam_prev2 = acc.copy(), lam.copy()
+    # working copies of the state (swapped by reference step by step, written back at the end)
+    r, p = st_r.copy(), st_p.copy()
+    vflat = st_v.copy()
+    a = st_a.copy()
+    acc = st_acc.copy()
+    lam = st_lam.copy()
+    acc_prev, lam_prev = st_accp.copy(), st_lamp.copy()
+    acc_prev2, lam_prev2 = st_accp2.copy(), st_lamp2.copy()
+    lu = st_lu.copy()
+    piv = st_piv.copy()
+    have_lu = counters[1] != 0
+    last_iters = counters[2]
     r1, p1 = r.copy(), p.copy()
     frames = body_frames(p)
     jac = np.zeros((m, n))
@@ -327,15 +371,8 @@ def integrate(r, p, vel, acc, a0, lam, pint, pflt, m, tabs, drive, drive_vel, dr
     dq = np.zeros(n)
     t = np.zeros((12, 3))
     wr = np.zeros(6)
-    lu = np.zeros((n + m, n + m))
-    piv = np.arange(n + m)
-    fastpath.constraints_into(r, frames, pint, pflt, drive[0], phi, jac, t)
-    extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z[0], road_v[0], out[0], t, wr)
-    _monitor(phi, vel, jac, pint, m, drive_vel[0], monitor[0], 0)
-    _keep(0, r, p, vel, acc, lam, keep_q, keep_acc, keep_lam)
-    have_lu = False
-    last_iters = 0
-    for k in range(1, steps + 1):
+    for j in range(steps):
+        k = k0 + 1 + j
         # predictor: extrapolate q'' and lambda through the last 1, 2 or 3 steps (constant,
         # linear, quadratic); the quadratic one is O(h^3) from the converged values
         c0, c1, c2 = (1.0, 0.0, 0.0) if k == 1 else ((2.0, -1.0, 0.0) if k == 2 else (3.0, -3.0, 1.0))
@@ -354,8 +391,8 @@ def integrate(r, p, vel, acc, a0, lam, pint, pflt, m, tabs, drive, drive_vel, dr
             fastpath.increment_into(r, p, dq, r1, p1)
             fastpath.frames_into(p1, frames)
             v2 = v1.reshape((nb, 6))
-            fastpath.constraints_into(r1, frames, pint, pflt, drive[k], phi, jac, t)
-            forces_into(r1, frames, v2, tabs, road_z[k], road_v[k], q0, t)
+            fastpath.constraints_into(r1, frames, pint, pflt, drive[j], phi, jac, t)
+            forces_into(r1, frames, v2, tabs, road_z[j], road_v[j], q0, t)
             fastpath.mass_action_into(frames, masses, inertia, qdd, mq)
             for i in range(n):
                 jtl[i] = 0.0
@@ -383,8 +420,8 @@ def integrate(r, p, vel, acc, a0, lam, pint, pflt, m, tabs, drive, drive_vel, dr
                 break
             if not have_lu or it >= 6 or (it == 0 and (last_iters > 4 or k % refresh == 0)):
                 mm = mass_matrix(frames, masses, inertia)
-                s = _tangent(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[k],
-                             road_v[k], gp, bp)
+                s = _tangent(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],
+                             road_v[j], gp, bp)
                 lu, piv, ok = lu_factor(s)
                 if not ok:
                     return SINGULAR, k, int(np.argmax(np.abs(res)))
@@ -408,7 +445,7 @@ def integrate(r, p, vel, acc, a0, lam, pint, pflt, m, tabs, drive, drive_vel, dr
         err *= h * h * abs(beta - 1.0 / 6.0)
         if max_error > 0.0 and err > max_error:
             return STEP_TOO_LARGE, k, int(np.argmax(np.abs(a1 - a)))
-        monitor[k, 3] = err
+        monitor[j, 3] = err
         _flush_tiny(a1)
         _flush_tiny(qdd)
         _flush_tiny(v1)
@@ -422,10 +459,25 @@ def integrate(r, p, vel, acc, a0, lam, pint, pflt, m, tabs, drive, drive_vel, dr
         acc_prev2, acc_prev, acc, qdd = acc_prev, acc, qdd, acc_prev2
         lam_prev2, lam_prev, lam, lam1 = lam_prev, lam, lam1, lam_prev2
         v2 = vflat.reshape((nb, 6))
-        extract(r, frames, v2, lam, jac, oint, oflt, tabs, road_z[k], road_v[k], out[k], t, wr)
-        _monitor(phi, v2, jac, pint, m, drive_vel[k], monitor[k], it)
-        _keep(k, r, p, v2, acc, lam, keep_q, keep_acc, keep_lam)
-    return OK, steps, -1
+        extract(r, frames, v2, lam, jac, oint, oflt, tabs, road_z[j], road_v[j], out[j], t, wr)
+        _monitor(phi, v2, jac, pint, m, drive_vel[j], monitor[j], it)
+        _keep(j, r, p, v2, acc, lam, keep_q, keep_acc, keep_lam)
+    st_r[:, :] = r
+    st_p[:, :] = p
+    st_v[:] = vflat
+    st_a[:] = a
+    st_acc[:] = acc
+    st_lam[:] = lam
+    st_accp[:] = acc_prev
+    st_lamp[:] = lam_prev
+    st_accp2[:] = acc_prev2
+    st_lamp2[:] = lam_prev2
+    st_lu[:, :] = lu
+    st_piv[:] = piv
+    counters[0] = k0 + steps
+    counters[1] = 1 if have_lu else 0
+    counters[2] = last_iters
+    return OK, k0 + steps, -1
 
 
 @njit(cache=True)

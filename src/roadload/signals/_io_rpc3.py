@@ -364,3 +364,91 @@ def _unique(names: list[str]) -> list[str]:
     for name in names:
         seen[name] = seen.get(name, 0) + 1
     return [name if name and seen[name] == 1 else f"{name or 'chan'}_{i + 1}" for i, name in enumerate(names)]
+
+
+class Rpc3Blocks:
+    """An RPC III time history read block by block (constant memory; see the module docstring).
+
+    The header is read and the file's length checked when it is opened, so a truncated file is
+    refused before a run starts, with the channel and the sample where its data end.
+    :meth:`blocks` reads whole groups at a time and yields ``(start, data)``: the sample index of the
+    block's first row and its (n, k) values in SI units, the selected channels only.
+
+    Parameters
+    ----------
+    path : str or Path
+        The RPC III file.
+    channels : names, optional
+        Channels to read (default all).
+    """
+
+    def __init__(self, path, *, channels=None) -> None:
+        path = Path(path)
+        self.path = path
+        try:
+            size = path.stat().st_size
+            with path.open("rb") as handle:
+                header, self._offset = _read_header(path, handle, size)
+        except OSError as exc:
+            raise InputError(f"cannot read '{path}': {exc.strerror}") from None
+        layout = _layout(path, header)
+        k = layout["channels"]
+        info = [_channel(path, header, c + 1, layout["data_type"]) for c in range(k)]
+        all_names = _unique([name for name, _, _ in info])
+        self._cols = _chosen(path, all_names, channels)
+        gains, units = [], []
+        for c in self._cols:
+            _, unit, scale = info[c]
+            where = f"{path}, channel {c + 1} '{all_names[c]}'"
+            known = _UNIT_ALIASES.get(unit, unit)
+            gains.append(scale * _units.factor(known, where))
+            units.append(_units.si_unit(known, where))
+        self._gains = np.asarray(gains)
+        self._layout = layout
+        self.header = header
+        self.names = tuple(all_names[c] for c in self._cols)
+        self.units = tuple(units)
+        self.rate = 1.0 / layout["delta_t"]
+        self.n_samples = layout["samples"]
+        group_bytes = layout["pts_per_group"] * k * layout["itemsize"]
+        found = size - self._offset
+        self._group_bytes = group_bytes
+        if found < layout["groups"] * group_bytes:
+            # the first value missing: group g, channel c, point j of that group
+            g, rest = divmod(found, group_bytes)
+            c, j = divmod(rest // layout["itemsize"], layout["pts_per_group"])
+            sample = g * layout["pts_per_group"] + j
+            raise FileFormatError(
+                f"{path}: truncated RPC III file: the data end at channel {c + 1} '{all_names[c]}', sample "
+                f"{sample} (t = {sample * layout['delta_t']:.6g} s) of the {self.n_samples} the header promises "
+                f"({found} data bytes of {layout['groups'] * group_bytes})")
+
+    @property
+    def duration(self) -> float:
+        """(n - 1) / rate, s."""
+        return (self.n_samples - 1) / self.rate
+
+    def blocks(self, block_samples: int):
+        """Yield ``(start, data (n, k))`` blocks of about ``block_samples`` rows (whole groups)."""
+        lay = self._layout
+        k, ppg = lay["channels"], lay["pts_per_group"]
+        groups = max(1, int(block_samples) // ppg)
+        n = self.n_samples
+        try:
+            with self.path.open("rb") as handle:
+                handle.seek(self._offset)
+                start = 0
+                while start < n:
+                    count = groups * ppg * k
+                    raw = np.fromfile(handle, dtype=lay["dtype"], count=count)
+                    got = raw.size // (ppg * k)
+                    if got == 0:  # the file shrank after it was opened
+                        raise FileFormatError(f"{self.path}: truncated RPC III file: no data from sample {start} "
+                                              f"(t = {start / self.rate:.6g} s), channel 1")
+                    raw = raw[: got * ppg * k]
+                    by_sample = raw.reshape(got, k, ppg).transpose(0, 2, 1).reshape(-1, k)
+                    rows = min(by_sample.shape[0], n - start)
+                    yield start, np.multiply(by_sample[:rows, self._cols], self._gains)
+                    start += rows
+        except OSError as exc:
+            raise InputError(f"cannot read '{self.path}': {exc.strerror}") from None

@@ -5,13 +5,15 @@
   results folder and a re-run never corrupts a finished one (:func:`results_folder`,
   :func:`atomic_write_text`);
 * JSON (:func:`to_jsonable`, :func:`write_json`) and Parquet time histories (:func:`write_parquet`,
-  :func:`read_parquet_columns`; a Signal from them is :func:`roadload.signals.read`);
+  :func:`read_parquet_columns`; a Signal from them is :func:`roadload.signals.read`), and block by block
+  (:class:`ParquetSink`: one row group per block);
 * the TOML files roadload is driven by (jobs, model files, studies), read once, at the edge
   (:func:`read_toml`): every failure is a roadload error naming the file;
 * the one pydantic base of every file schema (:class:`StrictModel`) and the one formatter of its errors
   (:func:`format_validation_error`, :func:`validate_file`).
 """
 
+from roadload._io._parquet import ParquetSink
 from roadload._io._results import (
     atomic_write_text,
     read_parquet_columns,
@@ -23,5 +25,5 @@ from roadload._io._results import (
 from roadload._io._schema import StrictModel, format_validation_error, validate_file
 from roadload._io._toml import read_toml, tomllib
 
-__all__ = ["StrictModel", "atomic_write_text", "format_validation_error", "read_parquet_columns", "read_toml",
-           "results_folder", "to_jsonable", "tomllib", "validate_file", "write_json", "write_parquet"]
+__all__ = ["ParquetSink", "StrictModel", "atomic_write_text", "format_validation_error", "read_parquet_columns",
+           "read_toml", "results_folder", "to_jsonable", "tomllib", "validate_file", "write_json", "write_parquet"]

@@ -90,13 +90,15 @@ def write_json(path: str | os.PathLike, obj) -> None:
     atomic_write_text(path, json.dumps(to_jsonable(obj), indent=2, sort_keys=False) + "\n")
 
 
-def write_parquet(path: str | os.PathLike, signal) -> None:
-    """A Signal as a Parquet table: a ``time`` column, one column per channel, units in metadata."""
+def write_parquet(path: str | os.PathLike, signal, *, float32: bool = False) -> None:
+    """A Signal as a Parquet table: a ``time`` column, one column per channel, units in metadata
+    (channels as float32 with ``float32=True``; time stays float64)."""
     import pyarrow as pa
     import pyarrow.parquet as pq
 
+    dtype = np.float32 if float32 else np.float64
     columns = {"time": signal.time}
-    columns.update({name: np.asarray(signal[name]) for name in signal.names})
+    columns.update({name: np.asarray(signal[name], dtype=dtype) for name in signal.names})
     table = pa.table(columns)
     meta = {
         b"roadload.units": json.dumps(dict(zip(signal.names, signal.units))).encode(),

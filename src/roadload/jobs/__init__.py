@@ -45,5 +45,9 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None) -> 
     if not isinstance(job, Job):
         job = load_job(job)
     target = Path(out) if out is not None else Path("results") / job.name
+    from roadload.jobs._stream import run_streamed, streams
+
+    if streams(job):
+        return run_streamed(job, target, progress=progress)
     result = run_job(job, progress=progress)
     return write_results(result, target, progress=progress)

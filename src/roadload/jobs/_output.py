@@ -30,7 +30,7 @@ def write_results(result: RunResult, target: str | Path, progress: Progress | No
         names = list(result.signals)
         for i, name in enumerate(names):
             step(f"writing {name}.parquet", i / (len(names) + 1))
-            write_parquet(folder / f"{name}.parquet", result.signals[name])
+            write_parquet(folder / f"{name}.parquet", result.signals[name], float32=result.job.outputs.float32)
         for name, frame in result.tables.items():
             step(f"writing {name}.parquet", len(names) / (len(names) + 1))
             frame.to_parquet(folder / f"{name}.parquet", index=False)

@@ -126,7 +126,12 @@ def _measured_excitation(job: Job, source: MeasurementSource, result: RunResult,
         # Below the band-pass's lower edge there is nothing left to integrate but leakage, which
         # double integration would amplify by 1/f^2: start the integral at the same edge.
         f_low = job.conditioning.integration_f_low or (band[0] if band is not None else 1.0)
-        displacement = signals.integrate(conditioned, times=2, f_low=f_low)
+        method = job.conditioning.integration_method
+        if method == "frequency":
+            from roadload.signals._stream import check_frequency_method
+
+            check_frequency_method(conditioned.duration, str(path))
+        displacement = signals.integrate(conditioned, times=2, f_low=f_low, method=method)
         displacement = displacement.rename({f"wheel_center_a{a}": f"wheel_center_{a}" for a in wanted})
         result.signals["wheel_center_displacement"] = displacement
         _spectrum(result, "conditioned", conditioned)

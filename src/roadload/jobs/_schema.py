@@ -52,6 +52,9 @@ class Conditioning(_Strict):
     integrate: bool = True
     integration_f_low: Positive | None = Field(
         None, description="lowest frequency the integration keeps, Hz (default: the band-pass's lower edge)")
+    integration_method: Literal["frequency", "highpass"] = Field(
+        "frequency", description="'frequency' (FFT of the whole record, at most 20 min) or 'highpass' (time "
+                                 "domain; streams in constant memory: any length)")
 
     @model_validator(mode="after")
     def _band_ordered(self):
@@ -100,6 +103,10 @@ class Outputs(_Strict):
     rainflow: list[str] = Field(default_factory=list, description="channels to rainflow-count")
     sn_slope: Positive = Field(5.0, description="S-N slope k for pseudo-damage")
     plots: bool = True
+    block: Positive | None = Field(
+        None, description="stream the chain in blocks of this many seconds of data (default: blocks of 60 s "
+                          "for a measurement through a suspension model longer than 10 min, else in memory)")
+    float32: bool = Field(False, description="store time histories as float32 (7 significant digits)")
 
 
 class Job(_Strict):

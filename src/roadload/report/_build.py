@@ -21,10 +21,12 @@ from roadload.report import _study as study
 from roadload.report._display_units import DisplayUnits
 from roadload.report._html import Section, render_page
 from roadload.signals import Signal
-from roadload.signals._readers import read_parquet
+from roadload.signals._readers import read_parquet_envelope
 
 REPORT_NAME = "report.html"
 KINEMATICS_NAME = "kinematics.parquet"
+#: longest time history the report reads whole (samples); longer ones are drawn from their envelope
+FULL_ROWS = 2_000_000
 
 Progress = Callable[[str, float | None], None]
 
@@ -37,8 +39,12 @@ _TITLES = {
 }
 
 
-def read_results(folder: str | Path) -> tuple[dict, dict[str, Signal], str]:
+def read_results(folder: str | Path, envelopes: set | None = None) -> tuple[dict, dict[str, Signal], str]:
     """The summary, the result signals by name and summary.json's text of a results folder.
+
+    A time history longer than :data:`FULL_ROWS` samples is read as its min/max envelope
+    (:func:`roadload.signals._readers.read_parquet_envelope`: every peak kept, so a 10 h report
+    opens as fast as a short one); its name is added to ``envelopes`` when that set is given.
 
     Raises
     ------
@@ -66,7 +72,9 @@ def read_results(folder: str | Path) -> tuple[dict, dict[str, Signal], str]:
         if not path.is_file():
             raise InputError(f"{folder}: summary.json lists the result '{name}' but {path.name} is missing")
         try:
-            groups[name] = read_parquet(path)
+            groups[name], enveloped = read_parquet_envelope(path, FULL_ROWS)
+            if enveloped and envelopes is not None:
+                envelopes.add(name)
         except (OSError, ValueError) as exc:
             raise FileFormatError(f"{path}: cannot be read as a roadload Parquet result: {exc}") from None
     return summary, groups, text
@@ -84,7 +92,8 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
     study_folder = study.study_results(folder)
     if study_folder is not None:
         return _study_report(study_folder, step)
-    summary, si_groups, summary_text = read_results(folder)
+    envelopes: set[str] = set()
+    summary, si_groups, summary_text = read_results(folder, envelopes)
     groups = {name: display.signal(sig) for name, sig in si_groups.items()}
     si_unit_of = {n: u for sig in si_groups.values() for n, u in zip(sig.names, sig.units)}
     summary = {**summary, "channels": display.statistics(summary.get("channels", {}))}
@@ -95,13 +104,13 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
         ("job and model", lambda: sections.job_section(summary))]
     if plots:
         builders += [
-            ("input signal", lambda: sections.input_section(groups, summary)),
+            ("input signal", lambda: sections.input_section(groups, summary, spectra="measured" not in envelopes)),
             ("K&C curves", lambda: evaluation.kc_section(_kinematics(folder), units=display)),
             ("load histories", lambda: sections.loads_section(groups, _TITLES)),
         ]
     builders.append(("peak loads", lambda: loads.peak_section(summary, groups, display)))
     builders += [
-        ("rainflow", lambda: _rainflow(summary, groups, plots)),
+        ("rainflow", lambda: _rainflow(summary, {n: g for n, g in groups.items() if n not in envelopes}, plots)),
         ("comfort", lambda: evaluation.comfort_section(summary.get("comfort"),
                                                        _running_rms(summary.get("comfort"), si_groups) if plots
                                                        else None)),

@@ -93,7 +93,9 @@ def peak_section(summary: dict, groups: dict[str, Signal], units: DisplayUnits |
         k = int(np.argmax(mag))
         row = [ELEMENT_TITLES.get(element, element), float(mag[k]), float(sig.time[k])]
         row += [float(np.max(np.abs(sig[c]))) for c in ("fx", "fy", "fz")]
-        row.append(float(np.sqrt(np.mean(mag ** 2))))
+        # the run's own RMS where the summary has it (a long record is drawn here from its envelope)
+        rms = (((summary.get("loads") or {}).get("elements") or {}).get(element, {}).get("magnitude") or {}).get("rms")
+        row.append(float(rms) / force_factor if rms is not None else float(np.sqrt(np.mean(mag ** 2))))
         if cases:
             values = [cases[c].get(element) for c in case_names]
             row += [None if v is None else v / force_factor for v in values]

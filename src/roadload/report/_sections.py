@@ -89,8 +89,9 @@ def psd_of(sig: Signal):
     return signals.welch(sig, nperseg=max(nperseg, 8) if sig.n_samples >= 8 else sig.n_samples)
 
 
-def input_section(groups: dict[str, Signal], summary: dict) -> Section | None:
-    """The input signal before and after conditioning (time and PSD), or the road excitation."""
+def input_section(groups: dict[str, Signal], summary: dict, spectra: bool = True) -> Section | None:
+    """The input signal before and after conditioning (time and PSD; ``spectra`` False: time only,
+    for a record the report drew from its envelope), or the road excitation."""
     band = summary.get("conditioning", {}).get("bandpass_hz")
     if "measured" in groups:
         before = groups["measured"]
@@ -102,6 +103,10 @@ def input_section(groups: dict[str, Signal], summary: dict) -> Section | None:
                 "marked." if conditioned else "Measured signal; peaks marked.")
         time_chart = charts.time_panels("chart-input-time", after.time, panels, overlay=overlay,
                                         overlay_name="measured", title="Input signal against time", caption=text)
+        if not spectra:
+            return Section("input", "Input signal", [time_chart, note(
+                "The record is drawn from its envelope (the minimum and maximum of each stretch of samples, every "
+                "peak kept); its spectrum is not drawn from it.")])
         f, psd_after = psd_of(after)
         _, psd_before = psd_of(before) if conditioned else (None, None)
         rows = [(n, after.units[i], psd_after[:, i],

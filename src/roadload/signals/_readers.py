@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from roadload.errors import InputError
+from roadload.errors import FileFormatError, InputError
 from roadload.signals._core import Signal, rate_from_time
 
 _CSV = (".csv", ".txt")
@@ -132,3 +132,96 @@ def read_parquet(path) -> Signal:
     if rate is None:
         rate = rate_from_time(time, where=str(path))
     return Signal(data, rate, tuple(names), tuple(units), float(time[0]))
+
+
+class ParquetBlocks:
+    """A Parquet time history (as :func:`write` makes it) read row group by row group.
+
+    ``names``, ``units``, ``rate``, ``t0`` and ``n_samples`` come from the file's metadata and its
+    first two times; :meth:`blocks` yields ``(start, data (n, k))`` in SI units, about
+    ``block_samples`` rows at a time (whole row groups).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The Parquet file.
+    """
+
+    def __init__(self, path) -> None:
+        import json
+
+        import pyarrow.parquet as pq
+
+        self.path = Path(path)
+        try:
+            self._file = pq.ParquetFile(self.path)
+        except (OSError, ValueError) as exc:
+            raise FileFormatError(f"{self.path}: cannot be read as Parquet: {exc}") from None
+        meta = self._file.schema_arrow.metadata or {}
+        units = json.loads(meta.get(b"roadload.units", b"{}"))
+        self.names = tuple(n for n in self._file.schema_arrow.names if n != "time")
+        self.units = tuple(units.get(n, "1") for n in self.names)
+        self.n_samples = self._file.metadata.num_rows
+        head = self._file.read_row_group(0, columns=["time"]).column("time").to_numpy()
+        self.t0 = float(head[0])
+        if b"roadload.rate" in meta:
+            self.rate = float(meta[b"roadload.rate"])
+        elif head.size >= 2:
+            self.rate = 1.0 / float(head[1] - head[0])
+        else:
+            raise FileFormatError(f"{self.path}: no sample rate in the metadata and a first row group of one row")
+
+    @property
+    def duration(self) -> float:
+        return (self.n_samples - 1) / self.rate
+
+    def blocks(self, block_samples: int):
+        """Yield ``(start, data)`` blocks of whole row groups, about ``block_samples`` rows each."""
+        start = 0
+        for batch in self._file.iter_batches(batch_size=max(1, int(block_samples)), columns=list(self.names)):
+            data = np.column_stack([batch.column(n).to_numpy(zero_copy_only=False).astype(float)
+                                    for n in self.names])
+            yield start, data
+            start += data.shape[0]
+        if start != self.n_samples:
+            raise FileFormatError(f"{self.path}: truncated: the data end at sample {start} of {self.n_samples}")
+
+
+def read_parquet_envelope(path, max_rows: int) -> tuple[Signal, bool]:
+    """A Parquet time history, or for a longer one its min/max envelope, read in constant memory.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The Parquet file (as :func:`write` makes it).
+    max_rows : int
+        Longest record read whole.
+
+    Returns
+    -------
+    Signal
+        The record; or, with more than ``max_rows`` rows, the minimum and the maximum of each
+        channel over consecutive buckets of samples (two rows a bucket, at the bucket's rate x 2):
+        every peak kept, to the bucket's time; a picture of the record, not a signal to
+        analyse (no spectra or counts from it).
+    bool
+        True for an envelope.
+    """
+    reader = ParquetBlocks(path)
+    n = reader.n_samples
+    if n <= max_rows:
+        return read_parquet(path), False
+    bucket = -(-n // max(1, max_rows // 2))
+    lows, highs = [], []
+    for _, data in reader.blocks(bucket * max(1, 1_000_000 // bucket)):
+        full = data.shape[0] // bucket * bucket
+        parts = [data[:full].reshape(-1, bucket, data.shape[1])]
+        if full < data.shape[0]:
+            parts.append(data[full:][None])
+        for part in parts:
+            lows.append(part.min(axis=1))
+            highs.append(part.max(axis=1))
+    low, high = np.concatenate(lows), np.concatenate(highs)
+    envelope = np.empty((2 * low.shape[0], low.shape[1]))
+    envelope[0::2], envelope[1::2] = low, high
+    return Signal(envelope, 2.0 * reader.rate / bucket, reader.names, reader.units, reader.t0), True

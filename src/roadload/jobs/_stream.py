@@ -1,0 +1,304 @@
+"""The chain of a measured drive through a suspension corner, block by block, in constant memory.
+
+A measurement driving a suspension model streams when its record is longer than
+:data:`STREAM_ABOVE_S` or the job asks for it (``[outputs] block = seconds``): the file is read
+in blocks (RPC III by groups, Parquet by row groups; other formats are read whole and then cut
+into blocks), conditioned in overlapping blocks (:mod:`roadload.signals._stream`: equal to the
+whole-record filters within 1e-10 of the peak), driven through one multibody time loop carried
+from block to block (:mod:`roadload.suspension._stream`), and every output is written as it is
+produced: one Parquet row group per block and signal, the statistics, rainflow counts and
+damage gathered on the fly (:class:`~roadload.fatigue.RainflowCounter` counts exactly as the
+whole-record count). Everything goes into the staging folder of
+:func:`roadload._io.results_folder`, so a run that fails or is stopped leaves nothing.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+
+from roadload._io import ParquetSink, results_folder, to_jsonable, write_json
+from roadload.errors import InputError
+from roadload.jobs._pipeline import RunResult, _suspension_reference
+from roadload.jobs._schema import Job, MeasurementSource
+
+Progress = Callable[[str, float | None], None]
+
+#: records longer than this stream by default (s)
+STREAM_ABOVE_S = 600.0
+#: default block length when streaming (s of data)
+BLOCK_S = 60.0
+
+
+def streams(job: Job, duration: float | None = None) -> bool:
+    """True when ``job`` runs block by block: a measurement through a suspension model whose
+    record lasts longer than :data:`STREAM_ABOVE_S` (or the job sets ``outputs.block``)."""
+    if not isinstance(job.source, MeasurementSource) or job.model is None or job.model.kind != "suspension":
+        return False
+    if job.outputs.block is not None:
+        return True
+    if duration is None:
+        duration = _open(job).duration
+    return duration > STREAM_ABOVE_S
+
+
+class _WholeFile:
+    """A file format without a block reader: read once, cut into blocks."""
+
+    def __init__(self, path: Path) -> None:
+        from roadload import signals
+
+        self.sig = signals.read(path)
+        self.path, self.names, self.units, self.rate = path, self.sig.names, self.sig.units, self.sig.rate
+        self.n_samples, self.t0 = self.sig.n_samples, self.sig.t0
+
+    @property
+    def duration(self) -> float:
+        return (self.n_samples - 1) / self.rate
+
+    def blocks(self, block_samples: int):
+        data = self.sig.data
+        for start in range(0, self.n_samples, block_samples):
+            yield start, np.asarray(data[start:start + block_samples])
+
+
+def _open(job: Job):
+    from roadload.signals._io_rpc3 import Rpc3Blocks
+
+    path = job.resolve(job.source.file)
+    if path.suffix.lower() in (".rsp", ".drv", ".tim", ".rpc"):
+        reader = Rpc3Blocks(path)
+        reader.t0 = 0.0
+        return reader
+    if path.suffix.lower() == ".parquet":
+        from roadload.signals._readers import ParquetBlocks
+
+        return ParquetBlocks(path)
+    return _WholeFile(path)
+
+
+class _Stats:
+    """Running min, max, peak, mean and RMS of every channel of one signal."""
+
+    def __init__(self, names, units) -> None:
+        k = len(names)
+        self.names, self.units = names, units
+        self.n = 0
+        self.lo, self.hi = np.full(k, np.inf), np.full(k, -np.inf)
+        self.sum, self.sumsq = np.zeros(k), np.zeros(k)
+
+    def feed(self, data: np.ndarray) -> None:
+        self.n += data.shape[0]
+        self.lo = np.minimum(self.lo, data.min(axis=0))
+        self.hi = np.maximum(self.hi, data.max(axis=0))
+        self.sum += data.sum(axis=0)
+        self.sumsq += (data * data).sum(axis=0)
+
+    def result(self) -> dict[str, dict[str, float]]:
+        return {name: {"unit": self.units[i], "min": float(self.lo[i]), "max": float(self.hi[i]),
+                       "peak": float(max(-self.lo[i], self.hi[i])), "mean": float(self.sum[i] / self.n),
+                       "rms": float(np.sqrt(self.sumsq[i] / self.n))} for i, name in enumerate(self.names)}
+
+
+def run_streamed(job: Job, target: str | Path, progress: Progress | None = None) -> Path:
+    """Run a measurement-through-suspension job block by block and write its results folder.
+
+    Parameters
+    ----------
+    job : Job
+        A job with a measurement source and a suspension model.
+    target : str or Path
+        The results folder (replaced atomically when the run is complete).
+    progress : callable, optional
+        ``progress(message, fraction)``: the simulation stage reports simulated time / total
+        and the time it still needs.
+
+    Returns
+    -------
+    Path
+        The results folder.
+    """
+    from roadload import fatigue, suspension
+    from roadload.report import write_report
+    from roadload.signals._filters import design_sos
+    from roadload.signals._stream import check_frequency_method, integrate_highpass, zero_phase
+    from roadload.suspension._stream import StreamedCorner
+
+    step = progress or (lambda _message, _fraction=None: None)
+    source, cond, spec, outputs = job.source, job.conditioning, job.model, job.outputs
+    target = Path(target)
+    step("excitation", None)
+    reader = _open(job)
+    path = reader.path
+    wanted = dict(source.channels)
+    missing = [ch for ch in wanted.values() if ch not in reader.names]
+    if missing:
+        raise InputError(f"{path}: channel(s) {', '.join(missing)} named in the job's source.channels are not "
+                         f"in the file; its channels are: {', '.join(reader.names)}")
+    cols = [reader.names.index(c) for c in wanted.values()]
+    axes = list(wanted)
+    rate, t0, n_total = reader.rate, float(getattr(reader, "t0", 0.0)), reader.n_samples
+    duration = (n_total - 1) / rate
+    if spec.rate is not None and spec.rate != rate:
+        raise InputError(f"model.rate = {spec.rate:g} Hz: a streamed run integrates at the record's rate "
+                         f"({rate:g} Hz); leave model.rate out or resample the record first")
+    block = int(round((outputs.block or BLOCK_S) * rate))
+    acceleration = source.quantity == "acceleration"
+    integrate = acceleration and cond.integrate
+    if integrate and cond.integration_method == "frequency":
+        check_frequency_method(duration, str(path))
+
+    def measured():
+        for start, data in reader.blocks(block):
+            data = np.ascontiguousarray(data[:, cols])
+            bad = ~np.isfinite(data)
+            if bad.any():
+                row, col = np.argwhere(bad)[0]
+                sample = start + int(row)
+                raise InputError(f"{path}: channel '{list(wanted.values())[col]}' is not finite (NaN or inf) at "
+                                 f"sample {sample}, t = {t0 + sample / rate:.6g} s (block {start // block + 1})")
+            yield start, [data]
+
+    band = cond.bandpass
+    sos = design_sos("bandpass", band, rate, cond.order) if band is not None else None
+
+    def conditioned():
+        return zero_phase(measured(), sos) if sos is not None else measured()
+
+    f_low = cond.integration_f_low or (band[0] if band is not None else 1.0)
+    if not integrate:
+        stream = conditioned()
+    elif cond.integration_method == "highpass":
+        stream = integrate_highpass(conditioned, rate, 2, f_low)
+    else:  # the frequency-domain integration needs the whole record: one block
+        stream = _whole_record(conditioned(), rate, f_low)
+
+    prefix = "wheel_center_a" if acceleration else "wheel_center_"
+    drive_names = [f"wheel_center_{a}" for a in axes]
+    usable = [c for c in ("wheel_center_z", "wheel_center_x", "wheel_center_y") if c in drive_names]
+    if "wheel_center_z" not in usable:
+        raise InputError(f"the suspension model needs the wheel-centre displacement 'wheel_center_z'; the job's "
+                         f"source gives the axes {', '.join(axes)}")
+    drive_cols = [drive_names.index(c) for c in usable]
+    susp = suspension.load(job.resolve(spec.file))
+    if not spec.bushings:
+        susp = replace(susp, bushings={})
+    corner = StreamedCorner(susp, usable, side=spec.side, frame=spec.frame, outputs=spec.elements, xy=spec.xy,
+                            rho_inf=spec.rho_inf)
+
+    def drive():
+        for start, arrays in stream:
+            yield start, [*arrays, arrays[-1][:, drive_cols]]
+
+    groups = {"measured": ([f"{prefix}{a}" for a in axes], source_units(reader, cols, acceleration), 0)}
+    if sos is not None:
+        groups["conditioned"] = (groups["measured"][0], groups["measured"][1], 1)
+    if integrate:
+        groups["wheel_center_displacement"] = (drive_names, ["m"] * len(axes), len(groups))
+    result = RunResult(job=job)
+    result.summary["job"] = {"name": job.name, "source": "measurement", "model": "suspension", "plots": outputs.plots}
+    result.summary["measurement"] = {"file": source.file, "rate_hz": rate, "duration_s": duration, "channels": wanted}
+    if band is not None:
+        result.summary["conditioning"] = {"bandpass_hz": list(band), "order": cond.order, "zero_phase": True}
+    if integrate:
+        result.summary.setdefault("conditioning", {})["integration"] = {"method": cond.integration_method,
+                                                                        "f_low_hz": f_low}
+    result.summary["streaming"] = {"block_s": block / rate, "blocks": -(-n_total // block),
+                                   "float32": outputs.float32}
+    stats: dict[str, _Stats] = {}
+    drift = {"pos": 0.0, "vel": 0.0, "iters": 0.0, "err": 0.0, "n": 0}
+    counters: dict[str, tuple[str, int, object]] = {}
+    wall0 = time.perf_counter()
+    with results_folder(target) as folder:
+        sink = ParquetSink(folder, rate, t0, float32=outputs.float32)
+        step("multibody simulation", 0.0)
+        for start, arrays, loads, mon in corner.run(drive(), rate, t0, spec.fade_in):
+            if not stats:  # the first block fixes every signal's channels
+                order = _order(groups, loads)
+                for name in order:
+                    names, units = (groups[name][:2] if name in groups else corner.element_channels()[name[6:]])
+                    stats[name] = _Stats(tuple(names), tuple(units))
+                    sink.open(name, names, units)
+                counters = _rainflow_counters(outputs.rainflow, order, stats, fatigue)
+            values = {name: arrays[groups[name][2]] for name in groups}
+            values.update({f"loads_{el}": block_loads for el, block_loads in loads.items()})
+            for name, data in values.items():
+                stats[name].feed(data)
+                sink.write(name, start, data)
+            for owner, col, counter in counters.values():
+                counter.feed(values[owner][:, col])
+            drift["pos"] = max(drift["pos"], float(mon[:, 0].max()))
+            drift["vel"] = max(drift["vel"], float(mon[:, 1].max()))
+            drift["err"] = max(drift["err"], float(mon[:, 3].max()))
+            drift["iters"] += float(mon[:, 2].sum())
+            drift["n"] += mon.shape[0]
+            done = (start + mon.shape[0] - 1) / rate
+            elapsed = time.perf_counter() - wall0
+            eta = elapsed * (duration - done) / done if done > 0 else float("nan")
+            step(f"multibody simulation: {done:.0f} / {duration:.0f} s simulated, ETA {eta:.0f} s",
+                 min(1.0, done / duration) if duration > 0 else 1.0)
+        sink.close()
+        step("evaluation", None)
+        result.summary["model"] = {"kind": "suspension", "file": spec.file, "template": susp.template,
+                                   "side": spec.side, "frame": spec.frame, "bushings": sorted(susp.bushings),
+                                   "integrator": {"method": "generalized-alpha, index 3, scaled",
+                                                  "rho_inf": spec.rho_inf, "rate_hz": rate}}
+        elements = {name[6:]: stats[name].result() for name in stats if name.startswith("loads_")}
+        result.summary["loads"] = {
+            "frame": spec.frame, "ignored_drive_channels": list(corner.ignored), "elements": elements,
+            "constraint_drift": {"max_position_residual": drift["pos"], "max_velocity_residual": drift["vel"],
+                                 "mean_newton_iterations": drift["iters"] / drift["n"],
+                                 "max_local_error_estimate": drift["err"]}}
+        _suspension_reference(susp, spec, result)
+        result.summary["channels"] = {name: s.result() for name, s in stats.items()}
+        if outputs.rainflow:
+            table = {}
+            for channel, (_owner, _col, counter) in counters.items():
+                cycles = counter.result()
+                table[channel] = {"cycles": float(np.sum(cycles.counts)),
+                                  "largest_range": float(np.max(cycles.ranges)) if len(cycles.ranges) else 0.0,
+                                  "pseudo_damage": float(fatigue.pseudo_damage(cycles, outputs.sn_slope))}
+            result.summary["rainflow"] = {"sn_slope": outputs.sn_slope, "channels": table}
+        for name, frame in result.tables.items():
+            frame.to_parquet(folder / f"{name}.parquet", index=False)
+        write_json(folder / "summary.json", to_jsonable(result.summary))
+        write_report(folder, progress)
+    return target
+
+
+def source_units(reader, cols, acceleration: bool) -> list[str]:
+    """The SI units of the selected channels."""
+    return [reader.units[c] for c in cols]
+
+
+def _order(groups: dict, loads: dict) -> list[str]:
+    """Result order as the in-memory chain gives it: displacement, ball joints, other elements, the rest."""
+    first = [g for g in ("wheel_center_displacement",) if g in groups]
+    ball = [f"loads_{n}" for n in ("uca_outer", "lca_outer") if n in loads]
+    rest = [f"loads_{n}" for n in loads if f"loads_{n}" not in ball]
+    return first + ball + rest + [g for g in groups if g not in first]
+
+
+def _rainflow_counters(channels, order, stats, fatigue) -> dict:
+    counters = {}
+    for channel in channels:
+        owner = next((name for name in order if channel in stats[name].names), None)
+        if owner is None:
+            known = sorted({n for s in stats.values() for n in s.names})
+            raise InputError(f"outputs.rainflow names channel '{channel}', which the run does not produce; "
+                             f"its channels are: {', '.join(known)}")
+        counters[channel] = (owner, stats[owner].names.index(channel), fatigue.RainflowCounter())
+    return counters
+
+
+def _whole_record(blocks, rate: float, f_low: float):
+    """The frequency-domain integration of the whole (short) record, handed on as one block."""
+    from roadload.signals._integrate import _integrate_frequency
+
+    parts = list(blocks)
+    arrays = [np.concatenate([a[i] for _, a in parts]) for i in range(len(parts[0][1]))]
+    yield 0, [*arrays, _integrate_frequency(arrays[-1], rate, 2, f_low)]

@@ -31,6 +31,10 @@ def write_results(result: RunResult, target: str | Path, progress: Progress | No
         for i, name in enumerate(names):
             step(f"writing {name}.parquet", i / (len(names) + 1))
             write_parquet(folder / f"{name}.parquet", result.signals[name], float32=result.job.outputs.float32)
+            if result.job.outputs.rpc3 and name.startswith("loads_"):
+                from roadload.signals import write as write_signal
+
+                write_signal(folder / f"{name}.rsp", result.signals[name], data_type=result.job.outputs.rpc3)
         for name, frame in result.tables.items():
             step(f"writing {name}.parquet", len(names) / (len(names) + 1))
             frame.to_parquet(folder / f"{name}.parquet", index=False)

@@ -107,6 +107,9 @@ class Outputs(_Strict):
         None, description="stream the chain in blocks of this many seconds of data (default: blocks of 60 s "
                           "for a measurement through a suspension model longer than 10 min, else in memory)")
     float32: bool = Field(False, description="store time histories as float32 (7 significant digits)")
+    rpc3: Literal["float32", "int16"] | None = Field(
+        None, description="also write each element's load history as RPC III, loads_<element>.rsp: float32, or "
+                          "int16 with a scale per channel (peak / 32752)")
 
 
 class Job(_Strict):

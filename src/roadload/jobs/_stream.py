@@ -125,6 +125,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None)
     from roadload import fatigue, suspension
     from roadload.report import write_report
     from roadload.signals._filters import design_sos
+    from roadload.signals._io_rpc3 import Rpc3Writer
     from roadload.signals._stream import check_frequency_method, integrate_highpass, zero_phase
     from roadload.suspension._stream import StreamedCorner
 
@@ -212,6 +213,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None)
     stats: dict[str, _Stats] = {}
     drift = {"pos": 0.0, "vel": 0.0, "iters": 0.0, "err": 0.0, "n": 0}
     counters: dict[str, tuple[str, int, object]] = {}
+    rsp: dict = {}
     wall0 = time.perf_counter()
     with results_folder(target) as folder:
         sink = ParquetSink(folder, rate, t0, float32=outputs.float32)
@@ -223,12 +225,16 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None)
                     names, units = (groups[name][:2] if name in groups else corner.element_channels()[name[6:]])
                     stats[name] = _Stats(tuple(names), tuple(units))
                     sink.open(name, names, units)
+                    if outputs.rpc3 and name.startswith("loads_"):  # int16 needs the peaks: float32 first
+                        rsp[name] = Rpc3Writer(folder / f"{name}.rsp", names, units, rate)
                 counters = _rainflow_counters(outputs.rainflow, order, stats, fatigue)
             values = {name: arrays[groups[name][2]] for name in groups}
             values.update({f"loads_{el}": block_loads for el, block_loads in loads.items()})
             for name, data in values.items():
                 stats[name].feed(data)
                 sink.write(name, start, data)
+                if name in rsp:
+                    rsp[name].write(data)
             for owner, col, counter in counters.values():
                 counter.feed(values[owner][:, col])
             drift["pos"] = max(drift["pos"], float(mon[:, 0].max()))
@@ -242,6 +248,10 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None)
             step(f"multibody simulation: {done:.0f} / {duration:.0f} s simulated, ETA {eta:.0f} s",
                  min(1.0, done / duration) if duration > 0 else 1.0)
         sink.close()
+        for name, writer in rsp.items():
+            writer.close()
+            if outputs.rpc3 == "int16":
+                _to_int16(writer.path, stats[name], block)
         step("evaluation", None)
         result.summary["model"] = {"kind": "suspension", "file": spec.file, "template": susp.template,
                                    "side": spec.side, "frame": spec.frame, "bushings": sorted(susp.bushings),
@@ -268,6 +278,22 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None)
         write_json(folder / "summary.json", to_jsonable(result.summary))
         write_report(folder, progress)
     return target
+
+
+def _to_int16(path: Path, stats: _Stats, block: int) -> None:
+    """Rewrite a float32 RPC III file as int16 with one scale a channel (its peak / 32752 counts)."""
+    from roadload.signals._io_rpc3 import INT_FULL_SCALE, Rpc3Blocks, Rpc3Writer
+
+    source = Rpc3Blocks(path)
+    peaks = np.maximum(-stats.lo, stats.hi)
+    scales = np.where(peaks > 0, peaks / INT_FULL_SCALE, 1.0)
+    # the float32 values round up by at most half a float32 ulp: a scale 1e-7 larger keeps them in range
+    writer = Rpc3Writer(path.with_name(f".{path.stem}.int16.rsp"), source.names, source.units, source.rate,
+                        data_type="int16", scales=scales * (1.0 + 1e-7))
+    for _, data in source.blocks(block):
+        writer.write(data)
+    writer.close()
+    writer.path.replace(path)
 
 
 def source_units(reader, cols, acceleration: bool) -> list[str]:

@@ -452,3 +452,130 @@ class Rpc3Blocks:
                     start += rows
         except OSError as exc:
             raise InputError(f"cannot read '{self.path}': {exc.strerror}") from None
+
+
+class Rpc3Writer:
+    """An RPC III time history written block by block (constant memory).
+
+    The data go out a group at a time as they come; the header, whose size depends only on the
+    number of channels, is reserved at the start and written by :meth:`close` (frames, samples,
+    limits). The file is written under a temporary name and renamed into place by :meth:`close`,
+    so a run stopped half way leaves no truncated file.
+
+    Parameters
+    ----------
+    path : str or Path
+        The file to write (.rsp).
+    names, units : sequences of str
+        Channel names and units (SI).
+    rate : float
+        Sample rate, Hz.
+    data_type : {'FLOATING_POINT', 'SHORT_INTEGER'} (also 'float32', 'int16')
+        float32 physical values, or int16 counts with ``scales`` (physical per count, one a
+        channel, required: a block writer cannot know the peak before the end; values beyond
+        +-32752 counts are clipped and counted in :attr:`clipped`).
+    scales : sequence of float, optional
+        Per channel, physical units per count (int16 only).
+    pts_per_frame : int
+        Points per frame (= per group).
+    """
+
+    def __init__(self, path, names, units, rate: float, *, data_type: str = "FLOATING_POINT", scales=None,
+                 pts_per_frame: int = 1024) -> None:
+        kind = {"int16": "SHORT_INTEGER", "float32": "FLOATING_POINT"}.get(data_type, data_type)
+        if kind not in _DTYPES:
+            raise InputError(f"RPC III data_type must be 'SHORT_INTEGER' (int16) or 'FLOATING_POINT' (float32); "
+                             f"got {data_type!r}")
+        self.path = Path(path)
+        self.names, self.units, self.rate = tuple(names), tuple(units), float(rate)
+        k = len(self.names)
+        self.kind, self.ppf = kind, int(pts_per_frame)
+        if kind == "SHORT_INTEGER":
+            if scales is None or len(scales) != k or not all(s > 0 for s in scales):
+                raise InputError(f"{self.path}: int16 RPC III written in blocks needs {k} scales > 0 (units per count)")
+            self.scales = np.asarray(scales, float)
+        else:
+            self.scales = np.ones(k)
+        self.clipped = 0
+        self.n = 0
+        self.lo, self.hi = np.full(k, np.inf), np.full(k, -np.inf)
+        self._pending = np.zeros((0, k))
+        self._last = None
+        self._tmp = self.path.with_name(f".{self.path.name}.tmp")
+        self._header_bytes = len(self._header(0, 0))
+        try:
+            self._handle = self._tmp.open("wb")
+            self._handle.write(b"\0" * self._header_bytes)
+        except OSError as exc:
+            raise InputError(f"cannot write '{self.path}': {exc.strerror}") from None
+
+    def write(self, data: np.ndarray) -> None:
+        """Append rows (n, channels) of physical values (SI)."""
+        data = np.asarray(data, float)
+        if data.shape[0] == 0:
+            return
+        self.n += data.shape[0]
+        self.lo = np.minimum(self.lo, data.min(axis=0))
+        self.hi = np.maximum(self.hi, data.max(axis=0))
+        self._last = data[-1:].copy()
+        pending = np.vstack([self._pending, data])
+        full = pending.shape[0] // self.ppf * self.ppf
+        self._groups(pending[:full])
+        self._pending = pending[full:]
+
+    def _groups(self, rows: np.ndarray) -> None:
+        if rows.shape[0] == 0:
+            return
+        if self.kind == "SHORT_INTEGER":
+            counts = np.rint(rows / self.scales)
+            self.clipped += int(np.count_nonzero(np.abs(counts) > INT_FULL_SCALE))
+            stored = np.clip(counts, -INT_FULL_SCALE, INT_FULL_SCALE).astype("<i2")
+        else:
+            stored = rows.astype("<f4")
+        k = rows.shape[1]
+        self._handle.write(stored.reshape(-1, self.ppf, k).transpose(0, 2, 1).tobytes())
+
+    def _header(self, frames: int, samples: int) -> bytes:
+        k = len(self.names)
+        params = [("FILE_TYPE", "TIME_HISTORY"), ("TIME_TYPE", "RESPONSE"), ("DELTA_T", repr(1.0 / self.rate)),
+                  ("CHANNELS", k), ("PTS_PER_FRAME", self.ppf), ("PTS_PER_GROUP", self.ppf),
+                  ("FRAMES", f"{frames:<20d}"), ("SAMPLES", f"{samples:<20d}"), ("DATA_TYPE", self.kind),
+                  ("INT_FULL_SCALE", INT_FULL_SCALE), ("BYPASS_FILTER", 0), ("HALF_FRAMES", 0), ("REPEATS", 1),
+                  ("PARTITIONS", 1), ("PART.CHAN_1", 1), ("PART.NCHAN_1", k), ("OPERATION", "roadload")]
+        for c in range(k):
+            hi = float(self.hi[c]) if np.isfinite(self.hi[c]) else 0.0
+            lo = float(self.lo[c]) if np.isfinite(self.lo[c]) else 0.0
+            params += [(f"DESC.CHAN_{c + 1}", self.names[c]), (f"UNITS.CHAN_{c + 1}", self.units[c]),
+                       (f"SCALE.CHAN_{c + 1}", repr(float(self.scales[c]))),
+                       (f"UPPER_LIMIT.CHAN_{c + 1}", f"{hi:<25.17g}"), (f"LOWER_LIMIT.CHAN_{c + 1}", f"{lo:<25.17g}"),
+                       (f"MAP.CHAN_{c + 1}", c + 1)]
+        num_params = len(params) + 3
+        blocks = -(-num_params // 4)
+        records = [("FORMAT", "BINARY_IEEE_LITTLE_END"), ("NUM_HEADER_BLOCKS", blocks), ("NUM_PARAMS", num_params)]
+        header = b"".join(_record(self.path, key, value) for key, value in records + params)
+        return header.ljust(blocks * _BLOCK, b"\0")
+
+    def close(self) -> None:
+        """Fill the last frame (repeating the last sample), write the header, rename into place."""
+        if self.n == 0:
+            self.abort()
+            raise InputError(f"{self.path}: cannot write an RPC III file without samples")
+        if self._pending.shape[0]:
+            fill = np.repeat(self._last, self.ppf - self._pending.shape[0], axis=0)
+            self._groups(np.vstack([self._pending, fill]))
+        frames = -(-self.n // self.ppf)
+        try:
+            self._handle.seek(0)
+            self._handle.write(self._header(frames, self.n))
+            self._handle.close()
+            os.replace(self._tmp, self.path)
+        except OSError as exc:
+            self.abort()
+            raise InputError(f"cannot write '{self.path}': {exc.strerror}") from None
+
+    def abort(self) -> None:
+        """Drop the partial file."""
+        try:
+            self._handle.close()
+        finally:
+            self._tmp.unlink(missing_ok=True)

@@ -111,14 +111,45 @@ def run_case(model: str, duration: str, streamed: bool) -> dict:
     return figures
 
 
+def compare(model: str, duration: str) -> None:
+    """Streamed against in-memory on one record: every load channel's largest difference over its peak."""
+    from roadload import jobs, signals
+
+    job = jobs.load_job(job_file(model, duration, True))
+    job = job.model_copy(update={"model": job.model.model_copy(update={"newton_tol": 1e-11})})
+    out = WORK / f"cmp_{model}_{duration}"
+    start = time.perf_counter()
+    jobs.run(job, out)
+    t_stream = time.perf_counter() - start
+    start = time.perf_counter()
+    memory = jobs.run_job(job.model_copy(update={"outputs": job.outputs.model_copy(update={"block": None})}))
+    t_memory = time.perf_counter() - start
+    worst = (0.0, "")
+    for name, sig in memory.signals.items():
+        streamed = signals.read(out / f"{name}.parquet")
+        peaks = np.abs(sig.data).max(axis=0)
+        scale = np.where(peaks > 1e-9 * peaks.max(), peaks, peaks.max())  # idle channels: the element's peak
+        diff = np.abs(streamed.data - sig.data).max(axis=0) / np.maximum(scale, 1e-300)
+        i = int(np.argmax(diff))
+        print(f"  {name:28s} largest difference {diff[i]:.2e} of the peak ({sig.names[i]})")
+        if name.startswith("loads_") and diff[i] > worst[0]:
+            worst = (float(diff[i]), f"{name}.{sig.names[i]}")
+    print(f"compare {model} {duration} (newton_tol 1e-11): worst load channel {worst[0]:.2e} of its peak "
+          f"({worst[1]}); streamed {t_stream:.0f} s, in memory {t_memory:.0f} s wall")
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--cases", default="rigid:10m,rigid:1h,bushings:10m,bushings:1h",
                         help="streamed cases model:duration, comma-separated (durations: 2m 10m 20m 1h 10h)")
     parser.add_argument("--memory", default="rigid:10m,rigid:1h", help="in-memory cases, the same form")
     parser.add_argument("--json", type=Path, help="append the figures to this JSON-lines file")
+    parser.add_argument("--compare", help="model:duration: streamed against in-memory, load by load, then stop")
     args = parser.parse_args()
     WORK.mkdir(parents=True, exist_ok=True)
+    if args.compare:
+        compare(*args.compare.split(":"))
+        return
     # compile the kernels (numba cache) outside the timings
     measure([sys.executable, "-m", "roadload", "run", str(job_file("rigid", "2m", True)), "--out",
              str(WORK / "warm"), "--quiet"])
@@ -128,9 +159,9 @@ def main() -> None:
         model, duration = spec.split(":")
         row = run_case(model, duration, streamed)
         rows.append(row)
-        print(f"{row['path']:>10} {model:>8} {duration:>4}: peak RSS {row['rss_gb']:6.2f} GB, wall {row['wall_s']:7.1f} s "
-              f"({row['wall_s'] / row['hours']:6.1f} s/h), CPU {row['cpu_s']:7.1f} s, results {row['folder_gb']:.2f} GB, "
-              f"load {row['load']:.1f}", flush=True)
+        print(f"{row['path']:>10} {model:>8} {duration:>4}: peak RSS {row['rss_gb']:6.2f} GB, "
+              f"wall {row['wall_s']:7.1f} s ({row['wall_s'] / row['hours']:6.1f} s/h), CPU {row['cpu_s']:7.1f} s, "
+              f"results {row['folder_gb']:.2f} GB, load {row['load']:.1f}", flush=True)
         if args.json:
             with args.json.open("a") as handle:
                 handle.write(json.dumps(row) + "\n")

@@ -206,7 +206,7 @@ def _simulate_suspension(job: Job, excitation: Signal, result: RunResult) -> Non
         susp = replace(susp, bushings={})
     histories = simulate(susp, excitation.select(wanted), frame=spec.frame, side=spec.side, rate=spec.rate,
                          outputs=spec.elements, xy=spec.xy, rho_inf=spec.rho_inf, tyre=tyre,
-                         fade_in=spec.fade_in)
+                         fade_in=spec.fade_in, tol=spec.newton_tol)
     first = [k for k in ("wheel_center_displacement",) if k in result.signals]
     loads = {f"loads_{name}": sig for name, sig in histories.items()}
     ordered = [f"loads_{n}" for n in ("uca_outer", "lca_outer") if f"loads_{n}" in loads]

@@ -95,6 +95,9 @@ class SuspensionModel(_Strict):
     tyre_stiffness: Positive | None = Field(None, description="vertical tyre rate, N/m (a road source)")
     tyre_damping: NonNegative = 0.0
     fade_in: NonNegative = Field(0.0, description="fade the drive in over this time, s (bushing models)")
+    newton_tol: Annotated[float, Field(ge=1e-13, le=1e-4)] = Field(
+        1e-8, description="Newton tolerance on the force residual relative to the largest force (the loads from "
+                          "the multipliers are known to about this times that force)")
 
 
 class Outputs(_Strict):

@@ -189,7 +189,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None)
     if not spec.bushings:
         susp = replace(susp, bushings={})
     corner = StreamedCorner(susp, usable, side=spec.side, frame=spec.frame, outputs=spec.elements, xy=spec.xy,
-                            rho_inf=spec.rho_inf)
+                            rho_inf=spec.rho_inf, tol=spec.newton_tol)
 
     def drive():
         for start, arrays in stream:

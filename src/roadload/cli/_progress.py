@@ -7,7 +7,8 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, SpinnerColumn, TaskProgressColumn, TextColumn, TimeElapsedColumn
 
 # messages with one of these prefixes belong to one stage whose fraction they report
-_STAGES = (("writing ", "writing results"), ("report: ", "building report"))
+_STAGES = (("writing ", "writing results"), ("report: ", "building report"),
+           ("multibody simulation: ", "multibody simulation"))
 
 
 class StageProgress:

@@ -42,7 +42,9 @@ class ParquetSink:
         schema = pa.schema([("time", pa.float64()), *[(n, value) for n in names]], metadata={
             b"roadload.units": json.dumps(dict(zip(names, units))).encode(),
             b"roadload.rate": repr(self.rate).encode()})
-        self._writers[name] = (pq.ParquetWriter(self.folder / f"{name}.parquet", schema), schema, tuple(names))
+        # no dictionary encoding: measured floats are all distinct, and trying it costs 13x the write
+        writer = pq.ParquetWriter(self.folder / f"{name}.parquet", schema, use_dictionary=False)
+        self._writers[name] = (writer, schema, tuple(names))
 
     def write(self, name: str, start: int, data: np.ndarray) -> None:
         """Append rows ``start ..`` of ``data`` (n, channels) as one row group."""

@@ -107,7 +107,7 @@ def write_parquet(path: str | os.PathLike, signal, *, float32: bool = False) -> 
     table = table.replace_schema_metadata({**(table.schema.metadata or {}), **meta})
     path = Path(path)
     tmp = path.with_name(f".{path.name}.tmp")
-    pq.write_table(table, tmp)
+    pq.write_table(table, tmp, use_dictionary=False)  # measured floats are distinct: a dictionary only costs
     os.replace(tmp, path)
 
 

@@ -187,7 +187,7 @@ class ParquetBlocks:
             raise FileFormatError(f"{self.path}: truncated: the data end at sample {start} of {self.n_samples}")
 
 
-def read_parquet_envelope(path, max_rows: int) -> tuple[Signal, bool]:
+def read_parquet_envelope(path, max_rows: int, buckets: int = 10_000) -> tuple[Signal, bool]:
     """A Parquet time history, or for a longer one its min/max envelope, read in constant memory.
 
     Parameters
@@ -196,6 +196,8 @@ def read_parquet_envelope(path, max_rows: int) -> tuple[Signal, bool]:
         The Parquet file (as :func:`write` makes it).
     max_rows : int
         Longest record read whole.
+    buckets : int
+        Buckets of the envelope of a longer record (two rows each: a chart draws a few thousand points).
 
     Returns
     -------
@@ -211,7 +213,7 @@ def read_parquet_envelope(path, max_rows: int) -> tuple[Signal, bool]:
     n = reader.n_samples
     if n <= max_rows:
         return read_parquet(path), False
-    bucket = -(-n // max(1, max_rows // 2))
+    bucket = -(-n // max(1, min(buckets, max_rows // 2)))
     lows, highs = [], []
     for _, data in reader.blocks(bucket * max(1, 1_000_000 // bucket)):
         full = data.shape[0] // bucket * bucket

@@ -7,7 +7,8 @@
   such a folder (or an empty or new one) may be replaced (:func:`check_results_target`, before computing;
   :func:`prepare_folder` for folders filled in place);
 * JSON (:func:`to_jsonable`, :func:`write_json`) and Parquet time histories (:func:`write_parquet`,
-  :func:`read_parquet_columns`; a Signal from them is :func:`roadload.signals.read`);
+  :func:`read_parquet_columns`; a Signal from them is :func:`roadload.signals.read`), and block by block
+  (:class:`ParquetSink`: one row group per block);
 * the TOML files roadload is driven by (jobs, model files, studies), read once, at the edge
   (:func:`read_toml`): every failure is a roadload error naming the file;
 * the one pydantic base of every file schema (:class:`StrictModel`) and the one formatter of its errors
@@ -17,6 +18,7 @@
 """
 
 from roadload._io._interrupt import handle_signals, interruptible
+from roadload._io._parquet import ParquetSink
 from roadload._io._results import (
     STAMP,
     atomic_write_text,
@@ -39,7 +41,26 @@ from roadload._io._schema import (
 )
 from roadload._io._toml import read_toml, tomllib
 
-__all__ = ["STAMP", "StrictModel", "TrackedTable", "atomic_write_text", "check_results_target", "did_you_mean",
-           "format_validation_error", "handle_signals", "interruptible", "prepare_folder", "read_parquet_columns",
-           "read_toml", "results_folder", "stamp", "to_jsonable", "tomllib", "unknown_keys", "validate_file",
-           "write_json", "write_parquet"]
+__all__ = [
+    "STAMP",
+    "ParquetSink",
+    "StrictModel",
+    "TrackedTable",
+    "atomic_write_text",
+    "check_results_target",
+    "did_you_mean",
+    "format_validation_error",
+    "handle_signals",
+    "interruptible",
+    "prepare_folder",
+    "read_parquet_columns",
+    "read_toml",
+    "results_folder",
+    "stamp",
+    "to_jsonable",
+    "tomllib",
+    "unknown_keys",
+    "validate_file",
+    "write_json",
+    "write_parquet",
+]

@@ -58,5 +58,9 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None, for
     inputs = job.input_files()
     target = Path(out) if out is not None else Path("results") / job.name
     check_results_target(target, inputs, force)  # before computing: refuse early, lose nothing
+    from roadload.jobs._stream import run_streamed, streams
+
+    if streams(job):
+        return run_streamed(job, target, progress=progress, inputs=inputs, force=force)
     result = run_job(job, progress=progress)
     return write_results(result, target, progress=progress, inputs=inputs, force=force)

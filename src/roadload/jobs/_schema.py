@@ -52,6 +52,9 @@ class Conditioning(_Strict):
     integrate: bool = True
     integration_f_low: Positive | None = Field(
         None, description="lowest frequency the integration keeps, Hz (default: the band-pass's lower edge)")
+    integration_method: Literal["frequency", "highpass"] = Field(
+        "frequency", description="'frequency' (FFT of the whole record, at most 20 min) or 'highpass' (time "
+                                 "domain; streams in constant memory: any length)")
 
     @model_validator(mode="after")
     def _band_ordered(self):
@@ -92,6 +95,9 @@ class SuspensionModel(_Strict):
     tyre_stiffness: Positive | None = Field(None, description="vertical tyre rate, N/m (a road source)")
     tyre_damping: NonNegative = 0.0
     fade_in: NonNegative = Field(0.0, description="fade the drive in over this time, s (bushing models)")
+    newton_tol: Annotated[float, Field(ge=1e-13, le=1e-4)] = Field(
+        1e-8, description="Newton tolerance on the force residual relative to the largest force (the loads from "
+                          "the multipliers are known to about this times that force)")
 
 
 class Outputs(_Strict):
@@ -100,6 +106,13 @@ class Outputs(_Strict):
     rainflow: list[str] = Field(default_factory=list, description="channels to rainflow-count")
     sn_slope: Positive = Field(5.0, description="S-N slope k for pseudo-damage")
     plots: bool = True
+    block: Positive | None = Field(
+        None, description="stream the chain in blocks of this many seconds of data (default: blocks of 60 s "
+                          "for a measurement through a suspension model longer than 10 min, else in memory)")
+    float32: bool = Field(False, description="store time histories as float32 (7 significant digits)")
+    rpc3: Literal["float32", "int16"] | None = Field(
+        None, description="also write each element's load history as RPC III, loads_<element>.rsp: float32, or "
+                          "int16 with a scale per channel (peak / 32752)")
 
 
 class FESection(_Strict):

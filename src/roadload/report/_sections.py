@@ -96,7 +96,7 @@ def psd_of(sig: Signal):
     return signals.welch(sig, nperseg=max(nperseg, 8) if sig.n_samples >= 8 else sig.n_samples)
 
 
-def input_section(groups: dict[str, Signal], summary: dict) -> Section | None:
+def input_section(groups: dict[str, Signal], summary: dict, spectra: bool = True) -> Section | None:
     """The input signal before and after conditioning (time and PSD), or the road excitation.
 
     Parameters
@@ -105,6 +105,8 @@ def input_section(groups: dict[str, Signal], summary: dict) -> Section | None:
         The result signals by name (``measured``, ``conditioned`` or the road excitation).
     summary : dict
         The results folder's summary (its ``conditioning`` block).
+    spectra : bool
+        False: time histories only, for a record the report drew from its envelope.
     """
     band = summary.get("conditioning", {}).get("bandpass_hz")
     if "measured" in groups:
@@ -117,6 +119,10 @@ def input_section(groups: dict[str, Signal], summary: dict) -> Section | None:
                 "marked." if conditioned else "Measured signal; peaks marked.")
         time_chart = charts.time_panels("chart-input-time", after.time, panels, overlay=overlay,
                                         overlay_name="measured", title="Input signal against time", caption=text)
+        if not spectra:
+            return Section("input", "Input signal", [time_chart, note(
+                "The record is drawn from its envelope (the minimum and maximum of each stretch of samples, every "
+                "peak kept); its spectrum is not drawn from it.")])
         f, psd_after = psd_of(after)
         _, psd_before = psd_of(before) if conditioned else (None, None)
         rows = [(n, after.units[i], psd_after[:, i],

@@ -334,14 +334,32 @@ class TimeLoop:
     :func:`simulate`'s one-block result bit for bit, and a caller can stop between blocks (an
     interrupt flag) with every finished block's outputs valid.
 
+    Made by :meth:`start`; the constructor's arguments are its internals.
+
+    Parameters
+    ----------
+    system : DynamicSystem
+        The model being integrated.
+    step : float
+        Time step, s.
+    t0 : float
+        Time of step 0, s.
+    names : tuple of str
+        The output items, in the order of the loads' second axis.
+    oint, oflt : numpy.ndarray
+        The output table (integer and float parts) the kernel extracts the loads with.
+    params : tuple
+        The integrator's constants: step, alpha_m, alpha_f, beta, gamma, Newton tolerance, iteration
+        limit, refresh interval of the iteration matrix, error limit.
+    state : tuple of numpy.ndarray
+        The carried state (``roadload.mbs._integrator.new_state``).
+
     Attributes
     ----------
     steps_done : int
         Steps integrated so far (step 0 is the start).
     time : float
         Time of the last integrated step, s.
-    names : tuple of str
-        The output items, in the order of the loads' second axis.
     """
 
     def __init__(self, system, step, t0, names, oint, oflt, params, state):

@@ -99,7 +99,8 @@ def run_case(model: str, duration: str, streamed: bool) -> dict:
     job = job_file(model, duration, streamed)
     out = WORK / f"out_{model}_{duration}_{'stream' if streamed else 'memory'}"
     if streamed:
-        args = [sys.executable, "-m", "roadload", "run", str(job), "--out", str(out), "--quiet"]
+        args = [sys.executable, "-m", "roadload", "run", str(job), "--out", str(out), "--quiet",
+                "--force"]  # the benchmark's own scratch folders (made before results folders were stamped, too)
     else:
         code = ("import sys; from roadload import jobs; job = jobs.load_job(sys.argv[1]); "
                 "jobs.write_results(jobs.run_job(job), sys.argv[2])")
@@ -152,7 +153,7 @@ def main() -> None:
         return
     # compile the kernels (numba cache) outside the timings
     measure([sys.executable, "-m", "roadload", "run", str(job_file("rigid", "2m", True)), "--out",
-             str(WORK / "warm"), "--quiet"])
+             str(WORK / "warm"), "--quiet", "--force"])
     rows = []
     for spec, streamed in [(c, True) for c in args.cases.split(",") if c] + \
                           [(c, False) for c in args.memory.split(",") if c]:

@@ -19,6 +19,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from roadload._io import STAMP, check_results_target, results_folder
@@ -275,3 +276,23 @@ def test_help_keeps_bracketed_words(capsys, monkeypatch):
     monkeypatch.setenv("COLUMNS", "200")
     assert main(["fatigue", "life", "--help"]) == 0
     assert "without [unit] in the header" in capsys.readouterr().out
+
+
+def test_ball_joint_on_the_arm_pivot_axis_is_named_a_singular_linkage(tmp_path, capsys):
+    """lca_outer moved onto the lca_front-lca_rear line: geometrically the lower arm can then turn about
+    that line with nothing to stop it (a point on a rotation axis does not move), and the wheel loses its
+    travel. The message names that body, the three joints on it and their hardpoints, and the file; not
+    the old "driver(s) rack prescribe a motion the joints already fix"."""
+    text = (ROOT / "examples/models/front_double_wishbone.toml").read_text()
+    front, rear = np.array([220.0, 385.0, 175.0]), np.array([-200.0, 390.0, 185.0])
+    on_axis = front + 0.45 * (rear - front)
+    model = tmp_path / "singular.toml"
+    model.write_text(text.replace("lca_outer    = [   5.0, 735.0, 160.0]",
+                                  f"lca_outer    = [{on_axis[0]}, {on_axis[1]}, {on_axis[2]}]", 1))
+    assert main(["kinematics", str(model), "--out", str(tmp_path / "k")]) == 2
+    err = _one_line_error(capsys)
+    assert f"model file '{model}'" in err and "singular linkage" in err
+    assert "body 'lca' turns freely about the line through points lca_front, lca_rear, lca_outer" in err
+    assert "joint(s) lca_front, lca_rear, lca_outer: their equations are dependent" in err
+    assert "already fix" not in err
+    assert not (tmp_path / "k").exists()

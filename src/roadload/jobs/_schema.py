@@ -103,6 +103,26 @@ class Outputs(_Strict):
 
 
 class Job(_Strict):
+    """A job file, validated: one source, its conditioning, one model and what to evaluate.
+
+    Parameters
+    ----------
+    name : str
+        Name of the job (the results folder's default name).
+    source : RoadSource or MeasurementSource
+        The excitation: a generated road profile or a measured record (``kind`` says which).
+    conditioning : Conditioning
+        Filtering and integration of a measured record.
+    model : QuarterCarModel or SuspensionModel, optional
+        The model the excitation drives; none: the conditioned signal alone.
+    outputs : Outputs
+        What is evaluated beyond the time histories (rainflow, pseudo-damage, plots).
+    base_dir : Path
+        Folder that relative paths in the job are read from (the job file's folder).
+    job_file : Path, optional
+        The job file itself (a results folder must never hold it); none for a job made in memory.
+    """
+
     name: str = "job"
     source: Annotated[RoadSource | MeasurementSource, Field(discriminator="kind")]
     conditioning: Conditioning = Conditioning()

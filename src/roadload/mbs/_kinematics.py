@@ -13,6 +13,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -20,6 +21,7 @@ import numpy as np
 from roadload.errors import AssemblyError, ModelError
 from roadload.mbs import _kernels as kernels
 from roadload.mbs._model import CompiledModel, Model, State
+from roadload.mbs._singular import describe_free_motion
 
 RANK_TOLERANCE = 1e-8  # of a unit-normalised row: far above round-off (1e-15), far below real coupling
 
@@ -89,9 +91,14 @@ def degrees_of_freedom(model: Model | CompiledModel, state: State | None = None)
                      redundant_drivers=redundant_drivers)
 
 
-def check_model(model: Model | CompiledModel, fully_driven: bool = True) -> DofReport:
+def check_model(model: Model | CompiledModel, fully_driven: bool = True,
+                point_names: Mapping[str, Sequence[str]] | None = None) -> DofReport:
     """Raise :class:`~roadload.errors.ModelError` for redundant joints, redundant drivers, or a driver count that
     does not match the degrees of freedom (when ``fully_driven``).
+
+    A redundant driver of a model with as many drivers as degrees of freedom is nearly always a singular
+    linkage (joint points on one line); the message then names the body left free, the joints whose
+    equations are dependent and their points.
 
     Parameters
     ----------
@@ -99,13 +106,17 @@ def check_model(model: Model | CompiledModel, fully_driven: bool = True) -> DofR
         The model to check.
     fully_driven : bool
         Require as many drivers as degrees of freedom (kinematics); False for statics or dynamics.
+    point_names : mapping of str to sequence of str, optional
+        Names of each joint's points for the messages (e.g. the hardpoints a template built the joint
+        from: ``{"tierod": ("tierod_inner", "tierod_outer")}``); default the joint's name.
 
     Returns
     -------
     DofReport
         The mobility report of the accepted model.
     """
-    report = degrees_of_freedom(model)
+    cm = model.compile() if isinstance(model, Model) else model
+    report = degrees_of_freedom(cm)
     name = model.name
     if report.redundant:
         listed = ", ".join(f"{joint} equation '{eq}'" for joint, eq in report.redundant)
@@ -114,8 +125,18 @@ def check_model(model: Model | CompiledModel, fully_driven: bool = True) -> DofR
             f"(Gruebler count {report.gruebler} dof, Jacobian rank gives {report.dof}); "
             f"replace a joint by one that removes fewer degrees of freedom")
     if report.redundant_drivers:
-        raise ModelError(f"model '{name}': driver(s) {', '.join(report.redundant_drivers)} prescribe a "
-                         f"motion the joints already fix")
+        drivers = ", ".join(report.redundant_drivers)
+        free = None
+        if report.drivers >= report.dof:  # else free motions are the undriven degrees of freedom
+            state = cm.initial_state()
+            jac = kernels.constraint_jacobian(state.r, state.p, cm.pint, cm.pflt, cm.m)
+            free = describe_free_motion(cm, jac, RANK_TOLERANCE, point_names)
+        if free is not None:
+            what, advice = free
+            every = ", ".join(d.name for d in cm.drivers)
+            raise ModelError(f"model '{name}' is a singular linkage at its design position: {what}, so the "
+                             f"drivers ({every}) cannot fix its position; {advice}")
+        raise ModelError(f"model '{name}': driver(s) {drivers} prescribe a motion the joints already fix")
     if fully_driven and report.drivers != report.dof:
         word = "under" if report.drivers < report.dof else "over"
         raise ModelError(f"model '{name}' is {word}-driven: {report.dof} degree(s) of freedom, "

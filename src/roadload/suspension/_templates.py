@@ -157,9 +157,23 @@ def build(susp: Suspension, side: str = "left", hold_travel: str = "driver",
     spindle = spindle_axis(susp.static_camber, susp.static_toe, lateral)
     compiled = model.compile()
     # degenerate hardpoints (e.g. links meeting in a line) show as named redundant equations here
-    mbs.check_model(compiled, fully_driven=hold_travel == "driver" and not compliant)
+    try:
+        mbs.check_model(compiled, fully_driven=hold_travel == "driver" and not compliant,
+                        point_names=_joint_hardpoints(model))
+    except ModelError as exc:
+        raise ModelError(f"model file '{susp.path}': {exc}" if susp.path != "<memory>" else str(exc)) from None
     return Corner(susp, side, model, compiled, hp, spindle, kingpin, lateral, spring_el, damper_el,
                   steered)
+
+
+def _joint_hardpoints(model: mbs.Model) -> dict[str, tuple[str, ...]]:
+    """The hardpoints each joint of a template stands at (a joint not listed is at the hardpoint of its name)."""
+    names = {"rack_housing": ("tierod_inner",), "tierod": ("tierod_inner", "tierod_outer"),
+             "strut": ("strut_lower",), "spring": ("spring_upper", "spring_lower")}
+    for joint in model.joints:
+        if joint.name.startswith(("upper_", "lower_")) and joint.kind == "distance":  # five-link links
+            names[joint.name] = (f"{joint.name}_inner", f"{joint.name}_outer")
+    return names
 
 
 def _default_centres(template: str, hp: dict) -> dict:

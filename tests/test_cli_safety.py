@@ -272,10 +272,10 @@ def test_wheel_loader_typo_is_named_the_same_way(tmp_path, capsys):
 
 
 def test_help_keeps_bracketed_words(capsys, monkeypatch):
-    """Rich markup took "[unit]" out of the --influence-unit help; it is escaped."""
+    """Rich markup took "[unit]" out of the --influence-unit help; the help is plain text now."""
     monkeypatch.setenv("COLUMNS", "200")
     assert main(["fatigue", "life", "--help"]) == 0
-    assert "without [unit] in the header" in capsys.readouterr().out
+    assert "without [unit] in the header" in " ".join(capsys.readouterr().out.split())  # wrapped lines
 
 
 def test_ball_joint_on_the_arm_pivot_axis_is_named_a_singular_linkage(tmp_path, capsys):
@@ -296,3 +296,24 @@ def test_ball_joint_on_the_arm_pivot_axis_is_named_a_singular_linkage(tmp_path, 
     assert "joint(s) lca_front, lca_rear, lca_outer: their equations are dependent" in err
     assert "already fix" not in err
     assert not (tmp_path / "k").exists()
+
+
+def test_command_line_starts_without_the_heavy_modules():
+    """`roadload --help` must be quick: registering the commands imports typer, not numpy, scipy, pandas,
+    pydantic, numba, matplotlib or rich (each command imports what it needs when it runs). Checked by the
+    modules loaded, not by a time (benchmarks/bench_startup.py measures that)."""
+    code = ("import sys, roadload.cli\n"
+            "heavy = ('numpy', 'scipy', 'pandas', 'pydantic', 'numba', 'matplotlib', 'rich', 'pyarrow')\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in heavy))")
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+    assert loaded.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize("argv", [["run", "--help"], ["batch", "--help"], ["study", "--help"],
+                                  ["road", "iri", "--help"], ["report", "--help"]])
+def test_flags_are_not_labelled_bool_in_help(capsys, argv):
+    """A flag takes no value; typer's rich help labelled every one `<bool>`."""
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "--help" in out and "<bool>" not in out and "bool" not in out.lower().replace("boolean", "")

@@ -16,30 +16,29 @@
   compiled loops run where the interrupt reaches them within a fraction of a second (:func:`interruptible`).
 """
 
-from roadload._io._interrupt import handle_signals, interruptible
-from roadload._io._results import (
-    STAMP,
-    atomic_write_text,
-    check_results_target,
-    prepare_folder,
-    read_parquet_columns,
-    results_folder,
-    stamp,
-    to_jsonable,
-    write_json,
-    write_parquet,
-)
-from roadload._io._schema import (
-    StrictModel,
-    TrackedTable,
-    did_you_mean,
-    format_validation_error,
-    unknown_keys,
-    validate_file,
-)
-from roadload._io._toml import read_toml, tomllib
+import importlib
+
+#: where each public name lives; imported on first use, so that the command line's start-up (which installs
+#: the interrupt handler from here) does not pay for pydantic, pandas or pyarrow
+_HOME = {
+    "handle_signals": "_interrupt", "interruptible": "_interrupt",
+    **dict.fromkeys(("STAMP", "atomic_write_text", "check_results_target", "prepare_folder", "read_parquet_columns",
+                     "results_folder", "stamp", "to_jsonable", "write_json", "write_parquet"), "_results"),
+    **dict.fromkeys(("StrictModel", "TrackedTable", "did_you_mean", "format_validation_error", "unknown_keys",
+                     "validate_file"), "_schema"),
+    "read_toml": "_toml", "tomllib": "_toml",
+}
 
 __all__ = ["STAMP", "StrictModel", "TrackedTable", "atomic_write_text", "check_results_target", "did_you_mean",
            "format_validation_error", "handle_signals", "interruptible", "prepare_folder", "read_parquet_columns",
            "read_toml", "results_folder", "stamp", "to_jsonable", "tomllib", "unknown_keys", "validate_file",
            "write_json", "write_parquet"]
+
+
+def __getattr__(name: str):
+    home = _HOME.get(name)
+    if home is None:
+        raise AttributeError(f"module 'roadload._io' has no attribute '{name}'")
+    value = getattr(importlib.import_module(f"roadload._io.{home}"), name)
+    globals()[name] = value
+    return value

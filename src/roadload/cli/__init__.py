@@ -6,6 +6,10 @@ adding a command never means editing this file. Bad input (any :class:`RoadloadE
 line on stderr and exits 2; success exits 0. SIGINT (Ctrl-C) and SIGTERM stop the run within a
 fraction of a second, remove what was being written, print ``roadload: interrupted`` and exit 130 / 143
 (128 + the signal's number, the shell's convention).
+
+Start-up is kept short (``roadload --help`` imports typer and nothing heavy): a command module imports
+numpy, scipy and the models inside its command functions, never at registration, and the help is
+click's plain text (every sub-app says ``rich_markup_mode=None``), not rich's.
 """
 
 from __future__ import annotations
@@ -30,6 +34,7 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,  # plain help: rich costs start-up time and labels every flag <bool> (typer 0.29)
 )
 
 

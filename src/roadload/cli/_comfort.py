@@ -15,12 +15,9 @@ import re
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 
 from roadload.cli._options import Force
-from roadload.errors import InputError
-from roadload.signals import Signal, _units
 
 _TIME_NAMES = {"time", "t", "time_s", "times"}
 _HEADER = re.compile(r"^\s*(?P<name>[^\[\(]+?)\s*(?:[\[\(](?P<unit>[^\]\)]*)[\]\)])?\s*$")
@@ -28,6 +25,8 @@ _HEADER = re.compile(r"^\s*(?P<name>[^\[\(]+?)\s*(?:[\[\(](?P<unit>[^\]\)]*)[\]\
 
 def parse_axes(text: str) -> dict[str, str]:
     """``'x=ax,y=ay,z=az'`` -> ``{'x': 'ax', 'y': 'ay', 'z': 'az'}``."""
+    from roadload.errors import InputError
+
     axes: dict[str, str] = {}
     for item in (p.strip() for p in text.split(",")):
         axis, sep, channel = item.partition("=")
@@ -39,10 +38,12 @@ def parse_axes(text: str) -> dict[str, str]:
     return axes
 
 
-def _read(path: Path, default_unit: str) -> Signal:
+def _read(path: Path, default_unit: str):
     """Read FILE with :func:`roadload.signals.read`; channels whose file names no unit are taken
     to be in ``default_unit`` (``--unit``) and converted to SI."""
-    from roadload.signals import read
+    import numpy as np
+
+    from roadload.signals import _units, read
 
     sig = read(path)
     columns, units = [], []

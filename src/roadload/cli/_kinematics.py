@@ -2,22 +2,20 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 
-from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
 from roadload.cli._options import Force
-from roadload.errors import InputError
 
 # (column, label, factor for display, unit shown)
 PLOTS = (
-    ("camber", "camber", np.degrees(1.0), "deg"),
-    ("toe", "toe (bump steer)", np.degrees(1.0), "deg"),
-    ("caster", "caster", np.degrees(1.0), "deg"),
-    ("kingpin_inclination", "kingpin inclination", np.degrees(1.0), "deg"),
+    ("camber", "camber", math.degrees(1.0), "deg"),
+    ("toe", "toe (bump steer)", math.degrees(1.0), "deg"),
+    ("caster", "caster", math.degrees(1.0), "deg"),
+    ("kingpin_inclination", "kingpin inclination", math.degrees(1.0), "deg"),
     ("scrub_radius", "scrub radius", 1e3, "mm"),
     ("mechanical_trail", "mechanical trail", 1e3, "mm"),
     ("track_change", "track change (this wheel)", 1e3, "mm"),
@@ -42,7 +40,11 @@ def register(app: typer.Typer) -> None:
         force: Force = False,
     ) -> None:
         """Parallel wheel travel (and optional steering) K&C curves of one corner."""
+        import numpy as np
+
         from roadload import suspension
+        from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
+        from roadload.errors import InputError
 
         if not (travel_max > travel_min and step > 0):
             raise InputError(f"need --travel-max > --travel-min and --step > 0 (mm); got "
@@ -74,6 +76,7 @@ def register(app: typer.Typer) -> None:
 def _compliance(susp, travel, side):
     """Compliance steer and camber (rad per kN) under 1 kN lateral (inboard) and braking force at
     the contact patch."""
+    import numpy as np
     import pandas as pd
 
     from roadload import suspension
@@ -110,6 +113,8 @@ def _plot(table, x: str, path: Path, title: str) -> None:
 
 
 def _report(name: str, curves, design) -> str:
+    import numpy as np
+
     lines = [f"## Kinematics: {name}", "",
              "Parallel wheel travel; ISO 8855 axes, camber top-out and toe-in positive.", "",
              "| quantity | at design | min | max | unit |", "|---|---|---|---|---|"]

@@ -3,8 +3,10 @@ where the stage reports its fraction done and pulses where it does not."""
 
 from __future__ import annotations
 
-from rich.console import Console
-from rich.progress import BarColumn, Progress, SpinnerColumn, TaskProgressColumn, TextColumn, TimeElapsedColumn
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from rich.console import Console
 
 # messages with one of these prefixes belong to one stage whose fraction they report
 _STAGES = (("writing ", "writing results"), ("report: ", "building report"))
@@ -14,6 +16,8 @@ class StageProgress:
     """A ``progress(message, fraction=None)`` callback drawing each stage as a rich task."""
 
     def __init__(self, console: Console) -> None:
+        from rich.progress import BarColumn, Progress, SpinnerColumn, TaskProgressColumn, TextColumn, TimeElapsedColumn
+
         self.progress = Progress(SpinnerColumn(), TextColumn("{task.description:<40}"), BarColumn(),
                                  TaskProgressColumn(), TimeElapsedColumn(), console=console, transient=False)
         self._stage: str | None = None

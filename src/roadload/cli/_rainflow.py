@@ -12,19 +12,23 @@ from __future__ import annotations
 import math
 import re
 from pathlib import Path
-from typing import Annotated
+from typing import TYPE_CHECKING, Annotated
 
-import numpy as np
 import typer
 
 from roadload.cli._options import Force
 from roadload.errors import InputError
+
+if TYPE_CHECKING:  # numpy is imported where it is used: the command line starts without it
+    import numpy as np
 
 _HEADER = re.compile(r"^\s*(?P<name>[^\[]+?)\s*(\[(?P<unit>[^\]]*)\])?\s*$")
 
 
 def read_channel(path: Path, channel: str) -> tuple[np.ndarray, str, float | None]:
     """One channel of a measurement file: SI values, SI unit, duration of the file in s."""
+    import numpy as np
+
     from roadload.signals import read
 
     sig = read(path)
@@ -115,6 +119,8 @@ def _json_number(value: float):
 
 def read_loads(path: Path, names) -> tuple[np.ndarray, float]:
     """The load channels ``names`` of a measurement file, in that order (SI), and its duration."""
+    import numpy as np
+
     from roadload.signals import read
 
     sig = read(path)
@@ -150,7 +156,7 @@ def life_command(
     equivalent: Annotated[str, typer.Option(
         help="Equivalent stress of a tensor table: signed_von_mises or max_abs_principal.")] = "signed_von_mises",
     influence_unit: Annotated[str, typer.Option(
-        help="Unit of stress columns without \\[unit] in the header.")] = "Pa",
+        help="Unit of stress columns without [unit] in the header.")] = "Pa",
     elements: Annotated[str | None, typer.Option(help="Comma-separated elements (default all).")] = None,
     speed: Annotated[float | None, typer.Option(help="Vehicle speed in m/s, for life in km.")] = None,
     gate: Annotated[float, typer.Option(help="Hysteresis gate on the stress, Pa.")] = 0.0,
@@ -160,6 +166,8 @@ def life_command(
 
     Writes life_table.csv (element, damage_per_block, blocks, life_h[, life_km]) and life.json.
     """
+    import numpy as np
+
     from roadload import fatigue
     from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
     from roadload.fatigue._io import read_unit_load_table
@@ -207,7 +215,7 @@ def life_command(
 
 def register(app: typer.Typer) -> None:
     fatigue_app = typer.Typer(help="Durability from loads: rainflow, damage and life per element.",
-                              no_args_is_help=True)
+                              no_args_is_help=True, rich_markup_mode=None)
     fatigue_app.command("life")(life_command)
     app.add_typer(fatigue_app, name="fatigue")
 

@@ -8,17 +8,13 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 
-from roadload import road
-from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
 from roadload.cli._options import Force
 from roadload.errors import InputError
-from roadload.road._io import read_profile, write_xz
 
 road_app = typer.Typer(help="Road profiles: ISO 8608 generation and classification, IRI.",
-                       no_args_is_help=True)
+                       no_args_is_help=True, rich_markup_mode=None)
 
 
 def register(app: typer.Typer) -> None:
@@ -37,6 +33,12 @@ def generate(
     force: Force = False,
 ) -> None:
     """Generate an ISO 8608 random profile; write profile.csv, summary.json and psd.png."""
+    import numpy as np
+
+    from roadload import road
+    from roadload._io import check_results_target, results_folder, write_json
+    from roadload.road._io import write_xz
+
     check_results_target(out, (), force)
     profile = road.iso8608(road_class, length=length, dx=dx, seed=seed, waviness=waviness,
                            track_width=track_width)
@@ -76,6 +78,11 @@ def iri_command(
     force: Force = False,
 ) -> None:
     """IRI (ASTM E1926) per segment and overall; write iri.csv, iri.json and iri.png."""
+
+    from roadload import road
+    from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
+    from roadload.road._io import read_profile
+
     check_results_target(out, (file,), force)
     options = {}
     if file.suffix.lower() not in (".erd", ".crg"):
@@ -118,6 +125,11 @@ def classify_command(
     force: Force = False,
 ) -> None:
     """ISO 8608 class of a profile from its smoothed displacement PSD; writes classification.json, psd.png."""
+
+    from roadload import road
+    from roadload._io import check_results_target, results_folder, write_json
+    from roadload.road._io import read_profile
+
     check_results_target(out, (file,), force)
     profile = read_profile(file)
     summary = {"file": str(file), "length_m": profile.length, "dx_m": profile.dx, "tracks": {}}
@@ -150,6 +162,10 @@ def _figure():
 
 def _plot_psd(path: Path, result, gd_line: float, waviness: float, title: str,
               line_label: str = "class line (target)") -> None:
+    import numpy as np
+
+    from roadload import road
+
     plt = _figure()
     fig, ax = plt.subplots(figsize=(7, 5))
     ax.loglog(result.n[1:], result.psd[1:], color="0.7", lw=0.8, label="Welch estimate")
@@ -171,6 +187,8 @@ def _plot_psd(path: Path, result, gd_line: float, waviness: float, title: str,
 
 
 def _plot_iri(path: Path, profile, results, name: str) -> None:
+    import numpy as np
+
     plt = _figure()
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(8, 6), sharex=True)
     for track in profile.track_names:

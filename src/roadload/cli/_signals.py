@@ -5,12 +5,12 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 
 
 def register(app: typer.Typer) -> None:
-    sub = typer.Typer(help="Inspect measurement files (CSV, RPC III, MDF4, Parquet).", no_args_is_help=True)
+    sub = typer.Typer(help="Inspect measurement files (CSV, RPC III, MDF4, Parquet).", no_args_is_help=True,
+                      rich_markup_mode=None)
 
     @sub.command("info")
     def info(
@@ -20,6 +20,8 @@ def register(app: typer.Typer) -> None:
         ] = None,
     ) -> None:
         """Print channels, units, rate, duration and min/max/RMS per channel (SI units)."""
+        import numpy as np
+
         from roadload import signals
 
         sig = signals.read(file, rate=rate)

@@ -10,15 +10,11 @@ from typing import Annotated
 
 import typer
 
-from roadload import road
-from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
 from roadload.cli._options import Force
 from roadload.errors import InputError
-from roadload.models.wheel_loader._model import load_wheel_loader, vehicle_properties
-from roadload.models.wheel_loader._ride import comparison, modes_table, standard_variants
 
 loader_app = typer.Typer(help="Wheel-loader full-vehicle ride: suspended vs unsuspended axles, ISO 2631-1 "
-                               "at the seat.", no_args_is_help=True)
+                              "at the seat.", no_args_is_help=True, rich_markup_mode=None)
 
 
 def register(app: typer.Typer) -> None:
@@ -48,6 +44,11 @@ def ride(
     force: Force = False,
 ) -> None:
     """Ride runs of the standard variants; write ride.csv, modes.csv, ride.png and vehicle.json."""
+    from roadload import road
+    from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
+    from roadload.models.wheel_loader._model import load_wheel_loader, vehicle_properties
+    from roadload.models.wheel_loader._ride import comparison, modes_table, standard_variants
+
     check_results_target(out, (model,), force)
     spec = load_wheel_loader(model)
     profile = road.iso8608(road_class, length=length, dx=0.05, seed=seed, track_width=spec.track)

@@ -317,3 +317,29 @@ def test_flags_are_not_labelled_bool_in_help(capsys, argv):
     assert main(argv) == 0
     out = capsys.readouterr().out
     assert "--help" in out and "<bool>" not in out and "bool" not in out.lower().replace("boolean", "")
+
+
+def test_compile_notice_knows_a_cold_numba_cache(tmp_path):
+    """An empty NUMBA_CACHE_DIR is a first run (cold); an index file of each kernel file, newer than its
+    source, in the folder numba's own locator names, is a warm cache."""
+    code = ("import sys\nfrom pathlib import Path\nfrom roadload.cli._progress import KERNELS, _cache_folder, "
+            "cold_kernels\nprint(cold_kernels('kinematics'))\n"
+            "root = Path(sys.argv[1])\n"
+            "for rel in KERNELS['kinematics']:\n"
+            "    source = root / rel\n"
+            "    folder = _cache_folder(source)\n"
+            "    folder.mkdir(parents=True, exist_ok=True)\n"
+            "    (folder / f'{source.stem}.kernel-1.py311.nbi').write_bytes(b'')\n"
+            "print(cold_kernels('kinematics'))\n")
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    said = subprocess.run([sys.executable, "-c", code, str(ROOT / "src" / "roadload")], capture_output=True,
+                          text=True, env=env, check=True)
+    assert said.stdout.split() == ["True", "False"]
+    assert str(tmp_path / "cache") in str(list((tmp_path / "cache").rglob("*.nbi"))[0])
+
+
+def test_kinematics_says_what_it_did(tmp_path, capsys):
+    model = ROOT / "examples/models/front_double_wishbone.toml"
+    assert main(["kinematics", str(model), "--out", str(tmp_path / "k"), "--step", "40"]) == 0
+    said = capsys.readouterr().out
+    assert "5 positions over -80..80 mm travel" in said and "camber -0.5 deg" in said and str(tmp_path / "k") in said

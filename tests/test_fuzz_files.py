@@ -238,7 +238,7 @@ SMALL_JOB = {
 }
 
 
-@settings(max_examples=6, deadline=None, database=None,
+@settings(max_examples=int(os.environ.get("ROADLOAD_FUZZ_END_TO_END", "6")), deadline=None, database=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow])
 @given(data=st.data())
 def test_a_few_mutated_jobs_end_to_end(work, warm, tmp_path_factory, capsys, data):

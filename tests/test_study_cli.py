@@ -4,6 +4,7 @@ resume without new evaluations, one-line errors."""
 from __future__ import annotations
 
 import json
+import re
 import sqlite3
 from pathlib import Path
 
@@ -14,9 +15,13 @@ from roadload.cli import main
 SMALL = Path(__file__).parent / "data" / "study" / "small_hardpoint.toml"
 
 
-def test_study_command_writes_journal_results_and_plots(tmp_path):
+def test_study_command_writes_journal_results_and_plots(tmp_path, capsys):
     out = tmp_path / "study"
     assert main(["study", str(SMALL), "--out", str(out), "--workers", "1", "--quiet"]) == 0
+    # the closing lines: every output with its unit, and the best hardpoints against the baseline
+    said = capsys.readouterr().out
+    assert re.search(r"bumper_load: \S+ -> \S+ N\n", said) and re.search(r"toe_error: \S+ -> \S+ arcmin\^2", said)
+    assert re.search(r"lca_outer\.y: \S+ -> \S+ mm", said) and re.search(r"tierod_outer\.z: \S+ -> \S+ mm", said)
     results = out / "results"
     for name in ("evaluations.csv", "evaluations.parquet", "convergence.csv", "before_after.csv", "summary.json",
                  "plots/convergence.png"):

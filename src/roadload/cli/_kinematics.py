@@ -44,6 +44,7 @@ def register(app: typer.Typer) -> None:
 
         from roadload import suspension
         from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
+        from roadload.cli._progress import compile_notice
         from roadload.errors import InputError
 
         if not (travel_max > travel_min and step > 0):
@@ -51,6 +52,7 @@ def register(app: typer.Typer) -> None:
                              f"{travel_min}, {travel_max}, {step}")
         check_results_target(out, (model,), force)
         susp = suspension.load(model)
+        compile_notice("kinematics")
         travel = np.arange(travel_min, travel_max + 0.5 * step, step) * 1e-3
         curves = suspension.kinematics(susp, travel, side=side)
         steering = None
@@ -71,6 +73,10 @@ def register(app: typer.Typer) -> None:
                        "design": {k: float(design[k]) for k in curves.columns}}
             write_json(folder / "summary.json", summary)
             atomic_write_text(folder / "report.md", _report(susp.name, curves, design))
+        typer.echo(f"{susp.name} ({side}): {len(curves)} positions over {travel_min:g}..{travel_max:g} mm travel; "
+                   f"at design camber {math.degrees(design['camber']):.3g} deg, toe {math.degrees(design['toe']):.3g} "
+                   f"deg, caster {math.degrees(design['caster']):.3g} deg, motion ratio "
+                   f"{design['spring_motion_ratio']:.3g} -> {out}")
 
 
 def _compliance(susp, travel, side):

@@ -25,10 +25,14 @@ def run(
     from rich.console import Console
 
     from roadload import jobs
-    from roadload.cli._progress import StageProgress
+    from roadload._io import check_results_target
+    from roadload.cli._progress import StageProgress, compile_notice
 
     console = Console(stderr=True, quiet=quiet or as_json)
     job = jobs.load_job(job_file)
+    if job.model is not None:  # the bad-input errors first, then why the first run is slow
+        check_results_target(Path(out) if out is not None else Path("results") / job.name, job.input_files(), force)
+        compile_notice("mbs" if job.model.kind == "suspension" else "quarter_car", quiet or as_json)
     with StageProgress(console) as progress:
         target = jobs.run(job, out, progress=progress, force=force)
     if as_json:

@@ -43,6 +43,39 @@ def _progress():
     return bar, update
 
 
+def _output_units(problem) -> dict[str, str]:
+    """The unit of each evaluator output (the evaluators' docstrings say them; SI, as computed)."""
+    units: dict[str, str] = {}
+    for ev in problem.evaluators:
+        kind = type(ev).__name__
+        if kind in ("BumpStopForce", "PeakStaticLoad"):
+            units[ev.name] = "N"
+        elif kind == "CurveError":
+            units[ev.name] = f"{ev.unit}^2"
+        elif kind == "DynamicLoad":
+            units[ev.name] = "N m" if str(getattr(ev, "component", "")).startswith("m") else "N"
+        if kind in ("BumpStopLife", "DynamicLoad"):
+            units[f"{ev.name}_damage"] = "per block"
+            units[f"{ev.name}_hours"] = "h"
+    return units
+
+
+def _closing_lines(spec, result) -> str:
+    """Baseline -> best of every output with its unit, and the best design's variables against the baseline."""
+    if result.best is None or result.baseline is None:
+        return "no best design (no feasible evaluation): see the journal and results/ for the reasons"
+    units = _output_units(spec.problem)
+    lines = ["outputs (baseline -> best):"]
+    for key, value in result.baseline.outputs.items():
+        best = result.best.outputs.get(key, float("nan"))
+        lines.append(f"  {key}: {value:.6g} -> {best:.6g} {units.get(key, '')}".rstrip())
+    lines.append("best design (baseline -> best):")
+    for v in spec.problem.space.variables:
+        value = result.best.design.get(v.name, v.baseline)
+        lines.append(f"  {v.name}: {v.baseline:.6g} -> {value:.6g} {v.unit}".rstrip())
+    return "\n".join(lines)
+
+
 def register(app: typer.Typer) -> None:
     @app.command("study")
     def study(
@@ -77,9 +110,7 @@ def register(app: typer.Typer) -> None:
         finally:
             executor.close()
         typer.echo(f"results in {target}")
-        if result.best is not None and result.baseline is not None:
-            for key, value in result.baseline.outputs.items():
-                typer.echo(f"  {key}: baseline {value:.6g} -> best {result.best.outputs.get(key, float('nan')):.6g}")
+        typer.echo(_closing_lines(spec, result))
 
     @app.command("batch")
     def batch(

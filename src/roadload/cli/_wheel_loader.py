@@ -44,16 +44,24 @@ def ride(
     force: Force = False,
 ) -> None:
     """Ride runs of the standard variants; write ride.csv, modes.csv, ride.png and vehicle.json."""
+    from rich.console import Console
+
     from roadload import road
     from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
+    from roadload.cli._progress import StageProgress, compile_notice
     from roadload.models.wheel_loader._model import load_wheel_loader, vehicle_properties
     from roadload.models.wheel_loader._ride import comparison, modes_table, standard_variants
 
     check_results_target(out, (model,), force)
     spec = load_wheel_loader(model)
-    profile = road.iso8608(road_class, length=length, dx=0.05, seed=seed, track_width=spec.track)
-    variants = standard_variants(spec)
-    table = comparison(variants, profile, [v / 3.6 for v in _speeds(speeds)], step=step, duration=duration)
+    ride_speeds = [v / 3.6 for v in _speeds(speeds)]
+    compile_notice("mbs")
+    console = Console(stderr=True)
+    with StageProgress(console) as progress:
+        progress("building the variants and the road")
+        profile = road.iso8608(road_class, length=length, dx=0.05, seed=seed, track_width=spec.track)
+        variants = standard_variants(spec)
+        table = comparison(variants, profile, ride_speeds, step=step, duration=duration, progress=progress)
     modes = modes_table(variants)
     with results_folder(out, (model,), force) as folder:
         atomic_write_text(folder / "ride.csv", table.to_csv(index=False))

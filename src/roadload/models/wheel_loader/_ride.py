@@ -116,14 +116,40 @@ def summary(wl: WheelLoader, seat: Signal, tyre_fz: np.ndarray, strut_lengths: d
 
 
 def comparison(variants: dict, profile: Profile, speeds, *, step: float = 0.004,
-               duration: float | None = None) -> pd.DataFrame:
-    """One row per (variant, speed km/h) with the columns of a :class:`RideRun`'s ``values``; ``variants`` maps a
-    label to a built :class:`WheelLoader`."""
+               duration: float | None = None, progress=None) -> pd.DataFrame:
+    """One row per (variant, speed km/h) with the columns of a :class:`RideRun`'s ``values``.
+
+    Parameters
+    ----------
+    variants : dict
+        Label -> built :class:`WheelLoader` (e.g. :func:`standard_variants`).
+    profile : Profile
+        The road, both tracks.
+    speeds : sequence of float
+        Driving speeds, m/s.
+    step : float
+        Integration step, s.
+    duration : float, optional
+        Simulated time per run, s; default the whole road.
+    progress : callable, optional
+        ``progress(message, fraction)`` told before each run (``"ride: <variant>, <speed> km/h"``) and
+        at the end (fraction 1).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per variant and speed.
+    """
     rows = []
+    total = len(variants) * len(speeds)
     for label, wl in variants.items():
         for speed in speeds:
+            if progress is not None:
+                progress(f"ride: {label}, {3.6 * speed:g} km/h", len(rows) / total)
             run = ride_run(wl, profile, speed, step=step, duration=duration)
             rows.append({"variant": label, "speed_kmh": round(3.6 * speed, 3), **run.values})
+    if progress is not None:
+        progress(f"ride: {total} runs", 1.0)
     return pd.DataFrame(rows)
 
 

@@ -343,3 +343,23 @@ def test_kinematics_says_what_it_did(tmp_path, capsys):
     assert main(["kinematics", str(model), "--out", str(tmp_path / "k"), "--step", "40"]) == 0
     said = capsys.readouterr().out
     assert "5 positions over -80..80 mm travel" in said and "camber -0.5 deg" in said and str(tmp_path / "k") in said
+
+
+def test_quarter_car_report_says_tyre_force_is_the_dynamic_part(tmp_path):
+    """QuarterCar.simulate's tyre_force is k_t (u - x) + c_t (u' - x'), the change from the static load
+    (m_s + m_u) g = 390 kg * 9.80665 m/s^2 = 3824.6 N for SMALL_JOB; the report says so and gives W."""
+    job = _job(tmp_path / "jobs")
+    out = tmp_path / "out"
+    assert main(["run", str(job), "--out", str(out), "-q"]) == 0
+    html = (out / "report.html").read_text()
+    assert "tyre_force is the dynamic part of the tyre force only" in html
+    assert "(m_s + m_u) g = 3824.6 N" in html and "tyre_force (dynamic part)" in html
+
+
+def test_example_job_files_name_files_that_exist():
+    """A path in an example's comments ('made by data/x.py') exists relative to the example."""
+    import re
+
+    for job in (ROOT / "examples").glob("*.toml"):
+        for name in re.findall(r"made by (\S+\.py)", job.read_text()):
+            assert (job.parent / name).is_file(), (job.name, name)

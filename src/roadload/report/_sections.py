@@ -75,10 +75,24 @@ def job_section(summary: dict) -> Section:
                  m.get("damping_ratio")] for name, m in model["modes"].items()]
         blocks.append("<h3>Modes</h3>" + table(["mode", "undamped frequency [Hz]", "natural frequency [Hz]",
                                                  "damped frequency [Hz]", "damping ratio [-]"], rows))
+    if model and model.get("kind") == "quarter_car":
+        blocks.append(note(TYRE_FORCE_NOTE.format(static=fmt(_static_wheel_load(model)))))
     if model and model.get("dynamic_load_coefficient") is not None:
         blocks.append(note(f"Dynamic load coefficient (std of the tyre force / static wheel load): "
                            f"{fmt(model['dynamic_load_coefficient'])}"))
     return Section("job", "Job and model", blocks)
+
+
+#: what the quarter car's ``tyre_force`` channel is (QuarterCar.simulate: k_t (u - x) + c_t (u' - x'))
+TYRE_FORCE_NOTE = ("tyre_force is the dynamic part of the tyre force only: its change from the static wheel "
+                   "load W = (m_s + m_u) g = {static} N (compression positive); the contact force is W + tyre_force, "
+                   "and the tyre leaves the road where tyre_force < -W.")
+
+
+def _static_wheel_load(model: dict) -> float:
+    """(m_s + m_u) g of a quarter-car summary, N (g = 9.80665 m/s^2, as the quarter car)."""
+    parameters = model.get("parameters", {})
+    return (float(parameters.get("sprung_mass", 0.0)) + float(parameters.get("unsprung_mass", 0.0))) * 9.80665
 
 
 def psd_of(sig: Signal):
@@ -203,7 +217,8 @@ def channels_section(channels: dict) -> Section | None:
     rows = []
     for group, stats in channels.items():
         for name, s in stats.items():
-            rows.append([group, name, charts.pretty_unit(s["unit"]), s["min"], s["max"], s["peak"], s["mean"],
+            shown = f"{name} (dynamic part)" if name == "tyre_force" and group == "response" else name
+            rows.append([group, shown, charts.pretty_unit(s["unit"]), s["min"], s["max"], s["peak"], s["mean"],
                          s["rms"]])
     if not rows:
         return None

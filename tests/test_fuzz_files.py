@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 import tomllib
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, event, given, settings
 from hypothesis import strategies as st
 
 from roadload import jobs, suspension
@@ -115,7 +115,10 @@ def mutated(draw, base: dict) -> dict:
     table = json.loads(json.dumps(base))  # deep copy; TOML values are JSON values (nan/inf included)
     for _ in range(draw(st.integers(1, 3))):
         paths = _paths(table)
-        op = draw(st.sampled_from(["delete", "rename", "value", "add", "scale"] if paths else ["add"]))
+        # "scale" and "copy" keep the type, so they get past the schema to the models: a number made
+        # negative, zero, tiny or huge; a hardpoint put onto another one (degenerate geometry)
+        op = draw(st.sampled_from(["delete", "rename", "value", "add", "scale", "scale", "copy", "copy"]
+                                  if paths else ["add"]))
         if op == "add":
             tables = [p for p in paths if isinstance(_parent(table, p)[p[-1]], dict)]
             where = table
@@ -132,6 +135,14 @@ def mutated(draw, base: dict) -> dict:
             parent[draw(NAMES)] = parent.pop(key)
         elif op == "scale" and isinstance(parent[key], (int, float)) and not isinstance(parent[key], bool):
             parent[key] = parent[key] * draw(st.sampled_from([-1, 0, 1e-9, 1e9, 0.5, 2]))
+        elif op == "copy" and not isinstance(parent[key], dict):
+            alike = [k for k, v in parent.items() if k != key and type(v) is type(parent[key])
+                     and (not isinstance(v, list) or len(v) == len(parent[key]))]
+            if alike:
+                parent[key] = json.loads(json.dumps(parent[draw(st.sampled_from(sorted(alike)))]))
+                if isinstance(parent[key], list) and parent[key] and draw(st.booleans()):
+                    # near, not on, the other point: 1e-9 of a unit off (a nearly singular linkage)
+                    parent[key] = [x + 1e-9 if isinstance(x, float) else x for x in parent[key]]
         else:
             parent[key] = draw(VALUES)
     return table
@@ -170,9 +181,11 @@ def _read_job(path: Path) -> None:
 
 
 def _read_model(path: Path) -> None:
+    """What `roadload kinematics` does first: load, build (the rank check), and a short sweep."""
     susp = suspension.load(path)
-    suspension.build(susp)
     suspension.build(susp, hold_travel="spring", spring_length=0.3)
+    curves = suspension.kinematics(susp, [-0.01, 0.0, 0.01])
+    assert len(curves) == 3
 
 
 def _read_wheel_loader(path: Path) -> None:
@@ -186,6 +199,9 @@ def _outcome(reader, path: Path) -> None:
     except RoadloadError as exc:
         message = " ".join(str(exc).split())
         assert message, "an error with no words"
+        event(f"refused: {type(exc).__name__}")
+    else:
+        event("accepted")
 
 
 FILES = ([("job", name) for name in JOBS] + [("model", f"models/{name}") for name in MODELS]
@@ -261,9 +277,25 @@ def test_a_few_mutated_jobs_end_to_end(work, warm, tmp_path_factory, capsys, dat
     capsys.readouterr()
     code = main(["run", str(job), "--out", str(out), "-q"])
     err = capsys.readouterr().err.strip()
+    event(f"exit {code}")
     assert code in (0, 2), err
     if code == 2:
         assert err.startswith("roadload: error:") and "\n" not in err, err
         assert not out.exists()
     else:
         assert (out / "summary.json").is_file()
+
+
+# --- crashes the fuzz found, kept as explicit examples ----------------------------------------------------
+
+@pytest.mark.parametrize("points", ['["", 1.0, 2.0]', '[[1.0, 2.0, 3.0], [1.0, 2.0]]', '{x = 1}', '"abc"',
+                                    '[[1.0, 2.0, 3.0], [1.0, 2.0, nan], [0.0, 0.0, 0.0]]'])
+def test_wheel_loader_cab_mount_points_not_numbers(work, points):
+    """[cab_mounts] points = text, ragged rows or NaN: numpy's ValueError reached the user."""
+    text = (work / "models/wheel_loader.toml").read_text()
+    start = text.index("points", text.index("[cab_mounts]"))
+    end = text.index("]]", start) + 2
+    bad = work / "models" / "fuzz_cab_points.toml"
+    bad.write_text(text[:start] + f"points = {points}" + text[end:])
+    with pytest.raises(RoadloadError, match=r"\[cab_mounts\]: key 'points' must be >= 3 points"):
+        load_wheel_loader(bad)

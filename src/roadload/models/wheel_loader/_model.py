@@ -163,9 +163,13 @@ def parse_wheel_loader(data: dict, where: str = "wheel loader model") -> WheelLo
     boom.update({k: _number(boom_t, k, wb) for k in ("stiffness", "damping")})
     cab_t = _section(data, "cab_mounts", where)
     wc = f"{where} [cab_mounts]"
-    points = np.asarray(cab_t.get("points", []), dtype=float)
-    if points.ndim != 2 or points.shape[1] != 3 or points.shape[0] < 3:
-        raise FileFormatError(f"{wc}: key 'points' must be >= 3 points [x, y, z]")
+    try:
+        points = np.asarray(cab_t.get("points", []), dtype=float)
+    except (TypeError, ValueError):  # text, tables or rows of unequal length
+        points = np.zeros((0, 3))
+    if points.ndim != 2 or points.shape[1] != 3 or points.shape[0] < 3 or not np.all(np.isfinite(points)):
+        raise FileFormatError(f"{wc}: key 'points' must be >= 3 points [x, y, z] of finite numbers, got "
+                              f"{cab_t.get('points')!r}")
     cab = {"points": points, "stiffness": _vector(cab_t, "stiffness", wc, 6),
            "damping": _vector(cab_t, "damping", wc, 6)}
     sus_t = _section(data, "suspension", where)

@@ -2,6 +2,7 @@
 
 from roadload.signals._calibration import Calibration, calibrate
 from roadload.signals._core import Signal, rate_from_time
+from roadload.signals._edges import edge_zone, settling_time
 from roadload.signals._filters import (
     bandpass,
     design_sos,
@@ -24,12 +25,14 @@ __all__ = [
     "design_sos",
     "detect_spikes",
     "detrend",
+    "edge_zone",
     "highpass",
     "integrate",
     "lowpass",
     "rate_from_time",
     "read",
     "resample",
+    "settling_time",
     "welch",
     "write",
     "zero_phase_response",

@@ -299,3 +299,15 @@ def test_wheel_loader_cab_mount_points_not_numbers(work, points):
     bad.write_text(text[:start] + f"points = {points}" + text[end:])
     with pytest.raises(RoadloadError, match=r"\[cab_mounts\]: key 'points' must be >= 3 points"):
         load_wheel_loader(bad)
+
+
+def test_wheel_loader_lift_cylinder_of_zero_length(work):
+    """[boom_support] cylinder_boom = cylinder_frame (a hardpoint copied onto another): 0/0 gave a NaN
+    preload (a RuntimeWarning, then silently wrong loads); now one error naming both keys."""
+    text = (work / "models/wheel_loader.toml").read_text()
+    table = tomllib.loads(text)
+    table["boom_support"]["cylinder_boom"] = list(table["boom_support"]["cylinder_frame"])
+    bad = work / "models" / "fuzz_cylinder.toml"
+    bad.write_text(dumps(table))
+    with pytest.raises(RoadloadError, match="cylinder_frame and cylinder_boom coincide"):
+        _read_wheel_loader(bad)

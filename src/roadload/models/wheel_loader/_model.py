@@ -381,7 +381,11 @@ def _cylinder_preload(boom: BodyData, support: dict) -> float:
     pivot = support["pivot"]
     weight_moment = np.cross(boom.center_of_mass - pivot, [0.0, 0.0, -boom.mass * GRAVITY])[1]
     n = support["cylinder_boom"] - support["cylinder_frame"]
-    n = n / np.linalg.norm(n)
+    length = float(np.linalg.norm(n))
+    if not length > 1e-6:  # m; both ends at one point: the cylinder has no line of action
+        raise InputError(f"boom_support: the lift cylinder's ends cylinder_frame and cylinder_boom coincide "
+                         f"({support['cylinder_frame'].tolist()} m); give two points at least 1 mm apart")
+    n = n / length
     unit_moment = np.cross(support["cylinder_boom"] - pivot, n)[1]
     if abs(unit_moment) < 1e-9:
         raise InputError("boom_support: the lift cylinder passes through the boom pivot (no moment arm)")

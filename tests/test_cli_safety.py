@@ -363,3 +363,22 @@ def test_example_job_files_name_files_that_exist():
     for job in (ROOT / "examples").glob("*.toml"):
         for name in re.findall(r"made by (\S+\.py)", job.read_text()):
             assert (job.parent / name).is_file(), (job.name, name)
+
+
+def test_compile_notice_is_said_to_a_terminal_only(monkeypatch, capsys):
+    import io
+
+    from roadload.cli import _progress
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    monkeypatch.setattr(_progress, "cold_kernels", lambda kind: True)
+    _progress.compile_notice("mbs")  # stderr captured by pytest: not a terminal, nothing said
+    assert capsys.readouterr().err == ""
+    screen = Terminal()
+    monkeypatch.setattr(sys, "stderr", screen)
+    _progress.compile_notice("mbs")
+    _progress.compile_notice("mbs", quiet=True)
+    assert screen.getvalue().startswith("compiling (first run only)") and screen.getvalue().count("\n") == 1

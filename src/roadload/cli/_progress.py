@@ -116,6 +116,9 @@ def cold_kernels(kind: str) -> bool:
 def compile_notice(kind: str, quiet: bool = False) -> None:
     """Say on stderr, before a first run compiles, why it is slow (tens of seconds to minutes).
 
+    Only to a person watching (stderr a terminal): a log or a test reading stderr keeps the rule that
+    bad input gives exactly one line.
+
     Parameters
     ----------
     kind : str
@@ -125,6 +128,6 @@ def compile_notice(kind: str, quiet: bool = False) -> None:
     """
     import sys
 
-    if not quiet and cold_kernels(kind):
+    if not quiet and sys.stderr.isatty() and cold_kernels(kind):
         print("compiling (first run only): numba builds the compiled kernels once and caches them; this takes "
               "from tens of seconds to a few minutes", file=sys.stderr, flush=True)

@@ -49,7 +49,7 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None, for
     ------
     InputError
         Before anything is computed, when ``out`` may not be replaced
-        (:func:`roadload._io.check_results_target`).
+        (the same check as every command's ``--out``).
     """
     from roadload._io import check_results_target
 

@@ -21,9 +21,10 @@ on the input up to ``t`` away through the tail of ``h`` beyond ``t``. The rule u
   next).
 
 For the bundled Belgian-block chain (400 Hz, band-pass 4-50 Hz order 4, then a double integration) the
-band-pass alone settles in 0.525 s at each end, and each integration with ``f_low`` = 1 Hz adds 1.77 s:
-a 2 s record has no trusted middle (its wheel-centre z peak of -35.5 mm at 0.045 s is a start-up
-transient), so the record must be longer or ``f_low`` higher.
+band-pass alone settles in 0.525 s at each end, and each integration at a job's default ``f_low`` (the
+band's lower edge, 4 Hz) adds 0.45 s: 1.425 s at each end, so by this (conservative, bounding) rule a 2 s
+record has no trusted middle (its wheel-centre z peak of -35.5 mm at 0.045 s is a start-up transient);
+the record must be longer.
 """
 
 from __future__ import annotations

@@ -19,6 +19,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from roadload._io import STAMP, check_results_target, results_folder
@@ -271,7 +272,113 @@ def test_wheel_loader_typo_is_named_the_same_way(tmp_path, capsys):
 
 
 def test_help_keeps_bracketed_words(capsys, monkeypatch):
-    """Rich markup took "[unit]" out of the --influence-unit help; it is escaped."""
+    """Rich markup took "[unit]" out of the --influence-unit help; the help is plain text now."""
     monkeypatch.setenv("COLUMNS", "200")
     assert main(["fatigue", "life", "--help"]) == 0
-    assert "without [unit] in the header" in capsys.readouterr().out
+    assert "without [unit] in the header" in " ".join(capsys.readouterr().out.split())  # wrapped lines
+
+
+def test_ball_joint_on_the_arm_pivot_axis_is_named_a_singular_linkage(tmp_path, capsys):
+    """lca_outer moved onto the lca_front-lca_rear line: geometrically the lower arm can then turn about
+    that line with nothing to stop it (a point on a rotation axis does not move), and the wheel loses its
+    travel. The message names that body, the three joints on it and their hardpoints, and the file; not
+    the old "driver(s) rack prescribe a motion the joints already fix"."""
+    text = (ROOT / "examples/models/front_double_wishbone.toml").read_text()
+    front, rear = np.array([220.0, 385.0, 175.0]), np.array([-200.0, 390.0, 185.0])
+    on_axis = front + 0.45 * (rear - front)
+    model = tmp_path / "singular.toml"
+    model.write_text(text.replace("lca_outer    = [   5.0, 735.0, 160.0]",
+                                  f"lca_outer    = [{on_axis[0]}, {on_axis[1]}, {on_axis[2]}]", 1))
+    assert main(["kinematics", str(model), "--out", str(tmp_path / "k")]) == 2
+    err = _one_line_error(capsys)
+    assert f"model file '{model}'" in err and "singular linkage" in err
+    assert "body 'lca' turns freely about the line through points lca_front, lca_rear, lca_outer" in err
+    assert "joint(s) lca_front, lca_rear, lca_outer: their equations are dependent" in err
+    assert "already fix" not in err
+    assert not (tmp_path / "k").exists()
+
+
+def test_command_line_starts_without_the_heavy_modules():
+    """`roadload --help` must be quick: registering the commands imports typer, not numpy, scipy, pandas,
+    pydantic, numba, matplotlib or rich (each command imports what it needs when it runs). Checked by the
+    modules loaded, not by a time (benchmarks/bench_startup.py measures that)."""
+    code = ("import sys, roadload.cli\n"
+            "heavy = ('numpy', 'scipy', 'pandas', 'pydantic', 'numba', 'matplotlib', 'rich', 'pyarrow')\n"
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in heavy))")
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    loaded = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+    assert loaded.stdout.strip() == "[]"
+
+
+@pytest.mark.parametrize("argv", [["run", "--help"], ["batch", "--help"], ["study", "--help"],
+                                  ["road", "iri", "--help"], ["report", "--help"]])
+def test_flags_are_not_labelled_bool_in_help(capsys, argv):
+    """A flag takes no value; typer's rich help labelled every one `<bool>`."""
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "--help" in out and "<bool>" not in out and "bool" not in out.lower().replace("boolean", "")
+
+
+def test_compile_notice_knows_a_cold_numba_cache(tmp_path):
+    """An empty NUMBA_CACHE_DIR is a first run (cold); an index file of each kernel file, newer than its
+    source, in the folder numba's own locator names, is a warm cache."""
+    code = ("import sys\nfrom pathlib import Path\nfrom roadload.cli._progress import KERNELS, _cache_folder, "
+            "cold_kernels\nprint(cold_kernels('kinematics'))\n"
+            "root = Path(sys.argv[1])\n"
+            "for rel in KERNELS['kinematics']:\n"
+            "    source = root / rel\n"
+            "    folder = _cache_folder(source)\n"
+            "    folder.mkdir(parents=True, exist_ok=True)\n"
+            "    (folder / f'{source.stem}.kernel-1.py311.nbi').write_bytes(b'')\n"
+            "print(cold_kernels('kinematics'))\n")
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    said = subprocess.run([sys.executable, "-c", code, str(ROOT / "src" / "roadload")], capture_output=True,
+                          text=True, env=env, check=True)
+    assert said.stdout.split() == ["True", "False"]
+    assert str(tmp_path / "cache") in str(list((tmp_path / "cache").rglob("*.nbi"))[0])
+
+
+def test_kinematics_says_what_it_did(tmp_path, capsys):
+    model = ROOT / "examples/models/front_double_wishbone.toml"
+    assert main(["kinematics", str(model), "--out", str(tmp_path / "k"), "--step", "40"]) == 0
+    said = capsys.readouterr().out
+    assert "5 positions over -80..80 mm travel" in said and "camber -0.5 deg" in said and str(tmp_path / "k") in said
+
+
+def test_quarter_car_report_says_tyre_force_is_the_dynamic_part(tmp_path):
+    """QuarterCar.simulate's tyre_force is k_t (u - x) + c_t (u' - x'), the change from the static load
+    (m_s + m_u) g = 390 kg * 9.80665 m/s^2 = 3824.6 N for SMALL_JOB; the report says so and gives W."""
+    job = _job(tmp_path / "jobs")
+    out = tmp_path / "out"
+    assert main(["run", str(job), "--out", str(out), "-q"]) == 0
+    html = (out / "report.html").read_text()
+    assert "tyre_force is the dynamic part of the tyre force only" in html
+    assert "(m_s + m_u) g = 3824.6 N" in html and "tyre_force (dynamic part)" in html
+
+
+def test_example_job_files_name_files_that_exist():
+    """A path in an example's comments ('made by data/x.py') exists relative to the example."""
+    import re
+
+    for job in (ROOT / "examples").glob("*.toml"):
+        for name in re.findall(r"made by (\S+\.py)", job.read_text()):
+            assert (job.parent / name).is_file(), (job.name, name)
+
+
+def test_compile_notice_is_said_to_a_terminal_only(monkeypatch, capsys):
+    import io
+
+    from roadload.cli import _progress
+
+    class Terminal(io.StringIO):
+        def isatty(self) -> bool:
+            return True
+
+    monkeypatch.setattr(_progress, "cold_kernels", lambda kind: True)
+    _progress.compile_notice("mbs")  # stderr captured by pytest: not a terminal, nothing said
+    assert capsys.readouterr().err == ""
+    screen = Terminal()
+    monkeypatch.setattr(sys, "stderr", screen)
+    _progress.compile_notice("mbs")
+    _progress.compile_notice("mbs", quiet=True)
+    assert screen.getvalue().startswith("compiling (first run only)") and screen.getvalue().count("\n") == 1

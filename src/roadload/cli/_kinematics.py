@@ -2,22 +2,20 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Annotated
 
-import numpy as np
 import typer
 
-from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
 from roadload.cli._options import Force
-from roadload.errors import InputError
 
 # (column, label, factor for display, unit shown)
 PLOTS = (
-    ("camber", "camber", np.degrees(1.0), "deg"),
-    ("toe", "toe (bump steer)", np.degrees(1.0), "deg"),
-    ("caster", "caster", np.degrees(1.0), "deg"),
-    ("kingpin_inclination", "kingpin inclination", np.degrees(1.0), "deg"),
+    ("camber", "camber", math.degrees(1.0), "deg"),
+    ("toe", "toe (bump steer)", math.degrees(1.0), "deg"),
+    ("caster", "caster", math.degrees(1.0), "deg"),
+    ("kingpin_inclination", "kingpin inclination", math.degrees(1.0), "deg"),
     ("scrub_radius", "scrub radius", 1e3, "mm"),
     ("mechanical_trail", "mechanical trail", 1e3, "mm"),
     ("track_change", "track change (this wheel)", 1e3, "mm"),
@@ -42,13 +40,19 @@ def register(app: typer.Typer) -> None:
         force: Force = False,
     ) -> None:
         """Parallel wheel travel (and optional steering) K&C curves of one corner."""
+        import numpy as np
+
         from roadload import suspension
+        from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
+        from roadload.cli._progress import compile_notice
+        from roadload.errors import InputError
 
         if not (travel_max > travel_min and step > 0):
             raise InputError(f"need --travel-max > --travel-min and --step > 0 (mm); got "
                              f"{travel_min}, {travel_max}, {step}")
         check_results_target(out, (model,), force)
         susp = suspension.load(model)
+        compile_notice("kinematics")
         travel = np.arange(travel_min, travel_max + 0.5 * step, step) * 1e-3
         curves = suspension.kinematics(susp, travel, side=side)
         steering = None
@@ -69,11 +73,16 @@ def register(app: typer.Typer) -> None:
                        "design": {k: float(design[k]) for k in curves.columns}}
             write_json(folder / "summary.json", summary)
             atomic_write_text(folder / "report.md", _report(susp.name, curves, design))
+        typer.echo(f"{susp.name} ({side}): {len(curves)} positions over {travel_min:g}..{travel_max:g} mm travel; "
+                   f"at design camber {math.degrees(design['camber']):.3g} deg, toe {math.degrees(design['toe']):.3g} "
+                   f"deg, caster {math.degrees(design['caster']):.3g} deg, motion ratio "
+                   f"{design['spring_motion_ratio']:.3g} -> {out}")
 
 
 def _compliance(susp, travel, side):
     """Compliance steer and camber (rad per kN) under 1 kN lateral (inboard) and braking force at
     the contact patch."""
+    import numpy as np
     import pandas as pd
 
     from roadload import suspension
@@ -110,6 +119,8 @@ def _plot(table, x: str, path: Path, title: str) -> None:
 
 
 def _report(name: str, curves, design) -> str:
+    import numpy as np
+
     lines = [f"## Kinematics: {name}", "",
              "Parallel wheel travel; ISO 8855 axes, camber top-out and toe-in positive.", "",
              "| quantity | at design | min | max | unit |", "|---|---|---|---|---|"]

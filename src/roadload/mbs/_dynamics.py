@@ -326,12 +326,12 @@ def output_table(system: DynamicSystem, frame: str, names=None):
 class TimeLoop:
     """The generalized-alpha time loop of a :class:`DynamicSystem`, run block by block.
 
-    ``TimeLoop.start(...)`` finds the consistent start (as :func:`simulate` does) and returns the
+    ``TimeLoop.start(...)`` finds the consistent start (as the one-block ``simulate`` does) and returns the
     loop with the outputs of step 0; each :meth:`advance` integrates the next block of steps from
     the carried state and returns that block's outputs. The state (positions, velocities, the
     pseudo-accelerations, the predictor's history, the iteration matrix's LU factors and the
     step counter that schedules its rebuilds) is carried whole, so any split into blocks gives
-    :func:`simulate`'s one-block result bit for bit, and a caller can stop between blocks (an
+    the one-block ``simulate`` result bit for bit, and a caller can stop between blocks (an
     interrupt flag) with every finished block's outputs valid.
 
     Made by :meth:`start`; the constructor's arguments are its internals.
@@ -383,7 +383,7 @@ class TimeLoop:
             start uses row 0 and the jerk estimate row 1.
         road : (z, z') arrays of at least 2 rows by n_tyres (m, m/s).
         t0, frame, outputs, rho_inf, tol, max_iter, refresh, state, equilibrate, velocity, max_error
-            As for :func:`simulate`.
+            As for the one-block ``simulate``.
 
         Returns
         -------
@@ -469,7 +469,7 @@ class TimeLoop:
         Raises
         ------
         SolverError
-            As :func:`simulate`; the loop's state is then the one at the block's start.
+            As the one-block ``simulate``; the loop's state is then the one at the block's start.
         """
         system = self.system
         cm = system.model

@@ -239,9 +239,13 @@ def parse_wheel_loader(data: dict, where: str = "wheel loader model") -> WheelLo
     boom.update({k: _number(boom_t, k, wb) for k in ("stiffness", "damping")})
     cab_t = _section(data, "cab_mounts", where)
     wc = f"{where} [cab_mounts]"
-    points = np.asarray(cab_t.get("points", []), dtype=float)
-    if points.ndim != 2 or points.shape[1] != 3 or points.shape[0] < 3:
-        raise FileFormatError(f"{wc}: key 'points' must be >= 3 points [x, y, z]")
+    try:
+        points = np.asarray(cab_t.get("points", []), dtype=float)
+    except (TypeError, ValueError):  # text, tables or rows of unequal length
+        points = np.zeros((0, 3))
+    if points.ndim != 2 or points.shape[1] != 3 or points.shape[0] < 3 or not np.all(np.isfinite(points)):
+        raise FileFormatError(f"{wc}: key 'points' must be >= 3 points [x, y, z] of finite numbers, got "
+                              f"{cab_t.get('points')!r}")
     cab = {"points": points, "stiffness": _vector(cab_t, "stiffness", wc, 6),
            "damping": _vector(cab_t, "damping", wc, 6)}
     sus_t = _section(data, "suspension", where)
@@ -491,7 +495,11 @@ def _cylinder_preload(boom: BodyData, support: dict) -> float:
     pivot = support["pivot"]
     weight_moment = np.cross(boom.center_of_mass - pivot, [0.0, 0.0, -boom.mass * GRAVITY])[1]
     n = support["cylinder_boom"] - support["cylinder_frame"]
-    n = n / np.linalg.norm(n)
+    length = float(np.linalg.norm(n))
+    if not length > 1e-6:  # m; both ends at one point: the cylinder has no line of action
+        raise InputError(f"boom_support: the lift cylinder's ends cylinder_frame and cylinder_boom coincide "
+                         f"({support['cylinder_frame'].tolist()} m); give two points at least 1 mm apart")
+    n = n / length
     unit_moment = np.cross(support["cylinder_boom"] - pivot, n)[1]
     if abs(unit_moment) < 1e-9:
         raise InputError("boom_support: the lift cylinder passes through the boom pivot (no moment arm)")

@@ -464,7 +464,7 @@ class TimeLoop:
         loads : ndarray (n, items, 7)
             fx fy fz mx my mz axial of every output item at every step of the block.
         monitor : ndarray (n, 4)
-            max |Phi|, max |Phi_q v - nu|, Newton iterations, local error estimate per step.
+            ``max |Phi|``, ``max |Phi_q v - nu|``, Newton iterations, local error estimate per step.
 
         Raises
         ------

@@ -77,9 +77,9 @@ def test_map_equals_fatigue_life_command_per_node(mapped, loads_file, tmp_path):
 
 
 def test_map_equals_pylife_per_node_on_the_example(loads_file):
-    rainflow = pytest.importorskip("pylife.stress.rainflow")
-    pytest.importorskip("pylife.strength.fatigue")
+    import pylife.strength.fatigue  # noqa: F401  (in the [test] extra)
     import pylife.stress.collective  # noqa: F401  (registers the load_collective accessor)
+    import pylife.stress.rainflow as rainflow
 
     model = fe.read_unit_loads(TABLE)
     loads = fe.read_load_histories(loads_file, model.channels)

@@ -61,10 +61,10 @@ def test_node_damage_equals_fatigue_life_path(random_case, equivalent, mean_stre
 
 def test_node_damage_equals_pylife(random_case):
     """pyLife's four-point rainflow (block, then its residue again) and Woehler damage, 1e-6."""
-    pd = pytest.importorskip("pandas")
-    rainflow = pytest.importorskip("pylife.stress.rainflow")
-    pytest.importorskip("pylife.strength.fatigue")
+    import pandas as pd
+    import pylife.strength.fatigue  # noqa: F401  (in the [test] extra)
     import pylife.stress.collective  # noqa: F401  (registers the load_collective accessor)
+    import pylife.stress.rainflow as rainflow
 
     model, loads = random_case
     result = fe.damage_map(model, loads, SN)

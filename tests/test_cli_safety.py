@@ -194,8 +194,22 @@ def _start(args: list[str], cwd: Path) -> subprocess.Popen:
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
+@pytest.fixture(scope="module")
+def compiled_corner(tmp_path_factory):
+    """The belgian-block job run once to its end in a child process, so that numba's cache holds the
+    corner's kernels before a run is interrupted: on a cold cache (a fresh clone, where this file may run
+    before any dynamics test) the child would still be compiling when the signal comes, and a compile
+    is not interrupted until it returns (minutes on a loaded machine)."""
+    work = tmp_path_factory.mktemp("warm")
+    shutil.copytree(ROOT / "examples", work / "examples", ignore=shutil.ignore_patterns("studies", "*.py"))
+    proc = _start(["run", "examples/belgian_block_loads.toml", "--out", "out", "-q"], work)
+    _, err = proc.communicate(timeout=900)
+    assert proc.returncode == 0, err
+    return work
+
+
 @pytest.mark.parametrize(("signum", "code"), [(signal.SIGINT, 130), (signal.SIGTERM, 143)])
-def test_signal_mid_run_gives_its_exit_code_and_no_folder(tmp_path, signum, code):
+def test_signal_mid_run_gives_its_exit_code_and_no_folder(tmp_path, signum, code, compiled_corner):
     """The belgian-block job (the multibody corner: a compiled time loop); the signal arrives while it
     computes, and the process ends within seconds, not at the end of the loop."""
     work = tmp_path / "work"

@@ -351,3 +351,42 @@ def test_report_opens_in_chromium(examples, name, capsys):
             (plot, channel, state["annotations"][plot])
     assert state["hover"].strip(), "no hover label over the first chart"
     assert (ARTIFACTS / f"{name}-full.png").stat().st_size > 10_000
+
+
+@pytest.fixture(scope="module")
+def schedule_report(tmp_path_factory):
+    """The bundled four-corner, three-lap example, run serially by the command line."""
+    out = tmp_path_factory.mktemp("browser-schedule") / "four_corner_laps"
+    assert main(["run", str(EXAMPLES / "four_corner_laps.toml"), "--out", str(out), "--workers", "1", "--quiet"]) == 0
+    return out
+
+
+def test_schedule_report_opens_in_chromium(schedule_report, capsys):
+    """The schedule's page: its sections, a damage chart per channel and the corners' chart drawn (ids from
+    summary.json's damage block), no console error, no network, no sideways scrolling, the worst laps shown."""
+    summary = json.loads((schedule_report / "summary.json").read_text())
+    browser, state = open_report(schedule_report / "report.html", "four_corner_laps")
+    try:
+        problems = browser.problems()
+        text = browser.evaluate("document.body.innerText")
+    finally:
+        browser.close()
+    with capsys.disabled():
+        print(f"\nreport screenshots: {ARTIFACTS / 'four_corner_laps-laptop.png'}")
+    assert problems == []
+    assert state["scripts"] == []
+    sections = ["schedule", "damage", "corners", "peaks", "files"]
+    assert state["sections"] == sections
+    assert state["nav"] == [f"#{s}" for s in sections]
+    channels = list(dict.fromkeys(c for per in summary["damage"].values() for c in per))
+    from roadload.report._charts import chart_id
+
+    expected = [chart_id("schedule", "damage", c) for c in channels] + [chart_id("schedule", "corners")]
+    assert sorted(state["plots"]) == sorted(expected)
+    assert sorted(state["drawn"]) == sorted(state["plots"]), "some charts were not drawn"
+    assert state["width"] <= LAPTOP["width"], "the page scrolls sideways on a laptop screen"
+    assert state["hover"].strip(), "no hover label over the first chart"
+    assert summary["schedule"]["scaling"]["statement"] in text
+    for per in summary["damage"].values():
+        for row in per.values():
+            assert row["worst_lap"] in text

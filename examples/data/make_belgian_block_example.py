@@ -24,7 +24,17 @@ The truth the example's result can be checked against, the simulated wheel-centr
 (unfiltered, in m), is written beside it (``*_truth.csv``); band-passed like the record, it is what
 the pipeline must recover.
 
-Run from the repository root: ``python examples/data/make_belgian_block_example.py``.
+Four corners, several laps (``examples/four_corner_laps.toml``): :func:`write_laps` writes one RPC III
+file a lap, ``laps/belgian_block_lap<N>.rsp``, holding the three axes of each of the four corners
+(``fl_acc_x`` ... ``rr_acc_z``, m/s^2, vehicle axes ISO 8855 on every corner). Each (corner, lap) is
+the record above made with its own seed, ``SEED + 100 * corner + lap`` (corners in the order fl, fr,
+rl, rr; laps from 0): the front-left corner's first lap is the bundled single record itself. The
+corners and laps are independent draws of the same stated model, not a measured car (no wheelbase
+delay between front and rear, no left-right correlation beyond the model's).
+
+Run from the repository root: ``python examples/data/make_belgian_block_example.py`` (the single
+record and its truth) and ``python examples/data/make_belgian_block_example.py --laps 3`` (also the
+four-corner laps).
 """
 
 from __future__ import annotations
@@ -114,6 +124,34 @@ def _double_integral(acc: np.ndarray, rate: float) -> np.ndarray:
     return np.fft.irfft(-spectrum / w**2, acc.size)
 
 
+#: the corners of the lap files, in seed order, and their channel prefixes
+CORNERS = (("front_left", "fl"), ("front_right", "fr"), ("rear_left", "rl"), ("rear_right", "rr"))
+
+
+def lap_seed(corner: int, lap: int) -> int:
+    """The seed of one corner's record on one lap (corner 0..3 in the order of :data:`CORNERS`, lap from 0)."""
+    return SEED + 100 * corner + lap
+
+
+def write_laps(folder: Path, laps: int = 3, duration: float = DURATION) -> list[Path]:
+    """Write ``laps`` RPC III files ``belgian_block_lap<N>.rsp`` (N from 1), each the four corners' 3-axis records."""
+    from roadload import signals
+    from roadload.signals import Signal
+
+    folder.mkdir(parents=True, exist_ok=True)
+    paths = []
+    for lap in range(laps):
+        columns, names = [], []
+        for corner, (_, prefix) in enumerate(CORNERS):
+            _, measured, _ = synthesise(seed=lap_seed(corner, lap), duration=duration)
+            columns.append(measured)
+            names += [f"{prefix}_acc_{axis}" for axis in "xyz"]
+        path = folder / f"belgian_block_lap{lap + 1}.rsp"
+        signals.write(path, Signal(np.hstack(columns), RATE, tuple(names), ("m/s^2",) * len(names)))
+        paths.append(path)
+    return paths
+
+
 def write(folder: Path, duration: float = DURATION) -> list[Path]:
     """Write the record as CSV (in g, as an accelerometer logger would) and as RPC III, and the truth."""
     from roadload import signals
@@ -135,5 +173,9 @@ def write(folder: Path, duration: float = DURATION) -> list[Path]:
 if __name__ == "__main__":
     root = Path(__file__).resolve().parents[2]
     sys.path.insert(0, str(root / "src"))
-    for path in write(Path(__file__).resolve().parent):
+    here = Path(__file__).resolve().parent
+    written = write(here)
+    if "--laps" in sys.argv:
+        written += write_laps(here / "laps", laps=int(sys.argv[sys.argv.index("--laps") + 1]))
+    for path in written:
         print(path)

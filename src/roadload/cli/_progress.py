@@ -10,7 +10,7 @@ if TYPE_CHECKING:
 
 # messages with one of these prefixes belong to one stage whose fraction they report
 _STAGES = (("writing ", "writing results"), ("report: ", "building report"),
-           ("multibody simulation: ", "multibody simulation"), ("ride: ", "ride runs"))
+           ("multibody simulation: ", "multibody simulation"), ("ride: ", "ride runs"), ("schedule: ", "schedule"))
 
 
 class StageProgress:

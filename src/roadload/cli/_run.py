@@ -1,4 +1,10 @@
-"""``roadload run JOB.toml``: the whole chain of a job file, into a results folder."""
+"""``roadload run JOB.toml``: the whole chain of a job file, into a results folder.
+
+A job file naming corners (``[corners.<name>]``), several measurement files (laps) or a
+``[schedule]`` is a schedule: its pieces (one corner on one lap each) run in parallel, on local
+worker processes (``--workers``, default 2 where Dask is installed) or on a running Dask scheduler
+(``--scheduler tcp://host:8786``), as ``roadload study`` and ``roadload batch`` run theirs.
+"""
 
 from __future__ import annotations
 
@@ -19,22 +25,60 @@ def run(
     out: Annotated[Path | None, typer.Option("--out", "-o", help="results folder")] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bars, no closing line")] = False,
     as_json: Annotated[bool, typer.Option("--json", help="print summary.json on stdout and nothing else")] = False,
+    scheduler: Annotated[str | None, typer.Option(
+        "--scheduler", help="a schedule's pieces on this Dask scheduler (tcp://...)")] = None,
+    workers: Annotated[int | None, typer.Option(
+        "--workers", help="a schedule's pieces on this many local worker processes (1: serially here; default 2 "
+                          "where dask.distributed is installed, else 1)")] = None,
     force: Force = False,
 ) -> None:
-    """Run a job: excitation -> conditioning -> model -> evaluation -> results folder with report.html."""
+    """Run a job: excitation -> conditioning -> model -> evaluation -> results folder with report.html.
+
+    A schedule (corners, laps) runs every corner on every lap, sums the damage over the laps and
+    writes one results folder: a subfolder per corner and lap, the totals in summary.json and
+    damage.csv, and a report.html that compares the corners."""
     from rich.console import Console
 
     from roadload import jobs
-    from roadload._io import check_results_target
+    from roadload._io import check_results_target, read_toml
     from roadload.cli._progress import StageProgress, compile_notice
 
     console = Console(stderr=True, quiet=quiet or as_json)
-    job = jobs.load_job(job_file)
-    if job.model is not None:  # the bad-input errors first, then why the first run is slow
-        check_results_target(Path(out) if out is not None else Path("results") / job.name, job.input_files(), force)
-        compile_notice("mbs" if job.model.kind == "suspension" else "quarter_car", quiet or as_json)
-    with StageProgress(console) as progress:
-        target = jobs.run(job, out, progress=progress, force=force)
+    if jobs.is_schedule(read_toml(job_file, "job file")):
+        schedule = jobs.load_schedule(job_file)  # every file, channel and model checked: nothing simulated yet
+        target = Path(out) if out is not None else Path("results") / schedule.name
+        check_results_target(target, schedule.inputs, force)
+        compile_notice("mbs", quiet or as_json)
+        executor = _executor(scheduler, workers, console)
+        try:
+            with StageProgress(console) as progress:
+                target = jobs.run(schedule, target, progress=progress, force=force, executor=executor)
+        finally:
+            executor.close()
+    else:
+        job = jobs.load_job(job_file)
+        if job.model is not None:  # the bad-input errors first, then why the first run is slow
+            check_results_target(Path(out) if out is not None else Path("results") / job.name, job.input_files(),
+                                 force)
+            compile_notice("mbs" if job.model.kind == "suspension" else "quarter_car", quiet or as_json)
+        with StageProgress(console) as progress:
+            target = jobs.run(job, out, progress=progress, force=force)
     if as_json:
         typer.echo((target / "summary.json").read_text(encoding="utf-8"), nl=False)
     console.print(f"[green]done[/green]: results in {target}, report {target / 'report.html'}")
+
+
+def _executor(scheduler: str | None, workers: int | None, console):
+    """The study's executor for a schedule's pieces: serial, a local Dask cluster or a scheduler's workers."""
+    import importlib.util
+
+    from roadload.study._execute import make_executor
+
+    if workers is None:
+        if scheduler is None and importlib.util.find_spec("distributed") is None:
+            console.print("roadload: running the pieces one after the other: parallel corners and laps need "
+                          "dask.distributed (pip install 'roadload[study]')")
+            workers = 1
+        else:
+            workers = 2
+    return make_executor(scheduler, workers)

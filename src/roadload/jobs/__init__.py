@@ -9,7 +9,10 @@ PosixPath('results/quarter_car_road')
 * :func:`load_job` reads and validates a job file, :func:`run_job` runs its stages and returns a
   :class:`RunResult` (nothing written), :func:`write_results` writes a results folder atomically
   with its ``report.html``;
-* :func:`run_batch`: many job files on a study executor (serial or Dask), one summary table.
+* :func:`run_batch`: many job files on a study executor (serial or Dask), one summary table;
+* schedules: a job file naming ``[corners.<name>]``, several measurement files (laps) or a
+  ``[schedule]`` is run corner by corner and lap by lap (:func:`load_schedule`, :func:`run_schedule`),
+  into one results folder with the damage summed over the laps and one report comparing the corners.
 """
 
 from __future__ import annotations
@@ -19,18 +22,24 @@ from pathlib import Path
 from roadload.jobs._batch import run_batch
 from roadload.jobs._output import write_results
 from roadload.jobs._pipeline import RunResult, run_job
+from roadload.jobs._schedule import Piece, Schedule, is_schedule, load_schedule
+from roadload.jobs._schedule_run import run_schedule
 from roadload.jobs._schema import Job, load_job
 
-__all__ = ["Job", "RunResult", "load_job", "run", "run_batch", "run_job", "write_results"]
+__all__ = ["Job", "Piece", "RunResult", "Schedule", "is_schedule", "load_job", "load_schedule", "run", "run_batch",
+           "run_job", "run_schedule", "write_results"]
 
 
-def run(job: str | Path | Job, out: str | Path | None = None, progress=None, force: bool = False) -> Path:
+def run(job: str | Path | Job | Schedule, out: str | Path | None = None, progress=None, force: bool = False,
+        executor=None) -> Path:
     """Run a job file and write its results folder: the Python form of ``roadload run``.
 
     Parameters
     ----------
-    job : str, Path or Job
-        The job file (TOML), or a job already loaded with :func:`load_job`.
+    job : str, Path, Job or Schedule
+        The job file (TOML), or a job already loaded with :func:`load_job` (or a schedule with
+        :func:`load_schedule`). A file naming corners, several measurement files or a
+        ``[schedule]`` is a schedule: its pieces run on ``executor``.
     out : str or Path, optional
         The results folder (replaced atomically when the run is complete); default
         ``results/<job name>``.
@@ -39,6 +48,8 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None, for
     force : bool
         Replace ``out`` even when it is a non-empty folder roadload did not write (no stamp
         file); a folder holding the job's inputs is refused all the same.
+    executor : object, optional
+        A study executor (``map_chunks``: serial or Dask) for a schedule's pieces; default serial.
 
     Returns
     -------
@@ -51,8 +62,13 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None, for
         Before anything is computed, when ``out`` may not be replaced (a folder roadload did not
         write, without ``force``; the current folder; a folder holding an input).
     """
-    from roadload._io import check_results_target
+    from roadload._io import check_results_target, read_toml
 
+    if not isinstance(job, (Job, Schedule)) and is_schedule(read_toml(job, "job file")):
+        job = load_schedule(job)
+    if isinstance(job, Schedule):
+        target = Path(out) if out is not None else Path("results") / job.name
+        return run_schedule(job, target, executor=executor, progress=progress, force=force)
     if not isinstance(job, Job):
         job = load_job(job)
     inputs = job.input_files()

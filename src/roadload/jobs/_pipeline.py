@@ -137,11 +137,13 @@ def _measured_excitation(job: Job, source: MeasurementSource, result: RunResult,
     prefix = "wheel_center_a" if source.quantity == "acceleration" else "wheel_center_"
     selected = raw.select(list(wanted.values())).rename(
         {file_name: f"{prefix}{axis}" for axis, file_name in wanted.items()})
+    if source.flip:  # a mirrored sensor: its axes to the vehicle's
+        selected = selected.with_data(selected.data * flip_signs(list(wanted), source.flip))
     result.signals["measured"] = selected
     # the path as the job file gives it: the summary (and the report) must not depend on where the
     # checkout lies
     result.summary["measurement"] = {"file": source.file, "rate_hz": raw.rate, "duration_s": raw.duration,
-                                     "channels": wanted}
+                                     "channels": wanted, **({"flip": list(source.flip)} if source.flip else {})}
     conditioned = selected
     band = job.conditioning.bandpass
     if band is not None:
@@ -167,6 +169,24 @@ def _measured_excitation(job: Job, source: MeasurementSource, result: RunResult,
         return displacement
     _spectrum(result, "conditioned", conditioned)
     return conditioned
+
+
+def flip_signs(axes: list[str], flip: list[str]) -> np.ndarray:
+    """The sign of each measured axis (-1 where ``flip`` names it): one row to multiply the samples by.
+
+    Parameters
+    ----------
+    axes : list of str
+        The measured axes in column order (``x``, ``y``, ``z``).
+    flip : list of str
+        The axes whose sign is reversed.
+
+    Returns
+    -------
+    ndarray (k,)
+        +1.0 or -1.0 per axis.
+    """
+    return np.array([-1.0 if axis in flip else 1.0 for axis in axes])
 
 
 def _spectrum(result: RunResult, name: str, sig: Signal) -> None:

@@ -42,6 +42,18 @@ class MeasurementSource(_Strict):
     file: str
     channels: dict[Literal["x", "y", "z"], str] = Field(min_length=1)
     quantity: Literal["acceleration", "displacement"] = "acceleration"
+    flip: list[Literal["x", "y", "z"]] = Field(
+        default_factory=list, description="axes whose sign is reversed as the file is read: a sensor mounted "
+                                          "as the mirror image of the vehicle axes (ISO 8855: x forward, y left, "
+                                          "z up), e.g. ['y'] for a right-hand sensor whose y points outboard")
+
+    @model_validator(mode="after")
+    def _flip_measured(self):
+        unknown = [axis for axis in self.flip if axis not in self.channels]
+        if unknown:
+            raise ValueError(f"flip names the ax(es) {', '.join(unknown)}, which channels does not give; "
+                             f"channels gives {', '.join(self.channels)}")
+        return self
 
 
 class Conditioning(_Strict):

@@ -23,7 +23,7 @@ import numpy as np
 
 from roadload._io import ParquetSink, results_folder, to_jsonable, write_json
 from roadload.errors import InputError
-from roadload.jobs._pipeline import RunResult, _suspension_reference
+from roadload.jobs._pipeline import RunResult, _suspension_reference, flip_signs
 from roadload.jobs._schema import Job, MeasurementSource
 
 Progress = Callable[[str, float | None], None]
@@ -147,6 +147,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                          f"in the file; its channels are: {', '.join(reader.names)}")
     cols = [reader.names.index(c) for c in wanted.values()]
     axes = list(wanted)
+    signs = flip_signs(axes, source.flip) if source.flip else None
     rate, t0, n_total = reader.rate, float(getattr(reader, "t0", 0.0)), reader.n_samples
     duration = (n_total - 1) / rate
     if spec.rate is not None and spec.rate != rate:
@@ -167,7 +168,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                 sample = start + int(row)
                 raise InputError(f"{path}: channel '{list(wanted.values())[col]}' is not finite (NaN or inf) at "
                                  f"sample {sample}, t = {t0 + sample / rate:.6g} s (block {start // block + 1})")
-            yield start, [data]
+            yield start, [data if signs is None else data * signs]
 
     band = cond.bandpass
     sos = design_sos("bandpass", band, rate, cond.order) if band is not None else None
@@ -207,7 +208,8 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
         groups["wheel_center_displacement"] = (drive_names, ["m"] * len(axes), len(groups))
     result = RunResult(job=job)
     result.summary["job"] = {"name": job.name, "source": "measurement", "model": "suspension", "plots": outputs.plots}
-    result.summary["measurement"] = {"file": source.file, "rate_hz": rate, "duration_s": duration, "channels": wanted}
+    result.summary["measurement"] = {"file": source.file, "rate_hz": rate, "duration_s": duration, "channels": wanted,
+                                     **({"flip": list(source.flip)} if source.flip else {})}
     if band is not None:
         result.summary["conditioning"] = {"bandpass_hz": list(band), "order": cond.order, "zero_phase": True}
     if integrate:

@@ -16,6 +16,7 @@ from roadload._io import atomic_write_text
 from roadload.errors import FileFormatError, InputError
 from roadload.report import _evaluation as evaluation
 from roadload.report import _loads as loads
+from roadload.report import _schedule as schedule
 from roadload.report import _sections as sections
 from roadload.report import _study as study
 from roadload.report._display_units import DisplayUnits
@@ -107,6 +108,9 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
     study_folder = study.study_results(folder)
     if study_folder is not None:
         return _study_report(study_folder, step)
+    totals = schedule.schedule_summary(folder)
+    if totals is not None:
+        return _schedule_report(folder, *totals, step)
     envelopes: set[str] = set()
     summary, si_groups, summary_text = read_results(folder, envelopes)
     groups = {name: display.signal(sig) for name, sig in si_groups.items()}
@@ -190,6 +194,29 @@ def _study_report(folder: Path, step: Progress) -> str:
     subtitle = f"design study · seed {summary.get('seed')} · roadload {roadload.__version__}"
     plotly_js = _plotly_js() if any(s.charts() for s in page_sections) else None
     return render_page(f"roadload study: {summary.get('study', '')}", subtitle, page_sections, plotly_js)
+
+
+def _schedule_report(folder: Path, summary: dict, summary_text: str, step: Progress) -> str:
+    """The page of a schedule's or batch's results folder (:mod:`roadload.report._schedule`)."""
+    builders: list[tuple[str, Callable[[], Section | None]]] = [
+        ("schedule", lambda: schedule.overview_section(summary)),
+        ("damage", lambda: schedule.damage_section(summary)),
+        ("corners", lambda: schedule.corners_section(summary)),
+        ("peaks", lambda: schedule.peaks_section(summary)),
+        ("results folder", lambda: schedule.files_section(folder, summary, summary_text)),
+    ]
+    page_sections = []
+    for i, (name, build) in enumerate(builders):
+        step(f"report: {name}", i / len(builders))
+        section = build()
+        if section is not None:
+            page_sections.append(section)
+    step("report: page", 1.0)
+    block = summary["schedule"]
+    subtitle = f"{block.get('kind', 'schedule')} · roadload {roadload.__version__}"
+    plotly_js = _plotly_js() if any(s.charts() for s in page_sections) else None
+    return render_page(f"roadload {block.get('kind', 'schedule')}: {block.get('name', '')}", subtitle, page_sections,
+                       plotly_js)
 
 
 def _rainflow(summary: dict, groups: dict[str, Signal], plots: bool) -> Section | None:

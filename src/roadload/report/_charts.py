@@ -274,3 +274,38 @@ def bars(chart_id: str, names: list[str], values: np.ndarray, y_label: str, *, t
              "hovertemplate": "%{x}: %{y:.4g}<extra></extra>"}]
     layout = _layout(height, title, hovermode="closest", xaxis=_axis("variable"), yaxis=_axis(y_label))
     return Chart(chart_id, data, layout, caption)
+
+
+_SERIES = (_BLUE, _ORANGE, _GREEN, "#6a1b9a", _RED, "#5d4037", _GREY, "#00838f")
+
+
+def grouped_bars(chart_id: str, categories: list[str], series: list[tuple[str, np.ndarray]], x_label: str,
+                 y_label: str, *, title: str = "", caption: str = "", height: int = 320) -> Chart:
+    """Bars grouped by category, one colour per series (e.g. the damage of each lap, one series per corner).
+
+    Parameters
+    ----------
+    chart_id : str
+        The chart's element id (:func:`chart_id`).
+    categories : list of str
+        The groups along x (laps, channels).
+    series : list of (str, ndarray)
+        Each series' name and its value per category (NaN: no bar).
+    x_label, y_label : str
+        Axis titles.
+    title, caption : str
+        The chart's title and the caption under it.
+    height : int
+        Height in px.
+
+    Returns
+    -------
+    Chart
+        The figure.
+    """
+    data = [{"type": "bar", "x": list(categories), "y": numbers(np.asarray(values, dtype=np.float64)), "name": name,
+             "marker": {"color": _SERIES[i % len(_SERIES)]},
+             "hovertemplate": f"{name}, %{{x}}: %{{y:.4g}}<extra></extra>"} for i, (name, values) in enumerate(series)]
+    layout = _layout(height, title, hovermode="x", barmode="group", xaxis=_axis(x_label), yaxis=_axis(y_label),
+                     showlegend=len(series) > 1)
+    return Chart(chart_id, data, layout, caption)

@@ -79,6 +79,7 @@ th{background:#eef3f8;font-weight:600}
 td:first-child,th:first-child{text-align:left}
 td.text,th.text{text-align:left}
 .tables{display:flex;flex-wrap:wrap;gap:0 2rem;align-items:flex-start}
+.wide{overflow-x:auto;max-width:100%}
 figure{margin:.6rem 0}
 figcaption{font-size:.85rem;color:#555;margin-top:.2rem}
 .grid{display:grid;grid-template-columns:repeat(auto-fit,minmax(520px,1fr));gap:.4rem 1.2rem}

@@ -1,0 +1,275 @@
+"""Schedules: four corners and three laps in one job, checked against the single-corner single-lap jobs.
+
+The outside checks: Palmgren-Miner damage is additive (SuspensionFatigueOpt, eq. 2), so a schedule's
+total per corner and channel must equal the sum of the same laps run one by one as ordinary jobs
+(the independent path: one job file per lap, ``roadload.jobs.run``); the tolerance 1e-12 relative is
+the round-off of adding three numbers (math.fsum against a plain sum), nothing more. Peaks are the
+maximum over the laps' own summaries. A right corner is the left mirrored (y -> -y): driven by the
+same record, its force magnitudes, and so their damage, equal the left's (mirror symmetry). The two
+sides are solved separately, each to the integrator's Newton tolerance (model.newton_tol = 1e-8 of the
+largest force): the forces agree to 1e-8 of the largest force, and pseudo-damage, a sum of ranges to
+the power k = 5, to k times that, 5e-8 relative.
+
+The lap files are made here by the documented generator (examples/data/make_belgian_block_example.py,
+fixed seeds) and must equal the bundled ones.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from roadload import jobs, signals
+from roadload.cli import main
+from roadload.errors import InputError, Interrupted
+from roadload.jobs import _schedule_run
+from roadload.jobs._totals import channel_damage, element_channel, scale_factor, totals
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+CORNERS = ("front_left", "front_right", "rear_left", "rear_right")
+LAPS = ("lap_01", "lap_02", "lap_03")
+
+
+def _generator():
+    spec = importlib.util.spec_from_file_location("make_bb", EXAMPLES / "data" / "make_belgian_block_example.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture(scope="module")
+def example(tmp_path_factory):
+    """The bundled example's job and models in a tmp folder, its lap files made by the generator."""
+    base = tmp_path_factory.mktemp("schedule")
+    shutil.copy(EXAMPLES / "four_corner_laps.toml", base / "four_corner_laps.toml")
+    shutil.copytree(EXAMPLES / "models", base / "models")
+    _generator().write_laps(base / "data" / "laps", laps=3)
+    return base
+
+
+@pytest.fixture(scope="module")
+def ran(example):
+    """The four-corner, three-lap job in one command (serially: the pieces are the same on Dask, see below)."""
+    out = example / "out"
+    assert main(["run", str(example / "four_corner_laps.toml"), "--out", str(out), "--workers", "1", "--quiet"]) == 0
+    return out, json.loads((out / "summary.json").read_text())
+
+
+def test_generated_laps_equal_the_bundled_ones(example):
+    for lap in (1, 2, 3):
+        made = signals.read(example / "data" / "laps" / f"belgian_block_lap{lap}.rsp")
+        bundled = signals.read(EXAMPLES / "data" / "laps" / f"belgian_block_lap{lap}.rsp")
+        assert made.names == bundled.names and made.rate == bundled.rate == 400.0
+        # int16 counts times a scale written with 16 digits: equal to the last digit of the scale
+        np.testing.assert_allclose(made.data, bundled.data, rtol=1e-12, atol=0.0)
+
+
+def test_four_corners_three_laps_damage_per_corner_channel_and_lap(ran):
+    out, summary = ran
+    assert list(summary["damage"]) == list(CORNERS)
+    for corner in CORNERS:
+        channels = summary["damage"][corner]
+        assert len(channels) == 3 and all("." in name for name in channels)  # element.channel
+        for name, row in channels.items():
+            assert list(row["per_lap"]) == list(LAPS)
+            # each lap's figure is that lap's own summary's (read back from its folder)
+            for lap in LAPS:
+                own = json.loads((out / corner / lap / "summary.json").read_text())
+                key = next(k for k in own["rainflow"]["channels"] if element_channel(k, own) == name)
+                assert row["per_lap"][lap] == channel_damage(own["rainflow"]["channels"][key])[1]
+            assert row["total"] == pytest.approx(sum(row["per_lap"].values()), rel=1e-12)
+            assert row["scaled"] == pytest.approx(row["total"] * 40 / 3, rel=1e-12)
+            assert row["worst_lap"] == max(row["per_lap"], key=row["per_lap"].get)
+    assert summary["schedule"]["scaling"]["factor"] == pytest.approx(40 / 3, rel=1e-15)
+    assert "40 laps" in summary["schedule"]["scaling"]["statement"]
+    table = (out / "damage.csv").read_text().splitlines()
+    assert len(table) == 1 + 4 * 3 * (3 + 2)  # header, per corner and channel: 3 laps, total, scaled
+    assert (out / "report.html").is_file() and not _schedule_run.work_folder(out).exists()
+
+
+def test_peaks_are_the_largest_over_the_laps(ran):
+    out, summary = ran
+    for corner in CORNERS:
+        laps = {lap: json.loads((out / corner / lap / "summary.json").read_text()) for lap in LAPS}
+        for name in ("lca_outer.magnitude", "tierod.axial") if corner.startswith("front") else ("tierod.axial",):
+            element, channel = name.split(".")
+            values = {lap: s["channels"][f"loads_{element}"][channel]["peak"] for lap, s in laps.items()}
+            row = summary["peaks"][corner][name]
+            assert row["peak"] == max(values.values()) and row["lap"] == max(values, key=values.get)
+
+
+def _single_job(folder: Path, lap: int, channels: str, side: str) -> Path:
+    path = folder / f"single_lap{lap}_{side}.toml"
+    path.write_text(f"""
+name = "single"
+[source]
+kind = "measurement"
+file = "data/laps/belgian_block_lap{lap}.rsp"
+channels = {channels}
+[model]
+kind = "suspension"
+file = "models/front_double_wishbone.toml"
+bushings = false
+rate = 1000.0
+side = "{side}"
+[outputs]
+rainflow = ["wheel_center_z", "magnitude", "axial"]
+plots = false
+""")
+    return path
+
+
+def test_lap_sums_equal_the_single_lap_runs(example, ran):
+    """The mirrored front-right corner, each lap run alone as an ordinary job file: the sums agree to 1e-12."""
+    _, summary = ran
+    singles = []
+    for lap in (1, 2, 3):
+        job = _single_job(example, lap, '{ x = "fr_acc_x", y = "fr_acc_y", z = "fr_acc_z" }', "right")
+        singles.append(json.loads((jobs.run(job, example / f"single_{lap}") / "summary.json").read_text()))
+    for name, row in summary["damage"]["front_right"].items():
+        alone = []
+        for s in singles:
+            key = next(k for k in s["rainflow"]["channels"] if element_channel(k, s) == name)
+            alone.append(channel_damage(s["rainflow"]["channels"][key])[1])
+        assert row["total"] == pytest.approx(sum(alone), rel=1e-12), name
+
+
+def test_a_right_corner_on_the_left_record_mirrors_the_left(example, tmp_path):
+    """Mirror symmetry: both sides driven by the same record give the same force magnitudes and damage."""
+    job = example / "mirror.toml"
+    job.write_text("""
+name = "mirror"
+[source]
+kind = "measurement"
+file = "data/laps/belgian_block_lap1.rsp"
+channels = { x = "fl_acc_x", y = "fl_acc_y", z = "fl_acc_z" }
+[model]
+kind = "suspension"
+file = "models/front_double_wishbone.toml"
+bushings = false
+rate = 1000.0
+[outputs]
+rainflow = ["magnitude", "axial"]
+plots = false
+[corners.left]
+side = "left"
+[corners.right]
+side = "right"
+""")
+    out = jobs.run(job, tmp_path / "mirror")
+    summary = json.loads((out / "summary.json").read_text())
+    for name, row in summary["damage"]["left"].items():
+        assert summary["damage"]["right"][name]["total"] == pytest.approx(row["total"], rel=5 * 1e-8)
+    left = signals.read(out / "left" / "loads_lca_outer.parquet")
+    right = signals.read(out / "right" / "loads_lca_outer.parquet")
+    scale = float(np.max(left["magnitude"]))
+    for channel, sign in (("fx", 1.0), ("fy", -1.0), ("fz", 1.0)):
+        np.testing.assert_allclose(right[channel], sign * left[channel], rtol=0, atol=1e-8 * scale)
+
+
+def _bad(example: Path, text: str, name: str) -> Path:
+    path = example / name
+    path.write_text((example / "four_corner_laps.toml").read_text().replace(*text.split(" => ")))
+    return path
+
+
+def test_a_missing_channel_is_named_before_anything_runs(example, tmp_path, capsys):
+    job = _bad(example, 'rr_acc_z" } => rr_acc_q" }', "bad_channel.toml")
+    with pytest.raises(InputError, match=r"\[corners.rear_right\]: channel 'rr_acc_q' is not in 'data/laps/"
+                                         r"belgian_block_lap1.rsp' \(did you mean 'rr_acc_z'\?"):
+        jobs.load_schedule(job)
+    assert main(["run", str(job), "--out", str(tmp_path / "out"), "--workers", "1", "--quiet"]) == 2
+    assert "rr_acc_q" in capsys.readouterr().err
+    assert not (tmp_path / "out").exists() and not _schedule_run.work_folder(tmp_path / "out").exists()
+
+
+def test_a_missing_corner_file_and_an_empty_glob_are_named(example, tmp_path):
+    job = _bad(example, '[corners.rear_left] => [corners.rear_left]\nfile = ["data/laps/lap1.rsp", '
+                        '"data/laps/lap2.rsp", "data/laps/none.rsp"]', "bad_file.toml")
+    with pytest.raises(InputError, match=r"\[corners.rear_left\]: measurement file 'data/laps/lap1.rsp' does "
+                                         "not exist"):
+        jobs.load_schedule(job)
+    job = _bad(example, 'belgian_block_lap*.rsp => track_day_*.rsp', "empty_glob.toml")
+    with pytest.raises(InputError, match=r"files = 'data/laps/track_day_\*.rsp' matches no file"):
+        jobs.load_schedule(job)
+    job = _bad(example, 'side = "right"\nchannels = { x = "fr => side = "rigth"\nchannels = { x = "fr',
+               "bad_side.toml")
+    with pytest.raises(InputError, match=r"corners.front_right.side"):
+        jobs.load_schedule(job)
+
+
+def test_laps_sort_by_number_and_a_listed_file_keeps_its_place(tmp_path):
+    from roadload.jobs._schedule import lap_files
+
+    for name in ("lap10.rsp", "lap2.rsp", "lap1.rsp"):
+        (tmp_path / name).write_bytes(b"")
+    assert lap_files(None, "lap*.rsp", tmp_path, "[source]") == ["lap1.rsp", "lap2.rsp", "lap10.rsp"]
+    assert lap_files(["lap10.rsp", "lap1.rsp"], None, tmp_path, "[source]") == ["lap10.rsp", "lap1.rsp"]
+    with pytest.raises(InputError, match="more than once"):
+        lap_files(["lap1.rsp", "lap1.rsp"], None, tmp_path, "[source]")
+
+
+def test_an_interrupted_schedule_leaves_no_folder_and_resumes_its_finished_laps(example, ran, tmp_path, monkeypatch):
+    job, out = example / "four_corner_laps.toml", tmp_path / "out"
+    real, ran_now = _schedule_run.run_pieces, []
+
+    def stop_after_five(work, chunk):
+        if len(ran_now) == 5:
+            raise Interrupted(130)
+        ran_now.extend(p.folder for p in chunk)
+        return real(work, chunk)
+
+    monkeypatch.setattr(_schedule_run, "run_pieces", stop_after_five)
+    with pytest.raises(Interrupted):
+        jobs.run(job, out)
+    assert not out.exists()  # nothing half-written where the results go
+    assert [p.name for p in out.parent.iterdir() if p.name.startswith(".out")] == [".out.pieces"]
+    finished = list(ran_now)
+    ran_now.clear()
+    monkeypatch.setattr(_schedule_run, "run_pieces", lambda work, chunk: (ran_now.extend(p.folder for p in chunk),
+                                                                          real(work, chunk))[1])
+    jobs.run(job, out)
+    assert len(finished) == 5 and sorted(ran_now + finished) == sorted(f"{c}/{lap}" for c in CORNERS for lap in LAPS)
+    assert json.loads((out / "summary.json").read_text())["damage"] == ran[1]["damage"]
+    # a finished results folder is resumed from too: a changed lap file runs that lap's pieces only
+    ran_now.clear()
+    lap2 = example / "data" / "laps" / "belgian_block_lap2.rsp"
+    lap2.write_bytes(lap2.read_bytes())  # same data, a new time: its pieces are no longer known
+    jobs.run(job, out)
+    assert sorted(ran_now) == sorted(f"{c}/lap_02" for c in CORNERS)
+
+
+def test_scaling_is_stated():
+    assert scale_factor({}, 3) == (1.0, "damage of the 3 laps as run, not scaled ([schedule] repeats, laps or "
+                                        "distance_km would scale it)")
+    assert scale_factor({"repeats": 10}, 3)[0] == 10.0
+    factor, statement = scale_factor({"distance_km": 1000.0, "lap_length_km": 2.5}, 4)
+    assert factor == 100.0 and "scaled to 1000 km" in statement and "4 x 2.5 km = 10 km" in statement
+
+
+def test_totals_read_the_damage_of_named_element_channels_first():
+    """The named-channel summary (an S-N curve per channel: ``damage``) is summed, not its pseudo-damage;
+    a summary of bare channel names sums ``pseudo_damage``, named by the element the run counted."""
+    named = {"rainflow": {"channels": {"lca_outer.magnitude": {
+        "unit": "N", "cycles": 10.0, "largest_range": 5.0, "pseudo_damage": 7.0, "sn": "steel_joint",
+        "damage": 0.25, "life_repeats": 4.0, "del": {"n_eq": 1e6, "range": 3.0}}}}, "channels": {}}
+    second = json.loads(json.dumps(named))
+    second["rainflow"]["channels"]["lca_outer.magnitude"]["damage"] = 0.5
+    damage, _ = totals({("fl", "a"): named, ("fl", "b"): second}, ["fl"], ["a", "b"], 2.0)
+    row = damage["fl"]["lca_outer.magnitude"]
+    assert row["kind"] == "damage" and row["total"] == 0.75 and row["scaled"] == 1.5
+    assert row["worst_lap"] == "b" and math.isclose(row["life"], 1 / 1.5)
+    bare = {"rainflow": {"channels": {"magnitude": {"cycles": 1.0, "largest_range": 2.0, "pseudo_damage": 3.0}}},
+            "channels": {"wheel_center_displacement": {"wheel_center_z": {"unit": "m", "peak": 0.01}},
+                         "loads_uca_outer": {"magnitude": {"unit": "N", "peak": 100.0}}}}
+    damage, peaks = totals({("fl", "a"): bare}, ["fl"], ["a"], 1.0)
+    assert damage["fl"]["uca_outer.magnitude"]["kind"] == "pseudo_damage"
+    assert damage["fl"]["uca_outer.magnitude"]["unit"] == "N"
+    assert peaks["fl"]["uca_outer.magnitude"] == {"unit": "N", "peak": 100.0, "lap": "a", "per_lap": {"a": 100.0}}

@@ -273,3 +273,40 @@ def test_totals_read_the_damage_of_named_element_channels_first():
     assert damage["fl"]["uca_outer.magnitude"]["kind"] == "pseudo_damage"
     assert damage["fl"]["uca_outer.magnitude"]["unit"] == "N"
     assert peaks["fl"]["uca_outer.magnitude"] == {"unit": "N", "peak": 100.0, "lap": "a", "per_lap": {"a": 100.0}}
+
+
+def test_batch_writes_the_schedule_report_with_the_jobs_as_laps(example, ran, tmp_path):
+    """`roadload batch` of the three single-lap jobs of the front-right corner: its totals are the schedule's."""
+    paths = [_single_job(example, lap, '{ x = "fr_acc_x", y = "fr_acc_y", z = "fr_acc_z" }', "right")
+             for lap in (1, 2, 3)]
+    out = tmp_path / "batch"
+    assert main(["batch", *map(str, paths), "--out", str(out), "--workers", "1"]) == 0
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["schedule"]["kind"] == "batch" and list(summary["damage"]) == ["jobs"]
+    for name, row in ran[1]["damage"]["front_right"].items():
+        batch = summary["damage"]["jobs"][name]
+        assert list(batch["per_lap"]) == [p.stem for p in paths]
+        assert batch["total"] == pytest.approx(row["total"], rel=1e-12)
+    assert (out / "report.html").is_file() and (out / "damage.csv").is_file() and (out / "summary.csv").is_file()
+
+
+def test_the_pieces_on_dask_workers_give_the_serial_results(example, ran, tmp_path):
+    """Two corners on two laps on a 2-process local cluster reached through its address, as --scheduler does:
+    the same damage and peaks, bit for bit, as the serial run of the same pieces."""
+    from distributed import LocalCluster
+
+    job = _bad(example, 'files = "data/laps/belgian_block_lap*.rsp" => file = ["data/laps/belgian_block_lap1.rsp", '
+                        '"data/laps/belgian_block_lap2.rsp"]', "two_laps.toml")
+    text = job.read_text()
+    job.write_text(text[:text.index("[corners.rear_left]")] + text[text.index("[schedule]"):])
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    try:
+        assert main(["run", str(job), "--out", str(tmp_path / "dask"), "--scheduler", cluster.scheduler_address,
+                     "--quiet"]) == 0
+    finally:
+        cluster.close()
+    dask = json.loads((tmp_path / "dask" / "summary.json").read_text())
+    assert list(dask["damage"]) == ["front_left", "front_right"]
+    for corner in dask["damage"]:
+        for name, row in dask["damage"][corner].items():
+            assert row["per_lap"] == {lap: ran[1]["damage"][corner][name]["per_lap"][lap] for lap in LAPS[:2]}

@@ -361,27 +361,57 @@ def schedule_report(tmp_path_factory):
     return out
 
 
-def test_schedule_report_opens_in_chromium(schedule_report, capsys):
-    """The schedule's page: its sections, a damage chart per channel and the corners' chart drawn (ids from
-    summary.json's damage block), no console error, no network, no sideways scrolling, the worst laps shown."""
-    summary = json.loads((schedule_report / "summary.json").read_text())
-    browser, state = open_report(schedule_report / "report.html", "four_corner_laps")
+@pytest.fixture(scope="module")
+def batch_report(tmp_path_factory):
+    """`roadload batch` of two single-lap jobs of the example's front-left corner, serially."""
+    base = tmp_path_factory.mktemp("browser-batch")
+    paths = []
+    for lap in (1, 2):
+        path = base / f"front_left_lap{lap}.toml"
+        path.write_text(f"""name = "lap{lap}"
+[source]
+kind = "measurement"
+file = "{(EXAMPLES / 'data' / 'laps' / f'belgian_block_lap{lap}.rsp').as_posix()}"
+channels = {{ x = "fl_acc_x", y = "fl_acc_y", z = "fl_acc_z" }}
+[model]
+kind = "suspension"
+file = "{(EXAMPLES / 'models' / 'front_double_wishbone.toml').as_posix()}"
+bushings = false
+[outputs]
+rainflow = ["wheel_center_z", "magnitude"]
+plots = false
+""")
+        paths.append(str(path))
+    assert main(["batch", *paths, "--out", str(base / "batch"), "--workers", "1"]) == 0
+    return base / "batch"
+
+
+@pytest.mark.parametrize("which", ["schedule", "batch"])
+def test_schedule_report_opens_in_chromium(schedule_report, batch_report, which, capsys):
+    """The schedule's page and the batch's: their sections, a damage chart per channel and (four corners) the
+    corners' chart drawn (ids from summary.json's damage block), no console error, no network, no sideways
+    scrolling, the scaling and the worst laps shown."""
+    folder = schedule_report if which == "schedule" else batch_report
+    summary = json.loads((folder / "summary.json").read_text())
+    browser, state = open_report(folder / "report.html", f"{which}_report")
     try:
         problems = browser.problems()
         text = browser.evaluate("document.body.innerText")
     finally:
         browser.close()
     with capsys.disabled():
-        print(f"\nreport screenshots: {ARTIFACTS / 'four_corner_laps-laptop.png'}")
+        print(f"\nreport screenshots: {ARTIFACTS / (which + '_report-laptop.png')}")
     assert problems == []
     assert state["scripts"] == []
-    sections = ["schedule", "damage", "corners", "peaks", "files"]
+    sections = ["schedule", "damage", "corners", "peaks", "files"] if which == "schedule" else [
+        "schedule", "damage", "peaks", "files"]
     assert state["sections"] == sections
     assert state["nav"] == [f"#{s}" for s in sections]
     channels = list(dict.fromkeys(c for per in summary["damage"].values() for c in per))
     from roadload.report._charts import chart_id
 
-    expected = [chart_id("schedule", "damage", c) for c in channels] + [chart_id("schedule", "corners")]
+    expected = [chart_id("schedule", "damage", c) for c in channels] + [chart_id("schedule", "corners")] * (
+        which == "schedule")
     assert sorted(state["plots"]) == sorted(expected)
     assert sorted(state["drawn"]) == sorted(state["plots"]), "some charts were not drawn"
     assert state["width"] <= LAPTOP["width"], "the page scrolls sideways on a laptop screen"

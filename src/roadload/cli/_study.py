@@ -115,7 +115,8 @@ def register(app: typer.Typer) -> None:
     @app.command("batch")
     def batch(
         jobs: Annotated[list[Path], typer.Argument(help="Job files (TOML) of roadload run")],
-        out: Annotated[Path, typer.Option("--out", help="Output folder: a results folder per job, summary.csv")] = Path(
+        out: Annotated[Path, typer.Option("--out", help="Output folder: a results folder per job, summary.csv, "
+                                                        "report.html")] = Path(
             "batch_out"),
         scheduler: Annotated[str | None, typer.Option("--scheduler", help="Dask scheduler address tcp://...")] = None,
         workers: Annotated[int, typer.Option("--workers", help="Local worker processes (1: serial)")] = 2,
@@ -126,10 +127,11 @@ def register(app: typer.Typer) -> None:
                  "Either way the exit code is 1 when any job failed, 0 when all ran.")] = True,
         force: Force = False,
     ) -> None:
-        """Run many job files in parallel and collect one summary table (summary.csv); exit 1 naming the
-        failed jobs when any failed."""
+        """Run many job files in parallel and collect one summary table (summary.csv) and the batch's
+        report.html (damage per job and channel, summed; peaks over the jobs); exit 1 naming the failed
+        jobs when any failed."""
         from roadload._io import atomic_write_text
-        from roadload.jobs._batch import run_batch
+        from roadload.jobs._batch import run_batch, write_batch_report
         from roadload.study._execute import make_executor
 
         executor = make_executor(scheduler, workers)
@@ -140,6 +142,7 @@ def register(app: typer.Typer) -> None:
         finally:
             executor.close()
         atomic_write_text(Path(out) / "summary.csv", table.to_csv(index=False))
+        write_batch_report(table, out)  # damage per job and channel, summed; peaks over the jobs
         failed = table[table["status"] == "failed"]
         skipped = int((table["status"] == "not run").sum())
         typer.echo(f"{len(table)} job(s), {len(failed)} failed" + (f", {skipped} not run" if skipped else "")

@@ -1,9 +1,12 @@
 """Batches: ``roadload run`` over many job files on the study's executors, one summary table.
 
-Each job file is loaded (:func:`roadload.jobs._schema.load_job`), run
-(:func:`roadload.jobs._pipeline.run_job`) and written to ``OUT/<job file stem>/``
-(:func:`roadload.jobs._output.write_results`, atomically) on a worker; the worker returns one row
-of numbers from the run's summary (dotted keys, e.g. ``channels.wheel_center_displacement.z.rms``).
+Each job file is loaded (:func:`roadload.jobs._schema.load_job`; a schedule of corners and laps by
+:func:`roadload.jobs._schedule.load_schedule`), run and written to ``OUT/<job file stem>/`` by
+:func:`roadload.jobs.run` (the single job's door: in memory, or streamed when the record is long;
+atomically) on a worker; the worker returns one row of numbers from the run's summary (dotted keys,
+e.g. ``channels.wheel_center_displacement.z.rms``). When the batch ends, :func:`write_batch_report`
+adds the batch's totals (``summary.json``, ``damage.csv``: damage per job and channel, summed; peaks
+over the jobs) and its ``report.html``, the page of a schedule with the jobs as its laps.
 A job whose results folder already holds a ``summary.json`` is not run again (a restarted batch
 picks up where it stopped); a job that fails is a row with its reason and, with ``keep_going``
 (the default), the batch goes on; without it no further job is started after the first failure and
@@ -55,9 +58,9 @@ def run_one(out_dir: str, paths: list[str], force: bool = False) -> list[dict]:
         One row per job: ``job``, ``results``, ``status`` (``ok`` or ``failed``), ``reason``,
         the summary's numbers and ``wall_time`` (s).
     """
-    from roadload._io import check_results_target
-    from roadload.jobs._output import write_results
-    from roadload.jobs._pipeline import run_job
+    from roadload._io import check_results_target, read_toml
+    from roadload.jobs import run
+    from roadload.jobs._schedule import is_schedule, load_schedule
     from roadload.jobs._schema import load_job
 
     rows = []
@@ -66,11 +69,14 @@ def run_one(out_dir: str, paths: list[str], force: bool = False) -> list[dict]:
         target = Path(out_dir) / Path(path).stem
         row = {"job": str(path), "results": str(target)}
         try:
-            job = load_job(path)
-            inputs = [Path(path), *job.input_files()]
+            if is_schedule(read_toml(path, "job file")):  # corners and laps: its pieces run here, one by one
+                job = load_schedule(path)
+                inputs = job.inputs
+            else:
+                job = load_job(path)
+                inputs = [Path(path), *job.input_files()]
             check_results_target(target, inputs, force)
-            result = run_job(job)
-            write_results(result, target, inputs=inputs, force=force)
+            run(job, target, force=force)  # the single job's door: in memory, or streamed when long
             row.update(status="ok", reason="", **flatten(json.loads((target / "summary.json").read_text())))
         except (RoadloadError, ValueError, ArithmeticError, OSError) as exc:
             row.update(status="failed", reason=f"{type(exc).__name__}: {exc}")
@@ -142,3 +148,61 @@ def run_batch(paths, out: str | Path, executor, progress=None, keep_going: bool 
             rows[p] = {"job": p, "results": str(out / Path(p).stem), "status": "not run",
                        "reason": "not started: an earlier job failed (--fail-fast)", "wall_time": 0.0}
     return pd.DataFrame([rows[p] for p in paths])
+
+
+def batch_summary(table: pd.DataFrame) -> dict:
+    """The batch's totals, read from each finished job's summary.json: damage per job and channel, summed;
+    peaks as the largest over the jobs (:func:`roadload.jobs._totals.totals`; a batch is one group, ``jobs``).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        What :func:`run_batch` returned (``job``, ``results``, ``status``, ``reason``).
+
+    Returns
+    -------
+    dict
+        A ``summary.json`` of the schedule form (``schedule`` with ``kind = "batch"``, ``damage``,
+        ``peaks``); failed and not-run jobs are listed in ``schedule.failed`` and left out of the totals.
+    """
+    from roadload.jobs._totals import scale_factor, totals
+
+    ok = table[table["status"] == "ok"]
+    stems = [Path(p).stem for p in ok["job"]]
+    summaries = {("jobs", Path(p).stem): json.loads((Path(r) / "summary.json").read_text(encoding="utf-8"))
+                 for p, r in zip(ok["job"], ok["results"])}
+    factor, statement = scale_factor({}, len(stems), item="job")
+    damage, peaks = totals(summaries, ["jobs"], stems, factor)
+    failed = [{"job": Path(p).stem, "reason": " ".join(str(r).split())}
+              for p, r, s in zip(table["job"], table["reason"], table["status"]) if s != "ok"]
+    return {"schedule": {"kind": "batch", "name": f"batch of {len(table)} job(s)", "item": "job", "corners": {},
+                         "laps": [{"name": Path(p).stem, "file": str(p)} for p in ok["job"]],
+                         "pieces": [{"corner": "jobs", "lap": s, "folder": s} for s in stems],
+                         "failed": failed, "scaling": {"factor": factor, "statement": statement}},
+            "damage": damage, "peaks": peaks}
+
+
+def write_batch_report(table: pd.DataFrame, out: str | Path) -> Path:
+    """Write the batch's ``summary.json`` (totals), ``damage.csv`` and ``report.html`` into its folder.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        What :func:`run_batch` returned.
+    out : str or Path
+        The batch's folder (each job's results in ``out/<job file stem>``).
+
+    Returns
+    -------
+    Path
+        The report.
+    """
+    from roadload._io import atomic_write_text, write_json
+    from roadload.jobs._schedule_run import damage_table
+    from roadload.report import write_report
+
+    out = Path(out)
+    summary = batch_summary(table)
+    write_json(out / "summary.json", summary)
+    atomic_write_text(out / "damage.csv", damage_table(summary).to_csv(index=False))
+    return write_report(out)

@@ -103,6 +103,8 @@ def scale_factor(scaling: dict, n_laps: int, item: str = "lap") -> tuple[float, 
         covered = n_laps * lap
         return d / covered, (f"damage of the {run} run ({n_laps} x {lap:g} km = {covered:g} km), scaled to "
                              f"{d:g} km (x {d:g} / {covered:g} = {d / covered:.6g})")
+    if item != "lap":
+        return 1.0, f"damage of the {run} as run, summed, not scaled"
     return 1.0, f"damage of the {run} as run, not scaled ([schedule] repeats, laps or distance_km would scale it)"
 
 

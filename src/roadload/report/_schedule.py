@@ -53,13 +53,17 @@ def overview_section(summary: dict) -> Section:
     block = summary["schedule"]
     item = block.get("item", "lap")
     laps = block.get("laps", [])
-    head = [["name", block.get("name", "")], ["kind", block.get("kind", "")],
-            [f"{item}s", len(laps)], ["pieces run", len(block.get("pieces", []))],
-            ["damage", block.get("scaling", {}).get("statement", "")]]
+    batch = block.get("kind") == "batch"
+    head = [["name", block.get("name", "")], ["kind", block.get("kind", "")], [f"{item}s", len(laps)]]
+    if not batch:
+        head += [["corners", len(block.get("corners", {}))],
+                 ["pieces (corner x lap)", len(block.get("pieces", []))]]
+    head.append(["damage", block.get("scaling", {}).get("statement", "")])
     failed = block.get("failed", [])
     if failed:
         head.append(["failed", len(failed)])
-    blocks = ['<div class="tables">' + f"<div><h3>Schedule</h3>{table(['quantity', 'value'], head)}</div></div>"]
+    title = "Batch" if batch else "Schedule"
+    blocks = ['<div class="tables">' + f"<div><h3>{title}</h3>{table(['quantity', 'value'], head)}</div></div>"]
     corners = block.get("corners", {})
     if corners and block.get("kind") != "batch":
         rows = [[name, c.get("side") or "", c.get("model") or "",
@@ -76,7 +80,7 @@ def overview_section(summary: dict) -> Section:
         rows = [[f.get("job", ""), f.get("reason", "")] for f in failed]
         blocks.append("<h3>Failed</h3>" + table([item, "reason"], rows)
                       + note("A failed run is left out of the totals below."))
-    return Section("schedule", "Schedule", blocks)
+    return Section("schedule", title, blocks)
 
 
 def damage_section(summary: dict) -> Section | None:
@@ -93,9 +97,9 @@ def damage_section(summary: dict) -> Section | None:
                   for g, per in damage.items() if channel in per]
         kind = next(per[channel]["kind"] for per in damage.values() if channel in per)
         found.append(charts.grouped_bars(charts.chart_id("schedule", "damage", channel), items, series, item,
-                                         f"{_KIND.get(kind, kind)} [-]", title=f"{channel}: {_KIND.get(kind, kind)} "
-                                         f"per {item}", caption=f"Each {item}'s damage for one pass of its record "
-                                                                "(Palmgren-Miner, summed over the cycles)."))
+                                         f"{_KIND.get(kind, kind)} [-]", title=channel,
+                                         caption=f"{channel}: each {item}'s {_KIND.get(kind, kind)} for one pass "
+                                                 "of its record (Palmgren-Miner, summed over the cycles)."))
     blocks = [note(summary["schedule"].get("scaling", {}).get("statement", "")), Grid(tuple(found))]
     for group, per in damage.items():
         names = list(per)

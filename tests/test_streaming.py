@@ -222,3 +222,19 @@ def test_rigid_corner_ignores_xy_in_the_stream_as_in_memory():
 
     corner = StreamedCorner(replace(suspension.load(MODEL), bushings={}), ["wheel_center_z", "wheel_center_x"])
     assert corner.ignored == ("wheel_center_x",)
+
+
+def test_a_flipped_axis_is_reversed_as_read_in_the_stream_as_in_memory(tmp_path):
+    """[source] flip = ["y"] (a sensor mounted mirrored): the measured y is the file's with its sign reversed,
+    x and z untouched, on both paths, bit for bit against the file's own values."""
+    path, acc = _record(tmp_path, 6.0)
+    job = _job(tmp_path, path, 2.0)
+    job = job.model_copy(update={"source": job.source.model_copy(update={"flip": ["y"]}),
+                                 "outputs": job.outputs.model_copy(update={"rainflow": []})})
+    streamed = signals.read(jobs.run(job, tmp_path / "out") / "measured.parquet")
+    memory = jobs.run_job(job.model_copy(update={"outputs": job.outputs.model_copy(update={"block": None})}))
+    raw = signals.read(path)
+    for sig in (streamed, memory.signals["measured"]):
+        assert sig.names == ("wheel_center_ax", "wheel_center_ay", "wheel_center_az")
+        np.testing.assert_array_equal(sig.data, raw.data * np.array([1.0, -1.0, 1.0]))
+    assert memory.summary["measurement"]["flip"] == ["y"]

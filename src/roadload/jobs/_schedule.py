@@ -129,6 +129,8 @@ class Schedule:
         Corner by corner, lap by lap.
     scaling : Scaling
         The ``[schedule]`` section.
+    inputs : list of Path
+        Every file the schedule reads (the job file, lap files, model files): a results folder never holds one.
     """
 
     name: str

@@ -121,7 +121,7 @@ def run_schedule(schedule: Schedule, target: str | Path, executor=None, progress
     Parameters
     ----------
     schedule : Schedule
-        A schedule from :func:`roadload.jobs._schedule.load_schedule` (its inputs already checked).
+        A schedule from :func:`roadload.jobs.load_schedule` (its inputs already checked).
     target : str or Path
         The results folder: one subfolder per corner (and lap), ``summary.json``, ``damage.csv``,
         ``report.html``; replaced atomically when everything is done.

@@ -310,3 +310,27 @@ def test_the_pieces_on_dask_workers_give_the_serial_results(example, ran, tmp_pa
     for corner in dask["damage"]:
         for name, row in dask["damage"][corner].items():
             assert row["per_lap"] == {lap: ran[1]["damage"][corner][name]["per_lap"][lap] for lap in LAPS[:2]}
+
+
+def test_a_misspelt_corner_key_is_named_with_the_closest_valid_one(example):
+    job = _bad(example, 'side = "right"\nchannels = { x = "fr => sidee = "right"\nchannels = { x = "fr',
+               "typo_side.toml")
+    with pytest.raises(InputError, match=r"key 'corners.front_right.sidee' is unknown: did you mean 'side'\?"):
+        jobs.load_schedule(job)
+
+
+def test_flip_names_only_measured_axes(tmp_path):
+    job = tmp_path / "flip.toml"
+    job.write_text('[source]\nkind = "measurement"\nfile = "a.csv"\nchannels = { z = "az" }\nflip = ["y"]\n')
+    with pytest.raises(InputError, match="flip names the ax"):
+        jobs.load_job(job)
+
+
+def test_the_report_is_built_from_the_folder_alone(ran, tmp_path):
+    """`roadload report` on a copy of the folder (elsewhere) writes the page the run wrote, byte for byte."""
+    out, _ = ran
+    copy = tmp_path / "copy"
+    shutil.copytree(out, copy)
+    (copy / "report.html").unlink()
+    assert main(["report", str(copy), "--quiet"]) == 0
+    assert (copy / "report.html").read_bytes() == (out / "report.html").read_bytes()

@@ -71,13 +71,17 @@ def _valid_keys(schema: type[BaseModel] | None, loc: tuple) -> list[str]:
         if not isinstance(part, str):
             continue  # a list index: the models inside the list stay
         following: list[type[BaseModel]] = []
+        matched = False
         for model in current:
             field = model.model_fields.get(part)
             if field is not None:
                 following += _models_of(field.annotation)
+                matched = True
             elif _has_tag(model, part):
                 following.append(model)  # a discriminated union's tag: the model it names
-        current = following
+                matched = True
+        # no field or tag of that name: a key of a table of models ([corners.<name>]), whose models stay
+        current = following if matched else current
     return [name for model in current for name in model.model_fields if not name.startswith("_")]
 
 

@@ -26,11 +26,13 @@ the pipeline must recover.
 
 Four corners, several laps (``examples/four_corner_laps.toml``): :func:`write_laps` writes one RPC III
 file a lap, ``laps/belgian_block_lap<N>.rsp``, holding the three axes of each of the four corners
-(``fl_acc_x`` ... ``rr_acc_z``, m/s^2, vehicle axes ISO 8855 on every corner). Each (corner, lap) is
-the record above made with its own seed, ``SEED + 100 * corner + lap`` (corners in the order fl, fr,
-rl, rr; laps from 0): the front-left corner's first lap is the bundled single record itself. The
-corners and laps are independent draws of the same stated model, not a measured car (no wheelbase
-delay between front and rear, no left-right correlation beyond the model's).
+(``fl_acc_x`` ... ``rr_acc_z``, m/s^2, vehicle axes ISO 8855 on every corner), ``LAP_DURATION`` = 6 s
+each (long enough that the conditioning's start and stop, about 1.3 s at each end for the 4 Hz
+band-pass, leave the middle trusted; short enough for a quick example). Each (corner, lap) is the
+record above made with its own seed, ``SEED + 100 * corner + lap`` (corners in the order fl, fr, rl,
+rr; laps from 0). The corners and laps are independent draws of the same stated model, not a
+measured car (no wheelbase delay between front and rear, no left-right correlation beyond the
+model's).
 
 Run from the repository root: ``python examples/data/make_belgian_block_example.py`` (the single
 record and its truth) and ``python examples/data/make_belgian_block_example.py --laps 3`` (also the
@@ -133,7 +135,11 @@ def lap_seed(corner: int, lap: int) -> int:
     return SEED + 100 * corner + lap
 
 
-def write_laps(folder: Path, laps: int = 3, duration: float = DURATION) -> list[Path]:
+#: duration of each lap file of the four-corner example, s
+LAP_DURATION = 6.0
+
+
+def write_laps(folder: Path, laps: int = 3, duration: float = LAP_DURATION) -> list[Path]:
     """Write ``laps`` RPC III files ``belgian_block_lap<N>.rsp`` (N from 1), each the four corners' 3-axis records."""
     from roadload import signals
     from roadload.signals import Signal

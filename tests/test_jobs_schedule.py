@@ -26,6 +26,7 @@ import numpy as np
 import pytest
 
 from roadload import jobs, signals
+from roadload._io import tomllib
 from roadload.cli import main
 from roadload.errors import InputError, Interrupted
 from roadload.jobs import _schedule_run
@@ -334,3 +335,15 @@ def test_the_report_is_built_from_the_folder_alone(ran, tmp_path):
     (copy / "report.html").unlink()
     assert main(["report", str(copy), "--quiet"]) == 0
     assert (copy / "report.html").read_bytes() == (out / "report.html").read_bytes()
+
+
+def test_a_corner_may_count_its_own_channels_and_a_top_level_typo_is_named(example):
+    job = _bad(example, 'model = "models/rear_five_link.toml" => model = "models/rear_five_link.toml"\n'
+                        'rainflow = ["wheel_center_z"]', "own_rainflow.toml")
+    schedule = jobs.load_schedule(job)
+    counted = {p.corner: p.job.outputs.rainflow for p in schedule.pieces}
+    assert counted["rear_left"] == counted["rear_right"] == ["wheel_center_z"]
+    assert counted["front_left"] == tomllib.loads(job.read_text())["outputs"]["rainflow"]
+    job = _bad(example, "[schedule] => [schedul]", "typo_schedule.toml")
+    with pytest.raises(InputError, match=r"key 'schedul' is unknown: did you mean 'schedule'\?"):
+        jobs.load_schedule(job)

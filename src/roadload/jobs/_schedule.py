@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import Field, model_validator
+from pydantic import ConfigDict, Field, model_validator
 
 from roadload._io import StrictModel, did_you_mean, read_toml, validate_file
 from roadload.errors import InputError
@@ -52,6 +52,9 @@ class CornerSpec(StrictModel):
     flip: list[Axis] | None = Field(
         None, description="axes whose sign the corner's sensor reverses (e.g. ['y'] for a right-hand sensor "
                           "mounted as the left one mirrored, y outboard); default: [source] flip")
+    rainflow: list[str] | None = Field(
+        None, description="the corner's counted channels (default: [outputs] rainflow): a corner of another "
+                          "model has other elements")
 
 
 class Scaling(StrictModel):
@@ -73,7 +76,11 @@ class Scaling(StrictModel):
 
 
 class ScheduleFile(StrictModel):
-    """The job-file keys of a schedule; the job sections stay raw here and are validated per piece as a job."""
+    """The job-file keys of a schedule; the job sections stay raw here and are validated per piece as a job
+    (any other top-level section, e.g. named S-N curves, goes to every piece as it is, and the job's schema
+    judges it)."""
+
+    model_config = ConfigDict(extra="allow")
 
     name: str = "job"
     source: dict
@@ -230,6 +237,10 @@ def load_schedule(path: str | Path) -> Schedule:
     raw = read_toml(path, "job file")
     spec = validate_file(ScheduleFile, raw, "job file", str(path))
     base_dir = path.resolve().parent
+    valid = (set(Job.model_fields) - {"base_dir", "job_file"}) | set(ScheduleFile.model_fields)
+    unknown = sorted(set(spec.model_extra or {}) - valid)
+    if unknown:
+        raise InputError(f"job file '{path}': key '{unknown[0]}' is unknown: {did_you_mean(unknown[0], valid)}")
     source = dict(spec.source)
     if source.get("kind") != "measurement":
         raise InputError(f"job file '{path}': corners, laps and [schedule] need a measurement source "
@@ -253,8 +264,12 @@ def load_schedule(path: str | Path) -> Schedule:
             model.update(side=corner.side, **({"file": corner.model} if corner.model else {}))
         channels = corner.channels if corner is not None and corner.channels else source.get("channels")
         flip = corner.flip if corner is not None and corner.flip is not None else source.get("flip", [])
+        outputs = dict(spec.outputs)
+        if corner is not None and corner.rainflow is not None:
+            outputs["rainflow"] = corner.rainflow
         corner_info[name] = {"side": (model or {}).get("side", "left"), "model": (model or {}).get("file"),
-                             "channels": channels, "flip": list(flip or []), "where": where, "model_section": model}
+                             "channels": channels, "flip": list(flip or []), "where": where, "model_section": model,
+                             "outputs": outputs}
     counts = {n: len(v) for n, v in lap_lists.items()}
     if len(set(counts.values())) > 1:
         raise InputError(f"job file '{path}': the corners have different numbers of laps "
@@ -272,14 +287,15 @@ def load_schedule(path: str | Path) -> Schedule:
             job_raw = {"name": "/".join(p for p in (spec.name, own, lap) if p),
                        "source": {**source, "file": lap_lists[name][i], "channels": info["channels"],
                                   **({"flip": info["flip"]} if info["flip"] else {})},
-                       "conditioning": spec.conditioning, "outputs": spec.outputs,
+                       "conditioning": spec.conditioning, "outputs": info["outputs"], **(spec.model_extra or {}),
                        **({"model": info["model_section"]} if info["model_section"] is not None else {}),
                        **({"fe": spec.fe} if spec.fe is not None else {}),
                        "base_dir": base_dir, "job_file": path.resolve()}
             job = validate_file(Job, job_raw, "job file", str(path), tags=_TAGS)
             folder = "/".join(p for p in (own, lap) if p)
             pieces.append(Piece(name, lap, folder, job, fingerprint(job)))
-    schedule = Schedule(spec.name, path, {n: {k: v for k, v in i.items() if k not in ("where", "model_section")}
+    schedule = Schedule(spec.name, path, {n: {k: v for k, v in i.items() if k not in ("where", "model_section",
+                                                                                     "outputs")}
                                           for n, i in corner_info.items()},
                         laps, pieces, spec.schedule, _inputs(path, pieces))
     preflight(schedule, {n: i["where"] for n, i in corner_info.items()})
@@ -353,6 +369,20 @@ def preflight(schedule: Schedule, where: dict[str, str]) -> None:
             models.add(job.resolve(job.model.file))
     for model in sorted(models):
         suspension.load(model)  # a bad model file is named by its own error
+    check = _name_check()
+    if check is not None:  # every counted channel and curve name against each corner's model, in a second
+        for corner in dict.fromkeys(p.corner for p in schedule.pieces):
+            check(next(p.job for p in schedule.pieces if p.corner == corner))
+
+
+def _name_check():
+    """The job's check of its channel and curve names without simulating (``roadload.jobs._fatigue.check_job``)
+    where this roadload has it; without it the names are checked as each piece runs."""
+    try:
+        from roadload.jobs._fatigue import check_job
+    except ImportError:
+        return None
+    return check_job
 
 
 def _channel_names(path: Path) -> tuple[str, ...]:

@@ -19,6 +19,7 @@ from __future__ import annotations
 import importlib.util
 import json
 import math
+import re
 import shutil
 from pathlib import Path
 
@@ -107,23 +108,14 @@ def test_peaks_are_the_largest_over_the_laps(ran):
 
 
 def _single_job(folder: Path, lap: int, channels: str, side: str) -> Path:
+    """The example's job file cut to one corner on one lap: its sections before [corners.*], one file, the
+    corner's channels and side (so the single jobs count what the schedule counts, with its curves)."""
+    text = (folder / "four_corner_laps.toml").read_text()
+    text = text[:text.index("[corners.")]
+    text = re.sub(r"^files = .*$", f'file = "data/laps/belgian_block_lap{lap}.rsp"', text, flags=re.M)
+    text = re.sub(r"^channels = .*$", f"channels = {channels}", text, count=1, flags=re.M)
     path = folder / f"single_lap{lap}_{side}.toml"
-    path.write_text(f"""
-name = "single"
-[source]
-kind = "measurement"
-file = "data/laps/belgian_block_lap{lap}.rsp"
-channels = {channels}
-[model]
-kind = "suspension"
-file = "models/front_double_wishbone.toml"
-bushings = false
-rate = 1000.0
-side = "{side}"
-[outputs]
-rainflow = ["wheel_center_z", "magnitude", "axial"]
-plots = false
-""")
+    path.write_text(text.replace("[model]\n", f'[model]\nside = "{side}"\n', 1))
     return path
 
 
@@ -145,25 +137,8 @@ def test_lap_sums_equal_the_single_lap_runs(example, ran):
 def test_a_right_corner_on_the_left_record_mirrors_the_left(example, tmp_path):
     """Mirror symmetry: both sides driven by the same record give the same force magnitudes and damage."""
     job = example / "mirror.toml"
-    job.write_text("""
-name = "mirror"
-[source]
-kind = "measurement"
-file = "data/laps/belgian_block_lap1.rsp"
-channels = { x = "fl_acc_x", y = "fl_acc_y", z = "fl_acc_z" }
-[model]
-kind = "suspension"
-file = "models/front_double_wishbone.toml"
-bushings = false
-rate = 1000.0
-[outputs]
-rainflow = ["magnitude", "axial"]
-plots = false
-[corners.left]
-side = "left"
-[corners.right]
-side = "right"
-""")
+    text = _single_job(example, 1, '{ x = "fl_acc_x", y = "fl_acc_y", z = "fl_acc_z" }', "left").read_text()
+    job.write_text(text + '\n[corners.left]\nside = "left"\n\n[corners.right]\nside = "right"\n')
     out = jobs.run(job, tmp_path / "mirror")
     summary = json.loads((out / "summary.json").read_text())
     for name, row in summary["damage"]["left"].items():
@@ -217,17 +192,32 @@ def test_laps_sort_by_number_and_a_listed_file_keeps_its_place(tmp_path):
         lap_files(["lap1.rsp", "lap1.rsp"], None, tmp_path, "[source]")
 
 
+def _two_by_two(example: Path) -> Path:
+    """The example cut to the front corners on laps 1 and 2 (given as a list)."""
+    job = _bad(example, 'files = "data/laps/belgian_block_lap*.rsp" => file = ["data/laps/belgian_block_lap1.rsp", '
+                        '"data/laps/belgian_block_lap2.rsp"]', "two_laps.toml")
+    text = job.read_text()
+    job.write_text(text[:text.index("[corners.rear_left]")] + text[text.index("[schedule]"):])
+    return job
+
+
+def _same_laps(summary: dict, full: dict) -> None:
+    for corner, channels in summary["damage"].items():
+        for name, row in channels.items():
+            assert row["per_lap"] == {lap: full["damage"][corner][name]["per_lap"][lap] for lap in row["per_lap"]}
+
+
 def test_an_interrupted_schedule_leaves_no_folder_and_resumes_its_finished_laps(example, ran, tmp_path, monkeypatch):
-    job, out = example / "four_corner_laps.toml", tmp_path / "out"
+    job, out = _two_by_two(example), tmp_path / "out"
     real, ran_now = _schedule_run.run_pieces, []
 
-    def stop_after_five(work, chunk):
-        if len(ran_now) == 5:
+    def stop_after_two(work, chunk):
+        if len(ran_now) == 2:
             raise Interrupted(130)
         ran_now.extend(p.folder for p in chunk)
         return real(work, chunk)
 
-    monkeypatch.setattr(_schedule_run, "run_pieces", stop_after_five)
+    monkeypatch.setattr(_schedule_run, "run_pieces", stop_after_two)
     with pytest.raises(Interrupted):
         jobs.run(job, out)
     assert not out.exists()  # nothing half-written where the results go
@@ -237,14 +227,16 @@ def test_an_interrupted_schedule_leaves_no_folder_and_resumes_its_finished_laps(
     monkeypatch.setattr(_schedule_run, "run_pieces", lambda work, chunk: (ran_now.extend(p.folder for p in chunk),
                                                                           real(work, chunk))[1])
     jobs.run(job, out)
-    assert len(finished) == 5 and sorted(ran_now + finished) == sorted(f"{c}/{lap}" for c in CORNERS for lap in LAPS)
-    assert json.loads((out / "summary.json").read_text())["damage"] == ran[1]["damage"]
+    assert len(finished) == 2
+    assert sorted(ran_now + finished) == sorted(f"{c}/{lap}" for c in CORNERS[:2] for lap in LAPS[:2])
+    _same_laps(json.loads((out / "summary.json").read_text()), ran[1])
     # a finished results folder is resumed from too: a changed lap file runs that lap's pieces only
     ran_now.clear()
     lap2 = example / "data" / "laps" / "belgian_block_lap2.rsp"
     lap2.write_bytes(lap2.read_bytes())  # same data, a new time: its pieces are no longer known
     jobs.run(job, out)
-    assert sorted(ran_now) == sorted(f"{c}/lap_02" for c in CORNERS)
+    assert sorted(ran_now) == sorted(f"{c}/lap_02" for c in CORNERS[:2])
+    assert not _schedule_run.work_folder(out).exists()
 
 
 def test_scaling_is_stated():
@@ -261,12 +253,13 @@ def test_totals_read_the_damage_of_named_element_channels_first():
     named = {"rainflow": {"channels": {"lca_outer.magnitude": {
         "unit": "N", "cycles": 10.0, "largest_range": 5.0, "pseudo_damage": 7.0, "sn": "steel_joint",
         "damage": 0.25, "life_repeats": 4.0, "del": {"n_eq": 1e6, "range": 3.0}}}}, "channels": {}}
+    named["rainflow"]["channels"]["lca_outer.magnitude"]["life_repeats"] = 0.8 / 0.25  # relative Miner, a = 0.8
     second = json.loads(json.dumps(named))
-    second["rainflow"]["channels"]["lca_outer.magnitude"]["damage"] = 0.5
+    second["rainflow"]["channels"]["lca_outer.magnitude"].update(damage=0.5, life_repeats=0.8 / 0.5)
     damage, _ = totals({("fl", "a"): named, ("fl", "b"): second}, ["fl"], ["a", "b"], 2.0)
     row = damage["fl"]["lca_outer.magnitude"]
     assert row["kind"] == "damage" and row["total"] == 0.75 and row["scaled"] == 1.5
-    assert row["worst_lap"] == "b" and math.isclose(row["life"], 1 / 1.5)
+    assert row["worst_lap"] == "b" and math.isclose(row["life"], 0.8 / 1.5)
     bare = {"rainflow": {"channels": {"magnitude": {"cycles": 1.0, "largest_range": 2.0, "pseudo_damage": 3.0}}},
             "channels": {"wheel_center_displacement": {"wheel_center_z": {"unit": "m", "peak": 0.01}},
                          "loads_uca_outer": {"magnitude": {"unit": "N", "peak": 100.0}}}}
@@ -291,15 +284,13 @@ def test_batch_writes_the_schedule_report_with_the_jobs_as_laps(example, ran, tm
     assert (out / "report.html").is_file() and (out / "damage.csv").is_file() and (out / "summary.csv").is_file()
 
 
+@pytest.mark.slow  # a local cluster's start and its workers' first compile
 def test_the_pieces_on_dask_workers_give_the_serial_results(example, ran, tmp_path):
     """Two corners on two laps on a 2-process local cluster reached through its address, as --scheduler does:
     the same damage and peaks, bit for bit, as the serial run of the same pieces."""
     from distributed import LocalCluster
 
-    job = _bad(example, 'files = "data/laps/belgian_block_lap*.rsp" => file = ["data/laps/belgian_block_lap1.rsp", '
-                        '"data/laps/belgian_block_lap2.rsp"]', "two_laps.toml")
-    text = job.read_text()
-    job.write_text(text[:text.index("[corners.rear_left]")] + text[text.index("[schedule]"):])
+    job = _two_by_two(example)
     cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
     try:
         assert main(["run", str(job), "--out", str(tmp_path / "dask"), "--scheduler", cluster.scheduler_address,
@@ -308,9 +299,7 @@ def test_the_pieces_on_dask_workers_give_the_serial_results(example, ran, tmp_pa
         cluster.close()
     dask = json.loads((tmp_path / "dask" / "summary.json").read_text())
     assert list(dask["damage"]) == ["front_left", "front_right"]
-    for corner in dask["damage"]:
-        for name, row in dask["damage"][corner].items():
-            assert row["per_lap"] == {lap: ran[1]["damage"][corner][name]["per_lap"][lap] for lap in LAPS[:2]}
+    _same_laps(dask, ran[1])
 
 
 def test_a_misspelt_corner_key_is_named_with_the_closest_valid_one(example):

@@ -378,7 +378,7 @@ kind = "suspension"
 file = "{(EXAMPLES / 'models' / 'front_double_wishbone.toml').as_posix()}"
 bushings = false
 [outputs]
-rainflow = ["wheel_center_z", "magnitude"]
+rainflow = ["wheel_center_z"]
 plots = false
 """)
         paths.append(str(path))

@@ -127,7 +127,9 @@ def totals(summaries: dict[tuple[str, str], dict], groups: list[str], items: lis
     -------
     damage : dict
         ``damage[group][channel]`` = {unit, kind, per_lap, total, scaled, worst_lap, worst_share, cycles,
-        largest_range}, and ``life`` (scaled target units survived: 1 / scaled) where ``kind`` is ``damage``.
+        largest_range}, and ``life`` where ``kind`` is ``damage``: how many times the scaled target is
+        survived, the curve's critical damage sum (the run's ``life_repeats`` x ``damage``; 1 without it)
+        over the scaled damage.
     peaks : dict
         ``peaks[group][result.channel]`` = {unit, peak, lap, per_lap}: the largest absolute value.
     """
@@ -149,6 +151,8 @@ def totals(summaries: dict[tuple[str, str], dict], groups: list[str], items: lis
                     raise ValueError(f"channel {name} of {group or 'the job'}: damage on one lap, pseudo-damage on "
                                      "another; give every lap the same S-N curve")
                 row["per_lap"][item] = value
+                if kind == "damage" and entry.get("life_repeats") and value > 0:
+                    row.setdefault("critical", float(entry["life_repeats"]) * value)
                 row["cycles"] += float(entry.get("cycles", 0.0))
                 row["largest_range"] = max(row["largest_range"], float(entry.get("largest_range", 0.0)))
             for result, stats in summary.get("channels", {}).items():
@@ -168,8 +172,9 @@ def totals(summaries: dict[tuple[str, str], dict], groups: list[str], items: lis
             worst = max(values, key=values.get)
             row.update(total=total, scaled=total * factor, worst_lap=worst,
                        worst_share=values[worst] / total if total > 0 else None)
-            if row["kind"] == "damage":
-                row["life"] = 1.0 / row["scaled"] if row["scaled"] > 0 else math.inf
+            if row["kind"] == "damage":  # the curve's critical sum, as each lap's life_repeats = critical / damage
+                critical = row.pop("critical", None) or 1.0
+                row["life"] = critical / row["scaled"] if row["scaled"] > 0 else math.inf
         damage[group] = per_channel
         peaks[group] = per_peak
     return damage, peaks

@@ -336,3 +336,23 @@ def test_a_corner_may_count_its_own_channels_and_a_top_level_typo_is_named(examp
     job = _bad(example, "[schedule] => [schedul]", "typo_schedule.toml")
     with pytest.raises(InputError, match=r"key 'schedul' is unknown: did you mean 'schedule'\?"):
         jobs.load_schedule(job)
+
+
+def test_streamed_laps_sum_as_the_in_memory_ones(example, tmp_path):
+    """The front-left corner's two laps through the streamed chain ([outputs] block = 2 s) and in memory (both at
+    the record's rate, as a stream integrates): each lap's damage agrees within the streamed chain's own bound
+    (tests/test_streaming.py: loads within 1e-6 of their peak) times the S-N slope k = 5 that a range's relative
+    error is raised to in the damage, 5e-6; the sums alike."""
+    text = _two_by_two(example).read_text().replace("rate = 1000.0\n", "")
+    text = text[:text.index("[corners.front_right]")] + text[text.index("[schedule]"):]
+    summaries = {}
+    for how, extra in (("memory", ""), ("streamed", "block = 2.0\n")):
+        job = example / f"{how}.toml"
+        job.write_text(text.replace("[outputs]\n", f"[outputs]\n{extra}", 1))
+        summaries[how] = json.loads((jobs.run(job, tmp_path / how) / "summary.json").read_text())
+    assert "streaming" in json.loads((tmp_path / "streamed" / "front_left" / "lap_01" / "summary.json").read_text())
+    for name, row in summaries["streamed"]["damage"]["front_left"].items():
+        memory = summaries["memory"]["damage"]["front_left"][name]
+        for lap, value in row["per_lap"].items():
+            assert value == pytest.approx(memory["per_lap"][lap], rel=5e-6), (name, lap)
+        assert row["total"] == pytest.approx(memory["total"], rel=5e-6)

@@ -234,72 +234,87 @@ def load_schedule(path: str | Path) -> Schedule:
         One line naming the file, section, key, file or channel at fault and what would be accepted.
     """
     path = Path(path)
-    raw = read_toml(path, "job file")
-    spec = validate_file(ScheduleFile, raw, "job file", str(path))
+    spec = validate_file(ScheduleFile, read_toml(path, "job file"), "job file", str(path))
+    _check_sections(spec, path)
     base_dir = path.resolve().parent
+    source = dict(spec.source)
+    shared = source.pop("file", None), source.pop("files", None)
+    corners = spec.corners or {IMPLICIT: None}
+    corner_info = {name: _corner(spec, source, corner, path) for name, corner in corners.items()}
+    lap_lists = {name: _laps_of(c, shared, base_dir, corner_info[name]["where"], path) for name, c in corners.items()}
+    counts = {n: len(v) for n, v in lap_lists.items()}
+    if len(set(counts.values())) > 1:
+        raise InputError(f"job file '{path}': the corners have different numbers of laps "
+                         f"({', '.join(f'{n}: {c}' for n, c in counts.items())}); each corner needs one file a lap")
+    n_laps = next(iter(counts.values()))
+    several = n_laps > 1 or any(isinstance(f, list) or g is not None for f, g in
+                                [shared, *((c.file, c.files) for c in corners.values() if c is not None)])
+    # a job without corners always has lap folders: its one corner is the results folder itself
+    lap_names = [f"lap_{i + 1:02d}" for i in range(n_laps)] if several or not spec.corners else [None]
+    laps = [{"name": lap, "files": {c: lap_lists[c][i] for c in corners}} for i, lap in enumerate(lap_names)]
+    pieces = [_piece(spec, source, name if spec.corners else None, name, info, lap, lap_lists[name][i], path)
+              for name, info in corner_info.items() for i, lap in enumerate(lap_names)]
+    schedule = Schedule(spec.name, path, {n: {k: i[k] for k in ("side", "model", "channels", "flip")}
+                                          for n, i in corner_info.items()},
+                        laps, pieces, spec.schedule, _inputs(path, pieces))
+    preflight(schedule, {n: i["where"] for n, i in corner_info.items()})
+    return schedule
+
+
+def _check_sections(spec: ScheduleFile, path: Path) -> None:
+    """The top-level keys, the source kind, the corner names and the model a schedule needs."""
     valid = (set(Job.model_fields) - {"base_dir", "job_file"}) | set(ScheduleFile.model_fields)
     unknown = sorted(set(spec.model_extra or {}) - valid)
     if unknown:
         raise InputError(f"job file '{path}': key '{unknown[0]}' is unknown: {did_you_mean(unknown[0], valid)}")
-    source = dict(spec.source)
-    if source.get("kind") != "measurement":
+    if spec.source.get("kind") != "measurement":
         raise InputError(f"job file '{path}': corners, laps and [schedule] need a measurement source "
-                         f"([source] kind = \"measurement\"), not kind = '{source.get('kind')}'")
-    shared_file, shared_files = source.pop("file", None), source.pop("files", None)
+                         f"([source] kind = \"measurement\"), not kind = '{spec.source.get('kind')}'")
     bad = [n for n in spec.corners if not CORNER_NAME.match(n)]
     if bad:
         raise InputError(f"job file '{path}': corner name '{bad[0]}' is not a folder name: letters, digits, "
                          "'_' and '-', e.g. front_left")
     if spec.corners and (spec.model or {}).get("kind") != "suspension":
         raise InputError(f"job file '{path}': [corners] need a suspension model ([model] kind = \"suspension\")")
-    corners = spec.corners or {IMPLICIT: None}
-    corner_info, lap_lists = {}, {}
-    for name, corner in corners.items():
-        where = f"job file '{path}', [corners.{name}]" if corner is not None else f"job file '{path}', [source]"
-        own = corner is not None and (corner.file is not None or corner.files is not None)
-        lap_lists[name] = (lap_files(corner.file, corner.files, base_dir, where) if own
-                           else lap_files(shared_file, shared_files, base_dir, f"job file '{path}', [source]"))
-        model = dict(spec.model) if spec.model else None
-        if corner is not None:
-            model.update(side=corner.side, **({"file": corner.model} if corner.model else {}))
-        channels = corner.channels if corner is not None and corner.channels else source.get("channels")
-        flip = corner.flip if corner is not None and corner.flip is not None else source.get("flip", [])
-        outputs = dict(spec.outputs)
-        if corner is not None and corner.rainflow is not None:
-            outputs["rainflow"] = corner.rainflow
-        corner_info[name] = {"side": (model or {}).get("side", "left"), "model": (model or {}).get("file"),
-                             "channels": channels, "flip": list(flip or []), "where": where, "model_section": model,
-                             "outputs": outputs}
-    counts = {n: len(v) for n, v in lap_lists.items()}
-    if len(set(counts.values())) > 1:
-        raise InputError(f"job file '{path}': the corners have different numbers of laps "
-                         f"({', '.join(f'{n}: {c}' for n, c in counts.items())}); each corner needs one file a lap")
-    n_laps = next(iter(counts.values()))
-    several = n_laps > 1 or isinstance(shared_file, list) or shared_files is not None or any(
-        c is not None and (isinstance(c.file, list) or c.files is not None) for c in corners.values())
-    # a job without corners always has lap folders: its one corner is the results folder itself
-    lap_names = [f"lap_{i + 1:02d}" for i in range(n_laps)] if several or not spec.corners else [None]
-    laps = [{"name": lap, "files": {c: lap_lists[c][i] for c in corners}} for i, lap in enumerate(lap_names)]
-    pieces = []
-    for name, info in corner_info.items():
-        for i, lap in enumerate(lap_names):
-            own = name if spec.corners else None
-            job_raw = {"name": "/".join(p for p in (spec.name, own, lap) if p),
-                       "source": {**source, "file": lap_lists[name][i], "channels": info["channels"],
-                                  **({"flip": info["flip"]} if info["flip"] else {})},
-                       "conditioning": spec.conditioning, "outputs": info["outputs"], **(spec.model_extra or {}),
-                       **({"model": info["model_section"]} if info["model_section"] is not None else {}),
-                       **({"fe": spec.fe} if spec.fe is not None else {}),
-                       "base_dir": base_dir, "job_file": path.resolve()}
-            job = validate_file(Job, job_raw, "job file", str(path), tags=_TAGS)
-            folder = "/".join(p for p in (own, lap) if p)
-            pieces.append(Piece(name, lap, folder, job, fingerprint(job)))
-    schedule = Schedule(spec.name, path, {n: {k: v for k, v in i.items() if k not in ("where", "model_section",
-                                                                                     "outputs")}
-                                          for n, i in corner_info.items()},
-                        laps, pieces, spec.schedule, _inputs(path, pieces))
-    preflight(schedule, {n: i["where"] for n, i in corner_info.items()})
-    return schedule
+
+
+def _corner(spec: ScheduleFile, source: dict, corner: CornerSpec | None, path: Path) -> dict:
+    """One corner's side, model section, channels, flip and outputs: its own keys over the job's."""
+    model = dict(spec.model) if spec.model else None
+    outputs = dict(spec.outputs)
+    if corner is None:
+        return {"side": (model or {}).get("side", "left"), "model": (model or {}).get("file"),
+                "channels": source.get("channels"), "flip": list(source.get("flip") or []),
+                "where": f"job file '{path}', [source]", "model_section": model, "outputs": outputs}
+    model.update(side=corner.side, **({"file": corner.model} if corner.model else {}))
+    if corner.rainflow is not None:
+        outputs["rainflow"] = corner.rainflow
+    flip = corner.flip if corner.flip is not None else source.get("flip") or []
+    name = next(n for n, c in spec.corners.items() if c is corner)
+    return {"side": corner.side, "model": model.get("file"), "channels": corner.channels or source.get("channels"),
+            "flip": list(flip), "where": f"job file '{path}', [corners.{name}]", "model_section": model,
+            "outputs": outputs}
+
+
+def _laps_of(corner: CornerSpec | None, shared: tuple, base_dir: Path, where: str, path: Path) -> list[str]:
+    """A corner's lap files: its own where it names them, else the [source]'s."""
+    if corner is not None and (corner.file is not None or corner.files is not None):
+        return lap_files(corner.file, corner.files, base_dir, where)
+    return lap_files(*shared, base_dir, f"job file '{path}', [source]")
+
+
+def _piece(spec: ScheduleFile, source: dict, own: str | None, corner: str, info: dict, lap: str | None, file: str,
+           path: Path) -> Piece:
+    """One corner on one lap as a job, validated as a job file (its errors name the job file and the key)."""
+    job_raw = {"name": "/".join(p for p in (spec.name, own, lap) if p),
+               "source": {**source, "file": file, "channels": info["channels"],
+                          **({"flip": info["flip"]} if info["flip"] else {})},
+               "conditioning": spec.conditioning, "outputs": info["outputs"], **(spec.model_extra or {}),
+               **({"model": info["model_section"]} if info["model_section"] is not None else {}),
+               **({"fe": spec.fe} if spec.fe is not None else {}),
+               "base_dir": path.resolve().parent, "job_file": path.resolve()}
+    job = validate_file(Job, job_raw, "job file", str(path), tags=_TAGS)
+    return Piece(corner, lap, "/".join(p for p in (own, lap) if p), job, fingerprint(job))
 
 
 def _inputs(path: Path, pieces: list[Piece]) -> list[Path]:

@@ -88,18 +88,18 @@ def test_mean_tyre_loads_are_the_static_loads(runs, label):
 
 
 def test_cli_ride_writes_the_tables(tmp_path):
-    """The CLI runs the standard variants (one short run each) and writes the two tables; a bad
-    speed list exits 2."""
+    """The CLI runs the standard variants (one short run each) through the job chain and writes a
+    results folder with the two tables and the report; a bad speed list exits 2."""
     import pandas as pd
 
     from roadload.cli import main
     out = tmp_path / "wl"
     assert main(["wheel-loader", "ride", "--model", str(MODEL), "--out", str(out), "--length", "20",
-                 "--speeds", "10", "--duration", "1.0"]) == 0
-    ride = pd.read_csv(out / "ride.csv")
-    modes = pd.read_csv(out / "modes.csv")
+                 "--speeds", "10", "--duration", "1.0", "--quiet"]) == 0
+    ride = pd.read_parquet(out / "ride.parquet")
+    modes = pd.read_parquet(out / "modes.parquet")
     assert len(ride) == 6 and len(modes) == 6
-    assert (out / "ride.png").stat().st_size > 0
+    assert (out / "report.html").stat().st_size > 0 and (out / ".roadload-results").is_file()
     assert {"aw_x", "aw_y", "aw_z", "comfort_av", "health", "strut_travel_range"} <= set(ride.columns)
     assert main(["wheel-loader", "ride", "--model", str(MODEL), "--out", str(tmp_path / "x"),
                  "--speeds", "ten"]) == 2

@@ -35,6 +35,7 @@ KC_COLUMNS = [c[0] for c in KC_CURVES]
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "examples"
 TINY_STUDY = Path(__file__).parent / "data" / "report" / "tiny_study.toml"
+TINY_WHEEL_LOADER = Path(__file__).parent / "data" / "report" / "tiny_wheel_loader.toml"
 ARTIFACTS = Path(os.environ.get("ROADLOAD_ARTIFACTS", Path(tempfile.gettempdir()) / "roadload-artifacts")) / "report"
 CHROMIUM_FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
                   "--disable-background-networking", "--disable-component-update", "--disable-sync",
@@ -239,6 +240,9 @@ def examples(tmp_path_factory):
     assert main(["study", str(TINY_STUDY), "--out", str(study), "--workers", "1", "--quiet"]) == 0
     assert main(["report", str(study), "--quiet"]) == 0
     out["study"] = study / "results"
+    # the wheel loader as a job kind (the bundled example cut to two variants, one speed, 1.5 s)
+    assert main(["run", str(TINY_WHEEL_LOADER), "--out", str(base / "wheel_loader"), "--quiet"]) == 0
+    out["wheel_loader"] = base / "wheel_loader"
     return out
 
 
@@ -307,6 +311,11 @@ EXPECTED = {
     "study": {
         "sections": ["study", "convergence", "doe", "before-after", "failed", "files"],
         "plots": _study_plots,
+        "peaks": [],
+    },
+    "wheel_loader": {
+        "sections": ["job", "ride", "modes", "stability", "channels", "files"],
+        "plots": [f"chart-wheel_loader-aw-{axis}" for axis in ("x", "y", "z")],
         "peaks": [],
     },
     "quarter_car_road": {

@@ -32,7 +32,7 @@ def run(
     job = jobs.load_job(job_file)
     if job.model is not None:  # the bad-input errors first, then why the first run is slow
         check_results_target(Path(out) if out is not None else Path("results") / job.name, job.input_files(), force)
-        compile_notice("mbs" if job.model.kind == "suspension" else "quarter_car", quiet or as_json)
+        compile_notice("quarter_car" if job.model.kind == "quarter_car" else "mbs", quiet or as_json)
     with StageProgress(console) as progress:
         target = jobs.run(job, out, progress=progress, force=force)
     if as_json:

@@ -1,6 +1,9 @@
-"""``roadload wheel-loader ...``: the wheel-loader ride study of [Rehnberg2008].
+"""``roadload wheel-loader ride``: the wheel-loader ride study of [Rehnberg2008] from options.
 
-Results go into an ``--out`` folder, written atomically (``roadload._io``).
+The options make a job with ``[model] kind = "wheel_loader"`` (the standard variants at each
+speed over an ISO 8608 road), run by the same chain as ``roadload run`` on such a job file
+(:mod:`roadload.jobs._wheel_loader`): the ``--out`` folder is a results folder like any job's,
+written atomically, with the ride and modes tables (Parquet), summary.json and report.html.
 """
 
 from __future__ import annotations
@@ -15,6 +18,8 @@ from roadload.errors import InputError
 
 loader_app = typer.Typer(help="Wheel-loader full-vehicle ride: suspended vs unsuspended axles, ISO 2631-1 "
                               "at the seat.", no_args_is_help=True, rich_markup_mode=None)
+
+ROAD_CLASSES = "ABCDEFGH"
 
 
 def register(app: typer.Typer) -> None:
@@ -31,6 +36,44 @@ def _speeds(text: str) -> list[float]:
     return values
 
 
+def ride_job(model: Path, road_class: str, length: float, seed: int, speeds: list[float],
+             duration: float | None, step: float):
+    """The job the options describe (validated; paths absolute, so it runs from any folder).
+
+    Parameters
+    ----------
+    model : Path
+        The wheel-loader model file (TOML).
+    road_class : str
+        ISO 8608 class, A-H.
+    length : float
+        Road length, m.
+    seed : int
+        Random seed of the road.
+    speeds : list of float
+        Speeds, km/h.
+    duration : float or None
+        Simulated time per run, s; None: the whole road.
+    step : float
+        Integration step, s.
+    """
+    from roadload._io import validate_file
+    from roadload.jobs._schema import _TAGS, Job
+
+    for option, value in (("--length", length), ("--step", step), ("--duration", duration)):
+        if value is not None and not value > 0:
+            raise InputError(f"{option}: must be > 0, got {value}")
+    if road_class.upper() not in ROAD_CLASSES or len(road_class) != 1:
+        raise InputError(f"--class: ISO 8608 road class A-H, got {road_class!r}")
+    raw = {"name": "wheel_loader_ride",
+           "source": {"kind": "road", "road_class": road_class.upper(), "length": length, "dx": 0.05, "seed": seed,
+                      "rate": 1.0 / step},
+           "model": {"kind": "wheel_loader", "file": str(Path(model).resolve()), "speeds_kmh": speeds,
+                     "duration": duration}}
+    return validate_file(Job, {**raw, "base_dir": Path.cwd()}, "wheel-loader ride options",
+                         "roadload wheel-loader ride", tags=_TAGS)
+
+
 @loader_app.command("ride")
 def ride(
     model: Annotated[Path, typer.Option(help="wheel-loader model file (TOML)")],
@@ -41,54 +84,22 @@ def ride(
     speeds: Annotated[str, typer.Option(help="speeds, km/h, comma-separated")] = "5,10,15",
     duration: Annotated[float | None, typer.Option(help="simulated time per run, s (default: whole road)")] = None,
     step: Annotated[float, typer.Option(help="integration step, s")] = 0.004,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bars")] = False,
     force: Force = False,
 ) -> None:
-    """Ride runs of the standard variants; write ride.csv, modes.csv, ride.png and vehicle.json."""
+    """Ride runs of the standard variants; write a results folder (ride.parquet, modes.parquet, report.html)."""
     from rich.console import Console
 
-    from roadload import road
-    from roadload._io import atomic_write_text, check_results_target, results_folder, write_json
+    from roadload import jobs
+    from roadload._io import check_results_target
     from roadload.cli._progress import StageProgress, compile_notice
-    from roadload.models.wheel_loader._model import load_wheel_loader, vehicle_properties
-    from roadload.models.wheel_loader._ride import comparison, modes_table, standard_variants
 
-    check_results_target(out, (model,), force)
-    spec = load_wheel_loader(model)
-    ride_speeds = [v / 3.6 for v in _speeds(speeds)]
-    compile_notice("mbs")
-    console = Console(stderr=True)
-    with StageProgress(console) as progress:
-        progress("building the variants and the road")
-        profile = road.iso8608(road_class, length=length, dx=0.05, seed=seed, track_width=spec.track)
-        variants = standard_variants(spec)
-        table = comparison(variants, profile, ride_speeds, step=step, duration=duration, progress=progress)
-    modes = modes_table(variants)
-    with results_folder(out, (model,), force) as folder:
-        atomic_write_text(folder / "ride.csv", table.to_csv(index=False))
-        atomic_write_text(folder / "modes.csv", modes.to_csv(index=False))
-        _plot(folder / "ride.png", table)
-        write_json(folder / "vehicle.json", {"unloaded": vehicle_properties(spec),
-                                             "loaded": vehicle_properties(spec, loaded=True),
-                                             "road_class": road_class, "road_length_m": length, "seed": seed})
-    typer.echo(f"{len(table)} runs of {len(variants)} variants -> {out}")
+    job = ride_job(model, road_class, length, seed, _speeds(speeds), duration, step)
+    check_results_target(out, job.input_files(), force)
+    from roadload.models.wheel_loader import load_wheel_loader
 
-
-def _plot(path: Path, table) -> None:
-    """Weighted accelerations a_w (x, y, z) per variant against speed, one panel per axis."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    fig, axes = plt.subplots(1, 3, figsize=(13, 4.5), sharey=True)
-    for ax, axis in zip(axes, ("x", "y", "z"), strict=True):
-        for label, rows in table.groupby("variant", sort=False):
-            ax.plot(rows["speed_kmh"], rows[f"aw_{axis}"], "o-", label=label)
-        ax.set_xlabel("speed [km/h]")
-        ax.set_title(f"seat a_w,{axis} (ISO 2631-1, {'Wk' if axis == 'z' else 'Wd'})")
-        ax.grid(True, color="0.9")
-    axes[0].set_ylabel("weighted r.m.s. [m/s^2]")
-    axes[-1].legend(fontsize=7)
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)
+    load_wheel_loader(model)  # a bad model file before the compile notice and the runs
+    compile_notice("mbs", quiet)
+    with StageProgress(Console(stderr=True, quiet=quiet)) as progress:
+        target = jobs.run(job, out, progress=progress, force=force)
+    typer.echo(f"ride runs -> {target}, report {target / 'report.html'}")

@@ -66,6 +66,15 @@ def run_job(job: Job, progress: Progress | None = None) -> RunResult:
     result.summary["job"] = {"name": job.name, "source": job.source.kind,
                              "model": job.model.kind if job.model else None, "plots": job.outputs.plots}
 
+    if job.model is not None and job.model.kind == "wheel_loader":  # its own chain: two tracks, many runs
+        from roadload.jobs._wheel_loader import run_wheel_loader
+
+        run_wheel_loader(job, result, step)
+        step("evaluation")
+        for name, sig in result.signals.items():
+            result.summary.setdefault("channels", {})[name] = channel_statistics(sig)
+        return result
+
     step("excitation")
     if isinstance(job.source, RoadSource):
         excitation = _road_excitation(job.source, result)

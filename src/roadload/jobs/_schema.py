@@ -13,6 +13,7 @@ from typing import Annotated, Literal
 from pydantic import ConfigDict, Field, model_validator
 
 from roadload._io import StrictModel, read_toml, validate_file
+from roadload.models.wheel_loader._chain import VARIANT_KEYS
 
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
@@ -31,8 +32,10 @@ class RoadSource(_Strict):
     dx: Positive = 0.05
     seed: int = 1
     waviness: Positive = 2.0
-    speed: Positive = Field(description="vehicle speed, m/s")
-    rate: Positive = Field(500.0, description="sample rate of the time-domain excitation, Hz")
+    speed: Positive | None = Field(None, description="vehicle speed, m/s (required, except for a wheel loader, "
+                                                     "whose [model] speeds_kmh are its speeds)")
+    rate: Positive = Field(500.0, description="sample rate of the time-domain excitation, Hz (a wheel loader: "
+                                              "its integration rate)")
 
 
 class MeasurementSource(_Strict):
@@ -100,6 +103,20 @@ class SuspensionModel(_Strict):
                           "the multipliers are known to about this times that force)")
 
 
+class WheelLoaderModel(_Strict):
+    """The wheel loader of [Rehnberg2008] (its model file, :mod:`roadload.models.wheel_loader`) over the
+    job's road on both tracks at each speed: the standard variants (suspended and unsuspended axles,
+    unloaded and loaded), ISO 2631-1 at the seat, the ride modes with Olley's rules and the
+    articulated frame's stability limits. Integrated at the source's ``rate``."""
+
+    kind: Literal["wheel_loader"]
+    file: str = Field(description="wheel-loader model file (TOML), relative to the job file")
+    speeds_kmh: list[Positive] = Field(min_length=1, description="driving speeds, km/h")
+    duration: Positive | None = Field(None, description="simulated time per run, s (default: the whole road)")
+    variants: list[Literal[VARIANT_KEYS]] | None = Field(  # type: ignore[valid-type]
+        None, description="variants to run (default: all six)")
+
+
 class Outputs(_Strict):
     """What the run evaluates beyond the time histories."""
 
@@ -139,7 +156,7 @@ class Job(_Strict):
         The excitation: a generated or read road, or a measurement file.
     conditioning : Conditioning
         Band-pass (Hz), integration and resampling of a measurement.
-    model : QuarterCarModel or SuspensionModel or None
+    model : QuarterCarModel or SuspensionModel or WheelLoaderModel or None
         The model driven by the excitation, or None for conditioning only.
     outputs : Outputs
         Rainflow channels, S-N data, plots and file options.
@@ -154,11 +171,28 @@ class Job(_Strict):
     name: str = "job"
     source: Annotated[RoadSource | MeasurementSource, Field(discriminator="kind")]
     conditioning: Conditioning = Conditioning()
-    model: Annotated[QuarterCarModel | SuspensionModel, Field(discriminator="kind")] | None = None
+    model: Annotated[QuarterCarModel | SuspensionModel | WheelLoaderModel, Field(discriminator="kind")] | None = None
     outputs: Outputs = Outputs()
     fe: FESection | None = None
     base_dir: Path = Field(default=Path("."), exclude=True)
     job_file: Path | None = Field(default=None, exclude=True)
+
+    @model_validator(mode="after")
+    def _speed_where_needed(self):
+        wheel_loader = self.model is not None and self.model.kind == "wheel_loader"
+        if wheel_loader and not isinstance(self.source, RoadSource):
+            raise ValueError("a wheel-loader model runs over a generated road: [source] kind = \"road\" "
+                             "(a wheel-centre measurement cannot drive the whole machine)")
+        if wheel_loader and (self.outputs.rainflow or self.fe is not None):
+            raise ValueError("a wheel-loader job reports ride (ISO 2631-1), modes and stability: outputs.rainflow "
+                             "and [fe] are for the quarter-car and suspension models")
+        if isinstance(self.source, RoadSource):
+            if wheel_loader and self.source.speed is not None:
+                raise ValueError("source.speed is not used by a wheel-loader model: its speeds are "
+                                 "[model] speeds_kmh (km/h); remove source.speed")
+            if not wheel_loader and self.source.speed is None:
+                raise ValueError("source.speed (m/s) is required for a road source")
+        return self
 
     def resolve(self, path: str) -> Path:
         """A path from the job file, relative to the job file's folder.
@@ -197,4 +231,5 @@ def load_job(path: str | Path) -> Job:
                          "job file", str(path), tags=_TAGS)
 
 
-_TAGS = {("source", "road"), ("source", "measurement"), ("model", "quarter_car"), ("model", "suspension")}
+_TAGS = {("source", "road"), ("source", "measurement"), ("model", "quarter_car"), ("model", "suspension"),
+         ("model", "wheel_loader")}

@@ -109,6 +109,8 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
         return _study_report(study_folder, step)
     envelopes: set[str] = set()
     summary, si_groups, summary_text = read_results(folder, envelopes)
+    if summary["job"].get("model") == "wheel_loader":
+        return _wheel_loader_report(folder, summary, summary_text, step)
     groups = {name: display.signal(sig) for name, sig in si_groups.items()}
     si_unit_of = {n: u for sig in si_groups.values() for n, u in zip(sig.names, sig.units)}
     summary = {**summary, "channels": display.statistics(summary.get("channels", {}))}
@@ -190,6 +192,38 @@ def _study_report(folder: Path, step: Progress) -> str:
     subtitle = f"design study · seed {summary.get('seed')} · roadload {roadload.__version__}"
     plotly_js = _plotly_js() if any(s.charts() for s in page_sections) else None
     return render_page(f"roadload study: {summary.get('study', '')}", subtitle, page_sections, plotly_js)
+
+
+def _wheel_loader_report(folder: Path, summary: dict, summary_text: str, step: Progress) -> str:
+    """The page of a wheel-loader job (:mod:`roadload.report._wheel_loader`): ride, modes, stability."""
+    from roadload.report import _wheel_loader as wheel_loader
+
+    block = summary.get("wheel_loader", {})
+    builders: list[tuple[str, Callable[[], Section | None]]] = [
+        ("job and model", lambda: sections.job_section(summary)),
+        ("ride", lambda: wheel_loader.ride_section(block)),
+        ("modes", lambda: wheel_loader.modes_section(block)),
+        ("stability", lambda: wheel_loader.stability_section(block)),
+        ("channel statistics", lambda: sections.channels_section(summary.get("channels", {}))),
+        ("results folder", lambda: sections.folder_section(_files(folder), summary_text)),
+    ]
+    page_sections = _built(builders, step)
+    job = summary["job"]
+    subtitle = f"source: road · model: wheel_loader · roadload {roadload.__version__}"
+    plotly_js = _plotly_js() if any(s.charts() for s in page_sections) else None
+    return render_page(f"roadload results: {job.get('name', '')}", subtitle, page_sections, plotly_js)
+
+
+def _built(builders: list[tuple[str, Callable[[], Section | None]]], step: Progress) -> list[Section]:
+    """Each builder's section in turn (those with nothing to show left out), progress told."""
+    page_sections = []
+    for i, (name, build) in enumerate(builders):
+        step(f"report: {name}", i / len(builders))
+        section = build()
+        if section is not None:
+            page_sections.append(section)
+    step("report: page", 1.0)
+    return page_sections
 
 
 def _rainflow(summary: dict, groups: dict[str, Signal], plots: bool) -> Section | None:

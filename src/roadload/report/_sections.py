@@ -29,6 +29,10 @@ _KEYS = {
     "sprung_mass": ("sprung mass", "kg"), "unsprung_mass": ("unsprung mass", "kg"),
     "spring_stiffness": ("spring stiffness (wheel rate)", "N/m"), "damping": ("damping", "N s/m"),
     "tyre_stiffness": ("tyre stiffness", "N/m"), "tyre_damping": ("tyre damping", "N s/m"),
+    # a wheel-loader job's road (both tracks) and model
+    "track_width_m": ("track width", "m"), "iri_left_m_km": ("IRI, left track", "m/km"),
+    "iri_right_m_km": ("IRI, right track", "m/km"), "speeds_kmh": ("speeds", "km/h"),
+    "step_s": ("integration step", "s"), "name": ("machine", ""), "variants": ("variants", ""),
 }
 
 #: tables longer than this (rows) are folded into a <details> element

@@ -6,9 +6,20 @@
 * its modes: :func:`static_state`, :func:`linearise`, :func:`ride_modes`, and the lumped
   equivalents :func:`equivalent_half_car` and :func:`single_track`;
 * its ride: :func:`ride_run` over a road profile at a speed, :func:`comparison` of
-  :func:`standard_variants` over speeds, :func:`modes_table`.
+  :func:`standard_variants` over speeds, :func:`modes_table`;
+* the whole ride comparison as one chain, :func:`ride_study` -> :class:`RideStudy` (what a job
+  with ``[model] kind = "wheel_loader"`` and ``roadload wheel-loader ride`` run), with
+  :func:`select_variants`, :func:`variant_key` and :func:`variant_modes`.
 """
 
+from roadload.models.wheel_loader._chain import (
+    VARIANT_KEYS,
+    RideStudy,
+    ride_study,
+    select_variants,
+    variant_key,
+    variant_modes,
+)
 from roadload.models.wheel_loader._model import (
     BODY_NAMES,
     GAS_MODES,
@@ -39,4 +50,5 @@ __all__ = [
     "build_wheel_loader", "load_wheel_loader", "parse_wheel_loader", "static_strut_loads", "vehicle_properties",
     "Linearised", "RideModes", "equivalent_half_car", "linearise", "ride_modes", "single_track", "static_state",
     "RideRun", "comparison", "modes_table", "ride_run", "standard_variants",
+    "VARIANT_KEYS", "RideStudy", "ride_study", "select_variants", "variant_key", "variant_modes",
 ]

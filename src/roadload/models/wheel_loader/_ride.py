@@ -23,7 +23,7 @@ from roadload.errors import InputError
 from roadload.mbs._dynamics import DynamicResult, simulate
 from roadload.mbs._kernels import body_frames
 from roadload.models.wheel_loader._model import WheelLoader, WheelLoaderSpec, build_wheel_loader
-from roadload.models.wheel_loader._modes import equivalent_half_car, ride_modes, single_track, static_state
+from roadload.models.wheel_loader._modes import static_state
 from roadload.road import Profile, to_time
 from roadload.signals import Signal
 
@@ -213,17 +213,18 @@ def modes_table(variants: dict) -> pd.DataFrame:
     variants : dict of str to WheelLoader
         Label -> built wheel loader (e.g. :func:`standard_variants`).
     """
+    from roadload.models.wheel_loader._chain import variant_modes  # the one place the modes are computed
+
     rows = []
     for label, wl in variants.items():
-        modes = ride_modes(wl)
-        car = equivalent_half_car(wl, unsprung=wl.suspended).body_modes()
-        critical = single_track(wl).critical_speeds(60.0 / 3.6)
+        modes = variant_modes(label, wl)
+        stability = modes["stability"]
         rows.append({
-            "variant": label, "bounce_hz": modes.bounce, "pitch_hz": modes.pitch, "roll_hz": modes.roll,
-            "half_car_bounce_hz": car.bounce_frequency, "half_car_pitch_hz": car.pitch_frequency,
-            **{f"olley_{rule.name}": rule.passed for rule in modes.olley()},
-            "snaking_kmh": np.nan if critical.snaking is None else 3.6 * critical.snaking,
-            "folding_kmh": np.nan if critical.folding is None else 3.6 * critical.folding,
+            "variant": label, **{k: modes[k] for k in ("bounce_hz", "pitch_hz", "roll_hz", "half_car_bounce_hz",
+                                                      "half_car_pitch_hz")},
+            **{f"olley_{rule['name']}": rule["passed"] for rule in modes["olley"]},
+            "snaking_kmh": np.nan if stability["snaking_kmh"] is None else stability["snaking_kmh"],
+            "folding_kmh": np.nan if stability["folding_kmh"] is None else stability["folding_kmh"],
         })
     return pd.DataFrame(rows)
 

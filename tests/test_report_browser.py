@@ -235,10 +235,10 @@ def examples(tmp_path_factory):
     suspension.kinematics(model, np.linspace(-0.08, 0.08, 17)).to_parquet(kc / "kinematics.parquet")
     assert main(["report", str(kc), "--quiet"]) == 0
     out["with_kinematics"] = kc
-    # a tiny design study (DOE, two GA generations, some designs that cannot be assembled), serial
+    # a tiny design study (DOE, two GA generations, some designs that cannot be assembled), serial;
+    # the page opened is the one `roadload study` wrote when it ended
     study = base / "study"
     assert main(["study", str(TINY_STUDY), "--out", str(study), "--workers", "1", "--quiet"]) == 0
-    assert main(["report", str(study), "--quiet"]) == 0
     out["study"] = study / "results"
     # the wheel loader as a job kind (the bundled example cut to two variants, one speed, 1.5 s)
     assert main(["run", str(TINY_WHEEL_LOADER), "--out", str(base / "wheel_loader"), "--quiet"]) == 0

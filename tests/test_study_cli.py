@@ -75,3 +75,25 @@ def test_bundled_example_study(tmp_path):
     life = pd.read_csv(out / "results" / "life_table.csv")
     assert list(life["element"]) == ["bumper_life"]
     assert life["life_after_h"].iloc[0] == before_after.loc["bumper_life_hours", "after"]
+
+
+def test_study_writes_its_report_when_it_ends_and_on_resume(tmp_path):
+    """OUT/results/report.html is there when `roadload study` returns: the page `roadload report`
+    builds from the same folder (byte for byte), after a first run and after a resumed one (the
+    journal cut back to its first half, so the resumed study evaluates again what was lost; the
+    wall times of those differ, so the two pages differ in the files' sizes only)."""
+    out = tmp_path / "study"
+    page = out / "results" / "report.html"
+    for resumed in (False, True):
+        if resumed:
+            with sqlite3.connect(out / "journal.sqlite") as db:
+                total = db.execute("SELECT COUNT(*) FROM evaluations").fetchone()[0]
+                db.execute("DELETE FROM evaluations WHERE seq >= ?", (total // 2,))
+            page.unlink()
+        assert main(["study", str(SMALL), "--out", str(out), "--workers", "1", "--quiet"]) == 0
+        written = page.read_bytes()
+        assert b'id="study"' in written and b'id="convergence"' in written
+        assert main(["report", str(out), "--quiet"]) == 0
+        assert page.read_bytes() == written
+    with sqlite3.connect(out / "journal.sqlite") as db:
+        assert db.execute("SELECT COUNT(*) FROM evaluations").fetchone()[0] == total

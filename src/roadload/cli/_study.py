@@ -87,8 +87,10 @@ def register(app: typer.Typer) -> None:
         quiet: Annotated[bool, typer.Option("--quiet", help="No progress bar")] = False,
         force: Force = False,
     ) -> None:
-        """Run a design study; a killed study restarted with the same --out resumes from its journal."""
+        """Run a design study; a killed study restarted with the same --out resumes from its journal.
+        OUT/results (tables, plots, summary.json and report.html) is written when the study ends."""
         from roadload._io import prepare_folder
+        from roadload.report import write_report
         from roadload.study._execute import make_executor
         from roadload.study._journal import Journal
         from roadload.study._output import write_study
@@ -106,10 +108,11 @@ def register(app: typer.Typer) -> None:
                 else:
                     with bar:
                         result = run_study(spec, journal, executor, progress=update)
-                target = write_study(spec, result, journal.records(), out)
+                # the report is built in the staging folder: OUT/results appears with its report.html
+                target = write_study(spec, result, journal.records(), out, finish=write_report)
         finally:
             executor.close()
-        typer.echo(f"results in {target}")
+        typer.echo(f"results in {target}, report {target / 'report.html'}")
         typer.echo(_closing_lines(spec, result))
 
     @app.command("batch")

@@ -13,6 +13,7 @@ each with a plot.
 from __future__ import annotations
 
 import io
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -75,7 +76,8 @@ def life_table(changes: pd.DataFrame) -> pd.DataFrame:
                          "life_before_h": rows["before"], "life_after_h": rows["after"]})
 
 
-def write_study(spec: StudySpec, result: StudyResult, records: list[Record], out: str | Path) -> Path:
+def write_study(spec: StudySpec, result: StudyResult, records: list[Record], out: str | Path,
+                finish: Callable[[Path], object] | None = None) -> Path:
     """Write ``OUT/results`` (atomically) and return its path.
 
     Parameters
@@ -88,6 +90,15 @@ def write_study(spec: StudySpec, result: StudyResult, records: list[Record], out
         Every evaluation of the study (its journal's records).
     out : str or pathlib.Path
         Folder in which ``results`` is written.
+    finish : callable, optional
+        Called as ``finish(folder)`` on the staging folder once every file above is in it, before
+        it replaces ``OUT/results``: what it adds appears with the rest or not at all
+        (``roadload study`` builds ``report.html`` there, :func:`roadload.report.write_report`).
+
+    Returns
+    -------
+    pathlib.Path
+        ``OUT/results``.
     """
     target = Path(out) / "results"
     table = evaluations_table(spec, records)
@@ -124,6 +135,8 @@ def write_study(spec: StudySpec, result: StudyResult, records: list[Record], out
 
             plt.close(fig)
         atomic_write_text(folder / "README.txt", _readme(spec, result, None if dynamic is None else dynamic["summary"]))
+        if finish is not None:
+            finish(folder)
     return target
 
 

@@ -38,8 +38,10 @@ def test_iri_writes_segments_summary_and_plot(tmp_path):
     expected = road.iri(read_xz(DATA / "profile_1.txt"), segment=100.0)
     assert summary["tracks"]["left"]["overall_m_per_km"] == pytest.approx(expected.overall, rel=1e-12)
     rows = (out / "iri.csv").read_text().splitlines()
-    assert rows[0] == "start_m,end_m,iri_left_m_per_km" and len(rows) == 1 + expected.iri.size
-    assert float(rows[1].split(",")[2]) == pytest.approx(expected.iri[0], rel=1e-5)
+    assert rows[0] == "start_m,end_m,length_m,iri_left_m_per_km" and len(rows) == 1 + expected.iri.size
+    assert float(rows[1].split(",")[3]) == pytest.approx(expected.iri[0], rel=1e-5)
+    last = summary["tracks"]["left"]["segments"][-1]
+    assert last["length_m"] == pytest.approx(last["end_m"] - last["start_m"], rel=1e-12)
     assert (out / "iri.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 

@@ -190,8 +190,29 @@ def test_segments_average_to_overall():
     result = road.iri(prof, segment=100.0)
     assert result.start[0] == 0.0 and result.end[-1] == pytest.approx(530.0)
     widths = result.end - result.start
-    assert result.iri.size == 5  # the last 30 m (< half a segment) joins the fifth segment
+    assert result.iri.size == 6  # the last 30 m are a segment of their own
     assert np.sum(result.iri * widths) / np.sum(widths) == pytest.approx(result.overall, rel=2e-3)
+
+
+@pytest.mark.parametrize(("length", "lengths"), [(530.0, [100.0] * 5 + [30.0]), (512.5, [100.0] * 5 + [12.5]),
+                                                 (580.0, [100.0] * 5 + [80.0]), (500.0, [100.0] * 5)])
+def test_shorter_last_segment_is_its_own_with_its_length(length, lengths):
+    """Fixed sections as a pavement management system reports them: the profile's rest after the
+    last full section is one more segment, whatever its length, and its IRI is the mean rectified
+    slope of its own steps (the same steps the overall IRI averages, so the segments' IRIs weighted
+    by their step counts give the overall IRI; 1e-12 relative, one sum regrouped)."""
+    prof = road.iso8608("B", length=length, dx=0.1, seed=5)
+    result = road.iri(prof, segment=100.0)
+    np.testing.assert_allclose(result.length, lengths, rtol=0, atol=1e-9)
+    assert result.start[-1] == pytest.approx(sum(lengths[:-1])) and result.end[-1] == pytest.approx(length)
+    from roadload.road._iri import rectified_slope_profile
+
+    rs, x_step = rectified_slope_profile(prof)
+    own = rs[x_step >= result.start[-1]]
+    assert result.iri[-1] == pytest.approx(1000.0 * own.mean(), rel=1e-12)
+    counts = np.array([np.sum((x_step >= a) & (x_step < b)) for a, b in zip(result.start, result.end)])
+    counts[-1] += np.sum(x_step >= result.end[-1])
+    assert np.sum(result.iri * counts) / np.sum(counts) == pytest.approx(result.overall, rel=1e-12)
 
 
 def test_bad_input_is_reported():

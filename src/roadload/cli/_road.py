@@ -94,8 +94,8 @@ def iri_command(
     tracks = profile.track_names
     results = {name: road.iri(profile, segment=segment, track=name) for name in tracks}
     first = results[tracks[0]]
-    header = ["start_m", "end_m"] + [f"iri_{name}_m_per_km" for name in tracks]
-    rows = [header] + [[f"{first.start[i]:.6g}", f"{first.end[i]:.6g}"]
+    header = ["start_m", "end_m", "length_m"] + [f"iri_{name}_m_per_km" for name in tracks]
+    rows = [header] + [[f"{first.start[i]:.6g}", f"{first.end[i]:.6g}", f"{first.length[i]:.6g}"]
                        + [f"{results[name].iri[i]:.6g}" for name in tracks] for i in range(first.iri.size)]
     summary = {
         "file": str(file),
@@ -104,8 +104,8 @@ def iri_command(
         "dx_m": profile.dx,
         "method": "ASTM E1926 golden car, 80 km/h, 250 mm moving average, exact transition matrices",
         "tracks": {name: {"overall_m_per_km": r.overall, "segments": [
-            {"start_m": s, "end_m": e, "iri_m_per_km": v}
-            for s, e, v in zip(r.start, r.end, r.iri, strict=True)
+            {"start_m": s, "end_m": e, "length_m": n, "iri_m_per_km": v}
+            for s, e, n, v in zip(r.start, r.end, r.length, r.iri, strict=True)
         ]} for name, r in results.items()},
     }
     with results_folder(out, (file,), force) as folder:

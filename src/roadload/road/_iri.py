@@ -21,7 +21,11 @@ the IRI in m/m (x 1000 -> m/km). Following ASTM E1926:
 * the car starts at rest on the road's mean slope over the first 11 m:
   Z1 = Z3 = (y(11 m) - y(0)) / 11 m, Z2 = Z4 = 0;
 * the IRI of a segment is the mean rectified slope of the steps whose slope lies in it; the
-  simulation runs on across segment boundaries (initialised once, at the start).
+  simulation runs on across segment boundaries (initialised once, at the start);
+* segments are fixed sections of the stated length from the profile's start, as pavement
+  management systems report them; a shorter rest at the end is a section of its own, with its
+  own length (:attr:`IRIResult.length`), not merged into the one before (only a rest that holds
+  no step, shorter than half the 250 mm base, is left in the last full section).
 """
 
 from __future__ import annotations
@@ -62,6 +66,12 @@ class IRIResult:
     end: np.ndarray
     iri: np.ndarray
     overall: float
+
+    @property
+    def length(self) -> np.ndarray:
+        """Length of each segment, m: the stated segment length, the last one shorter where the
+        profile ends inside a section."""
+        return self.end - self.start
 
 
 def golden_car_matrices() -> tuple[np.ndarray, np.ndarray]:
@@ -145,8 +155,9 @@ def iri(profile: Profile, segment: float | None = None, track: str = "left"):
         Longitudinal profile, at least 11 m long.
     segment : float, optional
         Segment length in m. Without it the overall IRI (a float) is returned; with it an
-        :class:`IRIResult` with one IRI per segment (a last, shorter segment is kept when it is at
-        least half a segment long, else merged into the one before) and the overall IRI.
+        :class:`IRIResult` with one IRI per segment (fixed sections from the start; where the
+        profile ends inside a section, that shorter last section is a segment of its own, with its
+        length) and the overall IRI.
     track : str
         ``'left'`` or ``'right'``.
 
@@ -181,9 +192,9 @@ def iri(profile: Profile, segment: float | None = None, track: str = "left"):
     edges = x0 + segment * np.arange(int(np.floor(profile.length / segment + 1e-9)) + 1)
     if edges.size < 2:
         edges = np.array([x0, profile.x[-1]])
-    elif profile.x[-1] - edges[-1] >= 0.5 * segment:
+    elif np.any(x_step > edges[-1]):  # the profile ends inside a section: a shorter last segment of its own
         edges = np.append(edges, profile.x[-1])
-    else:
+    else:  # it ends on a section boundary (to round-off, or within half the moving-average base)
         edges[-1] = profile.x[-1]
     which = np.clip(np.searchsorted(edges, x_step, side="right") - 1, 0, edges.size - 2)
     sums = np.bincount(which, weights=rs, minlength=edges.size - 1)

@@ -128,7 +128,11 @@ def run_batch(paths, out: str | Path, executor, progress=None, keep_going: bool 
     done, failed, total = len(paths) - len(pending), 0, len(paths)
     report = progress or (lambda *_: None)
     report("batch", done, len(pending), failed, total)
-    results = executor.map_chunks(run_one, str(out), [[p] for p in pending], (force,))
+    def crashed(path, reason, _force):  # a job that killed its worker process: a failed row, the batch goes on
+        return [{"job": path, "results": str(out / Path(path).stem), "status": "failed", "reason": reason,
+                 "wall_time": 0.0}]
+
+    results = executor.map_chunks(run_one, str(out), [[p] for p in pending], (force,), crashed=crashed)
     for chunk_rows in results:
         for row in chunk_rows:
             rows[row["job"]] = row

@@ -106,7 +106,6 @@ def test_worker_processes_survive_designs_that_kill_them(tmp_path, workers):
 def test_dask_workers_killed_by_a_design_record_it_as_failed(tmp_path):
     """A local cluster of 2 worker processes: the design that segfaults its worker comes back as
     KilledWorker, is tried alone and recorded as failed; the study ends with every other design."""
-    pytest.importorskip("distributed")
     from roadload.study._execute import DaskExecutor
 
     doomed = _doomed(tmp_path, ["segv"])

@@ -1,6 +1,8 @@
 """Kill-and-resume: a study process killed with SIGKILL mid-run, then restarted, completes with
 every evaluation present exactly once, and the evaluations finished before the kill are not
-repeated (counted by a log every evaluator call appends to)."""
+repeated (counted by a log every evaluator call appends to); serially and with its evaluations on
+Dask workers (a 2-worker local cluster the study reaches by its address, as ``--scheduler`` does:
+the study process is killed, the workers live on)."""
 
 from __future__ import annotations
 
@@ -69,8 +71,15 @@ def spec(small: str, log: str):
 if __name__ == "__main__":
     small, log, journal_path = sys.argv[1:4]
     study = spec(small, log)
+    if len(sys.argv) > 4:  # a Dask scheduler's address
+        from roadload.study._execute import DaskExecutor
+
+        executor = DaskExecutor(address=sys.argv[4])
+    else:
+        executor = SerialExecutor()
     with Journal(journal_path, study.fingerprint) as journal:
-        result = run_study(study, journal, SerialExecutor())
+        result = run_study(study, journal, executor)
+    executor.close()
     print(result.best.hash)
 '''
 
@@ -95,8 +104,19 @@ def module(tmp_path_factory):
     return folder, path, mod
 
 
-def test_killed_study_resumes_without_repeating_or_losing(module):
+@pytest.fixture(scope="module")
+def scheduler():
+    from distributed import LocalCluster
+
+    cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+    yield cluster.scheduler_address
+    cluster.close()
+
+
+@pytest.mark.parametrize("where", ["serial", "dask"])
+def test_killed_study_resumes_without_repeating_or_losing(module, where, request, tmp_path):
     folder, script, mod = module
+    folder = tmp_path
     # the uninterrupted reference, in this process
     reference_log = folder / "reference.log"
     reference = mod.spec(str(SMALL), str(reference_log))
@@ -107,6 +127,12 @@ def test_killed_study_resumes_without_repeating_or_losing(module):
     log, journal_path = folder / "calls.log", folder / "journal.sqlite"
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src") + os.pathsep + os.environ.get("PYTHONPATH", "")}
     command = [sys.executable, str(script), str(SMALL), str(log), str(journal_path)]
+    # in flight at the kill: the one design of a serial study; on Dask, up to a chunk (at most 8
+    # designs) per worker, which the workers finish after the kill and log
+    in_flight = 1
+    if where == "dask":
+        command.append(request.getfixturevalue("scheduler"))
+        in_flight = 2 * 8
     process = subprocess.Popen(command, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 120
     # wait on the evaluator's call log, not the journal, so that the study's writes never meet
@@ -117,7 +143,8 @@ def test_killed_study_resumes_without_repeating_or_losing(module):
     _, stderr = process.communicate()
     assert process.returncode == -signal.SIGKILL, stderr.decode()  # killed, not finished
     before = _hashes(journal_path)
-    assert 45 <= len(before) < len(expected_hashes)  # some but not all results were in the journal
+    # some but not all results were in the journal
+    assert 50 - in_flight <= len(before) < len(expected_hashes), (len(before), in_flight)
 
     finished = subprocess.run(command, env=env, capture_output=True, text=True, timeout=120)
     assert finished.returncode == 0, finished.stderr
@@ -127,7 +154,7 @@ def test_killed_study_resumes_without_repeating_or_losing(module):
     assert after[:len(before)] == before  # the results from before the kill are kept as they were
     calls = Counter(log.read_text().split())
     assert all(calls[h] == 1 for h in before)  # finished evaluations were not evaluated again
-    assert sum(calls.values()) <= len(after) + 1  # at most the one in flight at the kill, twice
+    assert sum(calls.values()) <= len(after) + in_flight  # at most those in flight at the kill, twice
     assert finished.stdout.strip() == expected.best.hash
 
 

@@ -7,8 +7,10 @@
   ratio of a fixed-chassis run (:func:`isolation`, [SuspensionFatigueOpt] fig. 14);
 * DOE, main effects / response surface / Morris / Sobol';
 * pymoo GA / NSGA-II with the [SuspensionFatigueOpt] preset: :func:`minimise`, :class:`GASettings`;
-* parallel evaluation (serial or Dask) through a crash-safe SQLite journal: :func:`make_executor`,
-  :class:`Journal`, :func:`run_designs`; a whole study: :func:`run_study`, written by
+* parallel evaluation (serial, worker processes or Dask) through a crash-safe SQLite journal:
+  :func:`make_executor`, :class:`Journal`, :func:`run_designs`; a design that kills its worker
+  (segfault, out-of-memory kill) is a failed design with its reason (:class:`ProcessExecutor`,
+  :class:`DaskExecutor`), and the study goes on; a whole study: :func:`run_study`, written by
   :func:`write_study`; batches of ``roadload run`` jobs are :func:`roadload.jobs.run_batch`.
 """
 
@@ -26,6 +28,7 @@ from roadload.study._evaluators import (
 from roadload.study._execute import DaskExecutor, SerialExecutor, make_executor, run_designs
 from roadload.study._journal import Journal
 from roadload.study._optimize import PRESETS, GASettings, OptimisationResult, minimise
+from roadload.study._processes import ProcessExecutor
 from roadload.study._output import write_study
 from roadload.study._problem import Goal, Problem, Record
 from roadload.study._problem import evaluate as evaluate_design
@@ -37,7 +40,7 @@ __all__ = [
     "DynamicLoad", "Isolation", "chassis_force", "isolation",
     "BumpStopForce", "BumpStopLife", "CurveError", "PeakStaticLoad", "bump_stop_forces", "evaluator_kinds",
     "make_evaluator", "register",
-    "DaskExecutor", "SerialExecutor", "make_executor", "run_designs",
+    "DaskExecutor", "ProcessExecutor", "SerialExecutor", "make_executor", "run_designs",
     "Journal",
     "PRESETS", "GASettings", "OptimisationResult", "minimise",
     "write_study",

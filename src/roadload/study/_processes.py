@@ -120,7 +120,8 @@ class ProcessExecutor:
             Further arguments of every call.
         crashed : callable, optional
             ``crashed(item, reason, *extra)`` -> the list standing for the results of an item whose
-            evaluation killed its worker; without it such a death raises :class:`RoadloadError`.
+            evaluation killed its worker; without it such a death raises
+            :class:`~roadload.errors.RoadloadError`.
         """
         chunks = [list(c) for c in chunks]
         results = [[None] * len(c) for c in chunks]

@@ -117,7 +117,7 @@ def variant_modes(label: str, wl: WheelLoader) -> dict:
     Returns
     -------
     dict
-        The entries described under :attr:`RideStudy.modes`.
+        The entries described under ``RideStudy.modes`` (:class:`RideStudy`).
     """
     modes = ride_modes(wl)
     car = equivalent_half_car(wl, unsprung=wl.suspended).body_modes()

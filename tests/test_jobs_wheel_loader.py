@@ -50,7 +50,7 @@ def test_ride_values_equal_the_model_api(run):
     _, summary = run
     spec = load_wheel_loader(MODEL)
     profile = road.iso8608("D", length=20.0, dx=0.05, seed=4, track_width=spec.track)
-    rows = {r["key"]: r for r in summary["wheel_loader"]["ride"]}
+    rows = {r["key"]: r for r in summary["wheel_loader"]["ride"].values()}
     for key, suspended in (("unsuspended_unloaded", False), ("suspended_constant_mass_unloaded", True)):
         direct = ride_run(build_wheel_loader(spec, suspended=suspended), profile, 10.0 / 3.6, step=0.004,
                           duration=1.5).values
@@ -64,7 +64,7 @@ def test_summary_aw_is_iso2631_of_the_seat_files(run):
     from roadload.signals._readers import read_parquet
 
     out, summary = run
-    for row in summary["wheel_loader"]["ride"]:
+    for row in summary["wheel_loader"]["ride"].values():
         sig = read_parquet(out / f"seat_{row['key']}_10kmh.parquet")
         metrics = comfort.evaluate(sig.select(["ax", "ay", "az"]), axes={"x": "ax", "y": "ay", "z": "az"})
         for axis in ("x", "y", "z"):
@@ -76,7 +76,7 @@ def test_suspension_lowers_seat_vibration_as_rehnberg_reports(run):
     levels greatly. Threshold 0.6 of the unsuspended as in tests/test_models_wheel_loader_ride.py
     (a ~0.9 Hz suspension against ~2.4 Hz tyres); the ratio shown is suspended / unsuspended."""
     _, summary = run
-    (pair,) = summary["wheel_loader"]["suspended_vs_unsuspended"]
+    (pair,) = summary["wheel_loader"]["suspended_vs_unsuspended"].values()
     assert pair["load"] == "unloaded" and pair["speed_kmh"] == 10.0
     assert pair["aw_z_ratio"] == pytest.approx(pair["aw_z_suspended"] / pair["aw_z_unsuspended"], rel=1e-15)
     assert pair["aw_z_ratio"] < 0.6 and pair["aw_x_ratio"] < 0.6
@@ -86,7 +86,7 @@ def test_olley_verdicts_follow_the_reported_frequencies(run):
     from roadload.vehicle import olley_check
 
     _, summary = run
-    for m in summary["wheel_loader"]["modes"]:
+    for m in summary["wheel_loader"]["modes"].values():
         rules = olley_check(m["bounce_hz"], m["pitch_hz"], roll_frequency=m["roll_hz"])
         assert [(r.name, r.passed) for r in rules] == [(r["name"], r["passed"]) for r in m["olley"]]
         assert m["stability"]["searched_kmh"] == pytest.approx(60.0)
@@ -105,8 +105,8 @@ def test_cli_ride_is_the_same_chain(run, tmp_path):
     assert main(["wheel-loader", "ride", "--model", str(MODEL), "--out", str(out), "--length", "20", "--seed", "4",
                  "--speeds", "10", "--duration", "1.5", "--quiet"]) == 0
     cli = json.loads((out / "summary.json").read_text())
-    rows = {r["key"]: r for r in cli["wheel_loader"]["ride"]}
-    for row in summary["wheel_loader"]["ride"]:
+    rows = {r["key"]: r for r in cli["wheel_loader"]["ride"].values()}
+    for row in summary["wheel_loader"]["ride"].values():
         assert rows[row["key"]] == row
     assert len(rows) == 6  # the command runs every standard variant
     assert (out / "report.html").is_file()
@@ -143,3 +143,14 @@ def test_bundled_example_job_is_valid():
     job = load_job(ROOT / "examples" / "wheel_loader_ride.toml")
     assert job.model.kind == "wheel_loader" and job.source.speed is None
     assert job.resolve(job.model.file).resolve() == MODEL
+
+
+def test_batch_table_has_the_ride_values(run, tmp_path):
+    """`roadload batch` over a wheel-loader job: its row holds each run's seat values, equal to summary.json's."""
+    import pandas as pd
+
+    _, summary = run
+    assert main(["batch", str(TINY), "--out", str(tmp_path / "b"), "--workers", "1"]) == 0
+    (row,) = pd.read_csv(tmp_path / "b" / "summary.csv").to_dict(orient="records")
+    for run_name, values in summary["wheel_loader"]["ride"].items():
+        assert row[f"wheel_loader.ride.{run_name}.aw_z"] == pytest.approx(values["aw_z"], rel=1e-12)

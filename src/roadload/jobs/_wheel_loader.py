@@ -58,11 +58,13 @@ def run_wheel_loader(job: Job, result: RunResult, step: Progress) -> None:
     result.summary["model"] = {"kind": "wheel_loader", "file": spec_model.file, "name": spec.name,
                                "speeds_kmh": list(spec_model.speeds_kmh), "step_s": 1.0 / source.rate,
                                "duration_s": spec_model.duration, "variants": list(study.ride["variant"].unique())}
+    # keyed by run, load state and variant (not lists), so that a batch's table has a column per value
     result.summary["wheel_loader"] = {
         "vehicle": {"unloaded": vehicle_properties(spec), "loaded": vehicle_properties(spec, loaded=True)},
-        "ride": study.ride.to_dict(orient="records"),
-        "suspended_vs_unsuspended": suspension_effect(study.ride),
-        "modes": study.modes,
+        "ride": {f"{r['key']}_{_speed_name(r['speed_kmh'])}": r for r in study.ride.to_dict(orient="records")},
+        "suspended_vs_unsuspended": {f"{r['load']}_{_speed_name(r['speed_kmh'])}": r
+                                     for r in suspension_effect(study.ride)},
+        "modes": {m["key"]: m for m in study.modes},
     }
 
 

@@ -32,13 +32,14 @@ def ride_section(block: dict) -> Section | None:
     Parameters
     ----------
     block : dict
-        The summary's ``wheel_loader`` block (``ride`` rows and ``suspended_vs_unsuspended``).
+        The summary's ``wheel_loader`` block (``ride`` rows by run and ``suspended_vs_unsuspended`` by load
+        state and speed).
     """
-    ride = block.get("ride") or []
+    ride = list((block.get("ride") or {}).values())
     if not ride:
         return None
     blocks = []
-    pairs = block.get("suspended_vs_unsuspended") or []
+    pairs = list((block.get("suspended_vs_unsuspended") or {}).values())
     if pairs:
         header = ["load", "speed [km/h]"] + [f"{h} unsusp. / susp. [m/s²]" for _, h in COMPARED] + ["a_w,z ratio"]
         rows = [[p["load"], p["speed_kmh"]]
@@ -81,9 +82,9 @@ def modes_section(block: dict) -> Section | None:
     Parameters
     ----------
     block : dict
-        The summary's ``wheel_loader`` block (its ``modes``).
+        The summary's ``wheel_loader`` block (its ``modes`` by variant key).
     """
-    modes = block.get("modes") or []
+    modes = list((block.get("modes") or {}).values())
     if not modes:
         return None
     rows = [[m["variant"], m["bounce_hz"], m["pitch_hz"], m["roll_hz"], m["half_car_bounce_hz"],
@@ -112,9 +113,9 @@ def stability_section(block: dict) -> Section | None:
     Parameters
     ----------
     block : dict
-        The summary's ``wheel_loader`` block (each mode entry's ``stability``).
+        The summary's ``wheel_loader`` block (each variant's ``stability`` in its ``modes`` entry).
     """
-    modes = block.get("modes") or []
+    modes = list((block.get("modes") or {}).values())
     if not modes:
         return None
     rows = []

@@ -28,10 +28,10 @@ from roadload.study._evaluators import (
 from roadload.study._execute import DaskExecutor, SerialExecutor, make_executor, run_designs
 from roadload.study._journal import Journal
 from roadload.study._optimize import PRESETS, GASettings, OptimisationResult, minimise
-from roadload.study._processes import ProcessExecutor
 from roadload.study._output import write_study
 from roadload.study._problem import Goal, Problem, Record
 from roadload.study._problem import evaluate as evaluate_design
+from roadload.study._processes import ProcessExecutor
 from roadload.study._runner import StudyResult, run_study
 from roadload.study._space import DesignSpace, Variable, design_hash, make_variable
 from roadload.study._study_file import StudySpec, load_study, study_from_dict

@@ -26,7 +26,7 @@ from roadload.study._processes import ProcessExecutor
 from roadload.study._space import design_hash
 
 #: worker deaths a local Dask cluster allows a task before it raises KilledWorker (Dask's default: 3).
-#: None: the first death fails every task the worker held, and :meth:`DaskExecutor.map_chunks` retries
+#: 0: the first death fails every task the worker held, and :meth:`DaskExecutor.map_chunks` retries
 #: each of their designs alone, which is the retry that tells the killer from its neighbours
 ALLOWED_FAILURES = 0
 
@@ -117,6 +117,8 @@ class DaskExecutor:
             evaluation killed its worker (``KilledWorker`` when tried alone); without it
             ``KilledWorker`` is raised.
         """
+        from concurrent.futures import CancelledError
+
         from distributed import KilledWorker, as_completed
 
         remote = self._remote(shared)
@@ -125,7 +127,9 @@ class DaskExecutor:
         for future in as_completed(futures):
             try:
                 result = future.result()
-            except KilledWorker:  # a worker died running it, or beside it: each of its designs alone, below
+            # a worker died running it, or beside it, or with the last copy of the scattered problem:
+            # each of its designs alone, below
+            except (KilledWorker, CancelledError):
                 if crashed is None:
                     raise
                 again.extend(futures[future])

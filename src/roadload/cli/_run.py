@@ -2,8 +2,8 @@
 
 A job file naming corners (``[corners.<name>]``), several measurement files (laps) or a
 ``[schedule]`` is a schedule: its pieces (one corner on one lap each) run in parallel, on local
-worker processes (``--workers``, default 2 where Dask is installed) or on a running Dask scheduler
-(``--scheduler tcp://host:8786``), as ``roadload study`` and ``roadload batch`` run theirs.
+worker processes (``--workers``, default 2: the study's process executor) or on a running Dask
+scheduler (``--scheduler tcp://host:8786``), on the executors ``roadload study`` and ``roadload batch`` use.
 """
 
 from __future__ import annotations
@@ -28,8 +28,7 @@ def run(
     scheduler: Annotated[str | None, typer.Option(
         "--scheduler", help="a schedule's pieces on this Dask scheduler (tcp://...)")] = None,
     workers: Annotated[int | None, typer.Option(
-        "--workers", help="a schedule's pieces on this many local worker processes (1: serially here; default 2 "
-                          "where dask.distributed is installed, else 1)")] = None,
+        "--workers", help="a schedule's pieces on this many local worker processes (default 2)")] = None,
     force: Force = False,
 ) -> None:
     """Run a job: excitation -> conditioning -> model -> evaluation -> results folder with report.html.
@@ -49,7 +48,7 @@ def run(
         target = Path(out) if out is not None else Path("results") / schedule.name
         check_results_target(target, schedule.inputs, force)
         compile_notice("mbs", quiet or as_json)
-        executor = _executor(scheduler, workers, console)
+        executor = _executor(scheduler, workers)
         try:
             with StageProgress(console) as progress:
                 target = jobs.run(schedule, target, progress=progress, force=force, executor=executor)
@@ -60,7 +59,7 @@ def run(
         if job.model is not None:  # the bad-input errors first, then why the first run is slow
             check_results_target(Path(out) if out is not None else Path("results") / job.name, job.input_files(),
                                  force)
-            compile_notice("mbs" if job.model.kind == "suspension" else "quarter_car", quiet or as_json)
+            compile_notice("quarter_car" if job.model.kind == "quarter_car" else "mbs", quiet or as_json)
         with StageProgress(console) as progress:
             target = jobs.run(job, out, progress=progress, force=force)
     if as_json:
@@ -68,17 +67,12 @@ def run(
     console.print(f"[green]done[/green]: results in {target}, report {target / 'report.html'}")
 
 
-def _executor(scheduler: str | None, workers: int | None, console):
-    """The study's executor for a schedule's pieces: serial, a local Dask cluster or a scheduler's workers."""
-    import importlib.util
-
+def _executor(scheduler: str | None, workers: int | None):
+    """The study's executor for a schedule's pieces: local worker processes (forked, so the compiled
+    kernels come with them; no cluster to start), or a Dask scheduler's workers."""
+    from roadload.study import ProcessExecutor
     from roadload.study._execute import make_executor
 
-    if workers is None:
-        if scheduler is None and importlib.util.find_spec("distributed") is None:
-            console.print("roadload: running the pieces one after the other: parallel corners and laps need "
-                          "dask.distributed (pip install 'roadload[study]')")
-            workers = 1
-        else:
-            workers = 2
-    return make_executor(scheduler, workers)
+    if scheduler is not None:
+        return make_executor(scheduler, workers or 2)
+    return ProcessExecutor(2 if workers is None else workers)

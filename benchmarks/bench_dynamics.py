@@ -2,25 +2,43 @@
 
 1. Peer comparison (same run, same input): the example corner (rigid pivots, spring and damper,
    gravity), wheel-centre motion z(t) = A (1 - cos 2 pi f t)^2 plus a 17 Hz ripple, 1 kHz,
-   2000 steps, generalized-alpha with rho_inf = 0.8 in both. exudyn (J. Gerstmayr, pip
-   ``exudyn``) builds the same bodies (Euler-parameter nodes), spherical joints, the lower and
-   upper arm pivots (spherical + a generic joint free along the pivot axis, the engine's
-   'inline'), the rack's prismatic joint, the tie rod as a distance constraint, spring and
-   damper; the travel motion is a generic joint constraining the wheel centre's z with an
-   offset user function (a Python callback per Newton iteration: part of exudyn's cost here).
-   Printed: steps per second of each and their ratio; the largest difference of the ball-joint
-   forces relative to their peak.
+   2000 steps, generalized-alpha with rho_inf = 0.8 in both, index 3 in both. exudyn (J.
+   Gerstmayr, pip ``exudyn``) builds the same bodies (Euler-parameter nodes), spherical joints,
+   the lower and upper arm pivots (spherical + a generic joint free along the pivot axis, the
+   engine's 'inline'), the rack's prismatic joint, the tie rod as a distance constraint, spring
+   and damper.
+
+   Why the exudyn set-up is the fair one (``exudyn_corner(setup="fair")``): it follows Exudyn's
+   own "Performance and ways to speed up computations" (Exudyn documentation, Overview): the
+   travel is an ``ObjectConnectorCoordinate`` on the wheel-centre z whose offset a pre-step user
+   function writes once per step (no Python callback per Newton iteration), modified Newton,
+   the Eigen dense LU, the module without range checks (``sys.exudynFast``), no solution file,
+   no timing bookkeeping, sensors only on the two ball joints the accuracy check reads, kept in
+   memory (not written to a file); its own default Newton tolerance (relative 1e-8, the same
+   as roadload's). Of the variants tried on this machine (Exudyn's own dense LU, the sparse LU,
+   full Newton, rotation-vector and Rxyz nodes, a constant mass matrix) none was faster. The
+   old set-up (``setup="old"``: travel through a generic joint's ``offsetUserFunction``, a
+   Python call at every iteration, sensors written to files, and a
+   1e-10 tolerance) is timed beside it for the record.
+
+   Timed: roadload's whole ``suspension.simulate`` (model building, the static start, the time
+   loop, every element's loads as Signals) against exudyn's ``SolveDynamic`` alone (its model
+   was built and assembled before the clock starts), interleaved, best of 3 each. Printed:
+   steps per second (wall and CPU: the machine is shared, CPU time is the uncontended figure),
+   the ratios, and the largest difference of the ball-joint forces relative to their peak.
 2. The whole chain for one hour of 3-axis 1 kHz wheel-centre data: synthesise (seeded), band-
    pass, integrate, simulate, extract loads, rainflow-count and damage; wall time. With
    ``--hours`` smaller than 1 it runs that much and extrapolates linearly (the chain is linear
    in duration).
 
-Run: ``python benchmarks/bench_dynamics.py [--hours 1.0]``.
+Run: ``python benchmarks/bench_dynamics.py [--hours 1.0] [--repeats 3]``.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
+import sys
 import time
 from dataclasses import replace
 
@@ -29,6 +47,8 @@ import numpy as np
 from roadload import fatigue, signals, suspension
 from roadload.signals import Signal
 from roadload.suspension import simulate
+
+sys.exudynFast = True  # read by exudyn at its first import: its module without range checks (its docs)
 
 MODEL = "examples/models/front_double_wishbone.toml"
 RATE, STEPS, RHO = 1000.0, 2000, 0.8
@@ -47,62 +67,99 @@ def roadload_run(susp):
     return time.perf_counter() - start, time.process_time() - cpu, h
 
 
-def exudyn_run(susp):
+def exudyn_corner(susp, setup: str = "fair"):
+    """The corner in exudyn: (mbs, settings, sensors), assembled and ready to solve.
+
+    ``setup="fair"``: as Exudyn's documentation recommends for speed ("Performance and ways to
+    speed up computations", Exudyn docs, Overview/Basics): the travel is a coordinate constraint
+    (``ObjectConnectorCoordinate``, "computationally efficient") on the wheel-centre z whose
+    offset a pre-step user function writes once per step ("instead of user functions in objects
+    ... computed in every iteration ... updated in mbs.SetPreStepUserFunction"), the rack held
+    by a coordinate constraint too, modified Newton (Jacobian only when needed), Exudyn's own
+    default Newton tolerances (relative 1e-8, as roadload's), the Eigen dense LU, one thread
+    (the system has 48 unknowns, below Exudyn's multithreading limits), no solution file,
+    no computation-time bookkeeping, and only the two ball-joint force sensors the accuracy
+    check reads (written every step: their values are needed every step). The module is the
+    one without range checks (``sys.exudynFast = True``, set at the top of this script).
+
+    ``setup="old"``: the set-up of the first figures: the travel through a generic joint with
+    ``offsetUserFunction``, a Python callback Exudyn calls at every Newton iteration and Jacobian
+    evaluation, and a tighter Newton tolerance (1e-10).
+    """
     import exudyn as exu
+    from exudyn.itemInterface import MarkerNodeCoordinate, NodePointGround, ObjectConnectorCoordinate
     from exudyn.utilities import RigidBodyInertia, SensorObject
 
+    fair = setup == "fair"
     corner = suspension.build(susp)
     cm = corner.compiled
     hp = corner.hardpoints
     sc = exu.SystemContainer()
     mbs = sc.AddSystem()
     ground = mbs.CreateGround()
-    body = {}
+    body, node, origin = {}, {}, {}
     for b, name in enumerate(cm.body_names):
-        inertia = RigidBodyInertia(mass=cm.masses[b], inertiaTensor=cm.inertias[b], com=[0, 0, 0],
+        # the fair set-up puts the upright's node at the wheel centre (its z is then the driven
+        # coordinate), with the centre of mass offset from it; the others at their centre of mass
+        at = np.asarray(hp["wheel_center"], float) if fair and name == "upright" else cm.r0[b]
+        inertia = RigidBodyInertia(mass=cm.masses[b], inertiaTensor=cm.inertias[b], com=list(cm.r0[b] - at),
                                    inertiaTensorAtCOM=True)
-        body[name] = mbs.CreateRigidBody(referencePosition=list(cm.r0[b]), inertia=inertia,
-                                         gravity=list(cm.gravity))
-    body["ground"] = ground
+        made = mbs.CreateRigidBody(referencePosition=list(at), inertia=inertia, gravity=list(cm.gravity),
+                                   returnDict=True)
+        body[name], node[name], origin[name] = made["bodyNumber"], made["nodeNumber"], at
+    body["ground"], origin["ground"] = ground, np.zeros(3)
 
     def local(name, point):
-        return list(np.asarray(point) - (cm.r0[cm.index(name)] if name != "ground" else 0.0))
+        return list(np.asarray(point) - origin[name])
 
     joints = {}
     for j in cm.joints:
         a, b = body[j.parent], body[j.child]
         if j.kind == "spherical":
-            joints[j.name] = mbs.CreateSphericalJoint(bodyNumbers=[a, b], position=list(j.point))
+            joints[j.name] = mbs.CreateSphericalJoint(itemNumbers=[a, b], position=list(j.point))
         elif j.kind == "inline":
             frame = j.frame  # columns f, g, h (h the line): constrain the f and g translations
-            joints[j.name] = mbs.CreateGenericJoint(bodyNumbers=[a, b], position=list(j.point),
+            joints[j.name] = mbs.CreateGenericJoint(itemNumbers=[a, b], position=list(j.point),
                                                     rotationMatrixAxes=frame, constrainedAxes=[1, 1, 0, 0, 0, 0])
         elif j.kind == "translational":
-            joints[j.name] = mbs.CreatePrismaticJoint(bodyNumbers=[a, b], position=list(j.point), axis=list(j.axis))
+            joints[j.name] = mbs.CreatePrismaticJoint(itemNumbers=[a, b], position=list(j.point), axis=list(j.axis))
         elif j.kind == "distance":
             joints[j.name] = mbs.CreateDistanceConstraint(
-                bodyNumbers=[a, b], localPosition0=local(j.parent, j.point),
+                itemNumbers=[a, b], localPosition0=local(j.parent, j.point),
                 localPosition1=local(j.child, j.point_child))
         else:
             raise RuntimeError(f"joint kind {j.kind} not mapped")
 
-    def offset(mbs_, t, item, params):
-        return [0.0, 0.0, float(motion(t)), 0.0, 0.0, 0.0]
+    if fair:
+        fixed = mbs.AddMarker(MarkerNodeCoordinate(nodeNumber=mbs.AddNode(NodePointGround()), coordinate=0))
+        travel = mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[fixed, mbs.AddMarker(
+            MarkerNodeCoordinate(nodeNumber=node["upright"], coordinate=2))]))
+        mbs.AddObject(ObjectConnectorCoordinate(markerNumbers=[fixed, mbs.AddMarker(
+            MarkerNodeCoordinate(nodeNumber=node["rack"], coordinate=1))]))
 
-    mbs.CreateGenericJoint(bodyNumbers=[ground, body["upright"]], position=list(hp["wheel_center"]),
-                           constrainedAxes=[0, 0, 1, 0, 0, 0], offsetUserFunction=offset)
-    mbs.CreateGenericJoint(bodyNumbers=[ground, body["rack"]], position=list(hp["tierod_inner"]),
-                           constrainedAxes=[0, 1, 0, 0, 0, 0])
+        def pre_step(mbs_, t):  # t is the end of the step (Exudyn's documentation of the function)
+            mbs_.SetObjectParameter(travel, "offset", float(motion(t)))
+            return True
+
+        mbs.SetPreStepUserFunction(pre_step)
+    else:
+        def offset(mbs_, t, item, params):
+            return [0.0, 0.0, float(motion(t)), 0.0, 0.0, 0.0]
+
+        mbs.CreateGenericJoint(itemNumbers=[ground, body["upright"]], position=list(hp["wheel_center"]),
+                               constrainedAxes=[0, 0, 1, 0, 0, 0], offsetUserFunction=offset)
+        mbs.CreateGenericJoint(itemNumbers=[ground, body["rack"]], position=list(hp["tierod_inner"]),
+                               constrainedAxes=[0, 1, 0, 0, 0, 0])
     for e in cm.elements:
         if e.kind == "bump_stop":
             continue  # out of contact on this drive (checked on the roadload side)
-        mbs.CreateSpringDamper(bodyNumbers=[body[e.body_a], body[e.body_b]], localPosition0=local(e.body_a, e.point_a),
+        mbs.CreateSpringDamper(itemNumbers=[body[e.body_a], body[e.body_b]], localPosition0=local(e.body_a, e.point_a),
                                localPosition1=local(e.body_b, e.point_b),
                                referenceLength=e.free_length if e.kind == "spring" else
                                float(np.linalg.norm(e.point_b - e.point_a)),
                                stiffness=e.stiffness if e.kind == "spring" else 0.0,
                                damping=e.damping if e.kind == "damper" else 0.0)
-    sensors = {n: mbs.AddSensor(SensorObject(objectNumber=joints[n], storeInternal=True,
+    sensors = {n: mbs.AddSensor(SensorObject(objectNumber=joints[n], storeInternal=True, writeToFile=not fair,
                                              outputVariableType=exu.OutputVariableType.Force))
                for n in ("lca_outer", "uca_outer")}
     mbs.Assemble()
@@ -110,12 +167,24 @@ def exudyn_run(susp):
     settings.timeIntegration.numberOfSteps = STEPS
     settings.timeIntegration.endTime = STEPS / RATE
     settings.timeIntegration.generalizedAlpha.spectralRadius = RHO
-    settings.timeIntegration.generalizedAlpha.useIndex2Constraints = False
+    settings.timeIntegration.generalizedAlpha.useIndex2Constraints = False  # index 3, as roadload
     settings.timeIntegration.generalizedAlpha.useNewmark = False
-    settings.timeIntegration.newton.relativeTolerance = 1e-10
     settings.timeIntegration.verboseMode = 0
-    settings.solutionSettings.writeSolutionToFile = False  # (older name, still accepted)
-    settings.solutionSettings.sensorsWritePeriod = 1.0 / RATE
+    settings.solution.sensors.writePeriod = 1.0 / RATE  # the forces of every step
+    settings.solution.file.write = False
+    if fair:
+        settings.timeIntegration.newton.useModifiedNewton = True
+        settings.linearSolver.solverType = exu.LinearSolverType.EigenDense
+        settings.parallel.numberOfThreads = 1
+        settings.show.computationTime = False
+    else:
+        settings.timeIntegration.newton.relativeTolerance = 1e-10
+    return mbs, settings, sensors
+
+
+def exudyn_run(susp, setup: str = "fair"):
+    """Solve the exudyn corner once: (wall s, CPU s, ball-joint forces {name: (n, 3)})."""
+    mbs, settings, sensors = exudyn_corner(susp, setup)
     start, cpu = time.perf_counter(), time.process_time()
     mbs.SolveDynamic(settings)
     elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
@@ -123,28 +192,54 @@ def exudyn_run(susp):
     return elapsed, cpu, forces
 
 
-def peer_comparison():
-    susp = replace(suspension.load(MODEL), bushings={})  # rigid pivots, as the Exudyn corner
-    ours, ours_cpu, h = roadload_run(susp)
-    assert np.abs(h["bump_stop"]["axial"]).max() == 0.0
-    print(f"corner, {STEPS} steps at {RATE:.0f} Hz, generalized-alpha rho_inf = {RHO}")
-    print(f"  roadload: {ours:7.3f} s wall {ours_cpu:7.3f} s CPU  {STEPS / ours:9.0f} steps/s "
-          f"(mean Newton iterations {h.monitor['newton_iterations'][1:].mean():.2f})")
-    try:
-        theirs, theirs_cpu, forces = exudyn_run(susp)
-    except ImportError:
-        print("  exudyn not installed (pip install exudyn): no peer figures")
-        return
-    print(f"  exudyn:   {theirs:7.3f} s wall {theirs_cpu:7.3f} s CPU  {STEPS / theirs:9.0f} steps/s")
-    print(f"  speed ratio roadload / exudyn: {theirs / ours:.2f}x (wall), {theirs_cpu / ours_cpu:.2f}x (CPU)")
+def _ball_joint_difference(h, forces):
+    """Largest difference of each ball-joint force from exudyn's, over its peak component."""
+    out = {}
     for name, f in forces.items():
         ref = h[name].data[:, 0:3]
         n = min(len(ref), len(f))
         # exudyn's joint force acts on its first body (the arm): the opposite of ours (on the upright)
         sign = -1.0 if np.abs(ref[:n] + f[:n]).max() < np.abs(ref[:n] - f[:n]).max() else 1.0
-        diff = np.abs(ref[:n] - sign * f[:n]).max() / np.abs(ref[:n]).max()
-        print(f"  {name}: peak |F| {np.linalg.norm(ref, axis=1).max():8.1f} N, largest difference "
-              f"{100 * diff:.3f} % of the peak component (exudyn sign {sign:+.0f})")
+        out[name] = (np.abs(ref[:n] - sign * f[:n]).max() / np.abs(ref[:n]).max(), sign,
+                     np.linalg.norm(ref, axis=1).max())
+    return out
+
+
+def peer_comparison(repeats: int = 3):
+    """roadload, the fair and the old exudyn set-up, interleaved, best of ``repeats`` each."""
+    susp = replace(suspension.load(MODEL), bushings={})  # rigid pivots, as the Exudyn corner
+    load_before = os.getloadavg()[0]
+    runs = {"roadload": [], "exudyn fair": [], "exudyn old": []}
+    h = forces = None
+    for _ in range(repeats):
+        wall, cpu, h = roadload_run(susp)
+        runs["roadload"].append((wall, cpu))
+        try:
+            for setup in ("fair", "old"):
+                wall, cpu, f = exudyn_run(susp, setup)
+                runs[f"exudyn {setup}"].append((wall, cpu))
+                forces = f if setup == "fair" else forces
+        except ImportError:
+            runs.pop("exudyn fair"), runs.pop("exudyn old")
+    assert np.abs(h["bump_stop"]["axial"]).max() == 0.0
+    print(f"corner, {STEPS} steps at {RATE:.0f} Hz, generalized-alpha rho_inf = {RHO}, best of {repeats} "
+          f"(interleaved); load average {load_before:.2f} before, {os.getloadavg()[0]:.2f} after (2 cores)")
+    best = {k: (min(w for w, _ in v), min(c for _, c in v)) for k, v in runs.items()}
+    for name, (wall, cpu) in best.items():
+        extra = (f" (every element's loads, {len(h)} items; mean Newton iterations "
+                 f"{h.monitor['newton_iterations'][1:].mean():.2f})") if name == "roadload" else ""
+        print(f"  {name:12s} {wall:7.3f} s wall {cpu:7.3f} s CPU  {STEPS / wall:8.0f} steps/s wall "
+              f"{STEPS / cpu:8.0f} steps/s CPU{extra}")
+    if forces is None:
+        print("  exudyn not installed (pip install exudyn): no peer figures")
+        return
+    ours = best["roadload"]
+    for setup in ("fair", "old"):
+        wall, cpu = best[f"exudyn {setup}"]
+        print(f"  ratio roadload / exudyn {setup}: {wall / ours[0]:.2f}x (wall), {cpu / ours[1]:.2f}x (CPU)")
+    for name, (diff, sign, peak) in _ball_joint_difference(h, forces).items():
+        print(f"  {name}: peak |F| {peak:8.1f} N, largest difference from exudyn (fair) {100 * diff:.3f} % of the "
+              f"peak component (exudyn sign {sign:+.0f}; goal < 1 %)")
 
 
 def whole_chain(hours: float):
@@ -187,8 +282,9 @@ def whole_chain(hours: float):
 def main():
     parser = argparse.ArgumentParser()
     parser.add_argument("--hours", type=float, default=0.01, help="duration of the whole-chain run (h)")
+    parser.add_argument("--repeats", type=int, default=3, help="timed runs of each, the best reported")
     args = parser.parse_args()
-    peer_comparison()
+    peer_comparison(args.repeats)
     whole_chain(args.hours)
 
 

@@ -42,6 +42,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from roadload.mbs import _driven as driven
 from roadload.mbs import _fastpath as fastpath
 from roadload.mbs import _kernels as kernels
 from roadload.mbs._bushing import add_bushing_forces, bushing_wrench
@@ -355,6 +356,12 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     piv = st_piv.copy()
     have_lu = counters[1] != 0
     last_iters = counters[2]
+    # a fully driven model (m = n) iterates on the positions with the factors of the square Phi_q,
+    # then solves the multipliers once (roadload.mbs._driven); its factors use the leading block
+    # of the LU array (the (n+m) iteration matrix is not used)
+    fully_driven = m == n
+    jlu, jpiv = lu[:n, :n], piv[:n]
+    work = np.zeros(n)
     r1, p1 = r.copy(), p.copy()
     frames = body_frames(p)
     jac = np.zeros((m, n))
@@ -413,6 +420,26 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
             scale = smax
             if not (np.isfinite(fmax) and np.isfinite(pmax)):
                 return NOT_FINITE, k, 0
+            if fully_driven and it < max_iter:
+                if pmax < 1e-10 and it > 0:
+                    # positions converged: the multipliers with the factors of the last correction
+                    # (J at most |dq| away: each pass contracts the error by ~|dJ| / |J|), the
+                    # force residual updated exactly (it is linear in lambda)
+                    if driven.refine_multipliers(jlu, jpiv, jac, mq, q0, res, lam1, x, work, tol):
+                        converged = True
+                        break
+                if not driven.factor_into(jac, jlu, jpiv):  # fresh: a one-step-old J costs iterations
+                    return SINGULAR, k, n + int(np.argmax(np.abs(res[n:])))
+                if pmax < 1e-10:  # the multipliers by one exact solve with the current J: done
+                    driven.multipliers_into(jlu, jpiv, res, x, work)
+                    for i in range(m):
+                        lam1[i] += x[n + i]
+                    converged = True
+                    break
+                driven.positions_into(jlu, jpiv, res, x)
+                for i in range(n):
+                    qdd[i] += x[i]
+                continue
             if fmax < tol * scale and pmax < 1e-10:
                 converged = True
                 break

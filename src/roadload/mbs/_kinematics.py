@@ -61,22 +61,26 @@ class DofReport:
 
 
 def _independent_rows(jac: np.ndarray) -> list[bool]:
-    """For each row in order, whether it raises the rank of the rows before it."""
-    basis: list[np.ndarray] = []
+    """For each row in order, whether it raises the rank of the rows before it.
+
+    Gram-Schmidt against the orthonormal basis of the rows kept so far, the projection taken twice
+    ("twice is enough": the basis stays orthonormal to round-off), against the whole basis at once."""
+    basis = np.zeros((jac.shape[0], jac.shape[1]))
+    count = 0
     keep = []
     for row in jac:
-        norm = np.linalg.norm(row)
+        norm = np.sqrt(row @ row)
         if norm == 0.0:
             keep.append(False)
             continue
         residual = row / norm
-        for b in basis:  # twice-iterated Gram-Schmidt keeps the basis orthonormal to round-off
-            residual = residual - (b @ residual) * b
-        for b in basis:
-            residual = residual - (b @ residual) * b
-        rnorm = np.linalg.norm(residual)
+        b = basis[:count]
+        residual = residual - (b @ residual) @ b
+        residual = residual - (b @ residual) @ b
+        rnorm = np.sqrt(residual @ residual)
         if rnorm > RANK_TOLERANCE:
-            basis.append(residual / rnorm)
+            basis[count] = residual / rnorm
+            count += 1
             keep.append(True)
         else:
             keep.append(False)

@@ -253,17 +253,19 @@ def _histories(result: DynamicResult, step: float, t0: float, frame: str, ignore
     links = {j.name for j in cm.joints if j.kind == "distance"}
     axial_names = links | {e.name for e in cm.elements} | {e.name for e in result.system.curve_elements} | {
         t.name for t in result.system.tyres}
+    loads = result.loads
+    forces = loads[:, :, 0:3]
+    magnitudes = np.sqrt(np.einsum("kij,kij->ki", forces, forces))  # |F| of every item, in one pass
+    names = ("fx", "fy", "fz", "mx", "my", "mz", "magnitude", "axial")
+    units = ("N", "N", "N", "N m", "N m", "N m", "N", "N")
     for i, name in enumerate(result.names):
-        block = result.loads[:, i]
-        magnitude = np.linalg.norm(block[:, 0:3], axis=1)
-        columns = [block[:, 0:6], magnitude[:, None]]
-        names = ["fx", "fy", "fz", "mx", "my", "mz", "magnitude"]
-        units = ["N", "N", "N", "N m", "N m", "N m", "N"]
-        if name in axial_names:
-            columns.append(block[:, 6:7])
-            names.append("axial")
-            units.append("N")
-        signals[REPORTED_AS.get(name, name)] = Signal(np.hstack(columns), rate, tuple(names), tuple(units), t0)
+        k = 8 if name in axial_names else 7
+        data = np.empty((loads.shape[0], k))
+        data[:, 0:6] = loads[:, i, 0:6]
+        data[:, 6] = magnitudes[:, i]
+        if k == 8:
+            data[:, 7] = loads[:, i, 6]
+        signals[REPORTED_AS.get(name, name)] = Signal(data, rate, names[:k], units[:k], t0)
     monitor = Signal(result.monitor, rate, ("position_residual", "velocity_residual", "newton_iterations",
                                             "error_estimate"), ("m", "m/s", "1", "m"), t0)
     return LoadHistories(signals, frame, monitor, tuple(ignored), result)

@@ -44,7 +44,7 @@ from dataclasses import replace
 
 import numpy as np
 
-from roadload import fatigue, signals, suspension
+from roadload import fatigue, mbs, signals, suspension
 from roadload.signals import Signal
 from roadload.suspension import simulate
 
@@ -59,12 +59,33 @@ def motion(t):
 
 
 def roadload_run(susp):
+    """roadload's whole ``suspension.simulate`` once: (wall s, CPU s, the load histories)."""
     t = np.arange(STEPS + 1) / RATE
     drive = Signal.from_channels({"wheel_center_z": motion(t)}, RATE, units={"wheel_center_z": "m"})
     simulate(susp, drive.slice_time(0.0, 0.01))  # compile (cached) outside the timing
     start, cpu = time.perf_counter(), time.process_time()
     h = simulate(susp, drive, rho_inf=RHO)
     return time.perf_counter() - start, time.process_time() - cpu, h
+
+
+def roadload_solve_run(susp):
+    """The scope of exudyn's clock: the model built beforehand (as exudyn's is built and assembled
+    before ``SolveDynamic``), then the drive's spline, the static start, the time loop and every
+    element's loads (``mbs.TimeLoop`` on the corner): (wall s, CPU s)."""
+    from scipy.interpolate import make_interp_spline
+
+    system = mbs.DynamicSystem.build(suspension.build(susp).model)
+    t = np.arange(STEPS + 1) / RATE
+    samples = motion(t)
+    start, cpu = time.perf_counter(), time.process_time()
+    spline = make_interp_spline(t, samples, k=5)  # s, s', s'' as suspension.simulate takes them
+    travel = (spline(t), spline(t, 1), spline(t, 2))
+    drive = tuple(np.column_stack([x, np.zeros_like(x)]) for x in travel)  # (travel, rack)
+    loop, first, _ = mbs.TimeLoop.start(system, 1.0 / RATE, drive, rho_inf=RHO)
+    loads, _ = loop.advance((drive[0][1:], drive[1][1:]))
+    wall, cpu = time.perf_counter() - start, time.process_time() - cpu
+    assert loads.shape == (STEPS, 13, 7) and [d.name for d in system.model.drivers] == ["travel", "rack"]
+    return wall, cpu
 
 
 def exudyn_corner(susp, setup: str = "fair"):
@@ -209,11 +230,12 @@ def peer_comparison(repeats: int = 3):
     """roadload, the fair and the old exudyn set-up, interleaved, best of ``repeats`` each."""
     susp = replace(suspension.load(MODEL), bushings={})  # rigid pivots, as the Exudyn corner
     load_before = os.getloadavg()[0]
-    runs = {"roadload": [], "exudyn fair": [], "exudyn old": []}
+    runs = {"roadload": [], "roadload solve": [], "exudyn fair": [], "exudyn old": []}
     h = forces = None
     for _ in range(repeats):
         wall, cpu, h = roadload_run(susp)
         runs["roadload"].append((wall, cpu))
+        runs["roadload solve"].append(roadload_solve_run(susp))
         try:
             for setup in ("fair", "old"):
                 wall, cpu, f = exudyn_run(susp, setup)
@@ -234,9 +256,11 @@ def peer_comparison(repeats: int = 3):
         print("  exudyn not installed (pip install exudyn): no peer figures")
         return
     ours = best["roadload"]
+    solve = best["roadload solve"]
     for setup in ("fair", "old"):
         wall, cpu = best[f"exudyn {setup}"]
-        print(f"  ratio roadload / exudyn {setup}: {wall / ours[0]:.2f}x (wall), {cpu / ours[1]:.2f}x (CPU)")
+        print(f"  ratio roadload / exudyn {setup}: {wall / ours[0]:.2f}x (wall), {cpu / ours[1]:.2f}x (CPU); "
+              f"same scope as exudyn's clock: {wall / solve[0]:.2f}x (wall), {cpu / solve[1]:.2f}x (CPU)")
     for name, (diff, sign, peak) in _ball_joint_difference(h, forces).items():
         print(f"  {name}: peak |F| {peak:8.1f} N, largest difference from exudyn (fair) {100 * diff:.3f} % of the "
               f"peak component (exudyn sign {sign:+.0f}; goal < 1 %)")

@@ -260,15 +260,15 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
             axial = tyre_out[idx]
             wr[2] = axial
         fb = oint[k, 5]
-        fm = oflt[k, 4:13]
-        for c in range(3):  # out = (A_fb F)^T wrench, A of the ground = I
+        for c in range(3):  # out = (A_fb F)^T wrench with F = oflt[k, 4:13] (3 x 3), A of the ground = I
             col_f = 0.0
             col_m = 0.0
             for e in range(3):
-                rot = 0.0
-                for l_ in range(3):
-                    afb = frames[fb, e, l_] if fb >= 0 else (1.0 if e == l_ else 0.0)
-                    rot += afb * fm[3 * l_ + c]
+                if fb >= 0:
+                    rot = (frames[fb, e, 0] * oflt[k, 4 + c] + frames[fb, e, 1] * oflt[k, 7 + c]
+                           + frames[fb, e, 2] * oflt[k, 10 + c])
+                else:
+                    rot = oflt[k, 4 + 3 * e + c]
                 col_f += rot * wr[e]
                 col_m += rot * wr[3 + e]
             out[k, c] = col_f

@@ -7,7 +7,11 @@
    then the damage sum in numpy. Same loads, same nodes (the baseline on a subset, scaled by node
    count: it is linear in nodes), same run; the damages are compared (the `rainflow` package
    counts the residue as half cycles, roadload closes it for a repeated block, so they differ by
-   the residue's few cycles: the figure printed is the median relative difference).
+   the residue's few cycles: the figure printed is the median relative difference). The fair
+   peer is the same script with pyLife's compiled counter in place of the pure-Python `rainflow`
+   (``FourPointDetector``, pyLife's fastest detector, the history in one chunk; the residue
+   counted as half cycles as `rainflow` does): both baselines are printed, the pyLife one is the
+   ratio that counts.
 2. Critical plane (normal stress on 138 planes per node): node-samples per second.
 3. The bundled lower control arm (examples/fe, 5129 nodes) under one hour of 1 kHz ball-joint
    loads (band-limited random, seeded): wall and CPU time of the whole map (goal < 10 min).
@@ -77,6 +81,25 @@ def baseline(coefficients: np.ndarray, loads: np.ndarray) -> np.ndarray:
     return damage
 
 
+def baseline_pylife(coefficients: np.ndarray, loads: np.ndarray) -> np.ndarray:
+    """The same script with pyLife's compiled counter, its fastest (``FourPointDetector``, the whole
+    history in one chunk): closed cycles from its recorder, the residue as half cycles (as the
+    `rainflow` package counts it), so the two baselines compute the same damage."""
+    from pylife.stress.rainflow import FourPointDetector, FullRecorder
+
+    damage = np.empty(coefficients.shape[0])
+    for node, c in enumerate(coefficients):
+        s = loads @ c.T  # (n, 6)
+        xx, yy, zz, xy, yz, zx = s.T
+        vm = np.sqrt(0.5 * ((xx - yy) ** 2 + (yy - zz) ** 2 + (zz - xx) ** 2) + 3 * (xy**2 + yz**2 + zx**2))
+        history = np.where(xx + yy + zz < 0, -vm, vm)
+        detector = FourPointDetector(recorder=FullRecorder()).process(history, flush=True)
+        full = 0.5 * np.abs(np.asarray(detector.recorder.values_to) - np.asarray(detector.recorder.values_from))
+        half = 0.5 * np.abs(np.diff(detector.residuals))
+        damage[node] = np.sum(1.0 / SN.cycles(full)) + 0.5 * np.sum(1.0 / SN.cycles(half))
+    return damage
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--nodes", type=int, default=2000)
@@ -112,6 +135,18 @@ def main() -> None:
               f"{work / (b_wall * scale):.3g} node-samples/s  (timed on {k} nodes, scaled)")
         print(f"ratio (baseline / roadload): wall {b_wall * scale / wall:.1f}x, cpu {b_cpu * scale / cpu:.1f}x; "
               f"damage: median relative difference {difference:.2e} (residue: half cycles vs repeated block)")
+        try:
+            f_wall, f_cpu, fair = timed(lambda: baseline_pylife(model.coefficients[:k], data), 1)
+        except ImportError:
+            print("pyLife not installed (pip install pylife): no pyLife baseline")
+        else:
+            difference = np.median(np.abs(ours.damage[:k] / fair - 1))
+            print(f"numpy + pyLife        wall {f_wall * scale:8.3f} s  cpu {f_cpu * scale:8.3f} s  "
+                  f"{work / (f_wall * scale):.3g} node-samples/s  (timed on {k} nodes, scaled)")
+            print(f"ratio (pyLife baseline / roadload): wall {f_wall * scale / wall:.1f}x, "
+                  f"cpu {f_cpu * scale / cpu:.1f}x; "
+                  f"damage: median relative difference {difference:.2e}; pyLife / rainflow damage "
+                  f"{np.median(np.abs(fair / theirs - 1)):.1e}")
 
     p = args.plane_nodes
     planes = synthetic_model(p)

@@ -6,12 +6,24 @@ of the samples are turning points). For each: samples per second of every counte
 roadload, the ratio to a plain numpy pass over the array (np.sign(np.diff(x))), and how far the
 results are apart.
 
-The pure-Python `rainflow` package is timed on the first 1e6 samples and scaled (linear in n);
-fatpack quantises the signal into k = 64 levels by default (its find_reversals), so its cycles
-differ on purpose. Timings are the best of ``--repeat`` runs (the machine may be shared; the first
-touch of fresh memory is slow on a VM, the best run shows the code rather than the host).
-``--clock cpu`` times with the thread's CPU clock instead of the wall clock: on a loaded shared
-machine it leaves out the time the process waits for a core (every counter here is single-threaded).
+Why each peer's set-up is the fair one (its fastest documented call path):
+
+* pyLife (2.x): ``FourPointDetector(recorder=FullRecorder()).process(x, flush=True)``, the whole
+  signal in one chunk. Of pyLife's detectors it is the fastest here (4x its
+  ``ThreePointDetector``, which the first figures used and which is still printed, marked
+  "old"); its closed cycles are the same (the closed-cycle pseudo-damage is printed against
+  ours); ``LoopValueRecorder`` is no faster than ``FullRecorder`` on this machine.
+* fatpack: ``find_reversals`` then ``find_rainflow_cycles``, the path of its documentation
+  (numpy-vectorised reversals); it quantises the signal into k = 64 levels by default, so its
+  cycles differ on purpose.
+* `rainflow`: ``extract_cycles``, the package's counting generator (``count_cycles`` adds
+  binning on top of it); pure Python, so it is timed on the first 1e6 samples and scaled (linear
+  in n).
+
+Timings are the best of ``--repeat`` runs (the machine may be shared; the first touch of fresh
+memory is slow on a VM, the best run shows the code rather than the host). ``--clock cpu`` times
+with the thread's CPU clock instead of the wall clock: on a loaded shared machine it leaves out
+the time the process waits for a core (every counter here is single-threaded).
 
     python benchmarks/bench_rainflow.py [--n 10000000] [--python-n 1000000] [--repeat 5] [--clock cpu]
 """
@@ -64,21 +76,23 @@ def bench_one(name: str, x: np.ndarray, python_n: int, repeat: int) -> None:
     report = [("numpy pass (diff+sign)", t_numpy, None), ("roadload", t_ours, None)]
 
     try:
-        from pylife.stress.rainflow import FullRecorder, ThreePointDetector
+        from pylife.stress.rainflow import FourPointDetector, FullRecorder, ThreePointDetector
 
-        def run_pylife():
-            detector = ThreePointDetector(recorder=FullRecorder()).process(x, flush=True)
-            return detector.recorder
-
-        t_pylife, rec = best_time(run_pylife, repeat)
         closed = ours.counts == 1.0
         ours_full = pseudo(ours.ranges[closed], ours.counts[closed])
-        py_ranges = np.abs(np.asarray(rec.values_to) - np.asarray(rec.values_from))
-        py_full = pseudo(py_ranges, np.ones_like(py_ranges))
-        note = (f"{len(py_ranges)} closed cycles vs ours {int(closed.sum())} (+{len(ours) - closed.sum()} "
-                f"ASTM half cycles); closed-cycle pseudo-damage (m=5) rel. diff "
-                f"{abs(py_full - ours_full) / ours_full:.2e}")
-        report.append(("pyLife ThreePointDetector", t_pylife, note))
+        for label, detector in (("pyLife FourPointDetector", FourPointDetector),
+                                ("pyLife ThreePointDetector (old)", ThreePointDetector)):
+
+            def run_pylife(detector=detector):
+                return detector(recorder=FullRecorder()).process(x, flush=True).recorder
+
+            t_pylife, rec = best_time(run_pylife, repeat)
+            py_ranges = np.abs(np.asarray(rec.values_to) - np.asarray(rec.values_from))
+            py_full = pseudo(py_ranges, np.ones_like(py_ranges))
+            note = (f"{len(py_ranges)} closed cycles vs ours {int(closed.sum())} (+{len(ours) - closed.sum()} "
+                    f"ASTM half cycles); closed-cycle pseudo-damage (m=5) rel. diff "
+                    f"{abs(py_full - ours_full) / ours_full:.2e}")
+            report.append((label, t_pylife, note))
     except ImportError as exc:  # pragma: no cover - depends on the environment
         print(f"pyLife not available ({exc}); install with pip install pylife")
 

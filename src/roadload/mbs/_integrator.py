@@ -32,7 +32,11 @@ parameters (``p <- quat(dpi) (x) p``), a second-order accurate Lie-group update.
 
 Newton: modified Newton with the iteration matrix rebuilt (finite-difference K and C of the
 forces, including the geometric stiffness of ``Phi_q^T lambda``) every ``refresh`` steps, or when
-the previous step needed more than 4 iterations; LU with partial pivoting. A step that does not
+the previous step needed more than 4 iterations; LU with partial pivoting. A fully driven model
+(as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre
+and the rack) takes the same residual through :mod:`roadload.mbs._driven` instead: Newton on
+the positions with a fresh LU of the square Phi_q, then the multipliers by one solve (the force
+rows are linear in them), 1.0 corrections a step where the stale iteration matrix took 3. A step that does not
 converge in ``max_iter`` iterations, a singular iteration matrix (lock-up) or a non-finite value
 stops the run with a status, the step, and the row with the largest residual.
 """
@@ -326,8 +330,9 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     ``a`` is the pseudo-acceleration, started at q''(t0 + (alpha_m - alpha_f) h) (Arnold & Bruels
     2007, sec. 4: avoids the O(h) start-up error of the multipliers). The predictor
     extrapolates q'' and lambda quadratically from the three previous steps (fewer modified-Newton
-    iterations than the linear extrapolation: 1.8 instead of 2.1 a step on the corner of
-    bench_dynamics).
+    iterations than the linear extrapolation on the general path). A fully driven model iterates
+    through :mod:`roadload.mbs._driven` (its factors of Phi_q in the LU array's leading block);
+    its ``monitor`` counts the position corrections.
 
     Local error estimate (Zienkiewicz & Xie 1991, for Newmark-type schemes):
     ``e = h^2 |beta - 1/6| max |a_{n+1} - a_n|`` (m or rad). Error control (optional): with

@@ -136,6 +136,7 @@ def main() -> None:
         print(f"ratio (baseline / roadload): wall {b_wall * scale / wall:.1f}x, cpu {b_cpu * scale / cpu:.1f}x; "
               f"damage: median relative difference {difference:.2e} (residue: half cycles vs repeated block)")
         try:
+            baseline_pylife(model.coefficients[:1], data[:5000])  # pyLife's own compile, outside the timing
             f_wall, f_cpu, fair = timed(lambda: baseline_pylife(model.coefficients[:k], data), 1)
         except ImportError:
             print("pyLife not installed (pip install pylife): no pyLife baseline")

@@ -17,6 +17,7 @@ as well as a time ratio.
 
 from __future__ import annotations
 
+import sys
 import time
 import warnings
 from pathlib import Path
@@ -26,6 +27,8 @@ from scipy import optimize
 
 from roadload import mbs, suspension
 from roadload.mbs import _kernels as kernels
+
+sys.exudynFast = True  # read by exudyn at its first import: its module without range checks (its docs)
 
 MODEL = Path(__file__).resolve().parents[1] / "examples" / "models" / "front_double_wishbone.toml"
 

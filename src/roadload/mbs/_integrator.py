@@ -426,6 +426,9 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
             if not (np.isfinite(fmax) and np.isfinite(pmax)):
                 return NOT_FINITE, k, 0
             if fully_driven and it < max_iter:
+                # at least one position correction a step, even when the predictor already meets the
+                # 1e-10 tolerance: q'' follows from the positions over beta' = O(h^2), so a predictor
+                # 1e-10 off would leave q'' (and the loads through M q'') 3e-4 m/s^2 off at 1 kHz
                 if pmax < 1e-10 and it > 0:
                     # positions converged: the multipliers with the factors of the last correction
                     # (J at most |dq| away: each pass contracts the error by ~|dJ| / |J|), the
@@ -435,7 +438,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                         break
                 if not driven.factor_into(jac, jlu, jpiv):  # fresh: a one-step-old J costs iterations
                     return SINGULAR, k, n + int(np.argmax(np.abs(res[n:])))
-                if pmax < 1e-10:  # the multipliers by one exact solve with the current J: done
+                if pmax < 1e-10 and it > 0:  # the multipliers by one exact solve with the current J: done
                     driven.multipliers_into(jlu, jpiv, res, x, work)
                     for i in range(m):
                         lam1[i] += x[n + i]

@@ -360,3 +360,72 @@ def test_report_opens_in_chromium(examples, name, capsys):
             (plot, channel, state["annotations"][plot])
     assert state["hover"].strip(), "no hover label over the first chart"
     assert (ARTIFACTS / f"{name}-full.png").stat().st_size > 10_000
+
+
+@pytest.fixture(scope="module")
+def schedule_report(tmp_path_factory):
+    """The bundled four-corner, three-lap example, run serially by the command line."""
+    out = tmp_path_factory.mktemp("browser-schedule") / "four_corner_laps"
+    assert main(["run", str(EXAMPLES / "four_corner_laps.toml"), "--out", str(out), "--workers", "1", "--quiet"]) == 0
+    return out
+
+
+@pytest.fixture(scope="module")
+def batch_report(tmp_path_factory):
+    """`roadload batch` of two single-lap jobs of the example's front-left corner, serially."""
+    base = tmp_path_factory.mktemp("browser-batch")
+    paths = []
+    for lap in (1, 2):
+        path = base / f"front_left_lap{lap}.toml"
+        path.write_text(f"""name = "lap{lap}"
+[source]
+kind = "measurement"
+file = "{(EXAMPLES / 'data' / 'laps' / f'belgian_block_lap{lap}.rsp').as_posix()}"
+channels = {{ x = "fl_acc_x", y = "fl_acc_y", z = "fl_acc_z" }}
+[model]
+kind = "suspension"
+file = "{(EXAMPLES / 'models' / 'front_double_wishbone.toml').as_posix()}"
+bushings = false
+[outputs]
+rainflow = ["wheel_center_z"]
+plots = false
+""")
+        paths.append(str(path))
+    assert main(["batch", *paths, "--out", str(base / "batch"), "--workers", "1"]) == 0
+    return base / "batch"
+
+
+@pytest.mark.parametrize("which", ["schedule", "batch"])
+def test_schedule_report_opens_in_chromium(schedule_report, batch_report, which, capsys):
+    """The schedule's page and the batch's: their sections, a damage chart per channel and (four corners) the
+    corners' chart drawn (ids from summary.json's damage block), no console error, no network, no sideways
+    scrolling, the scaling and the worst laps shown."""
+    folder = schedule_report if which == "schedule" else batch_report
+    summary = json.loads((folder / "summary.json").read_text())
+    browser, state = open_report(folder / "report.html", f"{which}_report")
+    try:
+        problems = browser.problems()
+        text = browser.evaluate("document.body.innerText")
+    finally:
+        browser.close()
+    with capsys.disabled():
+        print(f"\nreport screenshots: {ARTIFACTS / (which + '_report-laptop.png')}")
+    assert problems == []
+    assert state["scripts"] == []
+    sections = ["schedule", "damage", "corners", "peaks", "files"] if which == "schedule" else [
+        "schedule", "damage", "peaks", "files"]
+    assert state["sections"] == sections
+    assert state["nav"] == [f"#{s}" for s in sections]
+    channels = list(dict.fromkeys(c for per in summary["damage"].values() for c in per))
+    from roadload.report._charts import chart_id
+
+    expected = [chart_id("schedule", "damage", c) for c in channels] + [chart_id("schedule", "corners")] * (
+        which == "schedule")
+    assert sorted(state["plots"]) == sorted(expected)
+    assert sorted(state["drawn"]) == sorted(state["plots"]), "some charts were not drawn"
+    assert state["width"] <= LAPTOP["width"], "the page scrolls sideways on a laptop screen"
+    assert state["hover"].strip(), "no hover label over the first chart"
+    assert summary["schedule"]["scaling"]["statement"] in text
+    for per in summary["damage"].values():
+        for row in per.values():
+            assert row["worst_lap"] in text

@@ -52,3 +52,51 @@ def test_band_pass_is_trusted_outside_its_edge_zone(seed):
     zone = int(round(signals.edge_zone(rate, sos) * rate))
     assert error[zone:-zone].max() < 0.05
     assert error[:20].max() > 0.3 and error[-20:].max() > 0.3
+
+
+def _multisine(seed: int, spectrum: str, rate: float, n: int):
+    """12 tones, log-uniform in 5-45 Hz, random phases: acceleration and its exact double integral."""
+    rng = np.random.default_rng(seed)
+    f = np.exp(rng.uniform(np.log(5.0), np.log(45.0), 12))
+    phase = rng.uniform(0.0, 2 * np.pi, 12)
+    amplitude = (2 * np.pi * f) ** 2 if spectrum == "equal displacement" else np.ones(12)
+    t = np.arange(n) / rate
+    return f, phase, amplitude, t, (amplitude * np.sin(2 * np.pi * f * t[:, None] + phase)).sum(axis=1)
+
+
+@pytest.mark.parametrize("method", ["frequency", "highpass"])
+@pytest.mark.parametrize("spectrum", ["equal displacement", "equal acceleration"])
+def test_double_integration_of_a_multisine_is_within_5_percent_outside_the_zone(method, spectrum):
+    """The calibration check on a case independent of the Belgian-block record it was first measured on.
+
+    The exact answer: each tone a_k sin(w_k t + p_k) integrates twice to -a_k / w_k^2 sin(w_k t + p_k),
+    times the zero-phase band-pass's gain |H(f_k)|^2 (and, for the highpass method, the two high-passes'
+    |H_hp(f_k)|^4; the frequency method keeps f >= f_low whole). 20 s at 400 Hz, 8 seeds. Outside the
+    zone (1.31 s) the error stays under signals._edges.ERROR_FRACTION (5 %) of the truth's standard
+    deviation (measured worst 3.8 %, the frequency method with equal displacements); and for content near
+    the band's lower edge the zone is not much longer than needed: the last 5 % crossing lies in its outer
+    fifth (measured 1.25 s of 1.31 s)."""
+    from roadload.signals import Signal
+    from roadload.signals._edges import ERROR_FRACTION
+
+    rate, n = 400.0, 8000
+    band = signals.design_sos("bandpass", (4.0, 50.0), rate, 4)
+    zone = signals.edge_zone(rate, band, f_low=4.0, times=2)
+    assert zone == pytest.approx(1.31)
+    k = int(round(zone * rate))
+    outside, crossing = 0.0, 0.0
+    for seed in range(8):
+        f, phase, amplitude, t, acc = _multisine(seed, spectrum, rate, n)
+        gain = np.abs(sps.sosfreqz(band, worN=f, fs=rate)[1]) ** 2
+        if method == "highpass":
+            gain = gain * np.abs(sps.sosfreqz(signals.design_sos("highpass", 4.0, rate, 4), worN=f, fs=rate)[1]) ** 4
+        truth = -(amplitude * gain / (2 * np.pi * f) ** 2 * np.sin(2 * np.pi * f * t[:, None] + phase)).sum(axis=1)
+        sig = Signal(acc, rate, ("a",), ("m/s^2",))
+        disp = signals.integrate(signals.bandpass(sig, 4.0, 50.0, order=4), times=2, f_low=4.0, method=method)
+        error = np.abs(disp.data[:, 0] - truth) / truth.std()
+        outside = max(outside, error[k:n - k].max())
+        bad = np.nonzero(error > ERROR_FRACTION)[0]
+        crossing = max(crossing, bad[bad < n // 2].max(initial=-1) + 1, n - bad[bad >= n // 2].min(initial=n))
+    assert outside < ERROR_FRACTION
+    if spectrum == "equal displacement" and method == "frequency":
+        assert crossing > 0.8 * k

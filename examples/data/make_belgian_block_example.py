@@ -38,7 +38,7 @@ from scipy import signal as sps
 G0 = 9.80665
 SPEED = 30.0 / 3.6  # m/s
 RATE = 400.0  # Hz, as measured in [SuspensionLoadsMethod]
-DURATION = 2.0  # s
+DURATION = 20.0  # s: long enough that the conditioning's edge zones (1.31 s at each end) leave most of it trusted
 SIM_RATE = 2000.0  # Hz, simulation rate before decimation to the measured rate
 SEED = 20260000
 

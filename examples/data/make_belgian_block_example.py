@@ -4,7 +4,9 @@
 for 2 s, and band-passed them at 4-50 Hz because the record also holds the 0-4 Hz rigid-body
 motion of the vehicle and sensor / charge-amplifier noise. We have no such record under a free
 licence, so this script synthesises one, once, with a fixed seed, and the example job then
-treats it exactly like a real measurement.
+treats it exactly like a real measurement. It lasts 20 s, not 2: the band-pass and the double
+integration cannot be trusted for 1.31 s at each end of a record (roadload.signals.edge_zone), so a
+2 s record would hold nothing but their start and stop.
 
 What is in the record (each part is a stated model, not a measurement):
 

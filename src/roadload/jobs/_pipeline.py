@@ -13,6 +13,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from roadload.errors import InputError
+from roadload.jobs._edges import EdgeZones, edge_zones, integration_f_low
 from roadload.jobs._schema import Job, MeasurementSource, RoadSource
 from roadload.signals import Signal
 
@@ -39,6 +40,8 @@ class RunResult:
         Tables written as ``<name>.parquet`` beside the signals (e.g. the model's K&C curves).
     fe_map : dict or None
         The finite-element damage map of the job's ``[fe]`` section (written to ``fe/``), or None.
+    edge_zones : EdgeZones or None
+        The edge zones of a conditioned measurement (the figures exclude them by default), or None.
     """
 
     job: Job
@@ -49,6 +52,8 @@ class RunResult:
     tables: dict[str, object] = field(default_factory=dict)
     #: the finite-element damage map of a job's [fe] section (written to ``fe/``)
     fe_map: dict | None = None
+    #: the edge zones of a conditioned measurement (jobs/_edges.py), None for a road
+    edge_zones: EdgeZones | None = None
 
 
 def run_job(job: Job, progress: Progress | None = None) -> RunResult:
@@ -83,15 +88,21 @@ def run_job(job: Job, progress: Progress | None = None) -> RunResult:
         response = None
 
     step("evaluation")
+    # the figures over the trusted range of a conditioned measurement (jobs/_edges.py); whole otherwise
+    zones = result.edge_zones
+    trusted = zones.trusted if zones is not None else (lambda sig: sig)
     for name, sig in result.signals.items():
-        result.summary.setdefault("channels", {})[name] = channel_statistics(sig)
+        result.summary.setdefault("channels", {})[name] = channel_statistics(trusted(sig))
+    if zones is not None and "loads" in result.summary:
+        result.summary["loads"]["elements"] = {name[len("loads_"):]: result.summary["channels"][name]
+                                               for name in result.signals if name.startswith("loads_")}
     if job.outputs.rainflow:
-        _rainflow(job, result)
+        _rainflow(job, result, trusted)
     if response is not None and "body_acceleration" in response.names:
         _comfort(response, result)
     if job.fe is not None:
         step("damage map")
-        _damage_map(job, result)
+        _damage_map(job, result, trusted)
     return result
 
 
@@ -142,6 +153,9 @@ def _measured_excitation(job: Job, source: MeasurementSource, result: RunResult,
     # checkout lies
     result.summary["measurement"] = {"file": source.file, "rate_hz": raw.rate, "duration_s": raw.duration,
                                      "channels": wanted}
+    zones = result.edge_zones = edge_zones(job, raw.rate, raw.n_samples, str(path))
+    result.summary["edges"] = zones.summary(raw.t0)
+    truth = _read_truth(job, zones) if job.outputs.truth else None
     conditioned = selected
     band = job.conditioning.bandpass
     if band is not None:
@@ -154,7 +168,7 @@ def _measured_excitation(job: Job, source: MeasurementSource, result: RunResult,
         step("integration to displacement")
         # Below the band-pass's lower edge there is nothing left to integrate but leakage, which
         # double integration would amplify by 1/f^2: start the integral at the same edge.
-        f_low = job.conditioning.integration_f_low or (band[0] if band is not None else 1.0)
+        f_low = integration_f_low(job)
         method = job.conditioning.integration_method
         if method == "frequency":
             from roadload.signals._stream import check_frequency_method
@@ -164,9 +178,38 @@ def _measured_excitation(job: Job, source: MeasurementSource, result: RunResult,
         displacement = displacement.rename({f"wheel_center_a{a}": f"wheel_center_{a}" for a in wanted})
         result.signals["wheel_center_displacement"] = displacement
         _spectrum(result, "conditioned", conditioned)
+        if truth is not None:
+            _truth_error(job, displacement, truth, result)
         return displacement
     _spectrum(result, "conditioned", conditioned)
+    if truth is not None:
+        _truth_error(job, conditioned, truth, result)
     return conditioned
+
+
+def _read_truth(job: Job, zones: EdgeZones) -> Signal:
+    """The truth file's compared channels (``outputs.truth``), band-passed like the record."""
+    from roadload import signals
+    from roadload.jobs._edges import check_truth, check_truth_shape
+
+    path = job.resolve(job.outputs.truth)
+    raw = signals.read(path)
+    cols = check_truth(job, raw.names, raw.units, path)
+    check_truth_shape(path, raw.rate, raw.n_samples, zones)
+    truth = raw.select([raw.names[c] for c in cols])
+    band = job.conditioning.bandpass
+    return truth if band is None else signals.bandpass(truth, band[0], band[1], order=job.conditioning.order)
+
+
+def _truth_error(job: Job, conditioned: Signal, truth: Signal, result: RunResult) -> None:
+    """The ``truth`` block: the conditioned displacement's error against the truth (jobs/_edges.py)."""
+    from roadload.jobs._edges import TruthError, truth_channels, truth_summary
+
+    channels = truth_channels(job)
+    names = [f"wheel_center_{a}" for a in channels]
+    errors = TruthError(names, result.edge_zones)
+    errors.feed(0, conditioned.select(names).data, truth.data)
+    result.summary["truth"] = truth_summary(job, result.edge_zones, errors.result(), channels)
 
 
 def _spectrum(result: RunResult, name: str, sig: Signal) -> None:
@@ -275,7 +318,7 @@ def _suspension_reference(susp, spec, result: RunResult) -> None:
                              for name, w in loads.forces.items()} for case, loads in cases.items()}}
 
 
-def _rainflow(job: Job, result: RunResult) -> None:
+def _rainflow(job: Job, result: RunResult, trusted: Callable[[Signal], Signal]) -> None:
     from roadload import fatigue
 
     table = {}
@@ -285,7 +328,7 @@ def _rainflow(job: Job, result: RunResult) -> None:
             known = sorted({n for sig in result.signals.values() for n in sig.names})
             raise InputError(f"outputs.rainflow names channel '{channel}', which the run does not produce; "
                              f"its channels are: {', '.join(known)}")
-        cycles = fatigue.rainflow(result.signals[owner][channel])
+        cycles = fatigue.rainflow(trusted(result.signals[owner])[channel])
         table[channel] = {
             "cycles": float(np.sum(cycles.counts)),
             "largest_range": float(np.max(cycles.ranges)) if len(cycles.ranges) else 0.0,
@@ -301,10 +344,12 @@ def _comfort(response: Signal, result: RunResult) -> None:
     result.summary["comfort"] = metrics.to_dict()
 
 
-def _damage_map(job: Job, result: RunResult) -> None:
-    """The job's [fe] section on the loads just computed (roadload.fe does the work)."""
+def _damage_map(job: Job, result: RunResult, trusted: Callable[[Signal], Signal]) -> None:
+    """The job's [fe] section on the loads just computed (roadload.fe does the work), over the loads'
+    trusted range."""
     from roadload import fe
 
-    by_element = {name[len("loads_"):]: sig for name, sig in result.signals.items() if name.startswith("loads_")}
+    by_element = {name[len("loads_"):]: trusted(sig) for name, sig in result.signals.items()
+                  if name.startswith("loads_")}
     result.fe_map = fe.map_from_section(job.fe.model_dump(), by_element, base_dir=job.base_dir)
     result.summary["fe"] = fe.map_summary(**result.fe_map)

@@ -113,6 +113,16 @@ class Outputs(_Strict):
     rpc3: Literal["float32", "int16"] | None = Field(
         None, description="also write each element's load history as RPC III, loads_<element>.rsp: float32, or "
                           "int16 with a scale per channel (peak / 32752)")
+    edges: Literal["exclude", "include"] = Field(
+        "exclude", description="the edge zones of a conditioned measurement (roadload.signals.edge_zone): "
+                               "'exclude' (peaks, statistics, rainflow and damage over the trusted middle "
+                               "only) or 'include' (over the whole record)")
+    truth: str | None = Field(
+        None, description="a file of the true wheel-centre displacement (m), relative to the job file: the "
+                          "conditioned displacement's error against it goes into summary.json and the report")
+    truth_channels: dict[Literal["x", "y", "z"], str] | None = Field(
+        None, min_length=1, description="the truth file's channel of each axis (default wheel_center_<axis> "
+                                        "for every axis of the source)")
 
 
 class FESection(_Strict):

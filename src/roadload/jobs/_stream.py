@@ -23,6 +23,7 @@ import numpy as np
 
 from roadload._io import ParquetSink, results_folder, to_jsonable, write_json
 from roadload.errors import InputError
+from roadload.jobs._edges import EdgeZones, edge_zones, integration_f_low
 from roadload.jobs._pipeline import RunResult, _suspension_reference
 from roadload.jobs._schema import Job, MeasurementSource
 
@@ -67,9 +68,13 @@ class _WholeFile:
 
 
 def _open(job: Job):
+    return _reader(job.resolve(job.source.file))
+
+
+def _reader(path: Path):
+    """A block reader of a measurement (or truth) file."""
     from roadload.signals._io_rpc3 import Rpc3Blocks
 
-    path = job.resolve(job.source.file)
     if path.suffix.lower() in (".rsp", ".drv", ".tim", ".rpc"):
         reader = Rpc3Blocks(path)
         reader.t0 = 0.0
@@ -153,6 +158,9 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
         raise InputError(f"model.rate = {spec.rate:g} Hz: a streamed run integrates at the record's rate "
                          f"({rate:g} Hz); leave model.rate out or resample the record first")
     block = int(round((outputs.block or BLOCK_S) * rate))
+    # the edge zones are known from the sample count before the run: the figures take the trusted rows
+    zones = edge_zones(job, rate, n_total, str(path))
+    trusted_lo, trusted_hi = zones.rows(rate, n_total)
     acceleration = source.quantity == "acceleration"
     integrate = acceleration and cond.integrate
     if integrate and cond.integration_method == "frequency":
@@ -175,7 +183,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
     def conditioned():
         return zero_phase(measured(), sos) if sos is not None else measured()
 
-    f_low = cond.integration_f_low or (band[0] if band is not None else 1.0)
+    f_low = integration_f_low(job)
     if not integrate:
         stream = conditioned()
     elif cond.integration_method == "highpass":
@@ -215,10 +223,14 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                                                                         "f_low_hz": f_low}
     result.summary["streaming"] = {"block_s": block / rate, "blocks": -(-n_total // block),
                                    "float32": outputs.float32}
+    result.summary["edges"] = zones.summary(t0)
+    truth = _TruthStream(job, zones, sos, block, axes) if outputs.truth else None
+    compared = len(groups) - 1  # the conditioned displacement's place among the conditioning arrays
     stats: dict[str, _Stats] = {}
     drift = {"pos": 0.0, "vel": 0.0, "iters": 0.0, "err": 0.0, "n": 0}
     counters: dict[str, tuple[str, int, object]] = {}
     rsp: dict = {}
+    peaks: dict[str, np.ndarray] = {}  # whole-record peaks of the RPC III histories (their int16 scale)
     wall0 = time.perf_counter()
     with results_folder(target, inputs, force) as folder:
         sink = ParquetSink(folder, rate, t0, float32=outputs.float32)
@@ -235,13 +247,19 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                 counters = _rainflow_counters(outputs.rainflow, order, stats, fatigue)
             values = {name: arrays[groups[name][2]] for name in groups}
             values.update({f"loads_{el}": block_loads for el, block_loads in loads.items()})
+            lo, hi = max(trusted_lo - start, 0), min(trusted_hi - start, arrays[0].shape[0])
             for name, data in values.items():
-                stats[name].feed(data)
+                if hi > lo:  # statistics over the trusted rows only (jobs/_edges.py)
+                    stats[name].feed(data[lo:hi])
                 sink.write(name, start, data)
                 if name in rsp:
                     rsp[name].write(data)
-            for owner, col, counter in counters.values():
-                counter.feed(values[owner][:, col])
+                    peaks[name] = np.maximum(peaks.get(name, 0.0), np.abs(data).max(axis=0))
+            if hi > lo:  # rainflow over the trusted rows only
+                for owner, col, counter in counters.values():
+                    counter.feed(values[owner][lo:hi, col])
+            if truth is not None:
+                truth.feed(start, arrays[compared])
             drift["pos"] = max(drift["pos"], float(mon[:, 0].max()))
             drift["vel"] = max(drift["vel"], float(mon[:, 1].max()))
             drift["err"] = max(drift["err"], float(mon[:, 3].max()))
@@ -256,7 +274,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
         for name, writer in rsp.items():
             writer.close()
             if outputs.rpc3 == "int16":
-                _to_int16(writer.path, stats[name], block)
+                _to_int16(writer.path, peaks[name], block)
         step("evaluation", None)
         result.summary["model"] = {"kind": "suspension", "file": spec.file, "template": susp.template,
                                    "side": spec.side, "frame": spec.frame, "bushings": sorted(susp.bushings),
@@ -270,6 +288,8 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                                  "max_local_error_estimate": drift["err"]}}
         _suspension_reference(susp, spec, result)
         result.summary["channels"] = {name: s.result() for name, s in stats.items()}
+        if truth is not None:
+            result.summary["truth"] = truth.result()
         if outputs.rainflow:
             table = {}
             for channel, (_owner, _col, counter) in counters.items():
@@ -285,12 +305,12 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
     return target
 
 
-def _to_int16(path: Path, stats: _Stats, block: int) -> None:
-    """Rewrite a float32 RPC III file as int16 with one scale a channel (its peak / 32752 counts)."""
+def _to_int16(path: Path, peaks: np.ndarray, block: int) -> None:
+    """Rewrite a float32 RPC III file as int16 with one scale a channel (its whole-record peak / 32752
+    counts)."""
     from roadload.signals._io_rpc3 import INT_FULL_SCALE, Rpc3Blocks, Rpc3Writer
 
     source = Rpc3Blocks(path)
-    peaks = np.maximum(-stats.lo, stats.hi)
     scales = np.where(peaks > 0, peaks / INT_FULL_SCALE, 1.0)
     # the float32 values round up by at most half a float32 ulp: a scale 1e-7 larger keeps them in range
     writer = Rpc3Writer(path.with_name(f".{path.stem}.int16.rsp"), source.names, source.units, source.rate,
@@ -333,3 +353,38 @@ def _whole_record(blocks, rate: float, f_low: float):
     parts = list(blocks)
     arrays = [np.concatenate([a[i] for _, a in parts]) for i in range(len(parts[0][1]))]
     yield 0, [*arrays, _integrate_frequency(arrays[-1], rate, 2, f_low)]
+
+
+class _TruthStream:
+    """The truth file (``outputs.truth``) read and band-passed in blocks beside the record, and the
+    conditioned displacement's error against it (:class:`roadload.jobs._edges.TruthError`)."""
+
+    def __init__(self, job: Job, zones: EdgeZones, sos, block: int, axes: list[str]) -> None:
+        from roadload.jobs._edges import TruthError, check_truth, check_truth_shape, truth_channels
+        from roadload.signals._stream import zero_phase
+
+        self.job, self.zones = job, zones
+        path = job.resolve(job.outputs.truth)
+        reader = _reader(path)
+        cols = check_truth(job, reader.names, reader.units, path)
+        check_truth_shape(path, reader.rate, reader.n_samples, zones)
+        self.channels = truth_channels(job)
+        self.cols = [axes.index(a) for a in self.channels]
+        raw = ((start, [np.ascontiguousarray(data[:, cols])]) for start, data in reader.blocks(block))
+        self._blocks = iter(zero_phase(raw, sos) if sos is not None else raw)
+        self._buffer = np.empty((0, len(cols)))
+        self.errors = TruthError([f"wheel_center_{a}" for a in self.channels], zones)
+
+    def feed(self, start: int, conditioned: np.ndarray) -> None:
+        """Compare the record's rows ``start ...`` (all its axes) with the truth's same rows."""
+        n = conditioned.shape[0]
+        while self._buffer.shape[0] < n:
+            _, arrays = next(self._blocks)
+            self._buffer = np.concatenate([self._buffer, arrays[-1]])
+        rows, self._buffer = self._buffer[:n], self._buffer[n:]
+        self.errors.feed(start, conditioned[:, self.cols], rows)
+
+    def result(self) -> dict:
+        from roadload.jobs._edges import truth_summary
+
+        return truth_summary(self.job, self.zones, self.errors.result(), self.channels)

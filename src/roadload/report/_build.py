@@ -18,8 +18,9 @@ from roadload.report import _evaluation as evaluation
 from roadload.report import _loads as loads
 from roadload.report import _sections as sections
 from roadload.report import _study as study
+from roadload.report._charts import Edges
 from roadload.report._display_units import DisplayUnits
-from roadload.report._html import Section, render_page
+from roadload.report._html import Section, note, render_page
 from roadload.signals import Signal
 from roadload.signals._readers import read_parquet_envelope
 
@@ -121,11 +122,12 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
         builders += [
             ("input signal", lambda: sections.input_section(groups, summary, spectra="measured" not in envelopes)),
             ("K&C curves", lambda: evaluation.kc_section(_kinematics(folder), units=display)),
-            ("load histories", lambda: sections.loads_section(groups, _TITLES)),
+            ("load histories", lambda: sections.loads_section(groups, _TITLES, Edges.from_summary(summary))),
         ]
     builders.append(("peak loads", lambda: loads.peak_section(summary, groups, display)))
     builders += [
         ("rainflow", lambda: _rainflow(summary, {n: g for n, g in groups.items() if n not in envelopes}, plots)),
+        ("truth", lambda: sections.truth_section(summary)),
         ("comfort", lambda: evaluation.comfort_section(summary.get("comfort"),
                                                        _running_rms(summary.get("comfort"), si_groups) if plots
                                                        else None)),
@@ -196,12 +198,20 @@ def _rainflow(summary: dict, groups: dict[str, Signal], plots: bool) -> Section 
     block = summary.get("rainflow")
     if not block:
         return None
+    edges = Edges.from_summary(summary)
     counted = {}
     for channel in block.get("channels", {}):
         owner = next((sig for sig in groups.values() if channel in sig), None)
         if owner is not None:
             counted[channel] = owner.select([channel])
-    return evaluation.rainflow_section(block, counted, plots)
+            if edges is not None:  # counted as the run counted it: over the trusted interval
+                keep = edges.mask(owner.time)
+                counted[channel] = Signal(owner[channel][keep], owner.rate, (channel,), counted[channel].units,
+                                          t0=float(owner.time[keep][0]))
+    section = evaluation.rainflow_section(block, counted, plots)
+    if section is not None and edges is not None:
+        section.blocks.insert(1, note(loads.edges_statement(edges)))
+    return section
 
 
 def _running_rms(comfort: dict | None, groups: dict[str, Signal]) -> Signal | None:

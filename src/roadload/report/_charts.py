@@ -126,9 +126,77 @@ def _stack_domains(n: int, gap: float = 0.05) -> list[tuple[float, float]]:
     return [(1.0 - (i + 1) * h - i * gap, 1.0 - i * h - i * gap) for i in range(n)]
 
 
+@dataclass(frozen=True)
+class Edges:
+    """The edge zones of a conditioned record as summary.json states them (its ``edges`` block).
+
+    Parameters
+    ----------
+    trusted : (float, float)
+        The trusted interval, s (its first and last trusted sample).
+    zone : float
+        The length of the zone at each end, s.
+    exclude : bool
+        True when the run's figures (peaks, rainflow, damage) exclude the zones.
+    """
+
+    trusted: tuple[float, float]
+    zone: float
+    exclude: bool
+
+    @classmethod
+    def from_summary(cls, summary: dict) -> Edges | None:
+        """The zones of a results folder's summary; None when it has none (a road, nothing conditioned).
+
+        Parameters
+        ----------
+        summary : dict
+            The results folder's summary.
+        """
+        block = summary.get("edges")
+        if not block or not block.get("zone_start_s"):
+            return None
+        first, last = block["trusted_s"]
+        return cls((float(first), float(last)), float(block["zone_start_s"]), block.get("figures") != "include")
+
+    def mask(self, time: np.ndarray) -> np.ndarray:
+        """True at the samples the run's figures use (the trusted interval, or all when zones are included).
+
+        Parameters
+        ----------
+        time : ndarray
+            Sample times, s.
+        """
+        time = np.asarray(time, dtype=np.float64)
+        if not self.exclude:
+            return np.ones(time.shape, dtype=bool)
+        eps = 1e-9 * max(1.0, abs(self.trusted[1]))
+        return (time >= self.trusted[0] - eps) & (time <= self.trusted[1] + eps)
+
+    def shapes(self, first: float, last: float) -> list[dict]:
+        """Grey bands over the zones of a time axis from ``first`` to ``last`` (s), across every panel.
+
+        Parameters
+        ----------
+        first, last : float
+            The time axis's range, s.
+        """
+        bands = [(first, self.trusted[0]), (self.trusted[1], last)]
+        return [{"type": "rect", "xref": "x", "yref": "paper", "x0": float(f"{a:.9g}"), "x1": float(f"{b:.9g}"),
+                 "y0": 0, "y1": 1, "fillcolor": _GREY, "opacity": 0.22, "line": {"width": 0}, "layer": "below",
+                 "name": "edge zone"} for a, b in bands if b > a]
+
+    def caption(self) -> str:
+        """The sentence a time plot's caption adds about the shading."""
+        how = "peaks are marked in the trusted middle" if self.exclude else "peaks over the whole record"
+        return (f" Shaded: the edge zones ({self.zone:.3g} s at each end) that the conditioning cannot be trusted "
+                f"with; {how}.")
+
+
 def time_panels(chart_id: str, time: np.ndarray, panels: list[tuple[str, str, np.ndarray]], *,
                 title: str = "", mark_peaks: bool = True, caption: str = "",
-                overlay: list[np.ndarray | None] | None = None, overlay_name: str = "before") -> Chart:
+                overlay: list[np.ndarray | None] | None = None, overlay_name: str = "before",
+                edges: Edges | None = None) -> Chart:
     """Stacked panels against one shared, zoomable time axis (SuspensionLoadsMethod, figures 9-11 layout).
 
     Parameters
@@ -138,12 +206,18 @@ def time_panels(chart_id: str, time: np.ndarray, panels: list[tuple[str, str, np
         and labelled (found on the full record, not on the decimated line).
     overlay : optional list (one per panel) of a second line drawn in grey beneath the first,
         e.g. the signal before conditioning.
+    edges : Edges, optional
+        The record's edge zones: shaded, and (when the run excludes them) no peak is marked inside.
     """
     n = len(panels)
     height = 170 * n + 90
     domains = _stack_domains(n, gap=_GAP_PX / (height - 90) if n > 1 else 0.0)
     data, annotations = [], []
     layout = _layout(height, title, hovermode="x unified", annotations=annotations)
+    usable = edges.mask(time) if edges is not None else np.ones(np.shape(time), dtype=bool)
+    if edges is not None and np.size(time) > 1:
+        layout["shapes"] = edges.shapes(float(time[0]), float(time[-1]))
+        caption = caption + edges.caption()
     labels = short_names([p[0] for p in panels])
     for i, (name, unit, values) in enumerate(panels):
         yref = "y" if i == 0 else f"y{i + 1}"
@@ -158,8 +232,8 @@ def time_panels(chart_id: str, time: np.ndarray, panels: list[tuple[str, str, np
         tx, ty = minmax_decimate(time, values)
         data.append({"type": "scatter", "mode": "lines", "x": numbers(tx, 9), "y": numbers(ty), "yaxis": yref,
                      "name": name, "line": {"color": colour, "width": 1.2}})
-        if mark_peaks and values.size:
-            k = int(np.argmax(np.abs(values)))
+        if mark_peaks and values.size and usable.any():
+            k = int(np.flatnonzero(usable)[np.argmax(np.abs(values[usable]))])
             data.append({"type": "scatter", "mode": "markers", "x": numbers([time[k]], 9),
                          "y": numbers([values[k]]), "yaxis": yref, "name": f"peak {name}", "cliponaxis": False,
                          "marker": {"color": _RED, "size": 8, "symbol": "circle-open", "line": {"width": 2}}})

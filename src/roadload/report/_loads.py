@@ -51,8 +51,9 @@ def carries_load(sig: Signal) -> bool:
     return bool(np.any(sig.data != 0.0))
 
 
-def element_charts(group: str, sig: Signal) -> list:
-    """The element's force panels (fx, fy, fz, ``|F|``, axial) and, if it carries any, its moments."""
+def element_charts(group: str, sig: Signal, edges: charts.Edges | None = None) -> list:
+    """The element's force panels (fx, fy, fz, ``|F|``, axial) and, if it carries any, its moments;
+    the record's edge zones (``edges``) shaded."""
     element = group[len(PREFIX):]
     title = ELEMENT_TITLES.get(element, element.replace("_", " "))
     scale = float(np.max(np.abs(sig["magnitude"]))) if "magnitude" in sig else 1.0
@@ -61,12 +62,14 @@ def element_charts(group: str, sig: Signal) -> list:
     out = [charts.time_panels(charts.chart_id("loads", group), sig.time, panels,
                               title=f"{title}: force x, y, z and magnitude",
                               caption=f"Force on {element} in the job's frame (ISO 8855: x forward, y left, "
-                                      "z up); the largest absolute value of each panel is marked.")]
+                                      "z up); the largest absolute value of each panel is marked.",
+                              edges=edges)]
     moments = [c for c in _MOMENTS if c in sig and _carries(sig, c, scale)]
     if moments:
         panels = [(f"{element}_{c}", sig.units[sig.names.index(c)], sig[c]) for c in moments]
         out.append(charts.time_panels(charts.chart_id("loads", group, "moments"), sig.time, panels,
-                                      title=f"{title}: moments", caption=f"Moment carried by {element}."))
+                                      title=f"{title}: moments", caption=f"Moment carried by {element}.",
+                                      edges=edges))
     return out
 
 
@@ -85,9 +88,13 @@ def peak_section(summary: dict, groups: dict[str, Signal], units: DisplayUnits |
     if cases:
         header += [f"{c.replace('_', ' ')} [{force_unit}]" for c in case_names]
         header += ["governing case", "measured / design [-]"]
+    edges = charts.Edges.from_summary(summary)
     rows = []
     for group in elements:
         sig = groups[group]
+        if edges is not None:  # the peaks the run reports: over the trusted interval when it excludes the zones
+            keep = edges.mask(sig.time)
+            sig = Signal(sig.data[keep], sig.rate, sig.names, sig.units, t0=float(sig.time[keep][0]))
         element = group[len(PREFIX):]
         mag = sig["magnitude"] if "magnitude" in sig else np.sqrt(sig["fx"] ** 2 + sig["fy"] ** 2 + sig["fz"] ** 2)
         k = int(np.argmax(mag))
@@ -114,7 +121,27 @@ def peak_section(summary: dict, groups: dict[str, Signal], units: DisplayUnits |
                            "element; 'measured / design' is the measured peak over the largest design case."))
     else:
         blocks.append(note("Peak and RMS of the force magnitude |F| of each element over the record."))
+    if edges is not None:
+        blocks.append(note(edges_statement(edges)))
     return Section("peaks", "Peak loads", blocks)
+
+
+def edges_statement(edges: charts.Edges) -> str:
+    """What the figures of a run with edge zones cover, in one sentence.
+
+    Parameters
+    ----------
+    edges : Edges
+        The record's edge zones.
+    """
+    first, last = edges.trusted
+    if edges.exclude:
+        return (f"Peaks, statistics, rainflow and damage exclude the edge zones: they are taken over the trusted "
+                f"interval {first:.4g}-{last:.4g} s only (the first and last {edges.zone:.3g} s, where the band-pass "
+                "and the integration start and stop, are shaded in every time plot).")
+    return (f"Peaks, statistics, rainflow and damage include the edge zones ([outputs] edges = \"include\"): the "
+            f"first and last {edges.zone:.3g} s, shaded in every time plot, are start-up artefacts of the band-pass "
+            "and the integration.")
 
 
 def element_heading(group: str) -> str:

@@ -87,7 +87,39 @@ def job_section(summary: dict) -> Section:
     if model and model.get("dynamic_load_coefficient") is not None:
         blocks.append(note(f"Dynamic load coefficient (std of the tyre force / static wheel load): "
                            f"{fmt(model['dynamic_load_coefficient'])}"))
+    edges = charts.Edges.from_summary(summary)
+    if edges is not None:
+        from roadload.report._loads import edges_statement
+
+        blocks.append("<h3>Edge zones</h3>" + note(edges_statement(edges)) + note(
+            "Rule: " + str(summary["edges"].get("rule", ""))))
     return Section("job", "Job and model", blocks)
+
+
+def truth_section(summary: dict) -> Section | None:
+    """The conditioned displacement against the truth file (``[outputs] truth``): RMS and largest error
+    as fractions of the truth's standard deviation, over the trusted interval and the whole record.
+
+    Parameters
+    ----------
+    summary : dict
+        The results folder's summary (its ``truth`` block); no block gives no section.
+    """
+    block = summary.get("truth")
+    if not block:
+        return None
+    rows = []
+    for name, ranges in block.get("errors", {}).items():
+        trusted, whole = ranges.get("trusted", {}), ranges.get("whole", {})
+        rows.append([name, trusted.get("rms_error"), trusted.get("peak_error"), whole.get("rms_error"),
+                     whole.get("peak_error"), trusted.get("std_m"), trusted.get("peak_m")])
+    first, last = block.get("trusted_s", [None, None])
+    header = ["channel", "RMS error, trusted [-]", "largest error, trusted [-]", "RMS error, whole record [-]",
+              "largest error, whole record [-]", "truth std, trusted [m]", "truth peak, trusted [m]"]
+    return Section("truth", "Against the truth", [
+        note(f"The conditioned displacement against {block.get('file')} ({block.get('reference')}); errors as "
+             f"fractions of the truth's standard deviation over the same range; trusted: {fmt(first)}-{fmt(last)} s."),
+        table(header, rows)])
 
 
 #: what the quarter car's ``tyre_force`` channel is (QuarterCar.simulate: k_t (u - x) + c_t (u' - x'))
@@ -132,7 +164,8 @@ def input_section(groups: dict[str, Signal], summary: dict, spectra: bool = True
         text = ("Measured (grey) and after the zero-phase band-pass (blue); peaks of the conditioned signal "
                 "marked." if conditioned else "Measured signal; peaks marked.")
         time_chart = charts.time_panels("chart-input-time", after.time, panels, overlay=overlay,
-                                        overlay_name="measured", title="Input signal against time", caption=text)
+                                        overlay_name="measured", title="Input signal against time", caption=text,
+                                        edges=charts.Edges.from_summary(summary))
         if not spectra:
             return Section("input", "Input signal", [time_chart, note(
                 "The record is drawn from its envelope (the minimum and maximum of each stretch of samples, every "
@@ -185,7 +218,8 @@ def element_groups(sig: Signal) -> list[tuple[str, list[str]]]:
     return groups
 
 
-def loads_section(groups: dict[str, Signal], titles: dict[str, str] | None = None) -> Section | None:
+def loads_section(groups: dict[str, Signal], titles: dict[str, str] | None = None,
+                  edges: charts.Edges | None = None) -> Section | None:
     """Load histories of every element with peaks marked; vectors as x, y, z and magnitude
     panels (SuspensionLoadsMethod, figures 9-11).
 
@@ -195,6 +229,9 @@ def loads_section(groups: dict[str, Signal], titles: dict[str, str] | None = Non
         The result signals by name; every element's load history is shown.
     titles : dict of str to str, optional
         Heading per result name, in place of the name.
+    edges : Edges, optional
+        The record's edge zones (:meth:`roadload.report._charts.Edges.from_summary`): shaded in every plot,
+        and no peak marked inside them when the run excludes them.
     """
     from roadload.report import _loads as loads
 
@@ -221,17 +258,19 @@ def loads_section(groups: dict[str, Signal], titles: dict[str, str] | None = Non
             blocks.append(charts.time_panels(charts.chart_id("loads", group, stem), sig.time, vector,
                                              title=f"{stem}: x, y, z and magnitude",
                                              caption=f"{stem} in ISO 8855 axes (x forward, y left, z up); "
-                                                     "the largest absolute value of each is marked."))
+                                                     "the largest absolute value of each is marked.",
+                                             edges=edges))
         if panels:
             blocks.append(charts.time_panels(charts.chart_id("loads", group), sig.time, panels,
                                              title=titles.get(group, group.replace("_", " ")),
-                                             caption="The largest absolute value of each channel is marked."))
+                                             caption="The largest absolute value of each channel is marked.",
+                                             edges=edges))
     if elements:
         blocks.append("<h3>Element loads (the ball joints first)</h3>")
         idle = []
         for group in elements:
             if loads.carries_load(groups[group]):
-                blocks.extend(loads.element_charts(group, groups[group]))
+                blocks.extend(loads.element_charts(group, groups[group], edges))
             else:
                 idle.append(group[len(loads.PREFIX):])
         if idle:

@@ -25,21 +25,27 @@ from roadload import road, signals, suspension, vehicle  # noqa: E402
 
 
 def durability_chain() -> None:
-    """Story 1: the wheel-centre acceleration, band-passed 4-50 Hz and integrated twice, against the truth."""
+    """Story 1: the wheel-centre acceleration, band-passed 4-50 Hz and integrated twice, against the truth;
+    the first 5 s of the 20 s record, the start's edge zone (roadload.signals.edge_zone) shaded."""
     sig = signals.read(ROOT / "examples/data/belgian_block_wheel_center.rsp")
     band = signals.bandpass(sig, 4.0, 50.0)
     disp = signals.integrate(band, times=2, f_low=4.0)
     truth = signals.bandpass(signals.read(ROOT / "examples/data/belgian_block_wheel_center_truth.csv"), 4.0, 50.0)
+    zone = signals.edge_zone(sig.rate, signals.design_sos("bandpass", (4.0, 50.0), sig.rate, 4), f_low=4.0, times=2)
     channel = "wheel_center_z" if "wheel_center_z" in disp.names else disp.names[-1]
     fig, ax = plt.subplots(2, 1, figsize=(7.5, 5.0), sharex=True, layout="constrained")
     ax[0].plot(sig.time, sig[sig.names[-1]], lw=0.6, label="measured")
     ax[0].plot(band.time, band[band.names[-1]], lw=0.8, label="band-passed 4-50 Hz")
-    ax[0].set(ylabel="vertical acceleration (m/s^2)", title="Belgian block, 30 km/h, 400 Hz")
+    ax[0].set(ylabel="vertical acceleration (m/s^2)", title="Belgian block, 30 km/h, 400 Hz (first 5 s of 20 s)")
     ax[0].legend(loc="upper right")
     ax[1].plot(disp.time, disp[channel] * 1e3, label="roadload: integrated twice")
     truth_channel = channel if channel in truth.names else truth.names[-1]
     ax[1].plot(truth.time, truth[truth_channel] * 1e3, "--", lw=0.8, label="simulated truth, band-passed alike")
-    ax[1].set(xlabel="time (s)", ylabel="wheel-centre z (mm)")
+    for axis in ax:
+        axis.axvspan(0.0, zone, color="0.6", alpha=0.3, lw=0)
+    ax[1].text(0.5 * zone, 0.04, f"edge zone\n{zone:.2f} s", transform=ax[1].get_xaxis_transform(), ha="center",
+               fontsize=8)
+    ax[1].set(xlabel="time (s)", ylabel="wheel-centre z (mm)", xlim=(0.0, 5.0))
     ax[1].legend(loc="upper right")
     fig.savefig(IMAGES / "durability_chain.png", dpi=80)
     plt.close(fig)

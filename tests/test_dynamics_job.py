@@ -29,15 +29,19 @@ def run(tmp_path_factory):
 
 
 def test_every_element_gets_a_parquet_file_and_statistics(run):
+    """The statistics are those of the written history over the trusted interval summary.json states
+    (the edge zones of the conditioning excluded: jobs/_edges.py)."""
     summary = json.loads((run / "summary.json").read_text())
     elements = summary["loads"]["elements"]
+    first, last = summary["edges"]["trusted_s"]
     for name in ("lca_outer", "uca_outer", "lca_front", "lca_rear", "uca_front", "uca_rear", "tierod", "spring",
                  "damper", "bump_stop", "wheel_center", "rack"):
         sig = read_parquet(run / f"loads_{name}.parquet")
         assert sig.names[:7] == ("fx", "fy", "fz", "mx", "my", "mz", "magnitude")
-        assert elements[name]["fz"]["peak"] == pytest.approx(np.abs(sig["fz"]).max(), rel=1e-12)
-        assert elements[name]["magnitude"]["rms"] == pytest.approx(np.sqrt(np.mean(sig["magnitude"] ** 2)),
-                                                                   rel=1e-12)
+        keep = (sig.time >= first - 1e-9) & (sig.time <= last + 1e-9)
+        assert elements[name]["fz"]["peak"] == pytest.approx(np.abs(sig["fz"][keep]).max(), rel=1e-12)
+        assert elements[name]["magnitude"]["rms"] == pytest.approx(
+            np.sqrt(np.mean(sig["magnitude"][keep] ** 2)), rel=1e-12)
     assert summary["loads"]["ignored_drive_channels"] == ["wheel_center_x", "wheel_center_y"]
     assert summary["loads"]["constraint_drift"]["max_position_residual"] < 1e-9
     assert summary["model"]["kind"] == "suspension"
@@ -120,6 +124,8 @@ kind = "measurement"
 file = "xyz.csv"
 channels = {{ x = "x", y = "y", z = "z" }}
 quantity = "displacement"
+[outputs]
+edges = "include"   # a 0.3 s drive: shorter than the band-pass's edge zones
 [model]
 kind = "suspension"
 file = "{(EXAMPLES / 'models' / model).as_posix()}"

@@ -96,16 +96,18 @@ def test_plots_off_gives_tables_only(tmp_path):
 
 
 def test_peaks_marked_are_the_records_extremes(belgian):
-    """The marked peak of each load history is max |x| of the written Parquet record (its sign kept)."""
+    """The marked peak of each load history is max |x| of the written Parquet record (its sign kept) over
+    the trusted interval summary.json states (the edge zones excluded)."""
     charts = charts_of((belgian / "report.html").read_text())
     disp = read_parquet(belgian / "wheel_center_displacement.parquet")
     spec = charts["chart-loads-wheel_center_displacement-wheel_center"]
     peaks = [a for a in spec["layout"]["annotations"] if a["text"].startswith("peak")]
     magnitude = np.sqrt((disp.data**2).sum(axis=1))
     expected = [*(disp[n] for n in disp.names), magnitude]
+    i0, i1 = json.loads((belgian / "summary.json").read_text())["edges"]["trusted_samples"]
     assert len(peaks) == 4
     for annotation, values in zip(peaks, expected):
-        k = int(np.argmax(np.abs(values)))
+        k = i0 + int(np.argmax(np.abs(values[i0:i1])))
         assert annotation["y"] == pytest.approx(values[k], rel=1e-5)  # 6 significant digits
         assert annotation["x"] == pytest.approx(disp.time[k], abs=1e-9)
     # [SuspensionLoadsMethod] figure 9 layout: x, y, z and magnitude panels

@@ -84,14 +84,17 @@ def test_ball_joint_peaks_are_the_parquet_extremes(loads_run):
 
 
 def test_peak_table_against_the_design_load_cases(loads_run):
-    """Peak |F| of each element from the Parquet file; 'measured / design' is it over the largest case."""
+    """Peak |F| of each element from the Parquet file over the trusted interval (the edge zones excluded,
+    as summary.json states); 'measured / design' is it over the largest case."""
     page = (loads_run / "report.html").read_text()
     summary = json.loads((loads_run / "summary.json").read_text())
     cases = summary["loads"]["design_load_cases"]["cases"]
     assert set(cases) == {"braking_cornering_bump", "vertical_6g", "longitudinal_6g", "lateral_6g"}
+    first, last = summary["edges"]["trusted_s"]
     for element, label in (("uca_outer", "upper ball joint (uca_outer)"), ("lca_outer", "lower ball joint (lca_outer)"),
                            ("tierod", "tierod")):
         frame = pd.read_parquet(loads_run / f"loads_{element}.parquet")
+        frame = frame[(frame["time"] >= first - 1e-9) & (frame["time"] <= last + 1e-9)]
         peak = float(frame["magnitude"].max())
         row = cells(page, label)
         design = max(c[element] for c in cases.values())

@@ -100,3 +100,39 @@ def test_double_integration_of_a_multisine_is_within_5_percent_outside_the_zone(
     assert outside < ERROR_FRACTION
     if spectrum == "equal displacement" and method == "frequency":
         assert crossing > 0.8 * k
+
+
+@pytest.mark.slow
+def test_belgian_block_end_artefact_is_under_5_percent_outside_the_zone():
+    """The calibration check on the Belgian-block generator (examples/data/make_belgian_block_example.py) with two
+    seeds other than the bundled record's: 26 s simulated, the middle 20 s conditioned alone (4-50 Hz order 4,
+    double integration from 4 Hz, the job's default frequency method) against the same samples conditioned
+    inside the 26 s record (3 s from its ends, past its own zones: the steady-state answer). Outside the zone
+    (1.31 s) the end artefact stays under 5 % of the displacement's standard deviation on every axis (measured
+    worst over five seeds: the last crossing 1.18 s from an end)."""
+    import sys
+    from pathlib import Path
+
+    from roadload.signals import Signal
+    from roadload.signals._edges import ERROR_FRACTION
+
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "examples" / "data"))
+    try:
+        import make_belgian_block_example as generator
+    finally:
+        sys.path.pop(0)
+    rate = generator.RATE
+    zone = int(round(signals.edge_zone(rate, signals.design_sos("bandpass", (4.0, 50.0), rate, 4), 4.0, 2) * rate))
+
+    def condition(acc):
+        sig = Signal(acc, rate, ("x", "y", "z"), ("m/s^2",) * 3)
+        return signals.integrate(signals.bandpass(sig, 4.0, 50.0, order=4), times=2, f_low=4.0).data
+
+    for seed in (1, 2):
+        _, acc, _ = generator.synthesise(seed=generator.SEED + seed, duration=26.0)
+        a, b = int(3 * rate), int(23 * rate)
+        steady = condition(acc)[a:b]
+        alone = condition(acc[a:b])
+        artefact = np.abs(alone - steady) / steady.std(axis=0)
+        assert artefact[zone:-zone].max() < ERROR_FRACTION, seed
+        assert artefact[:zone].max() > 10 * ERROR_FRACTION  # the start is what the zone is for

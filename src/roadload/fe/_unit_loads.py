@@ -179,6 +179,10 @@ class LoadHistories:
 def read_load_histories(path: str | Path, channels, table: str = "the unit-load table") -> LoadHistories:
     """The histories of ``channels`` from a results folder or a signal file.
 
+    A results folder whose summary.json excludes the edge zones of its conditioning (its ``edges``
+    block, ``figures = "exclude"``) gives its loads over the trusted interval only, as the run's own
+    damage figures took them.
+
     Parameters
     ----------
     path : path
@@ -204,7 +208,7 @@ def read_load_histories(path: str | Path, channels, table: str = "the unit-load 
                 raise InputError(f"{table}: key '{key}' is no channel of the loads in {path}; keys are "
                                  f"element.channel with element one of {', '.join(elements) or 'none found'}")
         wanted = {key.partition(".")[0] for key in channels}
-        opened = {element: signals.read(elements[element]) for element in wanted}
+        opened = {element: _trusted(signals.read(elements[element]), path) for element in wanted}
         return load_histories_from_signals(opened, channels, table, source=str(path))
     sig = signals.read(path)
     columns, rates = [], []
@@ -215,6 +219,22 @@ def read_load_histories(path: str | Path, channels, table: str = "the unit-load 
         columns.append(np.asarray(sig[key], dtype=np.float64))
         rates.append(sig.rate)
     return _stack(columns, rates, channels, table, str(path))
+
+
+def _trusted(sig, folder: Path):
+    """``sig`` cut to the trusted interval its results folder's summary.json states, when the run
+    excluded its edge zones; else whole."""
+    import json
+
+    try:
+        edges = json.loads((folder / "summary.json").read_text(encoding="utf-8")).get("edges") or {}
+    except (OSError, ValueError, AttributeError):
+        return sig
+    if edges.get("figures") != "exclude" or not edges.get("zone_start_s"):
+        return sig
+    first, last = (float(t) for t in edges["trusted_s"])
+    keep = (sig.time >= first - 1e-9) & (sig.time <= last + 1e-9)
+    return signals.Signal(sig.data[keep], sig.rate, sig.names, sig.units, t0=float(sig.time[keep][0]))
 
 
 def load_histories_from_signals(by_element: dict, channels, table: str = "the unit-load table", *,

@@ -33,8 +33,8 @@ integration from 4 Hz, the last time from either end at which the artefact excee
 case                                                                   frequency   highpass
 =====================================================================  ==========  ==========
 Belgian block, 5 seeds x 3 axes (20 s cut from the middle of 40 s)     1.18 s      0.96 s
-multi-sine, 8 seeds of 12 tones 5-45 Hz, equal displacement amplitudes 1.25 s      1.08 s
-multi-sine, 8 seeds of 12 tones 5-45 Hz, equal acceleration amplitudes 0.74 s      0.75 s
+multi-sine, 8 seeds of 12 tones 5-45 Hz, equal displacements          1.25 s      1.08 s
+multi-sine, 8 seeds of 12 tones 5-45 Hz, equal accelerations          0.74 s      0.75 s
 =====================================================================  ==========  ==========
 
 (the Belgian block against the same record conditioned as the middle of one twice as long; the

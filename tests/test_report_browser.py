@@ -297,7 +297,7 @@ EXPECTED = {
         "peaks": [],
     },
     "belgian_block_loads": {
-        "sections": ["job", "input", "kc", "loads", "peaks", "rainflow", "channels", "files"],
+        "sections": ["job", "input", "kc", "loads", "peaks", "rainflow", "truth", "channels", "files"],
         "plots": _loads_plots,
         "peaks": [("chart-loads-loads_uca_outer", "loads_uca_outer", c) for c in ("fx", "fy", "fz", "magnitude")]
         + [("chart-loads-loads_lca_outer", "loads_lca_outer", c) for c in ("fx", "fy", "fz", "magnitude")],

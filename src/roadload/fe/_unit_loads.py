@@ -234,6 +234,8 @@ def _trusted(sig, folder: Path):
         return sig
     first, last = (float(t) for t in edges["trusted_s"])
     keep = (sig.time >= first - 1e-9) & (sig.time <= last + 1e-9)
+    if not keep.any():
+        return sig
     return signals.Signal(sig.data[keep], sig.rate, sig.names, sig.units, t0=float(sig.time[keep][0]))
 
 

@@ -114,7 +114,7 @@ class EdgeZones:
             "zone_start_s": zone, "zone_end_s": zone,
             "trusted_s": [round(t0 + first, 9), round(t0 + last, 9)], "trusted_samples": [self.i0, self.i1],
             "record_samples": self.n_samples, "rate_hz": self.rate,
-            "figures": self.exclude and "exclude" or "include",
+            "figures": "exclude" if self.exclude else "include",
             "statement": ("peaks, statistics, rainflow and damage exclude the edge zones (over the trusted "
                           "interval only)" if self.exclude else
                           "peaks, statistics, rainflow and damage include the edge zones (whole record)"),

@@ -204,8 +204,8 @@ def _rainflow(summary: dict, groups: dict[str, Signal], plots: bool) -> Section 
         owner = next((sig for sig in groups.values() if channel in sig), None)
         if owner is not None:
             counted[channel] = owner.select([channel])
-            if edges is not None:  # counted as the run counted it: over the trusted interval
-                keep = edges.mask(owner.time)
+            keep = edges.mask(owner.time) if edges is not None else None
+            if keep is not None and keep.any():  # counted as the run counted it: over the trusted interval
                 counted[channel] = Signal(owner[channel][keep], owner.rate, (channel,), counted[channel].units,
                                           t0=float(owner.time[keep][0]))
     section = evaluation.rainflow_section(block, counted, plots)

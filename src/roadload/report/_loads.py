@@ -94,7 +94,8 @@ def peak_section(summary: dict, groups: dict[str, Signal], units: DisplayUnits |
         sig = groups[group]
         if edges is not None:  # the peaks the run reports: over the trusted interval when it excludes the zones
             keep = edges.mask(sig.time)
-            sig = Signal(sig.data[keep], sig.rate, sig.names, sig.units, t0=float(sig.time[keep][0]))
+            if keep.any():
+                sig = Signal(sig.data[keep], sig.rate, sig.names, sig.units, t0=float(sig.time[keep][0]))
         element = group[len(PREFIX):]
         mag = sig["magnitude"] if "magnitude" in sig else np.sqrt(sig["fx"] ** 2 + sig["fy"] ** 2 + sig["fz"] ** 2)
         k = int(np.argmax(mag))

@@ -230,7 +230,7 @@ def loads_section(groups: dict[str, Signal], titles: dict[str, str] | None = Non
     titles : dict of str to str, optional
         Heading per result name, in place of the name.
     edges : Edges, optional
-        The record's edge zones (:meth:`roadload.report._charts.Edges.from_summary`): shaded in every plot,
+        The record's edge zones (from summary.json's ``edges`` block): shaded in every plot,
         and no peak marked inside them when the run excludes them.
     """
     from roadload.report import _loads as loads

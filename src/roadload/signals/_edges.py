@@ -20,8 +20,8 @@ of ``h`` beyond ``t``. The rule used here:
 * the zones of filters applied one after the other add (the transient of each is the input of the
   next).
 
-**Calibration** (the default ``tolerance``, :data:`TAIL_TOLERANCE` = 1.5 %). The zone is meant to end
-where the end artefact of the conditioned displacement falls below :data:`ERROR_FRACTION` = 5 % of
+**Calibration** (the default ``tolerance``, ``TAIL_TOLERANCE`` = 1.5 %). The zone is meant to end
+where the end artefact of the conditioned displacement falls below ``ERROR_FRACTION`` = 5 % of
 the spread (standard deviation) of what it should be: 5 % is the level of the error the conditioning
 has anyway in the middle of a record (the in-band sensor noise of the bundled Belgian-block record
 gives 2-3 % RMS against its truth in x and z, with peaks near 5-10 %), so past the zone the ends add
@@ -60,7 +60,7 @@ from roadload.errors import InputError
 from roadload.signals._filters import design_sos
 
 #: the tail of ``sum |h|`` an impulse response may keep when it counts as settled (module docstring:
-#: calibrated so that past the zone the end artefact stays under :data:`ERROR_FRACTION` of the spread)
+#: calibrated so that past the zone the end artefact stays under ``ERROR_FRACTION`` of the spread)
 TAIL_TOLERANCE = 0.015
 #: the end artefact, as a fraction of the conditioned signal's standard deviation, the zone is meant to
 #: contain (module docstring, "Calibration")
@@ -78,7 +78,7 @@ def settling_time(sos, rate: float, tolerance: float = TAIL_TOLERANCE) -> float:
         Sample rate, Hz.
     tolerance : float
         Fraction of ``sum |h|`` the tail may hold when the response counts as settled (0 < tolerance < 1);
-        default :data:`TAIL_TOLERANCE` (1.5 %, calibrated: module docstring).
+        default 1.5 % (``TAIL_TOLERANCE``, calibrated: see edge_zone, Notes).
 
     Returns
     -------
@@ -105,7 +105,7 @@ def settling_time(sos, rate: float, tolerance: float = TAIL_TOLERANCE) -> float:
 
 def edge_zone(rate: float, sos=None, f_low: float | None = None, times: int = 0,
               tolerance: float = TAIL_TOLERANCE) -> float:
-    """Length at each end of a record that its conditioning cannot be trusted with (module docstring).
+    """Length at each end of a record that its conditioning cannot be trusted with (Notes).
 
     Parameters
     ----------
@@ -121,12 +121,21 @@ def edge_zone(rate: float, sos=None, f_low: float | None = None, times: int = 0,
         Number of drift-free integrations (0, 1 or 2).
     tolerance : float
         Fraction of ``sum |h|`` the tail of each impulse response may hold (see :func:`settling_time`);
-        default :data:`TAIL_TOLERANCE` (1.5 %, calibrated: module docstring).
+        default 1.5 % (``TAIL_TOLERANCE``, calibrated: Notes).
 
     Returns
     -------
     float
         The edge zone at each end, s.
+
+    Notes
+    -----
+    At each end: the settling time of ``sos`` plus, per integration, that of the order-4 Butterworth
+    high-pass at ``f_low``; a one-pass impulse response ``h`` counts as settled at the first time after
+    which its tail holds at most ``tolerance`` of ``sum |h|``. The default 1.5 % is calibrated so that
+    past the zone the end artefact of a band-passed, twice-integrated record stays under 5 % of its
+    standard deviation (measured on Belgian-block records and on multi-sines with an exact double
+    integral; the durability tutorial, "Edge zones", gives the figures).
 
     Examples
     --------

@@ -7,8 +7,10 @@ by the drive: [SuspensionFatigueOpt] sec. 3.1-3.2, [SuspensionLoadsMethod] fig. 
 * ``source = "measurement"``: a measured wheel-centre channel (displacement, or acceleration
   band-passed and integrated twice exactly as the job pipeline does,
   :mod:`roadload.jobs._pipeline`: :func:`roadload.signals.bandpass` then
-  :func:`roadload.signals.integrate` from the band's lower edge), optionally clipped to
-  ``duration`` and multiplied by ``scale``; the study file reads the file (``drive_file``,
+  :func:`roadload.signals.integrate` from the band's lower edge), conditioned whole and then
+  optionally clipped to ``duration`` s from ``start`` s (a window away from the record's ends,
+  whose edge zones the conditioning cannot be trusted with: :func:`roadload.signals.edge_zone`)
+  and multiplied by ``scale``; the study file reads the file (``drive_file``,
   ``drive_channel``), this module only conditions the samples; or
 * ``source = "bumps"``: a sequence of ``bump_count`` half-sine bumps z = h sin(pi t / L) of
   height ``bump_height`` (m) and length ``bump_length`` (s), one every ``bump_period`` s.
@@ -67,7 +69,8 @@ class DynamicLoad:
     ``statistic`` (peak | rms); drive: ``source`` (measurement | bumps), for a measurement
     ``drive_file`` / ``drive_channel`` (read by the study file into ``samples``, ``sample_rate``,
     ``quantity``), ``bandpass`` [low, high] Hz, ``order``, ``integrate``, for bumps
-    ``bump_height`` m, ``bump_length`` s, ``bump_period`` s, ``bump_count``, ``duration`` s; both:
+    ``bump_height`` m, ``bump_length`` s, ``bump_period`` s, ``bump_count``, ``duration`` s (and for a
+    measurement ``start`` s); both:
     ``scale``, ``fade_in`` s; solver: ``rate`` Hz (integration rate), ``bushings`` (false: rigid
     arm pivots, as the job's ``bushings = false``), ``max_error`` m (0: no error control);
     ``damage`` with ``sn_slope``, ``sn_load`` N, ``sn_cycles``, ``critical_damage``.
@@ -109,8 +112,10 @@ class DynamicLoad:
     bump_count : int
         Number of bumps (>= 1).
     duration : float, optional
-        Length of the drive, s: a measurement is clipped to it; bumps default to
+        Length of the drive, s: a measurement is clipped to it (from ``start``); bumps default to
         ``0.1 + bump_count * bump_period + 0.3`` s.
+    start : float
+        Where a measurement's drive begins in the conditioned record, s from its first sample (>= 0).
     scale : float
         Factor on the drive (> 0).
     fade_in : float
@@ -153,6 +158,7 @@ class DynamicLoad:
     bump_period: float = 0.5
     bump_count: int = 3
     duration: float | None = None
+    start: float = 0.0
     scale: float = 1.0
     fade_in: float = 0.0
     rate: float = 1000.0
@@ -219,7 +225,7 @@ class DynamicLoad:
         if self.quantity not in ("displacement", "acceleration"):
             raise InputError(f"{where}: quantity '{self.quantity}': accepted displacement, acceleration")
         return condition(np.asarray(self.samples, float), self.sample_rate, self.quantity, self.bandpass,
-                         self.order, self.integrate, self.duration, where), self.sample_rate
+                         self.order, self.integrate, self.duration, where, start=self.start), self.sample_rate
 
     # -- one design -------------------------------------------------------------------------
     def drive(self) -> Signal:
@@ -277,10 +283,11 @@ class DynamicLoad:
 
 
 def condition(samples: np.ndarray, rate: float, quantity: str, bandpass, order: int, integrate: bool,
-              duration: float | None, where: str = "drive") -> np.ndarray:
+              duration: float | None, where: str = "drive", start: float = 0.0) -> np.ndarray:
     """The job pipeline's conditioning of a wheel-centre channel (:mod:`roadload.jobs._pipeline`):
     zero-phase Butterworth band-pass, then for an acceleration double integration from the band's
-    lower edge (1 Hz without a band); clipped to the first ``duration`` s."""
+    lower edge (1 Hz without a band); then clipped to ``duration`` s from ``start`` s (default the
+    first sample: the whole record, or its first ``duration`` s)."""
     from roadload import signals
 
     sig = Signal.from_channels({"z": samples}, rate, units={"z": "m" if quantity == "displacement" else "m/s^2"})
@@ -292,10 +299,14 @@ def condition(samples: np.ndarray, rate: float, quantity: str, bandpass, order: 
         if not integrate:
             raise InputError(f"{where}: an acceleration drive must be integrated (integrate = true)")
         sig = signals.integrate(sig, times=2, f_low=bandpass[0] if bandpass is not None else 1.0)
+    if not (np.isfinite(start) and 0.0 <= start < sig.duration):
+        raise InputError(f"{where}: start = {start:g} s must be >= 0 and before the record's end ({sig.duration:g} s)")
     if duration is not None:
         if not duration > 0:
             raise InputError(f"{where}: duration must be > 0 s")
-        sig = sig.slice_time(sig.t0, sig.t0 + duration)
+        sig = sig.slice_time(sig.t0 + start, sig.t0 + start + duration)
+    elif start > 0.0:
+        sig = sig.slice_time(sig.t0 + start, None)
     return np.asarray(sig["z"], float)
 
 

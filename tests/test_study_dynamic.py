@@ -263,3 +263,24 @@ def test_cli_runs_a_tiny_dynamic_study(tmp_path):
     summary = json.loads((results / "summary.json").read_text())
     assert summary["dynamic"]["peak_before"] == pytest.approx(summary["baseline"]["bumper_load"], rel=1e-12)
     assert (results / "isolation.csv").exists() and (results / "load_histories.parquet").exists()
+
+
+def test_measured_drive_window_is_cut_from_the_whole_conditioned_record():
+    """``start`` / ``duration``: the record is band-passed and integrated whole (roadload.signals, as the job
+    chain does) and the window cut afterwards, so its samples are the whole record's, bit for bit (not a
+    window conditioned alone, whose own edges would be start-up artefacts); a start outside the record is
+    refused naming the key."""
+    from roadload import signals
+    from roadload.errors import InputError
+    from roadload.study._dynamic import condition
+
+    rate = 400.0
+    acc = np.random.default_rng(4).standard_normal(4000)
+    whole = signals.integrate(signals.bandpass(Signal.from_channels({"z": acc}, rate, units={"z": "m/s^2"}), 4.0,
+                                               50.0, order=4), times=2, f_low=4.0)["z"]
+    window = condition(acc, rate, "acceleration", (4.0, 50.0), 4, True, 2.0, start=6.0)
+    np.testing.assert_array_equal(window, whole[2400:3200])
+    np.testing.assert_array_equal(condition(acc, rate, "acceleration", (4.0, 50.0), 4, True, None, start=6.0),
+                                  whole[2400:])
+    with pytest.raises(InputError, match=r"ev: start = 12 s must be >= 0 and before the record's end"):
+        condition(acc, rate, "acceleration", (4.0, 50.0), 4, True, 2.0, "ev", start=12.0)

@@ -243,25 +243,22 @@ class TruthError:
         return out
 
 
-def truth_summary(job: Job, zones: EdgeZones, errors: dict, channels: dict) -> dict:
+def truth_summary(job: Job, errors: dict, channels: dict) -> dict:
     """The ``truth`` block of summary.json.
 
     Parameters
     ----------
     job : Job
         The job (its ``outputs.truth`` and conditioning).
-    zones : EdgeZones
-        The record's edge zones.
     errors : dict
-        :meth:`TruthError.result`.
+        :meth:`TruthError.result` (its ``trusted`` figures cover summary.json's ``edges.trusted_s``).
     channels : dict
         Axis -> the truth file's channel.
     """
     band = job.conditioning.bandpass
     how = (f"the truth band-passed {band[0]:g}-{band[1]:g} Hz (order {job.conditioning.order}, zero phase) like "
            "the record" if band is not None else "the truth as it is")
-    return {"file": job.outputs.truth, "channels": channels, "reference": how,
-            "trusted_s": list(zones.interval), "errors": errors,
+    return {"file": job.outputs.truth, "channels": channels, "reference": how, "errors": errors,
             "statement": "RMS and largest error of the conditioned displacement, as fractions of the truth's "
                          "standard deviation over the same range"}
 

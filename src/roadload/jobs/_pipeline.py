@@ -209,7 +209,7 @@ def _truth_error(job: Job, conditioned: Signal, truth: Signal, result: RunResult
     names = [f"wheel_center_{a}" for a in channels]
     errors = TruthError(names, result.edge_zones)
     errors.feed(0, conditioned.select(names).data, truth.data)
-    result.summary["truth"] = truth_summary(job, result.edge_zones, errors.result(), channels)
+    result.summary["truth"] = truth_summary(job, errors.result(), channels)
 
 
 def _spectrum(result: RunResult, name: str, sig: Signal) -> None:

@@ -387,4 +387,4 @@ class _TruthStream:
     def result(self) -> dict:
         from roadload.jobs._edges import truth_summary
 
-        return truth_summary(self.job, self.zones, self.errors.result(), self.channels)
+        return truth_summary(self.job, self.errors.result(), self.channels)

@@ -113,7 +113,7 @@ def truth_section(summary: dict) -> Section | None:
         trusted, whole = ranges.get("trusted", {}), ranges.get("whole", {})
         rows.append([name, trusted.get("rms_error"), trusted.get("peak_error"), whole.get("rms_error"),
                      whole.get("peak_error"), trusted.get("std_m"), trusted.get("peak_m")])
-    first, last = block.get("trusted_s", [None, None])
+    first, last = (summary.get("edges") or {}).get("trusted_s", [None, None])
     header = ["channel", "RMS error, trusted [-]", "largest error, trusted [-]", "RMS error, whole record [-]",
               "largest error, whole record [-]", "truth std, trusted [m]", "truth peak, trusted [m]"]
     return Section("truth", "Against the truth", [

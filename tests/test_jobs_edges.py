@@ -222,3 +222,23 @@ def test_a_truth_file_that_does_not_match_the_record_names_itself(tmp_path):
         "truth": str(tmp_path / "t.csv"), "truth_channels": {"z": "wheel_center_z"}})})
     with pytest.raises(InputError, match=r"t\.csv: the truth has 4000 samples at 400 Hz, the record 8000"):
         jobs.run_job(short)
+
+
+def test_time_plot_marks_the_peak_inside_or_outside_the_zones_as_the_run_took_it():
+    """A record whose largest value lies in the start zone: with the zones excluded the marked peak is the
+    trusted middle's largest value, with them included the record's; the zones are shaded either way."""
+    from roadload.report._charts import Edges, time_panels
+
+    rate = 100.0
+    time = np.arange(1000) / rate
+    values = np.sin(2 * np.pi * time)
+    values[20] = 5.0  # a start-up artefact at 0.2 s
+    for exclude, peak_at in ((True, 0.25), (False, 0.2)):
+        edges = Edges.from_summary({"edges": {"zone_start_s": 1.0, "trusted_s": [1.0, 8.99],
+                                              "figures": "exclude" if exclude else "include"}})
+        chart = time_panels("chart-x", time, [("x", "m", values)], edges=edges)
+        marker = next(t for t in chart.data if t["name"] == "peak x")
+        assert marker["x"][0] == pytest.approx(peak_at + (1.0 if exclude else 0.0))
+        bands = [(s["x0"], s["x1"]) for s in chart.layout["shapes"]]
+        assert bands == [(0.0, 1.0), (8.99, 9.99)]
+        assert "edge zones (1 s at each end)" in chart.caption

@@ -32,7 +32,11 @@ parameters (``p <- quat(dpi) (x) p``), a second-order accurate Lie-group update.
 
 Newton: modified Newton with the iteration matrix rebuilt (finite-difference K and C of the
 forces, including the geometric stiffness of ``Phi_q^T lambda``) every ``refresh`` steps, or when
-the previous step needed more than 4 iterations; LU with partial pivoting. A step that does not
+the previous step needed more than 4 iterations; LU with partial pivoting. A fully driven model
+(as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre
+and the rack) takes the same residual through :mod:`roadload.mbs._driven` instead: Newton on
+the positions with a fresh LU of the square Phi_q, then the multipliers by one solve (the force
+rows are linear in them), 1.0 corrections a step where the stale iteration matrix took 3. A step that does not
 converge in ``max_iter`` iterations, a singular iteration matrix (lock-up) or a non-finite value
 stops the run with a status, the step, and the row with the largest residual.
 """
@@ -42,6 +46,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from roadload.mbs import _driven as driven
 from roadload.mbs import _fastpath as fastpath
 from roadload.mbs import _kernels as kernels
 from roadload.mbs._bushing import add_bushing_forces, bushing_wrench
@@ -259,15 +264,15 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
             axial = tyre_out[idx]
             wr[2] = axial
         fb = oint[k, 5]
-        fm = oflt[k, 4:13]
-        for c in range(3):  # out = (A_fb F)^T wrench, A of the ground = I
+        for c in range(3):  # out = (A_fb F)^T wrench with F = oflt[k, 4:13] (3 x 3), A of the ground = I
             col_f = 0.0
             col_m = 0.0
             for e in range(3):
-                rot = 0.0
-                for l_ in range(3):
-                    afb = frames[fb, e, l_] if fb >= 0 else (1.0 if e == l_ else 0.0)
-                    rot += afb * fm[3 * l_ + c]
+                if fb >= 0:
+                    rot = (frames[fb, e, 0] * oflt[k, 4 + c] + frames[fb, e, 1] * oflt[k, 7 + c]
+                           + frames[fb, e, 2] * oflt[k, 10 + c])
+                else:
+                    rot = oflt[k, 4 + 3 * e + c]
                 col_f += rot * wr[e]
                 col_m += rot * wr[3 + e]
             out[k, c] = col_f
@@ -325,8 +330,9 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     ``a`` is the pseudo-acceleration, started at q''(t0 + (alpha_m - alpha_f) h) (Arnold & Bruels
     2007, sec. 4: avoids the O(h) start-up error of the multipliers). The predictor
     extrapolates q'' and lambda quadratically from the three previous steps (fewer modified-Newton
-    iterations than the linear extrapolation: 1.8 instead of 2.1 a step on the corner of
-    bench_dynamics).
+    iterations than the linear extrapolation on the general path). A fully driven model iterates
+    through :mod:`roadload.mbs._driven` (its factors of Phi_q in the LU array's leading block);
+    its ``monitor`` counts the position corrections.
 
     Local error estimate (Zienkiewicz & Xie 1991, for Newmark-type schemes):
     ``e = h^2 |beta - 1/6| max |a_{n+1} - a_n|`` (m or rad). Error control (optional): with
@@ -355,6 +361,12 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     piv = st_piv.copy()
     have_lu = counters[1] != 0
     last_iters = counters[2]
+    # a fully driven model (m = n) iterates on the positions with the factors of the square Phi_q,
+    # then solves the multipliers once (roadload.mbs._driven); its factors use the leading block
+    # of the LU array (the (n+m) iteration matrix is not used)
+    fully_driven = m == n
+    jlu, jpiv = lu[:n, :n], piv[:n]
+    work = np.zeros(n)
     r1, p1 = r.copy(), p.copy()
     frames = body_frames(p)
     jac = np.zeros((m, n))
@@ -413,6 +425,29 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
             scale = smax
             if not (np.isfinite(fmax) and np.isfinite(pmax)):
                 return NOT_FINITE, k, 0
+            if fully_driven and it < max_iter:
+                # at least one position correction a step, even when the predictor already meets the
+                # 1e-10 tolerance: q'' follows from the positions over beta' = O(h^2), so a predictor
+                # 1e-10 off would leave q'' (and the loads through M q'') 3e-4 m/s^2 off at 1 kHz
+                if pmax < 1e-10 and it > 0:
+                    # positions converged: the multipliers with the factors of the last correction
+                    # (J at most |dq| away: each pass contracts the error by ~|dJ| / |J|), the
+                    # force residual updated exactly (it is linear in lambda)
+                    if driven.refine_multipliers(jlu, jpiv, jac, mq, q0, res, lam1, x, work, tol):
+                        converged = True
+                        break
+                if not driven.factor_into(jac, jlu, jpiv):  # fresh: a one-step-old J costs iterations
+                    return SINGULAR, k, n + int(np.argmax(np.abs(res[n:])))
+                if pmax < 1e-10 and it > 0:  # the multipliers by one exact solve with the current J: done
+                    driven.multipliers_into(jlu, jpiv, res, x, work)
+                    for i in range(m):
+                        lam1[i] += x[n + i]
+                    converged = True
+                    break
+                driven.positions_into(jlu, jpiv, res, x)
+                for i in range(n):
+                    qdd[i] += x[i]
+                continue
             if fmax < tol * scale and pmax < 1e-10:
                 converged = True
                 break

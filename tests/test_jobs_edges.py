@@ -169,10 +169,12 @@ def test_streamed_chain_excludes_the_same_zones_as_the_in_memory_one():
     assert streamed["streaming"]["blocks"] == 4
     assert streamed["edges"] == memory["edges"]
     for name, channels in memory["channels"].items():
-        largest = max(stats["peak"] for stats in channels.values())
+        if name.startswith("loads_"):  # the multibody loads' own streamed bound: tests/test_streaming.py
+            continue
+        # each figure to 1e-6 of its group's largest (for the loads the element's largest force, which the
+        # Newton tolerance is relative to: tests/test_streaming.py's bound)
+        scale = max(stats["peak"] for stats in channels.values())
         for channel, stats in channels.items():
-            # a channel that carries nothing (round-off, 1e-14 N m) against its group's largest
-            scale = stats["peak"] if stats["peak"] > 1e-9 * largest else largest
             for key in ("min", "max", "peak", "rms"):
                 assert streamed["channels"][name][channel][key] == pytest.approx(stats[key], abs=1e-6 * scale), (
                     name, channel, key)

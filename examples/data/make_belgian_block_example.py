@@ -4,7 +4,9 @@
 for 2 s, and band-passed them at 4-50 Hz because the record also holds the 0-4 Hz rigid-body
 motion of the vehicle and sensor / charge-amplifier noise. We have no such record under a free
 licence, so this script synthesises one, once, with a fixed seed, and the example job then
-treats it exactly like a real measurement.
+treats it exactly like a real measurement. It lasts 20 s, not 2: the band-pass and the double
+integration cannot be trusted for 1.31 s at each end of a record (roadload.signals.edge_zone), so a
+2 s record would hold nothing but their start and stop.
 
 What is in the record (each part is a stated model, not a measurement):
 
@@ -50,7 +52,7 @@ from scipy import signal as sps
 G0 = 9.80665
 SPEED = 30.0 / 3.6  # m/s
 RATE = 400.0  # Hz, as measured in [SuspensionLoadsMethod]
-DURATION = 2.0  # s
+DURATION = 20.0  # s: long enough that the conditioning's edge zones (1.31 s at each end) leave most of it trusted
 SIM_RATE = 2000.0  # Hz, simulation rate before decimation to the measured rate
 SEED = 20260000
 

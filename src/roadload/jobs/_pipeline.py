@@ -13,7 +13,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from roadload.errors import InputError
-from roadload.jobs._schema import Job, MeasurementSource, RoadSource
+from roadload.jobs._schema import Job, MeasurementSource, MemberForcesSource, RoadSource
 from roadload.signals import Signal
 
 Progress = Callable[[str], None]
@@ -67,7 +67,12 @@ def run_job(job: Job, progress: Progress | None = None) -> RunResult:
                              "model": job.model.kind if job.model else None, "plots": job.outputs.plots}
 
     step("excitation")
-    if isinstance(job.source, RoadSource):
+    if isinstance(job.source, MemberForcesSource):  # user story 3: measured member forces -> wheel loads
+        from roadload.jobs._kinetostatic import run_kinetostatic
+
+        run_kinetostatic(job, result, step)
+        excitation = None
+    elif isinstance(job.source, RoadSource):
         excitation = _road_excitation(job.source, result)
     else:
         excitation = _measured_excitation(job, job.source, result, step)
@@ -76,7 +81,7 @@ def run_job(job: Job, progress: Progress | None = None) -> RunResult:
         step("multibody simulation")
         _simulate_suspension(job, excitation, result)
         response = None
-    elif job.model is not None:
+    elif job.model is not None and job.model.kind == "quarter_car":
         step("model")
         response = _simulate_model(job, excitation, result)
     else:

@@ -44,6 +44,44 @@ class MeasurementSource(_Strict):
     quantity: Literal["acceleration", "displacement"] = "acceleration"
 
 
+class SensorCalibration(_Strict):
+    """A force sensor's straight line against a reference load cell (Kluziewicz2015, sec. 5;
+    :func:`roadload.signals.calibrate` fits it): ``measured = sensitivity * force + offset``."""
+
+    sensitivity: Annotated[float, Field(allow_inf_nan=False)] = Field(
+        description="sensor output per newton, in the file channel's unit per N (e.g. V/N); not zero")
+    offset: Annotated[float, Field(allow_inf_nan=False)] = Field(
+        0.0, description="sensor output at zero force, in the file channel's unit")
+
+    @model_validator(mode="after")
+    def _nonzero(self):
+        if self.sensitivity == 0.0:
+            raise ValueError("sensitivity must not be zero (sensor output per N)")
+        return self
+
+
+class MemberForcesSource(_Strict):
+    """Measured internal forces of the members that hold the upright (Kluziewicz2015: the two
+    wishbone rods, the steering rod, the three top-mount components), with the measured
+    suspension travel and rack position: the input of a ``kinetostatic`` model."""
+
+    kind: Literal["member_forces"]
+    file: str
+    channels: dict[str, str] = Field(min_length=1, description="member name -> file channel")
+    travel: str = Field(description="file channel of the wheel travel from the design position (m)")
+    rack: str | None = Field(None, description="file channel of the rack position (m); none: rack at 0")
+    calibration: dict[str, SensorCalibration] = Field(
+        default_factory=dict, description="member name -> sensor line; a member without one is read in N")
+
+    @model_validator(mode="after")
+    def _calibrated_members_measured(self):
+        extra = sorted(set(self.calibration) - set(self.channels))
+        if extra:
+            raise ValueError(f"calibration names member(s) {', '.join(extra)} that channels does not; "
+                             f"channels has {', '.join(self.channels)}")
+        return self
+
+
 class Conditioning(_Strict):
     """Zero-phase Butterworth band-pass (SuspensionLoadsMethod: 4-50 Hz, order 4) and integration to motion."""
 
@@ -100,6 +138,22 @@ class SuspensionModel(_Strict):
                           "the multipliers are known to about this times that force)")
 
 
+class KinetostaticModel(_Strict):
+    """[Kluziewicz2015]'s kinetostatic model of a corner: wheel loads W = J(s, p)^T R from measured
+    member forces R (:func:`roadload.suspension.estimate_wheel_loads`)."""
+
+    kind: Literal["kinetostatic"]
+    file: str = Field(description="suspension model file, relative to the job file")
+    side: Literal["left", "right"] = "left"
+    gravity: bool = Field(True, description="remove the weights' share of R (upright, wheel, strut): a car at "
+                                            "rest reads its corner load; false: the massless-upright estimate")
+    warn_above: Positive = Field(1e3, description="condition number of the scaled J above which a sample is "
+                                                  "reported as ill-conditioned")
+    method: Literal["auto", "exact", "grid"] = Field(
+        "auto", description="J per sample ('exact') or interpolated on a travel x rack grid ('grid'); "
+                            "'auto': grid above 2000 samples")
+
+
 class Outputs(_Strict):
     """What the run evaluates beyond the time histories."""
 
@@ -135,11 +189,11 @@ class Job(_Strict):
     ----------
     name : str
         The job's name (the default results folder is ``results/<name>``).
-    source : RoadSource or MeasurementSource
-        The excitation: a generated or read road, or a measurement file.
+    source : RoadSource or MeasurementSource or MemberForcesSource
+        The excitation: a generated or read road, a measurement file, or measured member forces.
     conditioning : Conditioning
         Band-pass (Hz), integration and resampling of a measurement.
-    model : QuarterCarModel or SuspensionModel or None
+    model : QuarterCarModel or SuspensionModel or KinetostaticModel or None
         The model driven by the excitation, or None for conditioning only.
     outputs : Outputs
         Rainflow channels, S-N data, plots and file options.
@@ -152,13 +206,25 @@ class Job(_Strict):
     """
 
     name: str = "job"
-    source: Annotated[RoadSource | MeasurementSource, Field(discriminator="kind")]
+    source: Annotated[RoadSource | MeasurementSource | MemberForcesSource, Field(discriminator="kind")]
     conditioning: Conditioning = Conditioning()
-    model: Annotated[QuarterCarModel | SuspensionModel, Field(discriminator="kind")] | None = None
+    model: Annotated[QuarterCarModel | SuspensionModel | KinetostaticModel, Field(discriminator="kind")] | None = None
     outputs: Outputs = Outputs()
     fe: FESection | None = None
     base_dir: Path = Field(default=Path("."), exclude=True)
     job_file: Path | None = Field(default=None, exclude=True)
+
+    @model_validator(mode="after")
+    def _member_forces_with_kinetostatic(self):
+        forces = isinstance(self.source, MemberForcesSource)
+        kinetostatic = isinstance(self.model, KinetostaticModel)
+        if forces != kinetostatic:
+            raise ValueError("a member_forces source and a kinetostatic model go together: [source] kind = "
+                             "\"member_forces\" with [model] kind = \"kinetostatic\"")
+        if forces and "conditioning" in self.model_fields_set:
+            raise ValueError("[conditioning] filters a wheel-centre measurement; member forces are used as "
+                             "calibrated (remove [conditioning])")
+        return self
 
     def resolve(self, path: str) -> Path:
         """A path from the job file, relative to the job file's folder.
@@ -197,4 +263,5 @@ def load_job(path: str | Path) -> Job:
                          "job file", str(path), tags=_TAGS)
 
 
-_TAGS = {("source", "road"), ("source", "measurement"), ("model", "quarter_car"), ("model", "suspension")}
+_TAGS = {("source", "road"), ("source", "measurement"), ("source", "member_forces"), ("model", "quarter_car"),
+         ("model", "suspension"), ("model", "kinetostatic")}

@@ -15,6 +15,7 @@ import roadload
 from roadload._io import atomic_write_text
 from roadload.errors import FileFormatError, InputError
 from roadload.report import _evaluation as evaluation
+from roadload.report import _kinetostatic as kinetostatic
 from roadload.report import _loads as loads
 from roadload.report import _sections as sections
 from roadload.report import _study as study
@@ -123,6 +124,7 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
             ("K&C curves", lambda: evaluation.kc_section(_kinematics(folder), units=display)),
             ("load histories", lambda: sections.loads_section(groups, _TITLES)),
         ]
+    builders.append(("member forces", lambda: kinetostatic.kinetostatic_section(summary, si_groups)))
     builders.append(("peak loads", lambda: loads.peak_section(summary, groups, display)))
     builders += [
         ("rainflow", lambda: _rainflow(summary, {n: g for n, g in groups.items() if n not in envelopes}, plots)),

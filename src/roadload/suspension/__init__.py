@@ -9,6 +9,7 @@
 * ``static_loads``, ``static_load_history``, ``design_load_cases``, ``design_loads``: reactions
   for a wheel load or a measured wheel-load history;
 * ``kinetostatic_jacobian``, ``estimate_wheel_loads``: [Kluziewicz2015]'s W = J^T R;
+  ``member_forces`` (R from a static solution), ``gravity_wrench`` (the weights' share of J^T R);
 * ``read_adams_hardpoints``: the [HARDPOINT] table of an Adams/Car subsystem file.
 * ``simulate(susp, drive)``: load histories of every element for a wheel-centre motion or a
   road.
@@ -22,6 +23,7 @@ from roadload.suspension._kinetostatics import (
     estimate_wheel_loads,
     kinetostatic_jacobian,
 )
+from roadload.suspension._member_forces import gravity_wrench, member_forces
 from roadload.suspension._loads import (
     StaticLoads,
     design_load_cases,
@@ -37,7 +39,7 @@ from roadload.suspension._templates import Corner, build, spindle_axis
 __all__ = [
     "COLUMNS", "HARDPOINT_NAMES", "Corner", "LoadHistories", "PoorConditioningWarning", "StaticLoads", "Suspension",
     "build", "compliance",
-    "design_load_cases", "design_loads", "estimate_wheel_loads", "from_dict", "hardpoints_table",
-    "kinematics", "kinetostatic_jacobian", "load", "read_adams_hardpoints", "roll_kinematics", "simulate",
+    "design_load_cases", "design_loads", "estimate_wheel_loads", "from_dict", "gravity_wrench", "hardpoints_table",
+    "kinematics", "member_forces", "kinetostatic_jacobian", "load", "read_adams_hardpoints", "roll_kinematics", "simulate",
     "spindle_axis", "static_load_history", "static_loads",
 ]

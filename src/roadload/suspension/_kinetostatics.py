@@ -120,7 +120,7 @@ def kinetostatic_jacobian(susp: Suspension | Corner, travel: float = 0.0, rack: 
 
 def estimate_wheel_loads(susp: Suspension, forces: Signal, travel, rack=0.0, members=None,
                          side: str = "left", warn_above: float = CONDITION_WARNING,
-                         method: str = "auto") -> Signal:
+                         method: str = "auto", gravity: bool = False) -> Signal:
     """Wheel loads W(t) at the wheel centre from measured member forces R(t): W = J(s, p)^T R.
 
     Parameters
@@ -141,6 +141,11 @@ def estimate_wheel_loads(susp: Suspension, forces: Signal, travel, rack=0.0, mem
     warn_above : float
         Condition number of the scaled J above which a :class:`PoorConditioningWarning` is issued
         (dimensionless).
+    gravity : bool
+        Remove the gravity share of R: the weight of the bodies the members hold (upright with
+        wheel, strut rod, part of the arm), which a massless-upright J^T R reads as wheel load
+        (``W = J^T R - w_g(s, p)``, :func:`roadload.suspension.gravity_wrench`); false: the
+        massless-upright estimate of [Kluziewicz2015].
 
     Returns
     -------
@@ -168,6 +173,10 @@ def estimate_wheel_loads(susp: Suspension, forces: Signal, travel, rack=0.0, mem
         jacs = np.array([jacobian_at(corner, state, members) for state in states])
     out = np.empty((n, 7))
     out[:, 0:6] = np.einsum("nkj,nk->nj", jacs, r_data)
+    if gravity:
+        from roadload.suspension._member_forces import gravity_wrench
+
+        out[:, 0:6] -= gravity_wrench(susp, travel, rack, members, side, method=method)
     scale = np.array([1, 1, 1, 1 / susp.wheel_radius, 1 / susp.wheel_radius, 1 / susp.wheel_radius])
     out[:, 6] = np.linalg.cond(jacs * scale)
     poor = np.flatnonzero(out[:, 6] > warn_above)

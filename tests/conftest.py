@@ -34,6 +34,8 @@ SLOW = {
     "tests/test_study_resume.py::test_killed_study_resumes_without_repeating_or_losing",  # 22 s
     "tests/test_report_browser.py::test_report_opens_in_chromium",  # 6-13 s each, a browser per report
     "tests/test_study_dask.py::test_study_on_two_dask_workers_equals_serial",  # 12 s
+    # the tiny five-link bumper study (its module fixture, ~40 designs of 1 s of dynamics): 70 s on a loaded machine
+    "tests/test_study_five_link.py::test_doe_selects_two_ball_joints_and_the_ga_moves_their_y_and_z",
 }
 
 

@@ -2,8 +2,9 @@
 
 1. DOE over every variable (deterministic from the study seed) and, for Morris, its trajectories;
 2. main effects, a quadratic response surface per objective / constraint, sensitivity indices;
-   the ``select`` most influential variables (or the ones named) become the GA's variables, the
-   others stay at the baseline;
+   the ``select`` most influential variables (or, with ``select_by = "hardpoint"``, every
+   coordinate of the ``select`` most influential hardpoints; or the ones named) become the GA's
+   variables, the others stay at the baseline;
 3. the GA (the ``fatigue_optimization_ga`` preset by default); with ``surrogate = true`` the
    "improved GA based on DOE" of [SuspensionFatigueOpt]: half the first population comes from a GA
    run on the DOE response surfaces, and each generation one offspring is replaced by the feasible
@@ -168,7 +169,26 @@ def _select(settings, ranking, names) -> tuple[str, ...]:
             raise InputError(f"[doe] variables names unknown design variable(s) {', '.join(unknown)}")
         return tuple(settings.variables)
     count = settings.select or len(names)
+    if settings.select_by == "hardpoint":
+        return _select_hardpoints(ranking, names, count)
     return tuple(name for name, _ in ranking[:count])
+
+
+def hardpoint_of(name: str) -> str:
+    """The hardpoint (or model entry) a variable belongs to: ``'uca_outer'`` for ``'uca_outer.y'``."""
+    return name.rsplit(".", 1)[0]
+
+
+def _select_hardpoints(ranking, names, count: int) -> tuple[str, ...]:
+    """The ``count`` hardpoints whose most influential coordinate ranks highest; all of their
+    coordinates, in the study file's order."""
+    points: list[str] = []
+    for name, _ in ranking:  # best first: a point enters with its best coordinate
+        point = hardpoint_of(name)
+        if point not in points:
+            points.append(point)
+    keep = set(points[:count])
+    return tuple(name for name in names if hardpoint_of(name) in keep)
 
 
 def batch_function(problem: Problem, journal: Journal, executor, progress=None, stage: str = "ga"):

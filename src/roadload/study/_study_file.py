@@ -13,7 +13,10 @@ Layout (see ``examples/studies/dw_bump_steer.toml``)::
     [[constraints]]  output, upper and/or lower
     [doe]            method (lhs | sobol | full_factorial | fractional_factorial), points, levels,
                      generators, sensitivity (morris | sobol | none), trajectories, select (how
-                     many variables the GA moves) or variables (named)
+                     many variables the GA moves) or variables (named); select_by = 'hardpoint':
+                     select counts hardpoints ('uca_outer' for 'uca_outer.y' and 'uca_outer.z'),
+                     ranked by their most influential coordinate, and the GA moves all of their
+                     coordinates ([SuspensionFatigueOpt]: the y and z of two ball joints)
     [optimisation]   preset ('fatigue_optimization_ga'), algorithm (ga | nsga2), population, generations,
                      crossover, mutation, surrogate (start from the DOE response surface), seed
 
@@ -82,6 +85,7 @@ class _DOE(_Strict):
     sensitivity: Literal["morris", "sobol", "none"] = "morris"
     trajectories: int = Field(6, ge=2)
     select: int | None = Field(None, ge=1)
+    select_by: Literal["variable", "hardpoint"] = "variable"
     variables: list[str] | None = None
 
 

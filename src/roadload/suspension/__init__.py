@@ -23,7 +23,6 @@ from roadload.suspension._kinetostatics import (
     estimate_wheel_loads,
     kinetostatic_jacobian,
 )
-from roadload.suspension._member_forces import gravity_wrench, member_forces
 from roadload.suspension._loads import (
     StaticLoads,
     design_load_cases,
@@ -31,6 +30,7 @@ from roadload.suspension._loads import (
     static_load_history,
     static_loads,
 )
+from roadload.suspension._member_forces import gravity_wrench, member_forces
 from roadload.suspension._model_file import HARDPOINT_NAMES, Suspension, from_dict, load
 from roadload.suspension._roll import roll_kinematics
 from roadload.suspension._simulate import LoadHistories, simulate
@@ -40,6 +40,7 @@ __all__ = [
     "COLUMNS", "HARDPOINT_NAMES", "Corner", "LoadHistories", "PoorConditioningWarning", "StaticLoads", "Suspension",
     "build", "compliance",
     "design_load_cases", "design_loads", "estimate_wheel_loads", "from_dict", "gravity_wrench", "hardpoints_table",
-    "kinematics", "member_forces", "kinetostatic_jacobian", "load", "read_adams_hardpoints", "roll_kinematics", "simulate",
+    "kinematics", "kinetostatic_jacobian", "load", "member_forces", "read_adams_hardpoints", "roll_kinematics",
+    "simulate",
     "spindle_axis", "static_load_history", "static_loads",
 ]

@@ -103,7 +103,7 @@ def gravity_wrench(susp: Suspension, travel, rack, members=None, side: str = "le
         The corner.
     method : {'auto', 'exact', 'grid'}
         ``exact``: one static solution per sample (about 50 ms each); ``grid``: on a
-        :data:`GRAVITY_GRID` (17 travel x 5 rack nodes) over the samples' range, interpolated
+        grid of 17 travel x 5 rack nodes over the samples' range, interpolated
         bilinearly (w_g changes by a few per cent over the travel: the interpolation error is below
         0.01 N, tests/test_jobs_kinetostatic.py); ``auto``: grid above 85 samples.
 

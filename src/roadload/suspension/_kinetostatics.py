@@ -164,21 +164,9 @@ def estimate_wheel_loads(susp: Suspension, forces: Signal, travel, rack=0.0, mem
     n = r_data.shape[0]
     travel = _samples(travel, n, "travel")
     rack = _samples(rack, n, "rack")
-    if method not in ("auto", "exact", "grid"):
-        raise InputError(f"method='{method}': accepted 'auto', 'exact', 'grid'")
-    if method == "grid" or (method == "auto" and n > 2000):
-        jacs = _interpolated_jacobians(corner, members, travel, rack)
-    else:
-        states = corner_positions(corner, travel, rack)
-        jacs = np.array([jacobian_at(corner, state, members) for state in states])
-    out = np.empty((n, 7))
-    out[:, 0:6] = np.einsum("nkj,nk->nj", jacs, r_data)
-    if gravity:
-        from roadload.suspension._member_forces import gravity_wrench
-
-        out[:, 0:6] -= gravity_wrench(susp, travel, rack, members, side, method=method)
-    scale = np.array([1, 1, 1, 1 / susp.wheel_radius, 1 / susp.wheel_radius, 1 / susp.wheel_radius])
-    out[:, 6] = np.linalg.cond(jacs * scale)
+    estimator = Estimator(susp, (travel.min(), travel.max()), (rack.min(), rack.max()), n, members, side,
+                          method, gravity, corner=corner)
+    out = estimator(r_data, travel, rack)
     poor = np.flatnonzero(out[:, 6] > warn_above)
     if poor.size:
         warnings.warn(f"kinetostatic Jacobian poorly conditioned (cond > {warn_above:g}) at {poor.size} "
@@ -188,18 +176,74 @@ def estimate_wheel_loads(susp: Suspension, forces: Signal, travel, rack=0.0, mem
                   ("N", "N", "N", "N*m", "N*m", "N*m", "1"), forces.t0)
 
 
-def _interpolated_jacobians(corner, members, travel, rack, n_travel=81, n_rack=21):
-    """J at every sample by bilinear interpolation of J on a (rack, travel) grid."""
-    t_nodes = np.linspace(travel.min(), travel.max(), n_travel) if np.ptp(travel) > 0 else travel[:1]
-    r_nodes = np.linspace(rack.min(), rack.max(), n_rack) if np.ptp(rack) > 0 else rack[:1]
-    grid = np.array([[jacobian_at(corner, state, members)
+class Estimator:
+    """W = J^T R (minus the gravity wrench) for any sample in a travel x rack range, grids built once.
+
+    :func:`estimate_wheel_loads` builds one over its record; the streamed job builds one over the
+    whole record's range and calls it block by block, so both give the same numbers. ``method``
+    and the sample count ``n`` choose as :func:`estimate_wheel_loads` says (J on its 81 x 21 grid
+    above 2000 samples; the gravity wrench on its 17 x 5 grid above 85).
+    """
+
+    def __init__(self, susp: Suspension, travel_range, rack_range, n: int, members=None, side: str = "left",
+                 method: str = "auto", gravity: bool = False, corner: Corner | None = None) -> None:
+        if method not in ("auto", "exact", "grid"):
+            raise InputError(f"method='{method}': accepted 'auto', 'exact', 'grid'")
+        self.susp, self.side = susp, side
+        self.corner = corner or build(susp, side)
+        self.members = default_members(susp.template) if members is None else tuple(members)
+        self.scale = np.array([1, 1, 1, 1 / susp.wheel_radius, 1 / susp.wheel_radius, 1 / susp.wheel_radius])
+        self.jgrid = None
+        if method == "grid" or (method == "auto" and n > 2000):
+            nodes = _nodes(travel_range, 81), _nodes(rack_range, 21)
+            self.jgrid = (*nodes, _jacobian_grid(self.corner, self.members, *nodes))
+        self.gravity, self.ggrid = gravity, None
+        if gravity:
+            from roadload.suspension._member_forces import GRAVITY_GRID, gravity_grid
+
+            if method == "grid" or (method == "auto" and n > GRAVITY_GRID[0] * GRAVITY_GRID[1]):
+                nodes = _nodes(travel_range, GRAVITY_GRID[0]), _nodes(rack_range, GRAVITY_GRID[1])
+                self.ggrid = (*nodes, gravity_grid(susp, self.members, side, *nodes))
+
+    def __call__(self, r_data: np.ndarray, travel: np.ndarray, rack: np.ndarray) -> np.ndarray:
+        """(n, 7): ``fx fy fz mx my mz`` (N, N m) and the condition number of the scaled J per sample."""
+        if self.jgrid is not None:
+            jacs = bilinear(*self.jgrid, travel, rack)
+        else:
+            states = corner_positions(self.corner, travel, rack)
+            jacs = np.array([jacobian_at(self.corner, state, self.members) for state in states])
+        out = np.empty((r_data.shape[0], 7))
+        out[:, 0:6] = np.einsum("nkj,nk->nj", jacs, r_data)
+        if self.gravity:
+            from roadload.suspension._member_forces import gravity_at
+
+            out[:, 0:6] -= (bilinear(*self.ggrid, travel, rack) if self.ggrid is not None else
+                            np.array([gravity_at(self.susp, self.members, self.side, s, p, self.corner)
+                                      for s, p in zip(travel, rack)]).reshape(-1, 6))
+        out[:, 6] = np.linalg.cond(jacs * self.scale)
+        return out
+
+
+def _nodes(bounds, count: int) -> np.ndarray:
+    lo, hi = float(bounds[0]), float(bounds[1])
+    return np.linspace(lo, hi, count) if hi > lo else np.array([lo])
+
+
+def _jacobian_grid(corner, members, t_nodes, r_nodes) -> np.ndarray:
+    """J on a (rack, travel) grid, shape (n_rack, n_travel, members, 6)."""
+    return np.array([[jacobian_at(corner, state, members)
                       for state in corner_positions(corner, t_nodes, np.full(t_nodes.shape, r))]
-                     for r in r_nodes])  # (n_rack, n_travel, members, 6)
+                     for r in r_nodes])
+
+
+def bilinear(t_nodes, r_nodes, grid, travel, rack) -> np.ndarray:
+    """Bilinear interpolation of ``grid`` (n_rack, n_travel, ...) at every (travel, rack) sample."""
     it, wt = _bracket(t_nodes, travel)
     ir, wr = _bracket(r_nodes, rack)
     ir1 = np.minimum(ir + 1, len(r_nodes) - 1)
     it1 = np.minimum(it + 1, len(t_nodes) - 1)
-    wt, wr = wt[:, None, None], wr[:, None, None]
+    shape = (-1,) + (1,) * (grid.ndim - 2)
+    wt, wr = wt.reshape(shape), wr.reshape(shape)
     return ((1 - wr) * ((1 - wt) * grid[ir, it] + wt * grid[ir, it1])
             + wr * ((1 - wt) * grid[ir1, it] + wt * grid[ir1, it1]))
 

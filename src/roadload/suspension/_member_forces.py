@@ -29,7 +29,7 @@ import numpy as np
 
 from roadload.errors import InputError
 from roadload.suspension._kinematics import corner_positions
-from roadload.suspension._kinetostatics import _bracket, default_members, jacobian_at
+from roadload.suspension._kinetostatics import default_members, jacobian_at
 from roadload.suspension._loads import StaticLoads, static_loads
 from roadload.suspension._model_file import Suspension
 from roadload.suspension._templates import build
@@ -112,31 +112,34 @@ def gravity_wrench(susp: Suspension, travel, rack, members=None, side: str = "le
     numpy.ndarray
         Shape ``(n, 6)``: ``Fx Fy Fz Mx My Mz`` (N, N m) per sample.
     """
+    from roadload.suspension._kinetostatics import _nodes, bilinear
+
     travel = np.atleast_1d(np.asarray(travel, dtype=float))
-    rack = np.broadcast_to(np.atleast_1d(np.asarray(rack, dtype=float)), travel.shape)
+    rack = np.array(np.broadcast_to(np.atleast_1d(np.asarray(rack, dtype=float)), travel.shape))
     if method not in ("auto", "exact", "grid"):
         raise InputError(f"method='{method}': accepted 'auto', 'exact', 'grid'")
     members = default_members(susp.template) if members is None else tuple(members)
-    corner = build(susp, side)
-
-    def at(s: float, p: float) -> np.ndarray:
-        solution = static_loads(susp, np.zeros(6), travel=s, rack=p, side=side, gravity=True)
-        r = member_forces(susp, solution, members, side)
-        state = corner_positions(corner, np.array([s]), np.array([p]))[0]
-        return jacobian_at(corner, state, members).T @ np.array([r[m.name] for m in members])
-
     n_t, n_r = GRAVITY_GRID
     if method == "exact" or (method == "auto" and travel.size <= n_t * n_r):
-        return np.array([at(s, p) for s, p in zip(travel, rack)]).reshape(-1, 6)
-    t_nodes = np.linspace(travel.min(), travel.max(), n_t) if np.ptp(travel) > 0 else travel[:1]
-    r_nodes = np.linspace(rack.min(), rack.max(), n_r) if np.ptp(rack) > 0 else rack[:1]
-    grid = np.array([[at(s, p) for s in t_nodes] for p in r_nodes])  # (n_rack, n_travel, 6)
-    it, wt = _bracket(t_nodes, travel)
-    ir, wr = _bracket(r_nodes, rack)
-    it1, ir1 = np.minimum(it + 1, len(t_nodes) - 1), np.minimum(ir + 1, len(r_nodes) - 1)
-    wt, wr = wt[:, None], wr[:, None]
-    return ((1 - wr) * ((1 - wt) * grid[ir, it] + wt * grid[ir, it1])
-            + wr * ((1 - wt) * grid[ir1, it] + wt * grid[ir1, it1]))
+        corner = build(susp, side)
+        return np.array([gravity_at(susp, members, side, s, p, corner) for s, p in zip(travel, rack)]).reshape(-1, 6)
+    t_nodes, r_nodes = _nodes((travel.min(), travel.max()), n_t), _nodes((rack.min(), rack.max()), n_r)
+    return bilinear(t_nodes, r_nodes, gravity_grid(susp, members, side, t_nodes, r_nodes), travel, rack)
 
 
-__all__ = ["GRAVITY_GRID", "gravity_wrench", "member_forces"]
+def gravity_at(susp: Suspension, members, side: str, travel: float, rack: float, corner=None) -> np.ndarray:
+    """w_g at one position (N, N m), shape ``(6,)``: the static solution with gravity and no wheel load."""
+    corner = corner or build(susp, side)
+    solution = static_loads(susp, np.zeros(6), travel=travel, rack=rack, side=side, gravity=True)
+    r = member_forces(susp, solution, members, side)
+    state = corner_positions(corner, np.array([travel]), np.array([rack]))[0]
+    return jacobian_at(corner, state, members).T @ np.array([r[m.name] for m in members])
+
+
+def gravity_grid(susp: Suspension, members, side: str, t_nodes: np.ndarray, r_nodes: np.ndarray) -> np.ndarray:
+    """w_g on a (rack, travel) grid, shape ``(n_rack, n_travel, 6)``."""
+    corner = build(susp, side)
+    return np.array([[gravity_at(susp, members, side, s, p, corner) for s in t_nodes] for p in r_nodes])
+
+
+__all__ = ["GRAVITY_GRID", "gravity_at", "gravity_grid", "gravity_wrench", "member_forces"]

@@ -26,7 +26,7 @@ import pytest
 from roadload import jobs, signals, suspension
 from roadload.cli import main
 from roadload.errors import InputError
-from roadload.jobs._kinetostatic import condition_summary
+from roadload.jobs._kinetostatic import Condition, condition_summary
 from roadload.signals import Signal
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -172,6 +172,11 @@ def test_condition_summary_intervals():
     block = condition_summary(sig, 2.0)
     assert block["intervals_s"] == [[0.1, 0.2], [0.5, 0.5], [0.7, 0.7]]
     assert (block["samples_above"], block["intervals"], block["first_time_s"]) == (4, 3, 0.1)
+    for cut in range(1, 8):  # fed in two blocks, an interval across the edge stays one interval
+        split = Condition(2.0)
+        split.feed(sig.time[:cut], cond[:cut])
+        split.feed(sig.time[cut:], cond[cut:])
+        assert split.result() == block, cut
 
 
 @pytest.mark.parametrize(("edit", "match"), [
@@ -212,3 +217,42 @@ def test_bundled_example_recovers_the_true_wheel_load(tmp_path):
     err = result.signals["wheel_loads"].data[:, 0:6] - truth.data
     assert np.abs(err).max() < 15.0
     assert result.summary["kinetostatic"]["condition"]["samples_above"] == 0
+
+
+@pytest.mark.parametrize("method", ["auto", "grid"])
+def test_streamed_run_equals_the_in_memory_one(tmp_path, history, method):
+    """Blocks of 2 samples against the whole record:
+    the same wheel loads and the same summary. Tolerance 1e-7 N on loads of ~1e3 N: with J per sample
+    ('auto' on 6 samples) each position is solved by Newton from the previous sample's, so a block edge
+    starts it from another guess and the result agrees to the kinematic solver's tolerance (3e-8 N
+    measured); on the grid the arithmetic is the same."""
+    travel, rack, _, forces = history
+    outputs = f'method = "{method}"\n[outputs]\nrainflow = ["fz", "lca_front"]\n'
+    whole = _write_job(tmp_path, forces[True], travel, rack, gravity=True, warn_above=6.0, extra=outputs)
+    blocks = tmp_path / "blocks.toml"
+    blocks.write_text(whole.read_text() + "block = 0.04\n")
+    assert jobs.run(whole, tmp_path / "whole") and jobs.run(blocks, tmp_path / "blocks")
+    a, b = (json.loads((tmp_path / n / "summary.json").read_text()) for n in ("whole", "blocks"))
+    assert "streaming" in b and "streaming" not in a
+    for name in ("wheel_loads", "member_forces", "suspension_position"):
+        np.testing.assert_allclose(signals.read(tmp_path / "blocks" / f"{name}.parquet").data,
+                                   signals.read(tmp_path / "whole" / f"{name}.parquet").data, rtol=0, atol=1e-7)
+    assert b["kinetostatic"]["condition"]["intervals"] >= 1
+    for key in ("kinetostatic", "model", "rainflow", "measurement", "job", "channels"):
+        _assert_close(b[key], a[key], key)
+    assert (tmp_path / "blocks" / "report.html").is_file()
+
+
+def _assert_close(actual, expected, where: str) -> None:
+    if isinstance(expected, dict):
+        assert set(actual) == set(expected), where
+        for key in expected:
+            _assert_close(actual[key], expected[key], f"{where}.{key}")
+    elif isinstance(expected, list):
+        assert len(actual) == len(expected), where
+        for i, (x, y) in enumerate(zip(actual, expected)):
+            _assert_close(x, y, f"{where}[{i}]")
+    elif isinstance(expected, float):
+        assert actual == pytest.approx(expected, rel=1e-9, abs=1e-7), where
+    else:
+        assert actual == expected, where

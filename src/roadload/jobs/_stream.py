@@ -24,7 +24,7 @@ import numpy as np
 from roadload._io import ParquetSink, results_folder, to_jsonable, write_json
 from roadload.errors import InputError
 from roadload.jobs._pipeline import RunResult, _suspension_reference
-from roadload.jobs._schema import Job, MeasurementSource
+from roadload.jobs._schema import Job, MeasurementSource, MemberForcesSource
 
 Progress = Callable[[str, float | None], None]
 
@@ -36,8 +36,11 @@ BLOCK_S = 60.0
 
 def streams(job: Job, duration: float | None = None) -> bool:
     """True when ``job`` runs block by block: a measurement through a suspension model whose
-    record lasts longer than :data:`STREAM_ABOVE_S` (or the job sets ``outputs.block``)."""
-    if not isinstance(job.source, MeasurementSource) or job.model is None or job.model.kind != "suspension":
+    record lasts longer than :data:`STREAM_ABOVE_S` (or the job sets ``outputs.block``); likewise
+    measured member forces through a kinetostatic model."""
+    member_forces = isinstance(job.source, MemberForcesSource)  # user story 3 (roadload.jobs._kinetostatic)
+    if not member_forces and (not isinstance(job.source, MeasurementSource) or job.model is None
+                              or job.model.kind != "suspension"):
         return False
     if job.outputs.block is not None:
         return True
@@ -134,6 +137,10 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
     from roadload.signals._stream import check_frequency_method, integrate_highpass, zero_phase
     from roadload.suspension._stream import StreamedCorner
 
+    if isinstance(job.source, MemberForcesSource):  # member forces -> wheel loads, block by block
+        from roadload.jobs._kinetostatic import run_kinetostatic_streamed
+
+        return run_kinetostatic_streamed(job, target, progress, inputs, force)
     step = progress or (lambda _message, _fraction=None: None)
     source, cond, spec, outputs = job.source, job.conditioning, job.model, job.outputs
     target = Path(target)

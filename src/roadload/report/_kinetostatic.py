@@ -63,7 +63,8 @@ def kinetostatic_section(summary: dict, groups: dict[str, Signal]) -> Section | 
                     if above else f"no sample above {fmt(cond.get('warn_above'))}")
     blocks.append(table(["quantity", "value"], [
         ["condition number: largest", fmt(cond.get("max"))],
-        ["condition number: median", fmt(cond.get("median"))],
+        ["condition number: mean", fmt(cond.get("mean"))],
+        ["condition number: smallest", fmt(cond.get("min"))],
         ["ill-conditioned samples", badge],
         ["first ill-conditioned sample (s)", fmt(cond.get("first_time_s"))],
         ["ill-conditioned intervals", fmt(cond.get("intervals"))],

@@ -221,7 +221,7 @@ def _hover(browser: Browser, plot_id: str) -> str:
 def examples(tmp_path_factory):
     base = tmp_path_factory.mktemp("browser")
     out = {}
-    for name in ("belgian_block_wheel_center", "belgian_block_loads", "quarter_car_road"):
+    for name in ("belgian_block_wheel_center", "belgian_block_loads", "quarter_car_road", "macpherson_wheel_loads"):
         assert main(["run", str(EXAMPLES / f"{name}.toml"), "--out", str(base / name), "--quiet"]) == 0
         out[name] = base / name
     # the K&C section, from the bundled suspension model's curves added to a copy of a results folder
@@ -308,6 +308,13 @@ EXPECTED = {
         "sections": ["study", "convergence", "doe", "before-after", "failed", "files"],
         "plots": _study_plots,
         "peaks": [],
+    },
+    "macpherson_wheel_loads": {  # user story 3: member forces -> wheel loads, the condition number of J
+        "sections": ["job", "loads", "kinetostatic", "rainflow", "channels", "files"],
+        "plots": ["chart-loads-suspension_position", "chart-loads-member_forces", "chart-loads-member_forces-top_mount",
+                  "chart-loads-wheel_loads", "chart-kinetostatic-condition", "chart-rainflow-fz-matrix",
+                  "chart-rainflow-fz-spectrum"],
+        "peaks": [("chart-loads-wheel_loads", "wheel_loads", c) for c in ("fx", "fy", "fz")],
     },
     "quarter_car_road": {
         "sections": ["job", "input", "loads", "rainflow", "comfort", "channels", "files"],

@@ -256,3 +256,11 @@ def _assert_close(actual, expected, where: str) -> None:
         assert actual == pytest.approx(expected, rel=1e-9, abs=1e-7), where
     else:
         assert actual == expected, where
+
+
+def test_the_command_line_says_where_j_is_ill_conditioned(tmp_path, history, capsys):
+    travel, rack, _, forces = history
+    path = _write_job(tmp_path, forces[False], travel, rack, gravity=False, warn_above=6.0)
+    assert main(["run", str(path), "--out", str(tmp_path / "out")]) == 0
+    err = " ".join(capsys.readouterr().err.split())  # the console wraps long lines
+    assert "J ill-conditioned (cond > 6) at 2 of 6 samples" in err and "first at t = 0.04 s" in err

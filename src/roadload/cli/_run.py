@@ -32,9 +32,22 @@ def run(
     job = jobs.load_job(job_file)
     if job.model is not None:  # the bad-input errors first, then why the first run is slow
         check_results_target(Path(out) if out is not None else Path("results") / job.name, job.input_files(), force)
-        compile_notice("mbs" if job.model.kind == "suspension" else "quarter_car", quiet or as_json)
+        compile_notice("mbs" if job.model.kind in ("suspension", "kinetostatic") else "quarter_car", quiet or as_json)
     with StageProgress(console) as progress:
         target = jobs.run(job, out, progress=progress, force=force)
     if as_json:
         typer.echo((target / "summary.json").read_text(encoding="utf-8"), nl=False)
     console.print(f"[green]done[/green]: results in {target}, report {target / 'report.html'}")
+    if job.model is not None and job.model.kind == "kinetostatic":
+        _conditioning_line(console, target)
+
+
+def _conditioning_line(console, target: Path) -> None:
+    """Say where the member-forces estimate W = J^T R was ill-conditioned (summary.json's count)."""
+    import json
+
+    block = json.loads((target / "summary.json").read_text(encoding="utf-8"))["kinetostatic"]["condition"]
+    if block["samples_above"]:
+        console.print(f"[yellow]warning[/yellow]: J ill-conditioned (cond > {block['warn_above']:g}) at "
+                      f"{block['samples_above']} of {block['samples']} samples in {block['intervals']} interval(s), "
+                      f"first at t = {block['first_time_s']:g} s: see the report's 'Wheel loads from member forces'")

@@ -43,6 +43,7 @@ def run(
     from roadload.cli._progress import StageProgress, compile_notice
 
     console = Console(stderr=True, quiet=quiet or as_json)
+    kinetostatic = False  # a member-forces job: say where J was ill-conditioned
     if jobs.is_schedule(read_toml(job_file, "job file")):
         schedule = jobs.load_schedule(job_file)  # every file, channel and model checked: nothing simulated yet
         target = Path(out) if out is not None else Path("results") / schedule.name
@@ -56,6 +57,7 @@ def run(
             executor.close()
     else:
         job = jobs.load_job(job_file)
+        kinetostatic = job.model is not None and job.model.kind == "kinetostatic"
         if job.model is not None:  # the bad-input errors first, then why the first run is slow
             check_results_target(Path(out) if out is not None else Path("results") / job.name, job.input_files(),
                                  force)
@@ -65,6 +67,8 @@ def run(
     if as_json:
         typer.echo((target / "summary.json").read_text(encoding="utf-8"), nl=False)
     console.print(f"[green]done[/green]: results in {target}, report {target / 'report.html'}")
+    if kinetostatic:
+        _conditioning_line(console, target)
 
 
 def _executor(scheduler: str | None, workers: int | None):
@@ -76,3 +80,14 @@ def _executor(scheduler: str | None, workers: int | None):
     if scheduler is not None:
         return make_executor(scheduler, workers or 2)
     return ProcessExecutor(2 if workers is None else workers)
+
+
+def _conditioning_line(console, target: Path) -> None:
+    """Say where the member-forces estimate W = J^T R was ill-conditioned (summary.json's count)."""
+    import json
+
+    block = json.loads((target / "summary.json").read_text(encoding="utf-8"))["kinetostatic"]["condition"]
+    if block["samples_above"]:
+        console.print(f"[yellow]warning[/yellow]: J ill-conditioned (cond > {block['warn_above']:g}) at "
+                      f"{block['samples_above']} of {block['samples']} samples in {block['intervals']} interval(s), "
+                      f"first at t = {block['first_time_s']:g} s: see the report's 'Wheel loads from member forces'")

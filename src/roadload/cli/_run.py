@@ -30,6 +30,7 @@ def run(
 
     console = Console(stderr=True, quiet=quiet or as_json)
     job = jobs.load_job(job_file)
+    jobs.check_job(job)  # every channel and curve name against the model file: a typo fails here, in a second
     if job.model is not None:  # the bad-input errors first, then why the first run is slow
         check_results_target(Path(out) if out is not None else Path("results") / job.name, job.input_files(), force)
         compile_notice("mbs" if job.model.kind == "suspension" else "quarter_car", quiet or as_json)

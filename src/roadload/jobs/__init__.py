@@ -6,7 +6,8 @@ PosixPath('results/quarter_car_road')
 
 * :func:`run`: a job file (or a loaded :class:`Job`) run and written in one call, the work of
   ``roadload run``;
-* :func:`load_job` reads and validates a job file, :func:`run_job` runs its stages and returns a
+* :func:`load_job` reads and validates a job file, :func:`check_job` checks every channel and S-N
+  curve it names against the model file without running it, :func:`run_job` runs its stages and returns a
   :class:`RunResult` (nothing written), :func:`write_results` writes a results folder atomically
   with its ``report.html``;
 * :func:`run_batch`: many job files on a study executor (serial or Dask), one summary table.
@@ -17,11 +18,12 @@ from __future__ import annotations
 from pathlib import Path
 
 from roadload.jobs._batch import run_batch
+from roadload.jobs._fatigue import check_job
 from roadload.jobs._output import write_results
 from roadload.jobs._pipeline import RunResult, run_job
 from roadload.jobs._schema import Job, load_job
 
-__all__ = ["Job", "RunResult", "load_job", "run", "run_batch", "run_job", "write_results"]
+__all__ = ["Job", "RunResult", "check_job", "load_job", "run", "run_batch", "run_job", "write_results"]
 
 
 def run(job: str | Path | Job, out: str | Path | None = None, progress=None, force: bool = False) -> Path:

@@ -61,7 +61,10 @@ def run_job(job: Job, progress: Progress | None = None) -> RunResult:
     progress : callable, optional
         Called as ``progress(stage)`` with the name of each stage as it starts; default silent.
     """
+    from roadload.jobs._fatigue import check_job
+
     step = progress or (lambda _message: None)
+    check_job(job)  # every channel and curve name against the model file, before anything runs
     result = RunResult(job=job)
     result.summary["job"] = {"name": job.name, "source": job.source.kind,
                              "model": job.model.kind if job.model else None, "plots": job.outputs.plots}
@@ -85,7 +88,7 @@ def run_job(job: Job, progress: Progress | None = None) -> RunResult:
     step("evaluation")
     for name, sig in result.signals.items():
         result.summary.setdefault("channels", {})[name] = channel_statistics(sig)
-    if job.outputs.rainflow:
+    if job.outputs.rainflow or job.outputs.fatigue:
         _rainflow(job, result)
     if response is not None and "body_acceleration" in response.names:
         _comfort(response, result)
@@ -276,22 +279,15 @@ def _suspension_reference(susp, spec, result: RunResult) -> None:
 
 
 def _rainflow(job: Job, result: RunResult) -> None:
-    from roadload import fatigue
+    """Rainflow and fatigue of the job's channels, each history fed once (:mod:`roadload.jobs._fatigue`)."""
+    from roadload.jobs._fatigue import ChannelFatigue
 
-    table = {}
-    for channel in job.outputs.rainflow:
-        owner = next((name for name, sig in result.signals.items() if channel in sig), None)
-        if owner is None:
-            known = sorted({n for sig in result.signals.values() for n in sig.names})
-            raise InputError(f"outputs.rainflow names channel '{channel}', which the run does not produce; "
-                             f"its channels are: {', '.join(known)}")
-        cycles = fatigue.rainflow(result.signals[owner][channel])
-        table[channel] = {
-            "cycles": float(np.sum(cycles.counts)),
-            "largest_range": float(np.max(cycles.ranges)) if len(cycles.ranges) else 0.0,
-            "pseudo_damage": float(fatigue.pseudo_damage(cycles, job.outputs.sn_slope)),
-        }
-    result.summary["rainflow"] = {"sn_slope": job.outputs.sn_slope, "channels": table}
+    catalogue = {name: (sig.names, sig.units) for name, sig in result.signals.items()}
+    evaluator = ChannelFatigue(job, catalogue)
+    for name in evaluator.signals:
+        evaluator.feed(name, result.signals[name].data)
+    result.summary["rainflow"], tables = evaluator.result()
+    result.tables.update(tables)
 
 
 def _comfort(response: Signal, result: RunResult) -> None:

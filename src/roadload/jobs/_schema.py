@@ -10,7 +10,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Annotated, Literal
 
-from pydantic import ConfigDict, Field, model_validator
+from pydantic import ConfigDict, Field, field_validator, model_validator
 
 from roadload._io import StrictModel, read_toml, validate_file
 
@@ -100,11 +100,49 @@ class SuspensionModel(_Strict):
                           "the multipliers are known to about this times that force)")
 
 
+class LoadLifeCurve(_Strict):
+    """A named S-N curve of the job (``[sn.<name>]``) in the counted channel's unit: a load-life curve
+    in N for a force channel (SuspensionFatigueOpt, eq. 2-4: Basquin line with a knee, Palmgren-Miner
+    with a critical damage sum), given as :class:`roadload.fatigue.SNCurve` takes it, in amplitudes."""
+
+    k: Positive = Field(description="slope above the knee, N ~ S_a^-k")
+    sd: Positive = Field(description="amplitude at the knee, in the channel's unit (N for a force)")
+    nd: Positive = Field(description="cycles at the knee")
+    k2: Annotated[float, Field(gt=0.0)] = Field(
+        float("inf"), description="slope below the knee: inf (default) an endurance limit, k Miner elementary, "
+                                  "2k - 1 Miner Haibach")
+    critical: Positive = Field(1.0, description="damage sum at failure: 1 Miner, or the D_f of relative Miner")
+    mean_stress: dict[Literal["goodman", "gerber", "morrow", "swt", "walker", "fkm"], NonNegative] | None = Field(
+        None, description="one mean-stress correction of roadload.fatigue, e.g. { goodman = 60e3 } (an "
+                          "ultimate load in the channel's unit), { fkm = 0.3 } (sensitivity M)")
+
+
 class Outputs(_Strict):
     """What the run evaluates beyond the time histories."""
 
-    rainflow: list[str] = Field(default_factory=list, description="channels to rainflow-count")
+    rainflow: list[str] = Field(default_factory=list, description="channels to rainflow-count: element.channel "
+                                                                   "(lca_outer.magnitude) or a channel name")
     sn_slope: Positive = Field(5.0, description="S-N slope k for pseudo-damage")
+    fatigue: dict[str, str] = Field(
+        default_factory=dict, description="S-N curve (a name of [sn]) per counted channel (\"lca_outer.magnitude\") "
+                                          "or per element (\"tierod\": each of its counted channels)")
+    n_eq: Positive = Field(1e6, description="cycle count of the damage-equivalent load (DEL)")
+
+    @field_validator("fatigue", mode="before")
+    @classmethod
+    def _dotted(cls, value):
+        """``lca_outer.magnitude = "c"`` unquoted is a TOML sub-table: the same as the quoted key."""
+        if not isinstance(value, dict):
+            return value
+        flat = {}
+        for key, item in value.items():
+            if isinstance(item, dict):
+                flat.update({f"{key}.{sub}": curve for sub, curve in item.items()})
+            else:
+                flat[key] = item
+        return flat
+    matrix_bins: Annotated[int, Field(ge=2, le=256)] = Field(
+        32, description="bins per axis of the range-mean and from-to matrices")
     plots: bool = True
     block: Positive | None = Field(
         None, description="stream the chain in blocks of this many seconds of data (default: blocks of 60 s "
@@ -145,6 +183,8 @@ class Job(_Strict):
         Rainflow channels, S-N data, plots and file options.
     fe : FESection or None
         The finite-element damage map made from the loads (the ``[fe]`` section), or None.
+    sn : dict of str to LoadLifeCurve
+        Named S-N curves (``[sn.<name>]``) that ``outputs.fatigue`` assigns to counted channels.
     base_dir : Path
         The job file's folder: relative paths in the file are resolved against it.
     job_file : Path or None
@@ -157,6 +197,7 @@ class Job(_Strict):
     model: Annotated[QuarterCarModel | SuspensionModel, Field(discriminator="kind")] | None = None
     outputs: Outputs = Outputs()
     fe: FESection | None = None
+    sn: dict[str, LoadLifeCurve] = Field(default_factory=dict, description="named S-N curves, [sn.<name>]")
     base_dir: Path = Field(default=Path("."), exclude=True)
     job_file: Path | None = Field(default=None, exclude=True)
 

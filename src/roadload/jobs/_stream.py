@@ -127,7 +127,8 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
     Path
         The results folder.
     """
-    from roadload import fatigue, suspension
+    from roadload import suspension
+    from roadload.jobs._fatigue import ChannelFatigue, check_job
     from roadload.report import write_report
     from roadload.signals._filters import design_sos
     from roadload.signals._io_rpc3 import Rpc3Writer
@@ -136,6 +137,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
 
     step = progress or (lambda _message, _fraction=None: None)
     source, cond, spec, outputs = job.source, job.conditioning, job.model, job.outputs
+    check_job(job)  # every channel and curve name against the model file, before anything runs
     target = Path(target)
     step("excitation", None)
     reader = _open(job)
@@ -217,7 +219,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                                    "float32": outputs.float32}
     stats: dict[str, _Stats] = {}
     drift = {"pos": 0.0, "vel": 0.0, "iters": 0.0, "err": 0.0, "n": 0}
-    counters: dict[str, tuple[str, int, object]] = {}
+    counted: ChannelFatigue | None = None
     rsp: dict = {}
     wall0 = time.perf_counter()
     with results_folder(target, inputs, force) as folder:
@@ -232,7 +234,9 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                     sink.open(name, names, units)
                     if outputs.rpc3 and name.startswith("loads_"):  # int16 needs the peaks: float32 first
                         rsp[name] = Rpc3Writer(folder / f"{name}.rsp", names, units, rate)
-                counters = _rainflow_counters(outputs.rainflow, order, stats, fatigue)
+                if outputs.rainflow or outputs.fatigue:
+                    counted = ChannelFatigue(job, {n: (stats[n].names, stats[n].units) for n in order},
+                                             expected_samples=n_total)
             values = {name: arrays[groups[name][2]] for name in groups}
             values.update({f"loads_{el}": block_loads for el, block_loads in loads.items()})
             for name, data in values.items():
@@ -240,8 +244,9 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                 sink.write(name, start, data)
                 if name in rsp:
                     rsp[name].write(data)
-            for owner, col, counter in counters.values():
-                counter.feed(values[owner][:, col])
+            if counted is not None:
+                for name in counted.signals:
+                    counted.feed(name, values[name])
             drift["pos"] = max(drift["pos"], float(mon[:, 0].max()))
             drift["vel"] = max(drift["vel"], float(mon[:, 1].max()))
             drift["err"] = max(drift["err"], float(mon[:, 3].max()))
@@ -270,14 +275,9 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                                  "max_local_error_estimate": drift["err"]}}
         _suspension_reference(susp, spec, result)
         result.summary["channels"] = {name: s.result() for name, s in stats.items()}
-        if outputs.rainflow:
-            table = {}
-            for channel, (_owner, _col, counter) in counters.items():
-                cycles = counter.result()
-                table[channel] = {"cycles": float(np.sum(cycles.counts)),
-                                  "largest_range": float(np.max(cycles.ranges)) if len(cycles.ranges) else 0.0,
-                                  "pseudo_damage": float(fatigue.pseudo_damage(cycles, outputs.sn_slope))}
-            result.summary["rainflow"] = {"sn_slope": outputs.sn_slope, "channels": table}
+        if counted is not None:
+            result.summary["rainflow"], tables = counted.result()
+            result.tables.update(tables)
         for name, frame in result.tables.items():
             frame.to_parquet(folder / f"{name}.parquet", index=False)
         write_json(folder / "summary.json", to_jsonable(result.summary))
@@ -312,18 +312,6 @@ def _order(groups: dict, loads: dict) -> list[str]:
     ball = [f"loads_{n}" for n in ("uca_outer", "lca_outer") if n in loads]
     rest = [f"loads_{n}" for n in loads if f"loads_{n}" not in ball]
     return first + ball + rest + [g for g in groups if g not in first]
-
-
-def _rainflow_counters(channels, order, stats, fatigue) -> dict:
-    counters = {}
-    for channel in channels:
-        owner = next((name for name in order if channel in stats[name].names), None)
-        if owner is None:
-            known = sorted({n for s in stats.values() for n in s.names})
-            raise InputError(f"outputs.rainflow names channel '{channel}', which the run does not produce; "
-                             f"its channels are: {', '.join(known)}")
-        counters[channel] = (owner, stats[owner].names.index(channel), fatigue.RainflowCounter())
-    return counters
 
 
 def _whole_record(blocks, rate: float, f_low: float):

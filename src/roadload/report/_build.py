@@ -125,7 +125,8 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
         ]
     builders.append(("peak loads", lambda: loads.peak_section(summary, groups, display)))
     builders += [
-        ("rainflow", lambda: _rainflow(summary, {n: g for n, g in groups.items() if n not in envelopes}, plots)),
+        ("rainflow", lambda: _rainflow(summary, {n: g for n, g in groups.items() if n not in envelopes}, plots,
+                                       folder, display)),
         ("comfort", lambda: evaluation.comfort_section(summary.get("comfort"),
                                                        _running_rms(summary.get("comfort"), si_groups) if plots
                                                        else None)),
@@ -192,16 +193,40 @@ def _study_report(folder: Path, step: Progress) -> str:
     return render_page(f"roadload study: {summary.get('study', '')}", subtitle, page_sections, plotly_js)
 
 
-def _rainflow(summary: dict, groups: dict[str, Signal], plots: bool) -> Section | None:
+def _rainflow(summary: dict, groups: dict[str, Signal], plots: bool, folder: Path | None = None,
+              display: DisplayUnits | None = None) -> Section | None:
+    """The rainflow section: each counted channel's history (by its signal and channel, or, in a folder of
+    an older roadload, the first signal that has the name) and the matrices the run wrote."""
     block = summary.get("rainflow")
     if not block:
         return None
-    counted = {}
-    for channel in block.get("channels", {}):
-        owner = next((sig for sig in groups.values() if channel in sig), None)
-        if owner is not None:
-            counted[channel] = owner.select([channel])
-    return evaluation.rainflow_section(block, counted, plots)
+    counted, matrices = {}, {}
+    for key, entry in block.get("channels", {}).items():
+        signal, channel = entry.get("signal"), entry.get("channel", key)
+        owner = groups.get(signal) if signal else next((sig for sig in groups.values() if key in sig), None)
+        if owner is not None and channel in owner:
+            counted[key] = owner.select([channel])
+        if folder is not None and plots:
+            shown = entry.get("unit")  # already the display unit: its factor from SI
+            factor = next((f for u, f in (display.table.values() if display else ()) if u == shown), 1.0)
+            for kind, table in (entry.get("matrices") or {}).items():
+                matrices.setdefault(key, {})[kind] = _matrix(folder / f"{table}.parquet", factor)
+    return evaluation.rainflow_section(block, counted, plots, matrices)
+
+
+def _matrix(path: Path, factor: float) -> tuple:
+    """(counts, row edges, column edges) of a matrix table the run wrote (one row per bin, row-major)."""
+    import numpy as np
+    import pandas as pd
+
+    if not path.is_file():
+        raise InputError(f"{path.parent}: summary.json names the matrix {path.name}, which is missing")
+    frame = pd.read_parquet(path)
+    low, high, col_low, col_high = (np.asarray(frame[c], dtype=float) for c in frame.columns[:4])
+    row_edges = np.append(np.unique(low), high.max())
+    col_edges = np.append(np.unique(col_low), col_high.max())
+    counts = np.asarray(frame["cycles"], dtype=float).reshape(row_edges.size - 1, col_edges.size - 1)
+    return counts, row_edges / factor, col_edges / factor
 
 
 def _running_rms(comfort: dict | None, groups: dict[str, Signal]) -> Signal | None:

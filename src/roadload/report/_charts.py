@@ -231,8 +231,10 @@ def curve(chart_id: str, x: np.ndarray, y: np.ndarray, x_label: str, y_label: st
 
 
 def range_mean_heatmap(chart_id: str, counts: np.ndarray, range_edges: np.ndarray, mean_edges: np.ndarray,
-                       unit: str, *, title: str = "", caption: str = "") -> Chart:
-    """Range-mean matrix as a heat map, log colour scale of the cycle counts (empty cells blank)."""
+                       unit: str, *, title: str = "", caption: str = "", rows: str = "range",
+                       cols: str = "mean") -> Chart:
+    """Range-mean matrix as a heat map, log colour scale of the cycle counts (empty cells blank); with
+    ``rows="from", cols="to"`` a from-to matrix."""
     counts = np.asarray(counts, dtype=np.float64)
     rc = 0.5 * (range_edges[1:] + range_edges[:-1])
     mc = 0.5 * (mean_edges[1:] + mean_edges[:-1])
@@ -246,8 +248,8 @@ def range_mean_heatmap(chart_id: str, counts: np.ndarray, range_edges: np.ndarra
              "colorscale": "Viridis", "zmin": bottom, "zmax": max(top, bottom + 0.5), "hoverongaps": False,
              "colorbar": {"title": {"text": "cycles"}, "tickvals": numbers(ticks),
                           "ticktext": [f"{10 ** t:.3g}" for t in ticks]},
-             "hovertemplate": f"mean %{{x:.4g}} {u}<br>range %{{y:.4g}} {u}<br>cycles %{{customdata}}<extra></extra>"}]
-    layout = _layout(360, title, xaxis=_axis(f"mean [{u}]"), yaxis=_axis(f"range [{u}]"))
+             "hovertemplate": f"{cols} %{{x:.4g}} {u}<br>{rows} %{{y:.4g}} {u}<br>cycles %{{customdata}}<extra></extra>"}]
+    layout = _layout(360, title, xaxis=_axis(f"{cols} [{u}]"), yaxis=_axis(f"{rows} [{u}]"))
     return Chart(chart_id, data, layout, caption)
 
 

@@ -63,16 +63,21 @@ class DisplayUnits:
         return out
 
     def rainflow(self, block: dict, unit_of: dict[str, str]) -> dict:
-        """The summary's rainflow block in display units: ranges / f, pseudo-damage / f^k."""
+        """The summary's rainflow block in display units: ranges / f, pseudo-damage / f^k (damage and
+        life are the same in any unit: the S-N curve is in the channel's unit)."""
         k = float(block.get("sn_slope", 5.0))
         channels = {}
         for name, entry in block.get("channels", {}).items():
-            _, f = self.of(unit_of.get(name, "1"))
+            shown, f = self.of(entry.get("unit") or unit_of.get(name, "1"))
             scaled = dict(entry)
+            if entry.get("unit"):
+                scaled["unit"] = shown
             if entry.get("largest_range") is not None:
                 scaled["largest_range"] = entry["largest_range"] / f
             if entry.get("pseudo_damage") is not None:
                 scaled["pseudo_damage"] = entry["pseudo_damage"] / f**k
+            if isinstance(entry.get("del"), dict) and entry["del"].get("range") is not None:
+                scaled["del"] = {**entry["del"], "range": entry["del"]["range"] / f}
             channels[name] = scaled
         return {**block, "channels": channels}
 

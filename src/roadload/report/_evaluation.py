@@ -79,67 +79,99 @@ def kc_section(frame, title: str = "", units: DisplayUnits | None = None) -> Sec
     return Section("kc", "Kinematics and compliance", blocks)
 
 
-def rainflow_section(rainflow: dict, channels: dict[str, Signal], plots: bool = True) -> Section | None:
-    """Damage table and, per counted channel, the range-mean matrix and the cumulative spectrum.
+def rainflow_section(rainflow: dict, channels: dict[str, Signal], plots: bool = True,
+                     matrices: dict[str, dict[str, tuple]] | None = None) -> Section | None:
+    """Damage tables and, per counted channel, the range-mean and from-to matrices and the cumulative spectrum.
 
     ``rainflow`` is the summary's rainflow block (``sn_slope`` k and per channel cycles, largest
-    range and pseudo-damage D = sum n_i S_i^k); ``channels`` the counted time histories (one
-    channel each); ``plots`` False leaves the tables only. The
-    damage-equivalent range at 10^6 cycles is S_eq = (D / 10^6)^(1/k) (the constant range that
-    does the same damage on an S-N line of slope k).
+    range and pseudo-damage D = sum n_i S_i^k; with an S-N curve of the job also its damage, the
+    repeats of the record to the critical damage sum and the damage-equivalent range at ``n_eq``
+    cycles); ``channels`` the counted time histories (one channel each); ``matrices`` the matrices
+    the run wrote; ``plots`` False leaves the tables only. The damage-equivalent range at 10^6
+    cycles of the pseudo-damage is S_eq = (D / 10^6)^(1/k) (the constant range that does the same
+    damage on an S-N line of slope k).
 
     Parameters
     ----------
     rainflow : dict
         The summary's rainflow block.
     channels : dict of str to Signal
-        The counted time histories by name, one channel each.
+        The counted time histories by summary key, one channel each.
     plots : bool
         Include the matrices and spectra (False: tables only).
+    matrices : dict, optional
+        Summary key -> {``"range_mean"`` or ``"from_to"``: (counts (rows, cols), row edges, column edges)},
+        edges in the channel's unit as shown; channels without are counted again from ``channels``.
     """
     from roadload import fatigue
 
     table_channels = rainflow.get("channels", {})
     if not table_channels:
         return None
+    matrices = matrices or {}
     k = float(rainflow.get("sn_slope", 5.0))
     rows, life_rows, blocks = [], [], []
     for name, entry in table_channels.items():
-        unit = charts.pretty_unit(channels[name].units[0]) if name in channels else ""
+        unit = charts.pretty_unit(entry.get("unit") or (channels[name].units[0] if name in channels else ""))
         d = entry.get("pseudo_damage")
         s_eq = (d / 1e6) ** (1.0 / k) if d is not None else None
         duration = channels[name].duration if name in channels else None
         per_hour = d / duration * 3600.0 if d is not None and duration else None
         rows.append([name, unit, entry.get("cycles"), entry.get("largest_range"), d, s_eq, per_hour])
-        life = entry.get("life")
-        if life:
-            life_rows.append([name, life.get("damage_per_block"), life.get("blocks"), life.get("hours"),
-                              life.get("kilometres")])
+        if entry.get("sn"):
+            curve = rainflow.get("curves", {}).get(entry["sn"], {})
+            repeats = entry.get("life_repeats")
+            hours = repeats * duration / 3600.0 if repeats is not None and duration else None
+            equivalent = entry.get("del") or {}
+            life_rows.append([name, entry["sn"], curve.get("k"), curve.get("critical"), entry.get("damage"),
+                              "no damage" if repeats is None else repeats, hours, equivalent.get("range"),
+                              equivalent.get("n_eq")])
     blocks.append(table(["channel", "unit", "cycles", "largest range", f"pseudo-damage D (k = {k:g})",
                          "equivalent range at 10⁶ cycles", "pseudo-damage per hour [1/h]"], rows))
     blocks.append(note("Pseudo-damage D = Σ n·S^k on a unit S-N line of slope k (no knee): it ranks channels, "
                        "roads and designs; a life needs the part's S-N curve. Range and equivalent range are in "
                        "the channel's unit."))
     if life_rows:
-        blocks.append("<h3>Life</h3>" + table(["channel", "damage per block", "blocks to failure", "life [h]",
-                                               "life [km]"], life_rows))
+        blocks.append("<h3>Fatigue with the job's S-N curves</h3>" + table(
+            ["channel", "S-N curve", "slope k", "critical damage", "damage D of the record", "repeats to failure",
+             "life [h]", "damage-equivalent range", "at cycles"], life_rows))
+        blocks.append(note("Palmgren-Miner damage D = Σ n/N(S_a) of the record with the curve in the channel's unit "
+                           "(SuspensionFatigueOpt, eq. 2); repeats = critical damage / D (eq. 3; relative Miner when "
+                           "the critical damage is not 1), life = repeats × the record's duration; damage-equivalent "
+                           "range (Σ n·S^k / n_eq)^(1/k) with the curve's slope k."))
     for name in table_channels:
-        if name not in channels or not plots:
+        if not plots:
             continue
-        sig = channels[name]
-        cycles = fatigue.rainflow(sig.data[:, 0])
-        if len(cycles) == 0:
-            continue
-        matrix = fatigue.range_mean_matrix(cycles, 32, 32)
-        unit = sig.units[0]
-        heat = charts.range_mean_heatmap(charts.chart_id("rainflow", name, "matrix"), matrix.counts, matrix.row_edges,
-                                         matrix.col_edges, unit, title=f"{name}: range-mean matrix",
-                                         caption="Rainflow cycles (ASTM E1049, half cycles 0.5) in 32 x 32 "
-                                                 "range and mean bins; log colour scale.")
-        spectrum = charts.exceedance(charts.chart_id("rainflow", name, "spectrum"), cycles.ranges, cycles.counts, unit,
-                                     title=f"{name}: cumulative load spectrum",
-                                     caption="Number of cycles with a range at least the value on the axis.")
-        blocks.append(Grid((heat, spectrum)))
+        unit = table_channels[name].get("unit") or (channels[name].units[0] if name in channels else "")
+        if name in channels:
+            unit = channels[name].units[0]
+        given = matrices.get(name, {})
+        cycles = fatigue.rainflow(channels[name].data[:, 0]) if name in channels else None
+        if "range_mean" not in given and cycles is not None and len(cycles):
+            m = fatigue.range_mean_matrix(cycles, 32, 32)
+            given = {**given, "range_mean": (m.counts, m.row_edges, m.col_edges)}
+        charts_of = []
+        if "range_mean" in given:
+            counts, r_edges, m_edges = given["range_mean"]
+            charts_of.append(charts.range_mean_heatmap(
+                charts.chart_id("rainflow", name, "matrix"), counts, r_edges, m_edges, unit,
+                title=f"{name}: range-mean matrix",
+                caption=f"Rainflow cycles (ASTM E1049, half cycles 0.5) in {len(r_edges) - 1} x {len(m_edges) - 1} "
+                        "range and mean bins; log colour scale."))
+        if "from_to" in given:
+            counts, f_edges, t_edges = given["from_to"]
+            charts_of.append(charts.range_mean_heatmap(
+                charts.chart_id("rainflow", name, "from-to"), counts, f_edges, t_edges, unit, rows="from",
+                cols="to", title=f"{name}: from-to matrix",
+                caption="Rainflow cycles by the value they start from (rows) and go to (columns); log colour "
+                        "scale."))
+        if cycles is not None and len(cycles):
+            charts_of.append(charts.exceedance(
+                charts.chart_id("rainflow", name, "spectrum"), cycles.ranges, cycles.counts, unit,
+                title=f"{name}: cumulative load spectrum",
+                caption="Number of cycles with a range at least the value on the axis."))
+        if charts_of:
+            blocks.append(Grid(tuple(charts_of)))
     return Section("rainflow", "Rainflow and damage", blocks)
 
 

@@ -267,3 +267,66 @@ def _histories(result: DynamicResult, step: float, t0: float, frame: str, ignore
     monitor = Signal(result.monitor, rate, ("position_residual", "velocity_residual", "newton_iterations",
                                             "error_estimate"), ("m", "m/s", "1", "m"), t0)
     return LoadHistories(signals, frame, monitor, tuple(ignored), result)
+
+
+LOAD_CHANNELS = ("fx", "fy", "fz", "mx", "my", "mz", "magnitude")
+LOAD_UNITS = ("N", "N", "N", "N m", "N m", "N m", "N")
+
+
+def load_channels(susp: Suspension, drive_channels, *, side: str = "left", tyre=None, bushings=None,
+                  outputs=None, xy: str = "auto", frame: str = "global") -> dict[str, tuple[tuple[str, ...],
+                                                                                     tuple[str, ...]]]:
+    """The elements :func:`simulate` reports for a drive, and their channels, without simulating.
+
+    The corner's system is built as :func:`simulate` builds it for a drive with these channels (the
+    template's joints, drivers, force elements, bushings and tyre), so a job can check the names it
+    gives (``lca_outer.magnitude``) before any time step is taken.
+
+    Parameters
+    ----------
+    susp : Suspension
+        The corner model (:func:`roadload.suspension.load`).
+    drive_channels : iterable of str
+        The drive's channel names (``wheel_center_z`` [``wheel_center_x``, ``wheel_center_y``] [``rack``],
+        or ``road_z``).
+    side : {'left', 'right'}
+        The corner.
+    tyre : roadload.tyre.VerticalTyre or tuple of float, optional
+        For a road drive: the tyre, or (stiffness N/m, damping N s/m).
+    bushings : dict of str to roadload.mbs.Bushing, optional
+        As for :func:`simulate`; default the model file's ``[bushings]``.
+    outputs : sequence of str, optional
+        Names to report (default: all); a name the corner does not have is an InputError.
+    xy : {'auto', 'error', 'ignore'}
+        As for :func:`simulate`.
+    frame : {'global', 'body', 'joint'}
+        The frame of the loads (checked; it does not change the channels).
+
+    Returns
+    -------
+    dict of str to (tuple of str, tuple of str)
+        Element name -> (channel names, units): ``fx fy fz mx my mz magnitude`` (N, N m) and ``axial``
+        (N) for a link, a force element or the tyre, in the order :func:`simulate` returns them.
+    """
+    from roadload.mbs._dynamics import output_table
+
+    names = list(drive_channels)
+    road = "road_z" in names
+    if not road and "wheel_center_z" not in names:
+        raise InputError(f"a drive needs 'wheel_center_z' or 'road_z'; it has {', '.join(names)}")
+    given_xy = [c for c in WHEEL_CHANNELS[1:] if c in names]
+    has_bushings = bool(bushings) if bushings is not None else bool(getattr(susp, "bushings", None))
+    use_xy = bool(given_xy) and xy == "auto" and has_bushings and not road
+    system, _ = corner_system(susp, side, travel="road" if road else "motion", xy=use_xy, tyre=tyre,
+                              bushings=bushings)
+    internal = None
+    if outputs is not None:
+        back = {v: k for k, v in REPORTED_AS.items()}
+        internal = [back.get(name, name) for name in outputs]
+    reported, _, _ = output_table(system, frame, internal)
+    cm = system.model
+    axial = ({j.name for j in cm.joints if j.kind == "distance"} | {e.name for e in cm.elements}
+             | {e.name for e in system.curve_elements} | {t.name for t in system.tyres})
+    return {REPORTED_AS.get(name, name): (LOAD_CHANNELS + (("axial",) if name in axial else ()),
+                                          LOAD_UNITS + (("N",) if name in axial else ()))
+            for name in reported}

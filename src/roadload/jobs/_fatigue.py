@@ -344,7 +344,8 @@ class ChannelFatigue:
             ``largest_range``, ``pseudo_damage``[, ``sn``, ``damage``, ``life_repeats``, ``del``: {``n_eq``,
             ``range``}], ``matrices``: {``range_mean``, ``from_to``: table names}}.
         tables : dict of str to pandas.DataFrame
-            ``rainflow_range_mean_<key>`` and ``rainflow_from_to_<key>``: one row per bin, counts in cycles.
+            ``rainflow/<key>.range_mean`` and ``rainflow/<key>.from_to`` (written as ``<name>.parquet``): one
+            row per bin, counts in cycles.
         """
         from roadload import fatigue
 
@@ -363,7 +364,7 @@ class ChannelFatigue:
                              **{"del": {"n_eq": outputs.n_eq,
                                         "range": fatigue.equivalent_load(cycles, curve.k, outputs.n_eq)}})
             if len(cycles):
-                names = {"range_mean": f"rainflow_range_mean_{c.key}", "from_to": f"rainflow_from_to_{c.key}"}
+                names = {"range_mean": f"rainflow/{c.key}.range_mean", "from_to": f"rainflow/{c.key}.from_to"}
                 bins = outputs.matrix_bins
                 tables[names["range_mean"]] = matrix_table(fatigue.range_mean_matrix(cycles, bins, bins))
                 tables[names["from_to"]] = matrix_table(fatigue.from_to_matrix(cycles, bins))

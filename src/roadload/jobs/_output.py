@@ -55,6 +55,7 @@ def write_results(result: RunResult, target: str | Path, progress: Progress | No
                 write_signal(folder / f"{name}.rsp", result.signals[name], data_type=result.job.outputs.rpc3)
         for name, frame in result.tables.items():
             step(f"writing {name}.parquet", len(names) / (len(names) + 1))
+            (folder / f"{name}.parquet").parent.mkdir(exist_ok=True)  # rainflow/<channel>.range_mean
             frame.to_parquet(folder / f"{name}.parquet", index=False)
         step("writing summary.json", len(names) / (len(names) + 1))
         write_json(folder / "summary.json", summary)

@@ -279,6 +279,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
             result.summary["rainflow"], tables = counted.result()
             result.tables.update(tables)
         for name, frame in result.tables.items():
+            (folder / f"{name}.parquet").parent.mkdir(exist_ok=True)  # rainflow/<channel>.range_mean
             frame.to_parquet(folder / f"{name}.parquet", index=False)
         write_json(folder / "summary.json", to_jsonable(result.summary))
         write_report(folder, progress)

@@ -124,8 +124,22 @@ kind = "suspension"
 file = "{(jobs.__file__.rsplit('/src/', 1)[0])}/{MODEL}"
 bushings = false
 {extra}[outputs]
-rainflow = ["magnitude"]
+rainflow = ["lca_outer.magnitude", "tierod.axial", "wheel_center_z"]
 {f"block = {block}" if block else ""}
+[outputs.fatigue]
+lca_outer = "joint"
+"tierod.axial" = "rod"
+[sn.joint]
+k = 5
+sd = 300.0
+nd = 2e6
+k2 = 9
+[sn.rod]
+k = 6
+sd = 2.0
+nd = 1e6
+critical = 0.3
+mean_stress = {{ goodman = 2e3 }}
 """
     path = tmp_path / "job.toml"
     path.write_text(text)
@@ -184,12 +198,46 @@ def test_streamed_job_equals_the_in_memory_chain(tmp_path):
         # a channel that carries nothing (a ball joint's moments: round-off, 1e-13 N m) against its element's force
         scale = np.where(peaks > 1e-9 * peaks.max(), peaks, peaks.max())
         assert np.all(np.abs(streamed.data - sig.data).max(axis=0) <= 1e-6 * scale), name
-    cycles = memory.summary["rainflow"]["channels"]["magnitude"]["cycles"]
-    assert summary["rainflow"]["channels"]["magnitude"]["cycles"] == cycles
+    _same_fatigue(summary["rainflow"], memory.summary["rainflow"], folder, memory.tables)
     for element, channels in memory.summary["loads"]["elements"].items():
         for channel, stats in channels.items():
             got = summary["loads"]["elements"][element][channel]
             assert got["peak"] == pytest.approx(stats["peak"], rel=1e-6, abs=1e-6 * channels["magnitude"]["peak"])
+
+
+def _same_fatigue(streamed: dict, memory: dict, folder, tables) -> None:
+    """The fatigue of each counted channel, streamed against in memory: the same cycles (the loads of the
+    two chains differ by ~1e-7 of their peak, no reversal moves), ranges to 1e-6 of the largest, damage to
+    1e-5 (S^k with k <= 9 multiplies a relative difference of 1e-6 by at most 9), and the matrices' counts."""
+    import pandas as pd
+
+    assert list(streamed["channels"]) == list(memory["channels"])
+    for key, entry in memory["channels"].items():
+        got = streamed["channels"][key]
+        assert got["cycles"] == entry["cycles"] and got["unit"] == entry["unit"], key
+        assert got["largest_range"] == pytest.approx(entry["largest_range"], rel=1e-6), key
+        assert got["pseudo_damage"] == pytest.approx(entry["pseudo_damage"], rel=1e-5), key
+        assert got.get("sn") == entry.get("sn"), key
+        if "sn" in entry:
+            assert got["damage"] == pytest.approx(entry["damage"], rel=1e-5), key
+            assert got["life_repeats"] == pytest.approx(entry["life_repeats"], rel=1e-5), key
+            assert got["del"]["range"] == pytest.approx(entry["del"]["range"], rel=1e-6), key
+        for kind, name in entry["matrices"].items():
+            written = pd.read_parquet(folder / f"{name}.parquet")
+            assert got["matrices"][kind] == name
+            assert written["cycles"].sum() == tables[name]["cycles"].sum() == entry["cycles"]
+
+
+def test_streamed_fatigue_equals_the_in_memory_chain(tmp_path):
+    """One evaluator for both chains: a 6 s record in blocks of 1.5 s against the record in one piece."""
+    path, _ = _record(tmp_path, 6.0)
+    job = _job(tmp_path, path, 1.5, newton_tol=1e-11)
+    folder = jobs.run(job, tmp_path / "out")
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["streaming"]["blocks"] == 5
+    memory = jobs.run_job(job.model_copy(update={"outputs": job.outputs.model_copy(update={"block": None})}))
+    assert memory.summary["rainflow"]["channels"]["tierod.axial"]["damage"] > 0
+    _same_fatigue(summary["rainflow"], memory.summary["rainflow"], folder, memory.tables)
 
 
 def test_report_envelope_keeps_every_peak(tmp_path):
@@ -207,7 +255,7 @@ def test_report_envelope_keeps_every_peak(tmp_path):
 def test_int16_rpc3_loads_are_within_half_a_count(tmp_path):
     path, _ = _record(tmp_path, 12.0)
     job = _job(tmp_path, path, 4.0)
-    job = job.model_copy(update={"outputs": job.outputs.model_copy(update={"rpc3": "int16", "rainflow": []})})
+    job = job.model_copy(update={"outputs": job.outputs.model_copy(update={"rpc3": "int16", "rainflow": [], "fatigue": {}})})
     folder = jobs.run(job, tmp_path / "out")
     loads = signals.read(folder / "loads_lca_outer.parquet")
     rsp = read_rpc3(folder / "loads_lca_outer.rsp")

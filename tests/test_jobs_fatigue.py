@@ -27,6 +27,7 @@ from roadload.cli import main
 from roadload.errors import InputError
 from roadload.jobs._batch import flatten
 from roadload.jobs._fatigue import ChannelFatigue, job_channels
+from roadload.jobs._schema import FESection
 from roadload.signals import Signal
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -224,3 +225,19 @@ def test_summary_shape_and_batch_keys(tmp_path):
     page = (folder / "report.html").read_text()
     assert "Fatigue with the job&#x27;s S-N curves" in page or "Fatigue with the job's S-N curves" in page
     assert f"{joint['damage']:.5g}" in page
+
+
+def test_the_fe_unit_load_channels_are_checked_before_the_simulation(tmp_path, monkeypatch):
+    """The [fe] section's unit-load table names load channels too: a wrong one fails at the door."""
+    import roadload.suspension._simulate as simulate_module
+
+    monkeypatch.setattr(simulate_module, "simulate", lambda *a, **k: pytest.fail("the simulation was started"))
+    (tmp_path / "units.toml").write_text('[unit_loads]\n"lca_outer.fx" = { file = "a.vtu", load = 1.0 }\n'
+                                         '"lca_outer.fw" = { file = "b.vtu", load = 1.0 }\n')
+    job = _job(tmp_path, "", model=True)
+    fe = {"unit_loads": str(tmp_path / "units.toml"), "sn": {"k": 5.0, "sd": 1e8, "nd": 2e6}}
+    job = job.model_copy(update={"fe": FESection(**fe)})
+    with pytest.raises(InputError, match=r"units.toml' \(the job's \[fe\] section\) names 'lca_outer.fw': "
+                                         r"'lca_outer' has no channel 'fw': its channels: fx, fy, fz, mx, my, mz, "
+                                         r"magnitude$"):
+        jobs.run_job(job)

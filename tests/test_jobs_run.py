@@ -16,8 +16,10 @@ def test_run_writes_what_the_command_line_writes(tmp_path):
     folder = jobs.run(JOB, tmp_path / "python")
     assert folder == tmp_path / "python"
     assert main(["run", str(JOB), "--out", str(tmp_path / "cli"), "--quiet"]) == 0
-    python_files = sorted(p.name for p in folder.iterdir())
-    assert python_files == sorted(p.name for p in (tmp_path / "cli").iterdir())
+    python_files = sorted(p.relative_to(folder).as_posix() for p in folder.rglob("*") if p.is_file())
+    cli = tmp_path / "cli"
+    assert python_files == sorted(p.relative_to(cli).as_posix() for p in cli.rglob("*") if p.is_file())
+    assert "rainflow/tyre_force.range_mean.parquet" in python_files  # the matrices, in their folder
     for name in python_files:
         assert (folder / name).read_bytes() == (tmp_path / "cli" / name).read_bytes(), name
 

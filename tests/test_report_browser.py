@@ -254,8 +254,9 @@ def _loads_plots(folder: Path) -> list[str]:
     joint's round-off is no moment), found from the Parquet files, not from the report."""
     from roadload.signals._readers import read_parquet
 
-    plots = ["chart-input-time", "chart-input-psd", "chart-loads-wheel_center_displacement-wheel_center",
-             "chart-rainflow-wheel_center_z-matrix", "chart-rainflow-wheel_center_z-spectrum"]
+    plots = ["chart-input-time", "chart-input-psd", "chart-loads-wheel_center_displacement-wheel_center"]
+    for key in json.loads((folder / "summary.json").read_text())["rainflow"]["channels"]:  # element.channel
+        plots += [f"chart-rainflow-{key.replace('.', '-')}-{kind}" for kind in ("matrix", "from-to", "spectrum")]
     plots += [f"chart-kc-{c}" for c in KC_COLUMNS]
     for path in sorted(folder.glob("loads_*.parquet")):
         sig = read_parquet(path)
@@ -284,7 +285,8 @@ EXPECTED = {
     "belgian_block_wheel_center": {
         "sections": ["job", "input", "loads", "rainflow", "channels", "files"],
         "plots": ["chart-input-time", "chart-input-psd", "chart-loads-wheel_center_displacement-wheel_center",
-                  "chart-rainflow-wheel_center_z-matrix", "chart-rainflow-wheel_center_z-spectrum"],
+                  "chart-rainflow-wheel_center_z-matrix", "chart-rainflow-wheel_center_z-from-to",
+                  "chart-rainflow-wheel_center_z-spectrum"],
         "peaks": [("chart-loads-wheel_center_displacement-wheel_center", "wheel_center_displacement", c)
                   for c in ("wheel_center_x", "wheel_center_y", "wheel_center_z")]
         + [("chart-input-time", "conditioned", c) for c in ("wheel_center_ax", "wheel_center_ay", "wheel_center_az")],
@@ -292,7 +294,8 @@ EXPECTED = {
     "with_kinematics": {
         "sections": ["job", "input", "kc", "loads", "rainflow", "channels", "files"],
         "plots": ["chart-input-time", "chart-input-psd", "chart-loads-wheel_center_displacement-wheel_center",
-                  "chart-rainflow-wheel_center_z-matrix", "chart-rainflow-wheel_center_z-spectrum"]
+                  "chart-rainflow-wheel_center_z-matrix", "chart-rainflow-wheel_center_z-from-to",
+                  "chart-rainflow-wheel_center_z-spectrum"]
         + [f"chart-kc-{c}" for c in KC_COLUMNS],
         "peaks": [],
     },
@@ -312,8 +315,10 @@ EXPECTED = {
     "quarter_car_road": {
         "sections": ["job", "input", "loads", "rainflow", "comfort", "channels", "files"],
         "plots": ["chart-input-time", "chart-input-psd", "chart-loads-response",
-                  "chart-rainflow-tyre_force-matrix", "chart-rainflow-tyre_force-spectrum",
-                  "chart-rainflow-suspension_travel-matrix", "chart-rainflow-suspension_travel-spectrum",
+                  "chart-rainflow-tyre_force-matrix", "chart-rainflow-tyre_force-from-to",
+                  "chart-rainflow-tyre_force-spectrum",
+                  "chart-rainflow-suspension_travel-matrix", "chart-rainflow-suspension_travel-from-to",
+                  "chart-rainflow-suspension_travel-spectrum",
                   "chart-comfort-running-rms"],
         "peaks": [("chart-loads-response", "response", c) for c in ("tyre_force", "suspension_travel",
                                                                     "body_acceleration")]

@@ -28,7 +28,11 @@ def quarter_car_run(tmp_path_factory):
 
 def test_quarter_car_job_writes_every_result(quarter_car_run):
     names = sorted(p.name for p in quarter_car_run.iterdir())
-    assert names == [".roadload-results", "excitation.parquet", "report.html", "response.parquet", "summary.json"]
+    assert names == [".roadload-results", "excitation.parquet", "rainflow", "report.html", "response.parquet",
+                     "summary.json"]
+    matrices = sorted(p.name for p in (quarter_car_run / "rainflow").iterdir())
+    assert matrices == [f"{c}.{m}.parquet" for c in ("suspension_travel", "tyre_force")
+                        for m in ("from_to", "range_mean")]
     page = (quarter_car_run / "report.html").read_text()
     for section in ('id="job"', 'id="input"', 'id="loads"', 'id="rainflow"', 'id="comfort"', 'id="channels"',
                     'id="chart-loads-response"'):

@@ -255,7 +255,8 @@ def test_report_envelope_keeps_every_peak(tmp_path):
 def test_int16_rpc3_loads_are_within_half_a_count(tmp_path):
     path, _ = _record(tmp_path, 12.0)
     job = _job(tmp_path, path, 4.0)
-    job = job.model_copy(update={"outputs": job.outputs.model_copy(update={"rpc3": "int16", "rainflow": [], "fatigue": {}})})
+    outputs = job.outputs.model_copy(update={"rpc3": "int16", "rainflow": [], "fatigue": {}})
+    job = job.model_copy(update={"outputs": outputs})
     folder = jobs.run(job, tmp_path / "out")
     loads = signals.read(folder / "loads_lca_outer.parquet")
     rsp = read_rpc3(folder / "loads_lca_outer.rsp")

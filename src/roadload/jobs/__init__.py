@@ -15,13 +15,15 @@ PosixPath('results/quarter_car_road')
 
 from __future__ import annotations
 
+import importlib
 from pathlib import Path
 
-from roadload.jobs._batch import run_batch
-from roadload.jobs._fatigue import check_job
-from roadload.jobs._output import write_results
-from roadload.jobs._pipeline import RunResult, run_job
 from roadload.jobs._schema import Job, load_job
+
+#: where each public name lives, imported on first use: loading and checking a job file (``roadload run``
+#: on a misspelt channel) does not pay for pandas, scipy.signal and the report
+_HOME = {"run_batch": "_batch", "check_job": "_fatigue", "write_results": "_output", "RunResult": "_pipeline",
+         "run_job": "_pipeline"}
 
 __all__ = ["Job", "RunResult", "check_job", "load_job", "run", "run_batch", "run_job", "write_results"]
 
@@ -54,6 +56,8 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None, for
         write, without ``force``; the current folder; a folder holding an input).
     """
     from roadload._io import check_results_target
+    from roadload.jobs._output import write_results
+    from roadload.jobs._pipeline import run_job
 
     if not isinstance(job, Job):
         job = load_job(job)
@@ -66,3 +70,16 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None, for
         return run_streamed(job, target, progress=progress, inputs=inputs, force=force)
     result = run_job(job, progress=progress)
     return write_results(result, target, progress=progress, inputs=inputs, force=force)
+
+
+def __getattr__(name: str):
+    home = _HOME.get(name)
+    if home is None:
+        raise AttributeError(f"module 'roadload.jobs' has no attribute '{name}'")
+    value = getattr(importlib.import_module(f"roadload.jobs.{home}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

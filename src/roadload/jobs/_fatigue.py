@@ -162,13 +162,16 @@ def resolve(entry: str, catalogue: Catalogue, where: str) -> tuple[str, str, str
             elements = sorted(s[len(LOADS):] for s in catalogue if s.startswith(LOADS))
             others = sorted(s for s in catalogue if not s.startswith(LOADS))
             valid = elements + others
+            hint = did_you_mean(head, valid)
+            listed = f"elements: {', '.join(elements) or 'none'}; signals: {', '.join(others) or 'none'}"
             raise InputError(f"{where} names '{entry}': the run has no element or signal '{head}': "
-                             f"{did_you_mean(head, valid)} (elements: {', '.join(elements) or 'none'}; "
-                             f"signals: {', '.join(others) or 'none'})")
+                             + (f"{hint} ({listed})" if hint.startswith("did you mean") else listed))
         names = catalogue[signal][0]
         if channel not in names:
+            hint = did_you_mean(channel, names)
             raise InputError(f"{where} names '{entry}': '{head}' has no channel '{channel}': "
-                             f"{did_you_mean(channel, names)} (its channels: {', '.join(names)})")
+                             + (f"{hint} (its channels: " if hint.startswith("did you mean") else "its channels: ")
+                             + ", ".join(names) + (")" if hint.startswith("did you mean") else ""))
         return _key(catalogue, signal, channel), signal, channel
     owners = [s for s, (names, _) in catalogue.items() if entry in names]
     if not owners:
@@ -254,11 +257,31 @@ def check_job(job: Job) -> list[Counted]:
         For a name the run would not produce (with the valid names and the closest one), an ambiguous bare
         name (with its qualified forms), or an S-N curve the job does not define.
     """
-    if not job.outputs.rainflow and not job.outputs.fatigue:
+    needs = job.outputs.rainflow or job.outputs.fatigue or job.fe is not None
+    if not needs:
         if job.model is not None and job.model.kind == "suspension" and job.model.elements:
             job_channels(job)  # model.elements is checked against the model file all the same
         return []
-    return plan(job, job_channels(job))
+    catalogue = job_channels(job)
+    if job.fe is not None:
+        _check_unit_loads(job, catalogue)
+    return plan(job, catalogue)
+
+
+def _check_unit_loads(job: Job, catalogue: Catalogue) -> None:
+    """The load channels an ``[fe]`` unit-load table names (``"lca_outer.fx" = {...}``), against the run's."""
+    from roadload._io import read_toml
+
+    path = job.resolve(job.fe.unit_loads)
+    table = read_toml(path, "unit-load table").get("unit_loads")
+    if not isinstance(table, dict):
+        return  # the damage map's own reader names what the table lacks
+    loads = {s: c for s, c in catalogue.items() if s.startswith(LOADS)}
+    for key in table:
+        if "." not in key:
+            raise InputError(f"unit-load table '{path}': key '{key}' is no load channel; keys are element.channel, "
+                             f"e.g. {_example(loads)}")
+        resolve(key, loads, f"unit-load table '{path}' (the job's [fe] section)")
 
 
 def sn_curve(job: Job, name: str):

@@ -248,7 +248,8 @@ def range_mean_heatmap(chart_id: str, counts: np.ndarray, range_edges: np.ndarra
              "colorscale": "Viridis", "zmin": bottom, "zmax": max(top, bottom + 0.5), "hoverongaps": False,
              "colorbar": {"title": {"text": "cycles"}, "tickvals": numbers(ticks),
                           "ticktext": [f"{10 ** t:.3g}" for t in ticks]},
-             "hovertemplate": f"{cols} %{{x:.4g}} {u}<br>{rows} %{{y:.4g}} {u}<br>cycles %{{customdata}}<extra></extra>"}]
+             "hovertemplate": f"{cols} %{{x:.4g}} {u}<br>{rows} %{{y:.4g}} {u}<br>cycles %{{customdata}}"
+                              "<extra></extra>"}]
     layout = _layout(360, title, xaxis=_axis(f"{cols} [{u}]"), yaxis=_axis(f"{rows} [{u}]"))
     return Chart(chart_id, data, layout, caption)
 

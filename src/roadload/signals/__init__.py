@@ -1,21 +1,21 @@
 """Sampled signals: the container, units, file readers/writers, conditioning and spectra."""
 
-from roadload.signals._calibration import Calibration, calibrate
+import importlib
+
 from roadload.signals._core import Signal, rate_from_time
-from roadload.signals._edges import edge_zone, settling_time
-from roadload.signals._filters import (
-    bandpass,
-    design_sos,
-    detrend,
-    highpass,
-    lowpass,
-    resample,
-    zero_phase_response,
-)
-from roadload.signals._integrate import integrate
-from roadload.signals._readers import read, write
-from roadload.signals._spectra import welch
-from roadload.signals._spikes import detect_spikes
+
+#: where each public name lives, imported on first use: checking a job file (which needs units and the
+#: Signal container, not scipy.signal's filters) stays quick (as roadload._io does)
+_HOME = {
+    "Calibration": "_calibration", "calibrate": "_calibration",
+    "edge_zone": "_edges", "settling_time": "_edges",
+    **dict.fromkeys(("bandpass", "design_sos", "detrend", "highpass", "lowpass", "resample", "zero_phase_response"),
+                    "_filters"),
+    "integrate": "_integrate",
+    "read": "_readers", "write": "_readers",
+    "welch": "_spectra",
+    "detect_spikes": "_spikes",
+}
 
 __all__ = [
     "Calibration",
@@ -37,3 +37,16 @@ __all__ = [
     "write",
     "zero_phase_response",
 ]
+
+
+def __getattr__(name: str):
+    home = _HOME.get(name)
+    if home is None:
+        raise AttributeError(f"module 'roadload.signals' has no attribute '{name}'")
+    value = getattr(importlib.import_module(f"roadload.signals.{home}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -14,25 +14,22 @@
   road.
 """
 
-from roadload.suspension._adams import hardpoints_table, read_adams_hardpoints
-from roadload.suspension._compliance import compliance
-from roadload.suspension._kinematics import COLUMNS, kinematics
-from roadload.suspension._kinetostatics import (
-    PoorConditioningWarning,
-    estimate_wheel_loads,
-    kinetostatic_jacobian,
-)
-from roadload.suspension._loads import (
-    StaticLoads,
-    design_load_cases,
-    design_loads,
-    static_load_history,
-    static_loads,
-)
-from roadload.suspension._model_file import HARDPOINT_NAMES, Suspension, from_dict, load
-from roadload.suspension._roll import roll_kinematics
-from roadload.suspension._simulate import LoadHistories, simulate
-from roadload.suspension._templates import Corner, build, spindle_axis
+import importlib
+
+#: where each public name lives, imported on first use: checking a job's element names against its model
+#: file (the model file and the template) does not pay for scipy's K&C and statics machinery
+_HOME = {
+    "hardpoints_table": "_adams", "read_adams_hardpoints": "_adams",
+    "compliance": "_compliance",
+    "COLUMNS": "_kinematics", "kinematics": "_kinematics",
+    **dict.fromkeys(("PoorConditioningWarning", "estimate_wheel_loads", "kinetostatic_jacobian"), "_kinetostatics"),
+    **dict.fromkeys(("StaticLoads", "design_load_cases", "design_loads", "static_load_history", "static_loads"),
+                    "_loads"),
+    **dict.fromkeys(("HARDPOINT_NAMES", "Suspension", "from_dict", "load"), "_model_file"),
+    "roll_kinematics": "_roll",
+    "LoadHistories": "_simulate", "simulate": "_simulate",
+    "Corner": "_templates", "build": "_templates", "spindle_axis": "_templates",
+}
 
 __all__ = [
     "COLUMNS", "HARDPOINT_NAMES", "Corner", "LoadHistories", "PoorConditioningWarning", "StaticLoads", "Suspension",
@@ -41,3 +38,16 @@ __all__ = [
     "kinematics", "kinetostatic_jacobian", "load", "read_adams_hardpoints", "roll_kinematics", "simulate",
     "spindle_axis", "static_load_history", "static_loads",
 ]
+
+
+def __getattr__(name: str):
+    home = _HOME.get(name)
+    if home is None:
+        raise AttributeError(f"module 'roadload.suspension' has no attribute '{name}'")
+    value = getattr(importlib.import_module(f"roadload.suspension.{home}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

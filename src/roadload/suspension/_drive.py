@@ -15,7 +15,6 @@ equals the sample interval the driver values are the samples themselves.
 from __future__ import annotations
 
 import numpy as np
-from scipy.interpolate import make_interp_spline
 
 from roadload.errors import InputError
 from roadload.signals import Signal
@@ -58,6 +57,8 @@ def step_times(drive: Signal, rate: float | None = None) -> tuple[np.ndarray, fl
 def channel_motion(drive: Signal, name: str, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(s, s', s'') of one channel at ``times`` from the quintic interpolating spline (SI)."""
     values = np.asarray(drive[name], float) * factor(drive.unit(name))
+    from scipy.interpolate import make_interp_spline  # here: checking a job's names needs no spline
+
     spline = make_interp_spline(drive.time, np.asarray(values, float), k=5)
     return spline(times), spline(times, 1), spline(times, 2)
 

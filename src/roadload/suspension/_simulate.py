@@ -126,7 +126,7 @@ def _copy_model(src: mbs.Model, drop_joints=(), drop_drivers=()) -> mbs.Model:
 
 
 def corner_system(susp: Suspension, side: str = "left", *, travel: str = "motion", xy: bool = False,
-                  tyre=None, bushings=None) -> tuple[DynamicSystem, dict]:
+                  tyre=None, bushings=None, check: bool = True) -> tuple[DynamicSystem, dict]:
     """The dynamic system of one corner and the design hardpoints.
 
     travel : ``motion`` (the wheel-centre height is prescribed), ``road`` (no travel motion; a
@@ -135,11 +135,12 @@ def corner_system(susp: Suspension, side: str = "left", *, travel: str = "motion
     xy : add wheel-centre x and y motions (needs bushings at the arm pivots).
     bushings : {pivot name: :class:`roadload.mbs.Bushing`} replacing the rigid pivots;
         default the model file's ``[bushings.*]`` sections.
+    check : check the linkage at its design position (:func:`roadload.suspension.build`).
     """
     if travel not in ("motion", "road", "free"):
         raise InputError(f"travel='{travel}': accepted 'motion', 'road', 'free'")
     road = travel == "road"
-    corner = build(susp, side)
+    corner = build(susp, side, check=check)
     hp = corner.hardpoints
     bushings = dict(bushing_elements(susp, side) if bushings is None else bushings)
     if xy and not bushings:
@@ -318,7 +319,7 @@ def load_channels(susp: Suspension, drive_channels, *, side: str = "left", tyre=
     has_bushings = bool(bushings) if bushings is not None else bool(getattr(susp, "bushings", None))
     use_xy = bool(given_xy) and xy == "auto" and has_bushings and not road
     system, _ = corner_system(susp, side, travel="road" if road else "motion", xy=use_xy, tyre=tyre,
-                              bushings=bushings)
+                              bushings=bushings, check=False)  # the parts' names only: the run checks the linkage
     internal = None
     if outputs is not None:
         back = {v: k for k, v in REPORTED_AS.items()}

@@ -181,7 +181,7 @@ def spindle_axis(camber: float, toe: float, lateral: float = 1.0) -> np.ndarray:
 
 
 def build(susp: Suspension, side: str = "left", hold_travel: str = "driver",
-          spring_length: float | None = None, compliant: bool = False) -> Corner:
+          spring_length: float | None = None, compliant: bool = False, check: bool = True) -> Corner:
     """The mbs model of one corner.
 
     Parameters
@@ -197,6 +197,9 @@ def build(susp: Suspension, side: str = "left", hold_travel: str = "driver",
         The corner; the right mirrors the left hardpoints (y -> -y).
     spring_length : float, optional
         Length of the rigid spring link for ``hold_travel='spring'``, m; default its design length.
+    check : bool
+        Check the linkage at its design position (redundant joints, degenerate hardpoints); False only to
+        list the model's parts (a job's names), which needs no compiled kernel.
     """
     if hold_travel not in ("driver", "spring"):
         raise InputError(f"hold_travel must be 'driver' or 'spring', got '{hold_travel}'")
@@ -237,8 +240,9 @@ def build(susp: Suspension, side: str = "left", hold_travel: str = "driver",
     compiled = model.compile()
     # degenerate hardpoints (e.g. links meeting in a line) show as named redundant equations here
     try:
-        mbs.check_model(compiled, fully_driven=hold_travel == "driver" and not compliant,
-                        point_names=_joint_hardpoints(model))
+        if check:
+            mbs.check_model(compiled, fully_driven=hold_travel == "driver" and not compliant,
+                            point_names=_joint_hardpoints(model))
     except ModelError as exc:
         raise ModelError(f"model file '{susp.path}': {exc}" if susp.path != "<memory>" else str(exc)) from None
     return Corner(susp, side, model, compiled, hp, spindle, kingpin, lateral, spring_el, damper_el,

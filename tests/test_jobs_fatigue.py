@@ -21,6 +21,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 import rainflow as rainflow_pkg
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from roadload import jobs, suspension
 from roadload.cli import main
@@ -110,6 +112,30 @@ def test_against_the_rainflow_package(tmp_path, seed):
     edges = np.linspace(both.min(), both.max(), 17)
     expected, _, _ = np.histogram2d(start, end, bins=[edges, edges], weights=count)
     np.testing.assert_allclose(ft["cycles"].to_numpy().reshape(16, 16), expected, rtol=0, atol=1e-12)
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.lists(st.integers(min_value=1, max_value=900), min_size=1, max_size=6))
+def test_any_split_into_blocks_gives_the_whole_record_result(tmp_path_factory, sizes):
+    """Streaming equals batch: the evaluator fed in any blocks returns the one-block result exactly."""
+    job = _job(tmp_path_factory.mktemp("split"), 'rainflow = ["tierod.axial", "wheel_center_z"]\n'
+                                                 '[outputs.fatigue]\ntierod = "rod"',
+               "[sn.rod]\nk = 5\nsd = 20\nnd = 1e6\nk2 = 9\n")
+    rng = np.random.default_rng(len(sizes))
+    loads, wheel = np.cumsum(rng.normal(size=(2000, 8)), axis=0) * 10.0, rng.normal(size=(2000, 1))
+    whole, split = ChannelFatigue(job, CATALOGUE), ChannelFatigue(job, CATALOGUE)
+    whole.feed("loads_tierod", loads)
+    whole.feed("wheel_center_displacement", wheel)
+    start, k = 0, 0
+    while start < loads.shape[0]:
+        stop = start + sizes[k % len(sizes)]
+        split.feed("loads_tierod", loads[start:stop])
+        split.feed("wheel_center_displacement", wheel[start:stop])
+        start, k = stop, k + 1
+    (a, tables_a), (b, tables_b) = whole.result(), split.result()
+    assert a == b
+    for name, table in tables_a.items():
+        assert table.equals(tables_b[name]), name
 
 
 def test_names_resolve_qualified_bare_and_per_element(tmp_path):

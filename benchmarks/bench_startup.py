@@ -1,5 +1,6 @@
-"""First contact: `roadload --help` against the bare interpreter and typer alone, and the first run with
-an empty numba cache (cold: every kernel compiles) against the same run with the cache filled (warm).
+"""First contact: `roadload --help` against the bare interpreter and typer alone, a job with a misspelt
+element channel (exit 2 before anything runs: the issue asks under 2 s) against `--help`, and the first run
+with an empty numba cache (cold: every kernel compiles) against the same run with the cache filled (warm).
 
 The peers are the floor a Python command line cannot go under: ``python -c pass`` (the interpreter)
 and ``python -c "import typer"`` (the command-line library). Each figure is the median of ``--repeat``
@@ -42,6 +43,31 @@ plots = false
 """
 
 
+#: the Belgian-block job with one misspelt element ("lca_outr"): refused after the model file is read
+TYPO_JOB = """name = "typo"
+[source]
+kind = "measurement"
+file = "{root}/examples/data/belgian_block_wheel_center.csv"
+channels = {{ x = "acc_x", y = "acc_y", z = "acc_z" }}
+[model]
+kind = "suspension"
+file = "{root}/examples/models/front_double_wishbone.toml"
+bushings = false
+[outputs]
+rainflow = ["lca_outr.magnitude", "tierod.axial"]
+"""
+
+
+def _refused(args: list[str], env: dict) -> float:
+    """Wall time of a command that must exit 2 (bad input)."""
+    start = time.perf_counter()
+    proc = subprocess.run([sys.executable, *args], capture_output=True, env=env)
+    elapsed = time.perf_counter() - start
+    if proc.returncode != 2 or b"lca_outr" not in proc.stderr:
+        raise SystemExit(f"expected exit 2 naming lca_outr, got {proc.returncode}: {proc.stderr.decode()[-500:]}")
+    return elapsed
+
+
 def _wall(args: list[str], env: dict | None = None, cwd: Path | None = None) -> float:
     start = time.perf_counter()
     subprocess.run([sys.executable, *args], check=True, capture_output=True, env=env, cwd=cwd)
@@ -65,6 +91,13 @@ def main() -> None:
     print(f"python -c import typer {typer_only:6.3f} s")
     print(f"roadload --help       {help_time:7.3f} s  ({help_time / bare:.2f}x the bare interpreter, "
           f"{help_time / typer_only:.2f}x typer alone)")
+    with tempfile.TemporaryDirectory() as tmp:
+        typo = Path(tmp) / "typo.toml"
+        typo.write_text(TYPO_JOB.format(root=ROOT.as_posix()))
+        run = ["-m", "roadload", "run", str(typo), "--out", str(Path(tmp) / "out"), "-q"]
+        misspelt = statistics.median(_refused(run, env) for _ in range(opts.repeat))
+    print(f"misspelt channel job  {misspelt:7.3f} s  ({misspelt / help_time:.2f}x roadload --help; exit 2 "
+          f"before the measurement is read)")
     if opts.skip_cold:
         return
     with tempfile.TemporaryDirectory() as tmp:

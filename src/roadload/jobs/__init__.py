@@ -53,9 +53,11 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None, for
     ------
     InputError
         Before anything is computed, when ``out`` may not be replaced (a folder roadload did not
-        write, without ``force``; the current folder; a folder holding an input).
+        write, without ``force``; the current folder; a folder holding an input), or when the job
+        names a channel or S-N curve its run would not have (:func:`check_job`).
     """
     from roadload._io import check_results_target
+    from roadload.jobs._fatigue import check_job
     from roadload.jobs._output import write_results
     from roadload.jobs._pipeline import run_job
 
@@ -64,6 +66,7 @@ def run(job: str | Path | Job, out: str | Path | None = None, progress=None, for
     inputs = job.input_files()
     target = Path(out) if out is not None else Path("results") / job.name
     check_results_target(target, inputs, force)  # before computing: refuse early, lose nothing
+    check_job(job)  # every channel and curve name against the model file, before the record is opened
     from roadload.jobs._stream import run_streamed, streams
 
     if streams(job):

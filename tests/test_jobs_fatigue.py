@@ -251,6 +251,10 @@ def test_summary_shape_and_batch_keys(tmp_path):
     page = (folder / "report.html").read_text()
     assert "Fatigue with the job&#x27;s S-N curves" in page or "Fatigue with the job's S-N curves" in page
     assert f"{joint['damage']:.5g}" in page
+    # in kN (roadload.signals._units: 1 kN = 1000 N) the ranges and the DEL scale by 1/1000, damage and life not
+    assert main(["report", str(folder), "-q", "--units", "kN"]) == 0
+    page = (folder / "report.html").read_text()
+    assert f"{joint['del']['range'] / 1000.0:.5g}" in page and f"{joint['damage']:.5g}" in page
 
 
 def test_the_fe_unit_load_channels_are_checked_before_the_simulation(tmp_path, monkeypatch):

@@ -8,7 +8,8 @@ whole-record filters within 1e-10 of the peak), driven through one multibody tim
 from block to block (:mod:`roadload.suspension._stream`), and every output is written as it is
 produced: one Parquet row group per block and signal, the statistics gathered on the fly, and the
 rainflow counts and damage of the job's channels by the evaluator the in-memory chain uses
-(:mod:`roadload.jobs._fatigue`, fed each block; its counters count exactly as the whole-record count). Everything goes into the staging folder of
+(:mod:`roadload.jobs._fatigue`, fed each block; its counters count exactly as the whole-record count).
+Everything goes into the staging folder of
 :func:`roadload._io.results_folder`, so a run that fails or is stopped leaves nothing.
 """
 

@@ -83,6 +83,11 @@ def job_channels(job: Job) -> dict[str, tuple[tuple[str, ...], tuple[str, ...]]]
     model = job.model
     if model is None:
         return out
+    if model.kind == "wheel_loader":
+        if job.outputs.rainflow or job.outputs.fatigue:
+            raise InputError(f"{_where(job)}: a wheel_loader job counts no channels (its evaluation is the ride "
+                             "comparison): leave out outputs.rainflow and outputs.fatigue")
+        return out
     if model.kind == "quarter_car":
         from roadload.vehicle.quarter_car._model import OUTPUT_UNITS, OUTPUTS
 

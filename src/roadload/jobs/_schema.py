@@ -13,7 +13,6 @@ from typing import Annotated, Literal
 from pydantic import ConfigDict, Field, field_validator, model_validator
 
 from roadload._io import StrictModel, read_toml, validate_file
-from roadload.models.wheel_loader._chain import VARIANT_KEYS
 
 Positive = Annotated[float, Field(gt=0.0, allow_inf_nan=False)]
 NonNegative = Annotated[float, Field(ge=0.0, allow_inf_nan=False)]
@@ -113,8 +112,22 @@ class WheelLoaderModel(_Strict):
     file: str = Field(description="wheel-loader model file (TOML), relative to the job file")
     speeds_kmh: list[Positive] = Field(min_length=1, description="driving speeds, km/h")
     duration: Positive | None = Field(None, description="simulated time per run, s (default: the whole road)")
-    variants: list[Literal[VARIANT_KEYS]] | None = Field(  # type: ignore[valid-type]
-        None, description="variants to run (default: all six)")
+    variants: list[str] | None = Field(None, description="variants to run (default: all six)")
+
+    @field_validator("variants")
+    @classmethod
+    def _known_variants(cls, value):
+        """The variant keys of roadload.models.wheel_loader, imported only for a wheel-loader job (loading any
+        other job stays quick: a misspelt channel is reported in about a second)."""
+        if value is None:
+            return value
+        from roadload.models.wheel_loader._chain import VARIANT_KEYS
+
+        unknown = [v for v in value if v not in VARIANT_KEYS]
+        if unknown:
+            raise ValueError(f"unknown variant(s) {', '.join(map(repr, unknown))}; accepted: "
+                             f"{', '.join(VARIANT_KEYS)}")
+        return value
 
 
 class LoadLifeCurve(_Strict):

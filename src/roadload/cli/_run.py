@@ -57,6 +57,7 @@ def run(
             executor.close()
     else:
         job = jobs.load_job(job_file)
+        jobs.check_job(job)  # every channel and curve name against the model file: a typo fails here, in a second
         kinetostatic = job.model is not None and job.model.kind == "kinetostatic"
         if job.model is not None:  # the bad-input errors first, then why the first run is slow
             check_results_target(Path(out) if out is not None else Path("results") / job.name, job.input_files(),

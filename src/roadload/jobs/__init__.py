@@ -6,7 +6,8 @@ PosixPath('results/quarter_car_road')
 
 * :func:`run`: a job file (or a loaded :class:`Job`) run and written in one call, the work of
   ``roadload run``;
-* :func:`load_job` reads and validates a job file, :func:`run_job` runs its stages and returns a
+* :func:`load_job` reads and validates a job file, :func:`check_job` checks every channel and S-N
+  curve it names against the model file without running it, :func:`run_job` runs its stages and returns a
   :class:`RunResult` (nothing written), :func:`write_results` writes a results folder atomically
   with its ``report.html``;
 * :func:`run_batch`: many job files on a study executor (serial or Dask), one summary table;
@@ -17,17 +18,23 @@ PosixPath('results/quarter_car_road')
 
 from __future__ import annotations
 
+import importlib
 from pathlib import Path
+from typing import TYPE_CHECKING
 
-from roadload.jobs._batch import run_batch
-from roadload.jobs._output import write_results
-from roadload.jobs._pipeline import RunResult, run_job
-from roadload.jobs._schedule import Piece, Schedule, is_schedule, load_schedule
-from roadload.jobs._schedule_run import run_schedule
 from roadload.jobs._schema import Job, load_job
 
-__all__ = ["Job", "Piece", "RunResult", "Schedule", "is_schedule", "load_job", "load_schedule", "run", "run_batch",
-           "run_job", "run_schedule", "write_results"]
+if TYPE_CHECKING:
+    from roadload.jobs._schedule import Schedule
+
+#: where each public name lives, imported on first use: loading and checking a job file (``roadload run``
+#: on a misspelt channel) does not pay for pandas, scipy.signal and the report
+_HOME = {"run_batch": "_batch", "check_job": "_fatigue", "write_results": "_output", "RunResult": "_pipeline",
+         "run_job": "_pipeline", "Piece": "_schedule", "Schedule": "_schedule", "is_schedule": "_schedule",
+         "load_schedule": "_schedule", "run_schedule": "_schedule_run"}
+
+__all__ = ["Job", "Piece", "RunResult", "Schedule", "check_job", "is_schedule", "load_job", "load_schedule", "run",
+           "run_batch", "run_job", "run_schedule", "write_results"]
 
 
 def run(job: str | Path | Job | Schedule, out: str | Path | None = None, progress=None, force: bool = False,
@@ -60,9 +67,15 @@ def run(job: str | Path | Job | Schedule, out: str | Path | None = None, progres
     ------
     InputError
         Before anything is computed, when ``out`` may not be replaced (a folder roadload did not
-        write, without ``force``; the current folder; a folder holding an input).
+        write, without ``force``; the current folder; a folder holding an input), or when the job
+        names a channel or S-N curve its run would not have (:func:`check_job`).
     """
     from roadload._io import check_results_target, read_toml
+    from roadload.jobs._fatigue import check_job
+    from roadload.jobs._output import write_results
+    from roadload.jobs._pipeline import run_job
+    from roadload.jobs._schedule import Schedule, is_schedule, load_schedule
+    from roadload.jobs._schedule_run import run_schedule
 
     if not isinstance(job, (Job, Schedule)) and is_schedule(read_toml(job, "job file")):
         job = load_schedule(job)
@@ -74,9 +87,23 @@ def run(job: str | Path | Job | Schedule, out: str | Path | None = None, progres
     inputs = job.input_files()
     target = Path(out) if out is not None else Path("results") / job.name
     check_results_target(target, inputs, force)  # before computing: refuse early, lose nothing
+    check_job(job)  # every channel and curve name against the model file, before the record is opened
     from roadload.jobs._stream import run_streamed, streams
 
     if streams(job):
         return run_streamed(job, target, progress=progress, inputs=inputs, force=force)
     result = run_job(job, progress=progress)
     return write_results(result, target, progress=progress, inputs=inputs, force=force)
+
+
+def __getattr__(name: str):
+    home = _HOME.get(name)
+    if home is None:
+        raise AttributeError(f"module 'roadload.jobs' has no attribute '{name}'")
+    value = getattr(importlib.import_module(f"roadload.jobs.{home}"), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

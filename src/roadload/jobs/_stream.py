@@ -6,9 +6,10 @@ in blocks (RPC III by groups, Parquet by row groups; other formats are read whol
 into blocks), conditioned in overlapping blocks (:mod:`roadload.signals._stream`: equal to the
 whole-record filters within 1e-10 of the peak), driven through one multibody time loop carried
 from block to block (:mod:`roadload.suspension._stream`), and every output is written as it is
-produced: one Parquet row group per block and signal, the statistics, rainflow counts and
-damage gathered on the fly (:class:`~roadload.fatigue.RainflowCounter` counts exactly as the
-whole-record count). Everything goes into the staging folder of
+produced: one Parquet row group per block and signal, the statistics gathered on the fly, and the
+rainflow counts and damage of the job's channels by the evaluator the in-memory chain uses
+(:mod:`roadload.jobs._fatigue`, fed each block; its counters count exactly as the whole-record count).
+Everything goes into the staging folder of
 :func:`roadload._io.results_folder`, so a run that fails or is stopped leaves nothing.
 """
 
@@ -135,7 +136,8 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
     Path
         The results folder.
     """
-    from roadload import fatigue, suspension
+    from roadload import suspension
+    from roadload.jobs._fatigue import ChannelFatigue, check_job
     from roadload.report import write_report
     from roadload.signals._filters import design_sos
     from roadload.signals._io_rpc3 import Rpc3Writer
@@ -148,6 +150,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
         return run_kinetostatic_streamed(job, target, progress, inputs, force)
     step = progress or (lambda _message, _fraction=None: None)
     source, cond, spec, outputs = job.source, job.conditioning, job.model, job.outputs
+    check_job(job)  # every channel and curve name against the model file, before anything runs
     target = Path(target)
     step("excitation", None)
     reader = _open(job)
@@ -237,7 +240,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
     compared = len(groups) - 1  # the conditioned displacement's place among the conditioning arrays
     stats: dict[str, _Stats] = {}
     drift = {"pos": 0.0, "vel": 0.0, "iters": 0.0, "err": 0.0, "n": 0}
-    counters: dict[str, tuple[str, int, object]] = {}
+    counted: ChannelFatigue | None = None
     rsp: dict = {}
     peaks: dict[str, np.ndarray] = {}  # whole-record peaks of the RPC III histories (their int16 scale)
     wall0 = time.perf_counter()
@@ -253,7 +256,9 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                     sink.open(name, names, units)
                     if outputs.rpc3 and name.startswith("loads_"):  # int16 needs the peaks: float32 first
                         rsp[name] = Rpc3Writer(folder / f"{name}.rsp", names, units, rate)
-                counters = _rainflow_counters(outputs.rainflow, order, stats, fatigue)
+                if outputs.rainflow or outputs.fatigue:
+                    counted = ChannelFatigue(job, {n: (stats[n].names, stats[n].units) for n in order},
+                                             expected_samples=max(trusted_hi - trusted_lo, 0))
             values = {name: arrays[groups[name][2]] for name in groups}
             values.update({f"loads_{el}": block_loads for el, block_loads in loads.items()})
             lo, hi = max(trusted_lo - start, 0), min(trusted_hi - start, arrays[0].shape[0])
@@ -264,9 +269,9 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                 if name in rsp:
                     rsp[name].write(data)
                     peaks[name] = np.maximum(peaks.get(name, 0.0), np.abs(data).max(axis=0))
-            if hi > lo:  # rainflow over the trusted rows only
-                for owner, col, counter in counters.values():
-                    counter.feed(values[owner][lo:hi, col])
+            if counted is not None and hi > lo:  # rainflow over the trusted rows only
+                for name in counted.signals:
+                    counted.feed(name, values[name][lo:hi])
             if truth is not None:
                 truth.feed(start, arrays[compared])
             drift["pos"] = max(drift["pos"], float(mon[:, 0].max()))
@@ -299,15 +304,11 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
         result.summary["channels"] = {name: s.result() for name, s in stats.items()}
         if truth is not None:
             result.summary["truth"] = truth.result()
-        if outputs.rainflow:
-            table = {}
-            for channel, (_owner, _col, counter) in counters.items():
-                cycles = counter.result()
-                table[channel] = {"cycles": float(np.sum(cycles.counts)),
-                                  "largest_range": float(np.max(cycles.ranges)) if len(cycles.ranges) else 0.0,
-                                  "pseudo_damage": float(fatigue.pseudo_damage(cycles, outputs.sn_slope))}
-            result.summary["rainflow"] = {"sn_slope": outputs.sn_slope, "channels": table}
+        if counted is not None:
+            result.summary["rainflow"], tables = counted.result()
+            result.tables.update(tables)
         for name, frame in result.tables.items():
+            (folder / f"{name}.parquet").parent.mkdir(exist_ok=True)  # rainflow/<channel>.range_mean
             frame.to_parquet(folder / f"{name}.parquet", index=False)
         write_json(folder / "summary.json", to_jsonable(result.summary))
         write_report(folder, progress)
@@ -341,18 +342,6 @@ def _order(groups: dict, loads: dict) -> list[str]:
     ball = [f"loads_{n}" for n in ("uca_outer", "lca_outer") if n in loads]
     rest = [f"loads_{n}" for n in loads if f"loads_{n}" not in ball]
     return first + ball + rest + [g for g in groups if g not in first]
-
-
-def _rainflow_counters(channels, order, stats, fatigue) -> dict:
-    counters = {}
-    for channel in channels:
-        owner = next((name for name in order if channel in stats[name].names), None)
-        if owner is None:
-            known = sorted({n for s in stats.values() for n in s.names})
-            raise InputError(f"outputs.rainflow names channel '{channel}', which the run does not produce; "
-                             f"its channels are: {', '.join(known)}")
-        counters[channel] = (owner, stats[owner].names.index(channel), fatigue.RainflowCounter())
-    return counters
 
 
 def _whole_record(blocks, rate: float, f_low: float):

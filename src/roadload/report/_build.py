@@ -134,7 +134,8 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
     builders.append(("member forces", lambda: kinetostatic.kinetostatic_section(summary, si_groups)))
     builders.append(("peak loads", lambda: loads.peak_section(summary, groups, display)))
     builders += [
-        ("rainflow", lambda: _rainflow(summary, {n: g for n, g in groups.items() if n not in envelopes}, plots)),
+        ("rainflow", lambda: _rainflow(summary, {n: g for n, g in groups.items() if n not in envelopes}, plots,
+                                       folder, display)),
         ("truth", lambda: sections.truth_section(summary)),
         ("comfort", lambda: evaluation.comfort_section(summary.get("comfort"),
                                                        _running_rms(summary.get("comfort"), si_groups) if plots
@@ -251,24 +252,48 @@ def _built(builders: list[tuple[str, Callable[[], Section | None]]], step: Progr
     return page_sections
 
 
-def _rainflow(summary: dict, groups: dict[str, Signal], plots: bool) -> Section | None:
+def _rainflow(summary: dict, groups: dict[str, Signal], plots: bool, folder: Path | None = None,
+              display: DisplayUnits | None = None) -> Section | None:
+    """The rainflow section: each counted channel's history (by its signal and channel, or, in a folder of
+    an older roadload, the first signal that has the name) and the matrices the run wrote."""
     block = summary.get("rainflow")
     if not block:
         return None
     edges = Edges.from_summary(summary)
-    counted = {}
-    for channel in block.get("channels", {}):
-        owner = next((sig for sig in groups.values() if channel in sig), None)
-        if owner is not None:
-            counted[channel] = owner.select([channel])
+    counted, matrices = {}, {}
+    for key, entry in block.get("channels", {}).items():
+        signal, channel = entry.get("signal"), entry.get("channel", key)
+        owner = groups.get(signal) if signal else next((sig for sig in groups.values() if key in sig), None)
+        if owner is not None and channel in owner:
+            counted[key] = Signal(owner[channel], owner.rate, (key,), owner.select([channel]).units, t0=owner.t0)
             keep = edges.mask(owner.time) if edges is not None else None
             if keep is not None and keep.any():  # counted as the run counted it: over the trusted interval
-                counted[channel] = Signal(owner[channel][keep], owner.rate, (channel,), counted[channel].units,
-                                          t0=float(owner.time[keep][0]))
-    section = evaluation.rainflow_section(block, counted, plots)
+                counted[key] = Signal(owner[channel][keep], owner.rate, (key,), counted[key].units,
+                                      t0=float(owner.time[keep][0]))
+        if folder is not None and plots:
+            shown = entry.get("unit")  # already the display unit: its factor from SI
+            factor = next((f for u, f in (display.table.values() if display else ()) if u == shown), 1.0)
+            for kind, table in (entry.get("matrices") or {}).items():
+                matrices.setdefault(key, {})[kind] = _matrix(folder / f"{table}.parquet", factor)
+    section = evaluation.rainflow_section(block, counted, plots, matrices)
     if section is not None and edges is not None:
         section.blocks.insert(1, note(loads.edges_statement(edges)))
     return section
+
+
+def _matrix(path: Path, factor: float) -> tuple:
+    """(counts, row edges, column edges) of a matrix table the run wrote (one row per bin, row-major)."""
+    import numpy as np
+    import pandas as pd
+
+    if not path.is_file():
+        raise InputError(f"{path.parent}: summary.json names the matrix {path.name}, which is missing")
+    frame = pd.read_parquet(path)
+    low, high, col_low, col_high = (np.asarray(frame[c], dtype=float) for c in frame.columns[:4])
+    row_edges = np.append(np.unique(low), high.max())
+    col_edges = np.append(np.unique(col_low), col_high.max())
+    counts = np.asarray(frame["cycles"], dtype=float).reshape(row_edges.size - 1, col_edges.size - 1)
+    return counts, row_edges / factor, col_edges / factor
 
 
 def _running_rms(comfort: dict | None, groups: dict[str, Signal]) -> Signal | None:

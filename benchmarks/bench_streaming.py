@@ -139,6 +139,52 @@ def compare(model: str, duration: str) -> None:
           f"({worst[1]}); streamed {t_stream:.0f} s, in memory {t_memory:.0f} s wall")
 
 
+def _rss_gb() -> float:
+    """This process's resident set size now (GB), from /proc/self/statm."""
+    with open("/proc/self/statm") as handle:
+        return int(handle.read().split()[1]) * os.sysconf("SC_PAGE_SIZE") / 1024**3
+
+
+def trace(model: str, duration: str, every: int, top: int) -> None:
+    """Run one streamed case in this process and log, per block, the resident memory, the bytes
+    pyarrow's pool holds and (``top`` > 0) the Python allocations that grew most since block 1
+    (tracemalloc: numpy reports its buffers to it): to find what grows with the record."""
+    import tracemalloc
+
+    import pyarrow as pa
+
+    from roadload import jobs
+    from roadload.jobs._stream import run_streamed
+
+    job = jobs.load_job(job_file(model, duration, True))
+    if top:
+        tracemalloc.start(8)
+    base = {"snapshot": None, "block": 0}
+
+    def hook(message: str, fraction: float | None = None) -> None:
+        if not message.startswith("multibody simulation:"):
+            print(f"  [{message}] rss {_rss_gb():.3f} GB", flush=True)
+            return
+        base["block"] += 1
+        k = base["block"]
+        if k % every:
+            return
+        traced = tracemalloc.get_traced_memory()[0] / 1024**3 if top else float("nan")
+        print(f"block {k:5d} ({message.split(': ')[1].split(',')[0]}): rss {_rss_gb():.3f} GB, pyarrow pool "
+              f"{pa.total_allocated_bytes() / 1024**3:.3f} GB, traced {traced:.3f} GB", flush=True)
+        if top:
+            snapshot = tracemalloc.take_snapshot()
+            if base["snapshot"] is None:
+                base["snapshot"] = snapshot
+            else:
+                for stat in snapshot.compare_to(base["snapshot"], "traceback")[:top]:
+                    where = " <- ".join(f"{Path(f.filename).name}:{f.lineno}" for f in stat.traceback[:4])
+                    print(f"    {stat.size_diff / 1024**2:+9.2f} MB in {stat.count_diff:+d} blocks: {where}")
+
+    run_streamed(job, WORK / f"trace_{model}_{duration}", progress=hook, force=True)
+    print(f"done: rss {_rss_gb():.3f} GB", flush=True)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--cases", default="rigid:10m,rigid:1h,bushings:10m,bushings:1h",
@@ -146,8 +192,14 @@ def main() -> None:
     parser.add_argument("--memory", default="rigid:10m,rigid:1h", help="in-memory cases, the same form")
     parser.add_argument("--json", type=Path, help="append the figures to this JSON-lines file")
     parser.add_argument("--compare", help="model:duration: streamed against in-memory, load by load, then stop")
+    parser.add_argument("--trace", help="model:duration: run streamed in this process, log memory per block, stop")
+    parser.add_argument("--trace-every", type=int, default=5, help="log every n-th block (--trace)")
+    parser.add_argument("--trace-top", type=int, default=0, help="tracemalloc: the n allocations that grew most")
     args = parser.parse_args()
     WORK.mkdir(parents=True, exist_ok=True)
+    if args.trace:
+        trace(*args.trace.split(":"), every=args.trace_every, top=args.trace_top)
+        return
     if args.compare:
         compare(*args.compare.split(":"))
         return

@@ -221,6 +221,29 @@ def test_streaming_long_signals_grow_buffers(method):
         assert len(fatigue.rainflow(diverging, method="4point").residue) == 3000
 
 
+@pytest.mark.parametrize("method", fatigue._counting.METHODS)
+@pytest.mark.parametrize("residue", fatigue._counting.RESIDUE_MODES)
+def test_take_closed_hands_over_every_cycle_once(method, residue):
+    """Taking the closed cycles after each chunk (what an hours-long run does to keep its memory
+    that of the residue) and the final result together are the batch count, cycle for cycle in
+    the same order; the counter's buffer is given back once it has grown (checked against the
+    independent batch count of the same signal)."""
+    x = np.cumsum(np.random.default_rng(7).normal(size=1_200_000))
+    batch = fatigue.rainflow(x, method=method, residue=residue)
+    counter = fatigue.RainflowCounter(method=method, residue=residue)
+    taken = []
+    for start in range(0, x.size, 400_000):
+        counter.feed(x[start:start + 400_000])
+        taken.append(counter.take_closed())
+        assert counter._buffers[2].shape[1] <= 1 << 16
+    taken.append(counter.result())
+    for name in ("start", "end", "counts", "start_index", "end_index"):
+        joined = np.concatenate([getattr(t, name) for t in taken])
+        np.testing.assert_array_equal(joined, getattr(batch, name), err_msg=name)
+    np.testing.assert_array_equal(taken[-1].residue, batch.residue)
+    assert len(taken[0]) > 1 << 16  # the first take held more than the kept buffer
+
+
 @pytest.mark.parametrize("bad_value", [np.nan, np.inf, -np.inf])
 @pytest.mark.parametrize("where", [5, 9000, 20001])
 def test_non_finite_sample_deep_in_a_long_signal(bad_value, where):

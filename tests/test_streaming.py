@@ -186,6 +186,10 @@ def test_streamed_job_equals_the_in_memory_chain(tmp_path):
         assert np.all(np.abs(streamed.data - sig.data).max(axis=0) <= 1e-6 * scale), name
     cycles = memory.summary["rainflow"]["channels"]["magnitude"]["cycles"]
     assert summary["rainflow"]["channels"]["magnitude"]["cycles"] == cycles
+    # the damage sum is taken block by block (the closed cycles handed over, never stored); its
+    # ranges agree within 1e-6 of the peak as the loads do, so with slope 5 the sum within ~5e-6
+    damage = memory.summary["rainflow"]["channels"]["magnitude"]["pseudo_damage"]
+    assert summary["rainflow"]["channels"]["magnitude"]["pseudo_damage"] == pytest.approx(damage, rel=5e-5)
     for element, channels in memory.summary["loads"]["elements"].items():
         for channel, stats in channels.items():
             got = summary["loads"]["elements"][element][channel]
@@ -222,3 +226,36 @@ def test_rigid_corner_ignores_xy_in_the_stream_as_in_memory():
 
     corner = StreamedCorner(replace(suspension.load(MODEL), bushings={}), ["wheel_center_z", "wheel_center_x"])
     assert corner.ignored == ("wheel_center_x",)
+
+
+def _csv_record(tmp_path, seconds, nan_at=None):
+    """The RPC III record of :func:`_record` as CSV (17 digits: the same floats)."""
+    rsp, _ = _record(tmp_path, seconds)
+    sig = signals.read(rsp)
+    data = sig.data.copy()
+    if nan_at is not None:
+        data[nan_at, 2] = np.nan
+    path = tmp_path / "rec.csv"
+    signals.write(path, Signal(data, sig.rate, sig.names, sig.units))
+    return path
+
+
+def test_csv_record_streams_block_by_block_as_read_whole(tmp_path):
+    """A CSV measurement is read in blocks (CsvBlocks), not whole: what the chain received equals
+    the whole-file read (signals.read) float for float, and the rate is the time column's."""
+    path = _csv_record(tmp_path, 8.0)
+    folder = jobs.run(_job(tmp_path, path, 3.0), tmp_path / "out")
+    whole = signals.read(path)
+    measured = signals.read(folder / "measured.parquet")
+    np.testing.assert_array_equal(measured.data, whole.data)
+    summary = json.loads((folder / "summary.json").read_text())
+    assert summary["streaming"]["blocks"] == 3
+    assert summary["measurement"]["rate_hz"] == pytest.approx(whole.rate, rel=1e-12)
+
+
+def test_nan_in_a_csv_block_is_named_with_line_and_time_and_nothing_is_written(tmp_path):
+    path = _csv_record(tmp_path, 8.0, nan_at=5432)
+    with pytest.raises(InputError, match=r"rec.csv, line 5434: channel 'acc_z' has a non-finite value \(nan\) "
+                                         r"at sample 5432, t = 5.432 s"):
+        jobs.run(_job(tmp_path, path, 2.0), tmp_path / "out")
+    assert not (tmp_path / "out").exists() and not list(tmp_path.glob(".out.*"))

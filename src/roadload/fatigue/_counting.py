@@ -300,6 +300,29 @@ class RainflowCounter:
         """Number of samples fed so far."""
         return self._seen
 
+    def take_closed(self) -> CycleTable:
+        """The cycles closed since the last call, handed over and dropped from the counter.
+
+        A counter fed for hours holds every closed cycle (56 bytes each) until :meth:`result`;
+        a caller that keeps only running sums (count, damage, a range-mean matrix) takes them
+        after each chunk, and the counter's memory stays that of its residue. The residue is
+        not taken: :meth:`result` afterwards gives the cycles closed since the last take and the
+        residue's, so the takes and the final result together are exactly the cycles of
+        :func:`rainflow` over everything fed, in the same order.
+
+        Returns
+        -------
+        CycleTable
+            Closed cycles (no residue rows), with from/to values and sample indices.
+        """
+        no = int(self._state[6])
+        _, _, out, out_i = self._buffers
+        table = _trusted_table(out[:, :no].copy(), out_i[:, :no].copy(), np.empty(0), np.empty(0, dtype=np.int64))
+        self._state[6] = 0
+        if out.shape[1] > 1 << 16:  # a buffer grown while the cycles were held is given back
+            self._buffers = (*self._buffers[:2], *_kernel.new_buffers(16, 1 << 16)[2:])
+        return table
+
     def result(self) -> CycleTable:
         """The cycle table of everything fed so far (the counter can go on being fed)."""
         return self._table(keep_counting=True)

@@ -78,6 +78,10 @@ def _open(job: Job):
         from roadload.signals._readers import ParquetBlocks
 
         return ParquetBlocks(path)
+    if path.suffix.lower() in (".csv", ".txt"):
+        from roadload.signals._io_csv_blocks import CsvBlocks
+
+        return CsvBlocks(path)
     return _WholeFile(path)
 
 
@@ -232,7 +236,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
                     sink.open(name, names, units)
                     if outputs.rpc3 and name.startswith("loads_"):  # int16 needs the peaks: float32 first
                         rsp[name] = Rpc3Writer(folder / f"{name}.rsp", names, units, rate)
-                counters = _rainflow_counters(outputs.rainflow, order, stats, fatigue)
+                counters = _rainflow_counters(outputs.rainflow, order, stats, fatigue, outputs.sn_slope)
             values = {name: arrays[groups[name][2]] for name in groups}
             values.update({f"loads_{el}": block_loads for el, block_loads in loads.items()})
             for name, data in values.items():
@@ -271,12 +275,7 @@ def run_streamed(job: Job, target: str | Path, progress: Progress | None = None,
         _suspension_reference(susp, spec, result)
         result.summary["channels"] = {name: s.result() for name, s in stats.items()}
         if outputs.rainflow:
-            table = {}
-            for channel, (_owner, _col, counter) in counters.items():
-                cycles = counter.result()
-                table[channel] = {"cycles": float(np.sum(cycles.counts)),
-                                  "largest_range": float(np.max(cycles.ranges)) if len(cycles.ranges) else 0.0,
-                                  "pseudo_damage": float(fatigue.pseudo_damage(cycles, outputs.sn_slope))}
+            table = {channel: tally.result() for channel, (_owner, _col, tally) in counters.items()}
             result.summary["rainflow"] = {"sn_slope": outputs.sn_slope, "channels": table}
         for name, frame in result.tables.items():
             frame.to_parquet(folder / f"{name}.parquet", index=False)
@@ -314,7 +313,7 @@ def _order(groups: dict, loads: dict) -> list[str]:
     return first + ball + rest + [g for g in groups if g not in first]
 
 
-def _rainflow_counters(channels, order, stats, fatigue) -> dict:
+def _rainflow_counters(channels, order, stats, fatigue, slope: float) -> dict:
     counters = {}
     for channel in channels:
         owner = next((name for name in order if channel in stats[name].names), None)
@@ -322,8 +321,36 @@ def _rainflow_counters(channels, order, stats, fatigue) -> dict:
             known = sorted({n for s in stats.values() for n in s.names})
             raise InputError(f"outputs.rainflow names channel '{channel}', which the run does not produce; "
                              f"its channels are: {', '.join(known)}")
-        counters[channel] = (owner, stats[owner].names.index(channel), fatigue.RainflowCounter())
+        counters[channel] = (owner, stats[owner].names.index(channel), _CycleTally(fatigue, slope))
     return counters
+
+
+class _CycleTally:
+    """Streaming rainflow of one channel kept as running sums: cycles, largest range, pseudo-damage.
+
+    The closed cycles are taken from the counter after every block (a 10 h ball-joint force
+    closes 1.5 million cycles, which the counter would otherwise hold to the end): memory stays
+    that of the residue. Count and largest range equal the whole-record count's exactly; the
+    damage sum n_i * range_i^k is the same terms added block by block (round-off, ~1e-15).
+    """
+
+    def __init__(self, fatigue, slope: float) -> None:
+        self.fatigue, self.slope = fatigue, float(slope)
+        self.counter = fatigue.RainflowCounter()
+        self.cycles = self.largest = self.damage = 0.0
+
+    def feed(self, x: np.ndarray) -> None:
+        self._add(self.counter.feed(x).take_closed())
+
+    def _add(self, cycles) -> None:
+        if len(cycles):
+            self.cycles += float(np.sum(cycles.counts))
+            self.largest = max(self.largest, float(np.max(cycles.ranges)))
+            self.damage += float(self.fatigue.pseudo_damage(cycles, self.slope))
+
+    def result(self) -> dict[str, float]:
+        self._add(self.counter.result())
+        return {"cycles": self.cycles, "largest_range": self.largest, "pseudo_damage": self.damage}
 
 
 def _whole_record(blocks, rate: float, f_low: float):

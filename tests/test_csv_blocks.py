@@ -16,7 +16,8 @@ def _write(path, n=5003, *, units_row=False, noise=None, edit=None):
     """A CSV of time [ms] and three channels in g, mm and kN, with comments and blank lines inside."""
     rng = np.random.default_rng(3)
     data = rng.normal(size=(n, 3)) * [0.5, 20.0, 3.0]
-    lines = ["# a measurement", "time,acc_z,travel,force" if units_row else "time [ms],acc_z [g],travel [mm],force [kN]"]
+    header = "time,acc_z,travel,force" if units_row else "time [ms],acc_z [g],travel [mm],force [kN]"
+    lines = ["# a measurement", header]
     if units_row:
         lines.append("ms,g,mm,kN")
     for i, row in enumerate(data):

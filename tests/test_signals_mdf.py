@@ -64,3 +64,63 @@ def test_mdf_unknown_channel_and_unit(tmp_path):
         signals.read(tmp_path / "run.mf4", channels=["nope"])
     with pytest.raises(UnitError, match=r"run\.mf4, channel 'odd': unknown unit 'furlong'"):
         signals.read(tmp_path / "run.mf4")
+
+
+def _long_mf4(path, n=10_007, nan_at=None):
+    rng = np.random.default_rng(2)
+    t = 12.5 + np.arange(n) / 1000.0
+    z = rng.normal(size=n)
+    if nan_at is not None:
+        z[nan_at] = np.nan
+    mdf = MDF(version="4.10")
+    mdf.append([MdfSignal(z.astype(np.float32), t, name="acc_z", unit="g"),
+                MdfSignal(rng.normal(size=n), t, name="travel", unit="mm")])
+    mdf.save(str(path), overwrite=True)
+    mdf.close()
+
+
+@pytest.mark.parametrize("block", [999, 10_007, 50_000])
+def test_mdf_blocks_equal_the_whole_file_read(tmp_path, block):
+    """Record ranges read through asammdf (MDF.get(record_offset, record_count)) and joined are
+    the whole-file read (read_mdf, the same library reading it all) float for float."""
+    from roadload.signals._io_mdf import Mdf4Blocks
+
+    _long_mf4(tmp_path / "long.mf4")
+    whole = signals.read(tmp_path / "long.mf4", channels=["travel", "acc_z"])
+    reader = Mdf4Blocks(tmp_path / "long.mf4", ["travel", "acc_z"])
+    assert reader.names == whole.names and reader.units == whole.units == ("m", "m/s^2")
+    assert reader.n_samples == whole.n_samples and reader.t0 == whole.t0 and reader.rate == whole.rate
+    parts = list(reader.blocks(block))
+    assert [s for s, _ in parts] == list(range(0, whole.n_samples, block))
+    np.testing.assert_array_equal(np.concatenate([d for _, d in parts]), whole.data)
+
+
+def test_mdf_nan_in_a_later_block_is_named_with_channel_sample_and_time(tmp_path):
+    from roadload.signals._io_mdf import Mdf4Blocks
+
+    _long_mf4(tmp_path / "long.mf4", nan_at=7321)
+    with pytest.raises(InputError, match=r"long\.mf4: channel 'acc_z' is not finite \(nan\) at sample 7321, "
+                                         r"t = 19.821 s"):
+        list(Mdf4Blocks(tmp_path / "long.mf4", ["acc_z", "travel"]).blocks(1000))
+
+
+def test_mdf_blocks_name_a_missing_channel(tmp_path):
+    from roadload.signals._io_mdf import Mdf4Blocks
+
+    _long_mf4(tmp_path / "long.mf4")
+    with pytest.raises(InputError, match="no channel 'acc_x' in the MDF file; its channels are: .*acc_z"):
+        Mdf4Blocks(tmp_path / "long.mf4", ["acc_x"])
+
+
+def test_mdf_truncated_file_is_named_before_any_block(tmp_path):
+    """A file cut off (the logger stopped mid-write) is found when it is opened, before a block is read."""
+    from roadload.errors import FileFormatError
+    from roadload.signals._io_mdf import Mdf4Blocks
+
+    _long_mf4(tmp_path / "long.mf4", n=100_000)
+    data = (tmp_path / "long.mf4").read_bytes()
+    (tmp_path / "cut.mf4").write_bytes(data[:len(data) // 2])
+    with pytest.raises(FileFormatError, match=r"cut\.mf4: not a readable MDF file"):
+        Mdf4Blocks(tmp_path / "cut.mf4", ["acc_z"])
+    with pytest.raises(FileFormatError, match=r"cut\.mf4: not a readable MDF file"):
+        signals.read(tmp_path / "cut.mf4")

@@ -231,12 +231,12 @@ def test_rigid_corner_ignores_xy_in_the_stream_as_in_memory():
 def _csv_record(tmp_path, seconds, nan_at=None):
     """The RPC III record of :func:`_record` as CSV (17 digits: the same floats)."""
     rsp, _ = _record(tmp_path, seconds)
-    sig = signals.read(rsp)
-    data = sig.data.copy()
-    if nan_at is not None:
-        data[nan_at, 2] = np.nan
     path = tmp_path / "rec.csv"
-    signals.write(path, Signal(data, sig.rate, sig.names, sig.units))
+    signals.write(path, signals.read(rsp))
+    if nan_at is not None:  # line nan_at + 2: below the header; the last column is acc_z
+        lines = path.read_text().splitlines()
+        lines[nan_at + 1] = lines[nan_at + 1].rsplit(",", 1)[0] + ",nan"
+        path.write_text("\n".join(lines) + "\n")
     return path
 
 
@@ -259,3 +259,20 @@ def test_nan_in_a_csv_block_is_named_with_line_and_time_and_nothing_is_written(t
                                          r"at sample 5432, t = 5.432 s"):
         jobs.run(_job(tmp_path, path, 2.0), tmp_path / "out")
     assert not (tmp_path / "out").exists() and not list(tmp_path.glob(".out.*"))
+
+
+def test_mdf4_record_streams_by_record_ranges_as_read_whole(tmp_path):
+    """An MDF4 measurement is read by record ranges (Mdf4Blocks), not whole: what the chain received
+    equals the whole-file read (signals.read through asammdf) float for float."""
+    from asammdf import MDF
+    from asammdf import Signal as MdfSignal
+
+    rsp, _ = _record(tmp_path, 8.0)
+    sig = signals.read(rsp)
+    mdf = MDF(version="4.10")
+    mdf.append([MdfSignal(sig[name].astype(np.float32), sig.time, name=name, unit="m/s^2") for name in sig.names])
+    mdf.save(str(tmp_path / "rec.mf4"), overwrite=True)
+    mdf.close()
+    folder = jobs.run(_job(tmp_path, tmp_path / "rec.mf4", 3.0), tmp_path / "out")
+    np.testing.assert_array_equal(signals.read(folder / "measured.parquet").data,
+                                  signals.read(tmp_path / "rec.mf4").data)

@@ -2,8 +2,8 @@
 
 A measurement driving a suspension model streams when its record is longer than
 :data:`STREAM_ABOVE_S` or the job asks for it (``[outputs] block = seconds``): the file is read
-in blocks (RPC III by groups, Parquet by row groups; other formats are read whole and then cut
-into blocks), conditioned in overlapping blocks (:mod:`roadload.signals._stream`: equal to the
+in blocks (RPC III by groups, Parquet by row groups, CSV by lines, MDF4 by record ranges: no
+format is read whole), conditioned in overlapping blocks (:mod:`roadload.signals._stream`: equal to the
 whole-record filters within 1e-10 of the peak), driven through one multibody time loop carried
 from block to block (:mod:`roadload.suspension._stream`), and every output is written as it is
 produced: one Parquet row group per block and signal, the statistics, rainflow counts and
@@ -46,26 +46,6 @@ def streams(job: Job, duration: float | None = None) -> bool:
     return duration > STREAM_ABOVE_S
 
 
-class _WholeFile:
-    """A file format without a block reader: read once, cut into blocks."""
-
-    def __init__(self, path: Path) -> None:
-        from roadload import signals
-
-        self.sig = signals.read(path)
-        self.path, self.names, self.units, self.rate = path, self.sig.names, self.sig.units, self.sig.rate
-        self.n_samples, self.t0 = self.sig.n_samples, self.sig.t0
-
-    @property
-    def duration(self) -> float:
-        return (self.n_samples - 1) / self.rate
-
-    def blocks(self, block_samples: int):
-        data = self.sig.data
-        for start in range(0, self.n_samples, block_samples):
-            yield start, np.asarray(data[start:start + block_samples])
-
-
 def _open(job: Job):
     from roadload.signals._io_rpc3 import Rpc3Blocks
 
@@ -82,7 +62,13 @@ def _open(job: Job):
         from roadload.signals._io_csv_blocks import CsvBlocks
 
         return CsvBlocks(path)
-    return _WholeFile(path)
+    if path.suffix.lower() in (".mf4", ".mdf"):
+        from roadload.signals._io_mdf import Mdf4Blocks
+
+        return Mdf4Blocks(path, list(dict.fromkeys(job.source.channels.values())))
+    from roadload.signals._readers import _KNOWN
+
+    raise InputError(f"{path}: unknown signal file type '{path.suffix}'; roadload reads {', '.join(_KNOWN)}")
 
 
 class _Stats:

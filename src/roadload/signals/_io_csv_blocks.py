@@ -253,7 +253,8 @@ class CsvBlocks:
         off = np.flatnonzero(np.abs(steps - 1.0 / self.rate) > self._tol)
         if off.size:
             i = off[0] + 1
+            line = numbers[i - (joined.size - time.size)]
             raise FileFormatError(f"{where}: irregular sampling at sample {offset + i} (interval {steps[off[0]]:.9g} "
-                                  f"s, expected {1.0 / self.rate:.9g} s, line {numbers[i - (joined.size - time.size)]}); "
+                                  f"s, expected {1.0 / self.rate:.9g} s, line {line}); "
                                   "roadload needs uniform sampling: resample the file first")
         return float(time[-1])

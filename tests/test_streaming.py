@@ -276,3 +276,19 @@ def test_mdf4_record_streams_by_record_ranges_as_read_whole(tmp_path):
     folder = jobs.run(_job(tmp_path, tmp_path / "rec.mf4", 3.0), tmp_path / "out")
     np.testing.assert_array_equal(signals.read(folder / "measured.parquet").data,
                                   signals.read(tmp_path / "rec.mf4").data)
+
+
+def test_a_flipped_axis_is_reversed_as_read_in_the_stream_as_in_memory(tmp_path):
+    """[source] flip = ["y"] (a sensor mounted mirrored): the measured y is the file's with its sign reversed,
+    x and z untouched, on both paths, bit for bit against the file's own values."""
+    path, acc = _record(tmp_path, 6.0)
+    job = _job(tmp_path, path, 2.0)
+    job = job.model_copy(update={"source": job.source.model_copy(update={"flip": ["y"]}),
+                                 "outputs": job.outputs.model_copy(update={"rainflow": []})})
+    streamed = signals.read(jobs.run(job, tmp_path / "out") / "measured.parquet")
+    memory = jobs.run_job(job.model_copy(update={"outputs": job.outputs.model_copy(update={"block": None})}))
+    raw = signals.read(path)
+    for sig in (streamed, memory.signals["measured"]):
+        assert sig.names == ("wheel_center_ax", "wheel_center_ay", "wheel_center_az")
+        np.testing.assert_array_equal(sig.data, raw.data * np.array([1.0, -1.0, 1.0]))
+    assert memory.summary["measurement"]["flip"] == ["y"]

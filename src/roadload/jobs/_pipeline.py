@@ -66,6 +66,15 @@ def run_job(job: Job, progress: Progress | None = None) -> RunResult:
     result.summary["job"] = {"name": job.name, "source": job.source.kind,
                              "model": job.model.kind if job.model else None, "plots": job.outputs.plots}
 
+    if job.model is not None and job.model.kind == "wheel_loader":  # its own chain: two tracks, many runs
+        from roadload.jobs._wheel_loader import run_wheel_loader
+
+        run_wheel_loader(job, result, step)
+        step("evaluation")
+        for name, sig in result.signals.items():
+            result.summary.setdefault("channels", {})[name] = channel_statistics(sig)
+        return result
+
     step("excitation")
     if isinstance(job.source, RoadSource):
         excitation = _road_excitation(job.source, result)
@@ -137,11 +146,13 @@ def _measured_excitation(job: Job, source: MeasurementSource, result: RunResult,
     prefix = "wheel_center_a" if source.quantity == "acceleration" else "wheel_center_"
     selected = raw.select(list(wanted.values())).rename(
         {file_name: f"{prefix}{axis}" for axis, file_name in wanted.items()})
+    if source.flip:  # a mirrored sensor: its axes to the vehicle's
+        selected = selected.with_data(selected.data * flip_signs(list(wanted), source.flip))
     result.signals["measured"] = selected
     # the path as the job file gives it: the summary (and the report) must not depend on where the
     # checkout lies
     result.summary["measurement"] = {"file": source.file, "rate_hz": raw.rate, "duration_s": raw.duration,
-                                     "channels": wanted}
+                                     "channels": wanted, **({"flip": list(source.flip)} if source.flip else {})}
     conditioned = selected
     band = job.conditioning.bandpass
     if band is not None:
@@ -167,6 +178,24 @@ def _measured_excitation(job: Job, source: MeasurementSource, result: RunResult,
         return displacement
     _spectrum(result, "conditioned", conditioned)
     return conditioned
+
+
+def flip_signs(axes: list[str], flip: list[str]) -> np.ndarray:
+    """The sign of each measured axis (-1 where ``flip`` names it): one row to multiply the samples by.
+
+    Parameters
+    ----------
+    axes : list of str
+        The measured axes in column order (``x``, ``y``, ``z``).
+    flip : list of str
+        The axes whose sign is reversed.
+
+    Returns
+    -------
+    ndarray (k,)
+        +1.0 or -1.0 per axis.
+    """
+    return np.array([-1.0 if axis in flip else 1.0 for axis in axes])
 
 
 def _spectrum(result: RunResult, name: str, sig: Signal) -> None:

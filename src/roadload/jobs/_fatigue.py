@@ -26,7 +26,7 @@ import numpy as np
 
 from roadload._io import did_you_mean
 from roadload.errors import InputError
-from roadload.jobs._schema import Job, MeasurementSource, RoadSource
+from roadload.jobs._schema import Job, MeasurementSource, MemberForcesSource, RoadSource
 
 #: mean-stress corrections by job-file name: (roadload.fatigue class, its parameter)
 MEAN_STRESS = {"goodman": ("Goodman", "ultimate"), "gerber": ("Gerber", "ultimate"),
@@ -63,6 +63,12 @@ def job_channels(job: Job) -> dict[str, tuple[tuple[str, ...], tuple[str, ...]]]
         ``response``, ``loads_<element>``) -> (channel names, SI units).
     """
     out: dict[str, tuple[tuple[str, ...], tuple[str, ...]]] = {}
+    if isinstance(job.source, MemberForcesSource):  # measured member forces -> wheel loads (jobs/_kinetostatic.py)
+        from roadload.jobs._kinetostatic import WHEEL_LOADS, WHEEL_UNITS, _model
+
+        _susp, names = _model(job)
+        return {"suspension_position": (("travel", "rack"), ("m", "m")),
+                "member_forces": (tuple(names), ("N",) * len(names)), "wheel_loads": (WHEEL_LOADS, WHEEL_UNITS)}
     if isinstance(job.source, RoadSource):
         out["excitation"] = (("road_z",), ("m",))
         drive = ("road_z",)

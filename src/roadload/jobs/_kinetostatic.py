@@ -94,10 +94,10 @@ def run_kinetostatic_streamed(job, target, progress=None, inputs=(), force: bool
     Path
         The results folder.
     """
-    from roadload import fatigue
     from roadload._io import ParquetSink, results_folder, to_jsonable, write_json
+    from roadload.jobs._fatigue import ChannelFatigue
     from roadload.jobs._pipeline import RunResult
-    from roadload.jobs._stream import BLOCK_S, _open, _rainflow_counters, _Stats
+    from roadload.jobs._stream import BLOCK_S, _open, _Stats
     from roadload.report import write_report
     from roadload.suspension._kinetostatics import Estimator
 
@@ -119,7 +119,7 @@ def run_kinetostatic_streamed(job, target, progress=None, inputs=(), force: bool
     channels = {"suspension_position": (("travel", "rack"), ("m", "m")), "member_forces": (tuple(names), ("N",) * 6),
                 "wheel_loads": (WHEEL_LOADS, WHEEL_UNITS)}
     stats = {name: _Stats(*channels[name]) for name in channels}
-    counters = _rainflow_counters(outputs.rainflow, list(channels), stats, fatigue)
+    counted = ChannelFatigue(job, channels, expected_samples=n_total) if outputs.rainflow or outputs.fatigue else None
     condition = Condition(spec.warn_above)
     result = RunResult(job=job)
     summary = result.summary
@@ -139,8 +139,9 @@ def run_kinetostatic_streamed(job, target, progress=None, inputs=(), force: bool
             for name, array in values.items():
                 stats[name].feed(array)
                 sink.write(name, start, array)
-            for owner, col, counter in counters.values():
-                counter.feed(values[owner][:, col])
+            if counted is not None:
+                for name in counted.signals:
+                    counted.feed(name, values[name])
             condition.feed(t0 + np.arange(start, start + data.shape[0]) / rate, values["wheel_loads"][:, 6])
             step(f"wheel loads W = J^T R: {(start + data.shape[0]) / rate:.0f} / {n_total / rate:.0f} s",
                  (start + data.shape[0]) / n_total)
@@ -148,14 +149,11 @@ def run_kinetostatic_streamed(job, target, progress=None, inputs=(), force: bool
         step("evaluation", None)
         _summaries(job, susp, names, reader.units, reader.names, condition, summary)
         summary["channels"] = {name: s.result() for name, s in stats.items()}
-        if outputs.rainflow:
-            table = {}
-            for channel, (_owner, _col, counter) in counters.items():
-                cycles = counter.result()
-                table[channel] = {"cycles": float(np.sum(cycles.counts)),
-                                  "largest_range": float(np.max(cycles.ranges)) if len(cycles.ranges) else 0.0,
-                                  "pseudo_damage": float(fatigue.pseudo_damage(cycles, outputs.sn_slope))}
-            summary["rainflow"] = {"sn_slope": outputs.sn_slope, "channels": table}
+        if counted is not None:
+            summary["rainflow"], tables = counted.result()
+            for name, frame in tables.items():
+                (folder / f"{name}.parquet").parent.mkdir(exist_ok=True)  # rainflow/<channel>.range_mean
+                frame.to_parquet(folder / f"{name}.parquet", index=False)
         write_json(folder / "summary.json", to_jsonable(summary))
         write_report(folder, progress)
     return Path(target)

@@ -329,7 +329,7 @@ def test_a_flipped_axis_is_reversed_as_read_in_the_stream_as_in_memory(tmp_path)
     path, acc = _record(tmp_path, 6.0)
     job = _job(tmp_path, path, 2.0)
     job = job.model_copy(update={"source": job.source.model_copy(update={"flip": ["y"]}),
-                                 "outputs": job.outputs.model_copy(update={"rainflow": []})})
+                                 "outputs": job.outputs.model_copy(update={"rainflow": [], "fatigue": {}})})
     streamed = signals.read(jobs.run(job, tmp_path / "out") / "measured.parquet")
     memory = jobs.run_job(job.model_copy(update={"outputs": job.outputs.model_copy(update={"block": None})}))
     raw = signals.read(path)

@@ -47,6 +47,13 @@ import numpy as np
 from numba import njit
 
 from roadload.mbs import _driven as driven
+
+#: constraint residual (m) at which a fully driven model's positions count as converged. q'' follows
+#: from the positions over beta h^2 (0.25e-6 s^2 at 1 kHz), so a residual of 1e-10 m would leave q''
+#: up to 4e-4 m/s^2 off, loads ~0.02 N off on a corner: an error that moves with the iteration history,
+#: enough to set a streamed and an in-memory run 1e-5 of a small element's peak apart. 1e-13 m (1e-12 of
+#: the corner's size, far above round-off) costs a second correction on a few steps only.
+DRIVEN_POSITION_TOL = 1e-13
 from roadload.mbs import _fastpath as fastpath
 from roadload.mbs import _kernels as kernels
 from roadload.mbs._bushing import add_bushing_forces, bushing_wrench
@@ -429,7 +436,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                 # at least one position correction a step, even when the predictor already meets the
                 # 1e-10 tolerance: q'' follows from the positions over beta' = O(h^2), so a predictor
                 # 1e-10 off would leave q'' (and the loads through M q'') 3e-4 m/s^2 off at 1 kHz
-                if pmax < 1e-10 and it > 0:
+                if pmax < DRIVEN_POSITION_TOL and it > 0:
                     # positions converged: the multipliers with the factors of the last correction
                     # (J at most |dq| away: each pass contracts the error by ~|dJ| / |J|), the
                     # force residual updated exactly (it is linear in lambda)
@@ -438,7 +445,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                         break
                 if not driven.factor_into(jac, jlu, jpiv):  # fresh: a one-step-old J costs iterations
                     return SINGULAR, k, n + int(np.argmax(np.abs(res[n:])))
-                if pmax < 1e-10 and it > 0:  # the multipliers by one exact solve with the current J: done
+                if pmax < DRIVEN_POSITION_TOL and it > 0:  # the multipliers by one exact solve with the current J: done
                     driven.multipliers_into(jlu, jpiv, res, x, work)
                     for i in range(m):
                         lam1[i] += x[n + i]

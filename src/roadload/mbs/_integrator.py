@@ -47,13 +47,6 @@ import numpy as np
 from numba import njit
 
 from roadload.mbs import _driven as driven
-
-#: constraint residual (m) at which a fully driven model's positions count as converged. q'' follows
-#: from the positions over beta h^2 (0.25e-6 s^2 at 1 kHz), so a residual of 1e-10 m would leave q''
-#: up to 4e-4 m/s^2 off, loads ~0.02 N off on a corner: an error that moves with the iteration history,
-#: enough to set a streamed and an in-memory run 1e-5 of a small element's peak apart. 1e-13 m (1e-12 of
-#: the corner's size, far above round-off) costs a second correction on a few steps only.
-DRIVEN_POSITION_TOL = 1e-13
 from roadload.mbs import _fastpath as fastpath
 from roadload.mbs import _kernels as kernels
 from roadload.mbs._bushing import add_bushing_forces, bushing_wrench
@@ -63,6 +56,13 @@ from roadload.mbs._inertia import mass_matrix_from_frames as mass_matrix
 from roadload.mbs._kernels import body_frames
 
 JOINT, ELEMENT, CURVE, BUSHING, TYRE = 0, 1, 2, 3, 4
+
+#: constraint residual (m) at which a fully driven model's positions count as converged. q'' follows
+#: from the positions over beta h^2 (0.25e-6 s^2 at 1 kHz), so a residual of 1e-10 m would leave q''
+#: up to 4e-4 m/s^2 off, loads ~0.02 N off on a corner: an error that moves with the iteration history,
+#: enough to set a streamed and an in-memory run 1e-5 of a small element's peak apart. 1e-12 m (1e-11 of
+#: the corner's size, far above round-off) costs a second correction on a few steps only.
+DRIVEN_POSITION_TOL = 1e-12
 OK, SINGULAR, NO_CONVERGENCE, NOT_FINITE, STEP_TOO_LARGE = 0, 1, 2, 3, 4
 
 

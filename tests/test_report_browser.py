@@ -320,7 +320,7 @@ EXPECTED = {
         "sections": ["job", "loads", "kinetostatic", "rainflow", "channels", "files"],
         "plots": ["chart-loads-suspension_position", "chart-loads-member_forces", "chart-loads-member_forces-top_mount",
                   "chart-loads-wheel_loads", "chart-kinetostatic-condition", "chart-rainflow-fz-matrix",
-                  "chart-rainflow-fz-spectrum"],
+                  "chart-rainflow-fz-from-to", "chart-rainflow-fz-spectrum"],
         "peaks": [("chart-loads-wheel_loads", "wheel_loads", c) for c in ("fx", "fy", "fz")],
     },
     "wheel_loader": {

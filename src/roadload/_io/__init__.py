@@ -17,7 +17,7 @@
   compiled loops run where the interrupt reaches them within a fraction of a second (:func:`interruptible`).
 """
 
-import importlib
+from roadload._lazy import lazy_exports
 
 #: where each public name lives; imported on first use, so that the command line's start-up (which installs
 #: the interrupt handler from here) does not pay for pydantic, pandas or pyarrow
@@ -55,10 +55,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    home = _HOME.get(name)
-    if home is None:
-        raise AttributeError(f"module 'roadload._io' has no attribute '{name}'")
-    value = getattr(importlib.import_module(f"roadload._io.{home}"), name)
-    globals()[name] = value
-    return value
+__getattr__, __dir__ = lazy_exports(__name__, _HOME, __all__, globals())

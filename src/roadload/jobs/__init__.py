@@ -18,10 +18,10 @@ PosixPath('results/quarter_car_road')
 
 from __future__ import annotations
 
-import importlib
 from pathlib import Path
 from typing import TYPE_CHECKING
 
+from roadload._lazy import lazy_exports
 from roadload.jobs._schema import Job, load_job
 
 if TYPE_CHECKING:
@@ -96,14 +96,4 @@ def run(job: str | Path | Job | Schedule, out: str | Path | None = None, progres
     return write_results(result, target, progress=progress, inputs=inputs, force=force)
 
 
-def __getattr__(name: str):
-    home = _HOME.get(name)
-    if home is None:
-        raise AttributeError(f"module 'roadload.jobs' has no attribute '{name}'")
-    value = getattr(importlib.import_module(f"roadload.jobs.{home}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _HOME, __all__, globals())

@@ -1,7 +1,7 @@
 """Sampled signals: the container, units, file readers/writers, conditioning and spectra."""
 
-import importlib
 
+from roadload._lazy import lazy_exports
 from roadload.signals._core import Signal, rate_from_time
 
 #: where each public name lives, imported on first use: checking a job file (which needs units and the
@@ -39,14 +39,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    home = _HOME.get(name)
-    if home is None:
-        raise AttributeError(f"module 'roadload.signals' has no attribute '{name}'")
-    value = getattr(importlib.import_module(f"roadload.signals.{home}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _HOME, __all__, globals())

@@ -15,7 +15,7 @@
   road.
 """
 
-import importlib
+from roadload._lazy import lazy_exports
 
 #: where each public name lives, imported on first use: checking a job's element names against its model
 #: file (the model file and the template) does not pay for scipy's K&C and statics machinery
@@ -43,14 +43,4 @@ __all__ = [
 ]
 
 
-def __getattr__(name: str):
-    home = _HOME.get(name)
-    if home is None:
-        raise AttributeError(f"module 'roadload.suspension' has no attribute '{name}'")
-    value = getattr(importlib.import_module(f"roadload.suspension.{home}"), name)
-    globals()[name] = value
-    return value
-
-
-def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+__getattr__, __dir__ = lazy_exports(__name__, _HOME, __all__, globals())

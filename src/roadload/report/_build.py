@@ -143,13 +143,7 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
         ("channel statistics", lambda: sections.channels_section(summary.get("channels", {}))),
         ("results folder", lambda: sections.folder_section(_files(folder), summary_text)),
     ]
-    page_sections = []
-    for i, (name, build) in enumerate(builders):
-        step(f"report: {name}", i / len(builders))
-        section = build()
-        if section is not None:
-            page_sections.append(section)
-    step("report: page", 1.0)
+    page_sections = _built(builders, step)
     job = summary["job"]
     subtitle = " · ".join(part for part in (
         f"source: {job.get('source')}", f"model: {job.get('model') or 'none'}", f"roadload {roadload.__version__}",

@@ -117,7 +117,13 @@ def test_against_the_rainflow_package(tmp_path, seed):
 @settings(max_examples=30, deadline=None)
 @given(st.lists(st.integers(min_value=1, max_value=900), min_size=1, max_size=6))
 def test_any_split_into_blocks_gives_the_whole_record_result(tmp_path_factory, sizes):
-    """Streaming equals batch: the evaluator fed in any blocks returns the one-block result exactly."""
+    """Streaming equals batch: the evaluator fed in any blocks returns the one-block result.
+
+    The cycles (the streaming counter's own guarantee), their count, the largest range and the matrices are
+    equal exactly; the damage sums are taken block by block (the evaluator keeps running sums, not every
+    cycle), so they differ from one sum over the whole table by the round-off of adding at most 2000 block
+    partial sums: below 1e-12 relative (a few hundred float64 epsilons).
+    """
     job = _job(tmp_path_factory.mktemp("split"), 'rainflow = ["tierod.axial", "wheel_center_z"]\n'
                                                  '[outputs.fatigue]\ntierod = "rod"',
                "[sn.rod]\nk = 5\nsd = 20\nnd = 1e6\nk2 = 9\n")
@@ -133,9 +139,25 @@ def test_any_split_into_blocks_gives_the_whole_record_result(tmp_path_factory, s
         split.feed("wheel_center_displacement", wheel[start:stop])
         start, k = stop, k + 1
     (a, tables_a), (b, tables_b) = whole.result(), split.result()
-    assert a == b
+    assert _with_sums_rounded(a) == _with_sums_rounded(b)
+    for key, entry in a["channels"].items():
+        for name in ("pseudo_damage", "damage", "life_repeats"):
+            if name in entry:
+                assert math.isclose(entry[name], b["channels"][key][name], rel_tol=1e-12), (key, name)
+        if "del" in entry:
+            assert math.isclose(entry["del"]["range"], b["channels"][key]["del"]["range"], rel_tol=1e-12), key
     for name, table in tables_a.items():
         assert table.equals(tables_b[name]), name
+
+
+def _with_sums_rounded(block: dict) -> dict:
+    """The summary block with its running sums left out (compared to a relative tolerance apart)."""
+    out = json.loads(json.dumps(block))
+    for entry in out["channels"].values():
+        for name in ("pseudo_damage", "damage", "life_repeats"):
+            entry.pop(name, None)
+        entry.get("del", {}).pop("range", None)
+    return out
 
 
 def test_names_resolve_qualified_bare_and_per_element(tmp_path):

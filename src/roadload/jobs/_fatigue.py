@@ -27,6 +27,7 @@ import numpy as np
 from roadload._io import did_you_mean
 from roadload.errors import InputError
 from roadload.jobs._schema import Job, MeasurementSource, MemberForcesSource, RoadSource
+from roadload.jobs._tally import ChannelTally
 
 #: mean-stress corrections by job-file name: (roadload.fatigue class, its parameter)
 MEAN_STRESS = {"goodman": ("Goodman", "ultimate"), "gerber": ("Gerber", "ultimate"),
@@ -348,6 +349,8 @@ class ChannelFatigue:
         self._units = {c.key: catalogue[c.signal][1][self._columns[c.key]] for c in self.counted}
         self._counters = {c.key: fatigue.RainflowCounter(expected_samples=expected_samples) for c in self.counted}
         self._curves = {name: sn_curve(job, name) for name in {c.curve for c in self.counted if c.curve}}
+        self._tallies = {c.key: ChannelTally(job.outputs.sn_slope, *(self._curves[c.curve][:2] if c.curve else ()))
+                         for c in self.counted}
 
     @property
     def signals(self) -> set[str]:
@@ -366,7 +369,9 @@ class ChannelFatigue:
         """
         for c in self.counted:
             if c.signal == signal:
-                self._counters[c.key].feed(block[:, self._columns[c.key]])
+                counter = self._counters[c.key]
+                counter.feed(block[:, self._columns[c.key]])
+                self._tallies[c.key].add(counter.take_closed())  # the counter keeps its residue only
 
     def result(self) -> tuple[dict, dict]:
         """The summary's ``rainflow`` block and the matrix tables of everything fed so far.
@@ -386,18 +391,16 @@ class ChannelFatigue:
         outputs = self.job.outputs
         channels, tables = {}, {}
         for c in self.counted:
-            cycles = self._counters[c.key].result()
-            entry = {"signal": c.signal, "channel": c.channel, "unit": self._units[c.key],
-                     "cycles": cycles.total_count,
-                     "largest_range": float(np.max(cycles.ranges)) if len(cycles) else 0.0,
-                     "pseudo_damage": fatigue.pseudo_damage(cycles, outputs.sn_slope)}
+            tail = self._counters[c.key].result()
+            tally = self._tallies[c.key].with_tail(tail)
+            entry = {"signal": c.signal, "channel": c.channel, "unit": self._units[c.key], "cycles": tally.cycles,
+                     "largest_range": tally.largest_range, "pseudo_damage": tally.pseudo}
             if c.curve is not None:
-                curve, correction, rule = self._curves[c.curve]
-                entry.update(sn=c.curve, damage=fatigue.damage(cycles, curve, mean_stress=correction),
-                             life_repeats=rule.blocks_to_failure(cycles, curve, mean_stress=correction),
-                             **{"del": {"n_eq": outputs.n_eq,
-                                        "range": fatigue.equivalent_load(cycles, curve.k, outputs.n_eq)}})
-            if len(cycles):
+                rule = self._curves[c.curve][2]
+                entry.update(sn=c.curve, damage=tally.damage, life_repeats=tally.repeats(rule.critical),
+                             **{"del": {"n_eq": outputs.n_eq, "range": tally.equivalent_range(outputs.n_eq)}})
+            if tally.cycles:
+                cycles = tally.table(tail)
                 names = {"range_mean": f"rainflow/{c.key}.range_mean", "from_to": f"rainflow/{c.key}.from_to"}
                 bins = outputs.matrix_bins
                 tables[names["range_mean"]] = matrix_table(fatigue.range_mean_matrix(cycles, bins, bins))

@@ -8,8 +8,8 @@ child's peak resident set size, the kernel's own count, and its CPU time) and th
   block (``Rpc3Writer``), 10 min, 1 h, 10 h;
 - the job: band-pass 4-50 Hz, the time-domain (high-pass) integration, the bundled
   ``front_double_wishbone.toml`` with rigid pivots or ``front_double_wishbone_bushings.toml`` on
-  its bushings, every element reported, rainflow and pseudo-damage of the upper ball joint's
-  force magnitude, the report;
+  its bushings, every element reported, rainflow, pseudo-damage and Miner damage (an illustrative
+  S-N curve) of the two ball joints' force magnitudes, the report;
 - the peer: the same job through the in-memory path (``run_job`` + ``write_results``, the whole
   record in memory: what ``roadload run`` did before streaming) at 10 min and 1 h.
 
@@ -72,8 +72,15 @@ file = "{ROOT / 'examples' / 'models' / file}"
 bushings = {str(bushings).lower()}
 fade_in = {0.5 if bushings else 0.0}
 [outputs]
-rainflow = ["magnitude"]
+rainflow = ["uca_outer.magnitude", "lca_outer.magnitude"]
 {"block = 60.0" if streamed else ""}
+[outputs.fatigue]
+"uca_outer.magnitude" = "ball_joint"
+"lca_outer.magnitude" = "ball_joint"
+[sn.ball_joint]
+k = 5.0
+sd = 1500.0
+nd = 2e6
 """
     path = WORK / f"job_{model}_{duration}_{'stream' if streamed else 'memory'}.toml"
     path.write_text(text)
@@ -135,6 +142,14 @@ def compare(model: str, duration: str) -> None:
         print(f"  {name:28s} largest difference {diff[i]:.2e} of the peak ({sig.names[i]})")
         if name.startswith("loads_") and diff[i] > worst[0]:
             worst = (float(diff[i]), f"{name}.{sig.names[i]}")
+    summary = json.loads((out / "summary.json").read_text())
+    for key, entry in memory.summary.get("rainflow", {}).get("channels", {}).items():
+        other = summary["rainflow"]["channels"][key]
+        for name in ("cycles", "largest_range", "pseudo_damage", "damage"):
+            if name in entry:
+                rel = abs(other[name] - entry[name]) / max(abs(entry[name]), 1e-300)
+                print(f"  rainflow {key:22s} {name:14s} in memory {entry[name]:.9g}, streamed {other[name]:.9g} "
+                      f"(relative difference {rel:.1e})")
     print(f"compare {model} {duration} (newton_tol 1e-11): worst load channel {worst[0]:.2e} of its peak "
           f"({worst[1]}); streamed {t_stream:.0f} s, in memory {t_memory:.0f} s wall")
 

@@ -150,6 +150,27 @@ def test_any_split_into_blocks_gives_the_whole_record_result(tmp_path_factory, s
         assert table.equals(tables_b[name]), name
 
 
+def test_the_evaluator_holds_no_closed_cycle_between_blocks(tmp_path):
+    """Memory in a long run: after each block the counter holds its residue only, and the evaluator 20 bytes a
+    cycle (from, to, count) for the matrices, against the 56 of the counter's table: 10 h of a ball joint on
+    Belgian block (1.5 million cycles) costs 30 MB, not 84 MB. Checked on 200 blocks of a random walk against
+    one rainflow count of the whole walk (ASTM E1049 by the `rainflow` package: the same cycle total)."""
+    job = _job(tmp_path, 'rainflow = ["tierod.axial"]\n[outputs.fatigue]\ntierod = "rod"',
+               "[sn.rod]\nk = 5\nsd = 20\nnd = 1e6\n")
+    walk = np.cumsum(np.random.default_rng(7).normal(size=(200_000, 8)), axis=0)
+    evaluator = ChannelFatigue(job, CATALOGUE)
+    counter, tally = evaluator._counters["tierod.axial"], evaluator._tallies["tierod.axial"]
+    for block in np.array_split(walk, 200):
+        evaluator.feed("loads_tierod", block)
+        assert counter._state[6] == 0  # no closed cycle left in the counter
+    kept = sum(e.nbytes for e in tally._ends) + sum(c.nbytes for c in tally._counts)
+    closed = sum(len(c) for c in tally._counts)
+    assert kept == 20 * closed
+    block, _ = evaluator.result()
+    reference = sum(count for _, _, count, _, _ in rainflow_pkg.extract_cycles(walk[:, 7]))
+    assert block["channels"]["tierod.axial"]["cycles"] == reference
+
+
 def _with_sums_rounded(block: dict) -> dict:
     """The summary block with its running sums left out (compared to a relative tolerance apart)."""
     out = json.loads(json.dumps(block))

@@ -119,12 +119,14 @@ def run_case(model: str, duration: str, streamed: bool) -> dict:
     return figures
 
 
-def compare(model: str, duration: str) -> None:
-    """Streamed against in-memory on one record: every load channel's largest difference over its peak."""
+def compare(model: str, duration: str, newton_tol: float | None = 1e-11) -> None:
+    """Streamed against in-memory on one record: every load channel's largest difference over its peak
+    (``newton_tol`` None: the job's default Newton tolerance)."""
     from roadload import jobs, signals
 
     job = jobs.load_job(job_file(model, duration, True))
-    job = job.model_copy(update={"model": job.model.model_copy(update={"newton_tol": 1e-11})})
+    if newton_tol is not None:
+        job = job.model_copy(update={"model": job.model.model_copy(update={"newton_tol": newton_tol})})
     out = WORK / f"cmp_{model}_{duration}"
     start = time.perf_counter()
     jobs.run(job, out)
@@ -150,7 +152,7 @@ def compare(model: str, duration: str) -> None:
                 rel = abs(other[name] - entry[name]) / max(abs(entry[name]), 1e-300)
                 print(f"  rainflow {key:22s} {name:14s} in memory {entry[name]:.9g}, streamed {other[name]:.9g} "
                       f"(relative difference {rel:.1e})")
-    print(f"compare {model} {duration} (newton_tol 1e-11): worst load channel {worst[0]:.2e} of its peak "
+    print(f"compare {model} {duration} (newton_tol {newton_tol or 'default'}): worst load channel {worst[0]:.2e} of its peak "
           f"({worst[1]}); streamed {t_stream:.0f} s, in memory {t_memory:.0f} s wall")
 
 
@@ -207,6 +209,7 @@ def main() -> None:
     parser.add_argument("--memory", default="rigid:10m,rigid:1h", help="in-memory cases, the same form")
     parser.add_argument("--json", type=Path, help="append the figures to this JSON-lines file")
     parser.add_argument("--compare", help="model:duration: streamed against in-memory, load by load, then stop")
+    parser.add_argument("--newton-tol", default="1e-11", help="--compare: the Newton tolerance, or 'default'")
     parser.add_argument("--trace", help="model:duration: run streamed in this process, log memory per block, stop")
     parser.add_argument("--trace-every", type=int, default=5, help="log every n-th block (--trace)")
     parser.add_argument("--trace-top", type=int, default=0, help="tracemalloc: the n allocations that grew most")
@@ -216,7 +219,7 @@ def main() -> None:
         trace(*args.trace.split(":"), every=args.trace_every, top=args.trace_top)
         return
     if args.compare:
-        compare(*args.compare.split(":"))
+        compare(*args.compare.split(":"), None if args.newton_tol == "default" else float(args.newton_tol))
         return
     # compile the kernels (numba cache) outside the timings
     measure([sys.executable, "-m", "roadload", "run", str(job_file("rigid", "2m", True)), "--out",

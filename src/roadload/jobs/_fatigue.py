@@ -10,7 +10,8 @@ closest one.
 :class:`ChannelFatigue` is fed the blocks to count, signal by signal (the in-memory chain feeds each
 history once, the streamed chain block after block; a caller that trusts only part of a record feeds only
 that part), with one :class:`roadload.fatigue.RainflowCounter` per channel, so both chains count exactly
-the same cycles. Per channel it gives the cycles, the largest range, the pseudo-damage on a unit S-N line of
+the same cycles; the cycles each block closes go into running sums (:mod:`roadload.jobs._tally`), so an
+hours-long record holds no cycle table. Per channel it gives the cycles, the largest range, the pseudo-damage on a unit S-N line of
 slope ``outputs.sn_slope`` and, when ``outputs.fatigue`` assigns a curve of the job's ``[sn]`` section, the
 Palmgren-Miner damage D = sum n_i / N_i (SuspensionFatigueOpt, eq. 2), the repeats of the block to
 reach the critical sum (eq. 3-4: Miner or relative Miner) and the damage-equivalent range

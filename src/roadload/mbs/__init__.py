@@ -30,6 +30,13 @@ Building a model
 * dynamics: :class:`DynamicSystem` (the compiled model, its
   bushings included, plus curve elements and tyres) and ``dynamics.simulate``: generalized-alpha
   on the index-3 equations of motion; ``torsion_spring(...)`` is a torsion-only :class:`Bushing`.
+* rolling: ``DynamicSystem.build(model, ..., rolling_tyres=(RollingTyre(name, wheel, wheel_center,
+  spin_axis, radius, tyre.mf_coefficients(tir)), ...), surface=RoadSurface(x0, dx, y0, dy, z),
+  torques=(WheelTorque(name, upright, wheel, axis), ...))``: Magic Formula 6.1 / 5.2 tyres on
+  spinning wheel bodies, their contact read from the bilinear road grid inside the force kernel;
+  the torques' values per step are an input (``simulate(..., torque=)``); each rolling tyre's
+  loads at the contact come out under its name, its slips (kappa, alpha, gamma, V_x, spin rate,
+  effective radius; Fz) under ``<name>.slip``.
 
 Solving
 -------
@@ -85,6 +92,7 @@ from roadload.mbs._kinematics import (
     sweep_positions,
 )
 from roadload.mbs._model import GROUND, Body, CompiledModel, Model, State
+from roadload.mbs._rolling import SLIP_CHANNELS, RollingTyre, WheelTorque
 from roadload.mbs._statics import (
     StaticSolution,
     applied_forces,
@@ -93,11 +101,13 @@ from roadload.mbs._statics import (
     reactions,
     solve_statics,
 )
+from roadload.mbs._surface import RoadSurface
 
 __all__ = [
     "Body", "Bushing", "CompiledModel", "CurveElement", "DofReport", "Driver", "DynamicResult", "DynamicSystem",
     "ForceElement", "GROUND", "JOINT_EQUATIONS", "Joint",
-    "Model", "PointLoad", "State", "StaticSolution", "Tyre", "applied_forces", "bushing_results", "check_model",
+    "Model", "PointLoad", "RoadSurface", "RollingTyre", "SLIP_CHANNELS", "State", "StaticSolution", "Tyre",
+    "WheelTorque", "applied_forces", "bushing_results", "check_model",
     "degrees_of_freedom",
     "driver_values", "element_results", "gyroscopic_forces", "kinetic_energy", "mass_matrix", "reactions",
     "sensitivity", "solve_acceleration", "solve_kinematics", "solve_motion", "solve_position",

@@ -31,6 +31,8 @@ from roadload.mbs._bushing import Bushing
 from roadload.mbs._force_curves import CurveElement, Tyre, flatten_curves
 from roadload.mbs._kinematics import degrees_of_freedom
 from roadload.mbs._model import GROUND, CompiledModel, Model, State
+from roadload.mbs._rolling import RollingTyre, WheelTorque, rolling_tables, torque_tables
+from roadload.mbs._surface import OFF, OFF_TYRE, OFF_X, OFF_Y, RoadSurface, flat_tables
 
 FRAMES = ("global", "body", "joint")
 CHANNELS = ("fx", "fy", "fz", "mx", "my", "mz", "axial")
@@ -38,8 +40,9 @@ CHANNELS = ("fx", "fy", "fz", "mx", "my", "mz", "axial")
 
 @dataclass(frozen=True)
 class DynamicSystem:
-    """A model plus the elements only the dynamics knows (curve elements, tyres); ``bushings``
-    are the compiled model's (one table for statics and dynamics).
+    """A model plus the elements only the dynamics knows (curve elements, tyres, rolling tyres on a
+    road surface, wheel torques); ``bushings`` are the compiled model's (one table for statics and
+    dynamics).
 
     Attributes
     ----------
@@ -53,6 +56,14 @@ class DynamicSystem:
         The vertical point-follower tyres.
     tabs : tuple
         The flat tables the integration kernel reads (built by :meth:`DynamicSystem.build`).
+    rolling_tyres : tuple of RollingTyre
+        The Magic Formula tyres on spinning wheels.
+    surface : RoadSurface or None
+        The road the rolling tyres roll on (None: the level road z = 0).
+    torques : tuple of WheelTorque
+        The applied torque pairs, their values an input per step.
+    static_tabs : tuple or None
+        The tables of the static equilibrium (the rolling tyres' vertical contact only).
     """
 
     model: CompiledModel
@@ -60,11 +71,17 @@ class DynamicSystem:
     bushings: tuple[Bushing, ...]
     tyres: tuple[Tyre, ...]
     tabs: tuple
+    rolling_tyres: tuple[RollingTyre, ...] = ()
+    surface: RoadSurface | None = None
+    torques: tuple[WheelTorque, ...] = ()
+    static_tabs: tuple | None = None
 
     @classmethod
-    def build(cls, model: Model | CompiledModel, curve_elements=(), bushings=(), tyres=()) -> DynamicSystem:
+    def build(cls, model: Model | CompiledModel, curve_elements=(), bushings=(), tyres=(), rolling_tyres=(),
+              surface: RoadSurface | None = None, torques=()) -> DynamicSystem:
         """The system of ``model`` (its bushings included) plus ``curve_elements``, further
-        ``bushings`` (:class:`roadload.mbs.Bushing`, added to the model's tables) and ``tyres``.
+        ``bushings`` (:class:`roadload.mbs.Bushing`, added to the model's tables), ``tyres``,
+        ``rolling_tyres`` on ``surface`` and ``torques``.
 
         Parameters
         ----------
@@ -75,14 +92,24 @@ class DynamicSystem:
         bushings : iterable of Bushing
             Bushings added to the model's own.
         tyres : iterable of Tyre
-            Vertical point-follower tyres.
+            Vertical point-follower tyres (their road is an input per step).
+        rolling_tyres : iterable of RollingTyre
+            Magic Formula tyres on spinning wheel bodies (their road is ``surface``).
+        surface : RoadSurface, optional
+            The road of the rolling tyres, read at their contact points inside the force kernel;
+            default the level road z = 0.
+        torques : iterable of WheelTorque
+            Applied torque pairs (drive and brake torques), their values an input per step.
         """
         cm = model.compile() if isinstance(model, Model) else model
         index = {name: k for k, name in enumerate(cm.body_names)}
         index[GROUND] = -1
         names = ({j.name for j in cm.joints} | {d.name for d in cm.drivers} | {e.name for e in cm.elements}
                  | {b.name for b in cm.bushings})
-        for item in (*curve_elements, *bushings, *tyres):
+        rolling_tyres, torques = tuple(rolling_tyres), tuple(torques)
+        if surface is not None and not isinstance(surface, RoadSurface):
+            raise ModelError(f"surface must be a roadload.mbs.RoadSurface, got {type(surface).__name__}")
+        for item in (*curve_elements, *bushings, *tyres, *rolling_tyres, *torques):
             bodies = [getattr(item, a) for a in ("body_a", "body_b", "body") if hasattr(item, a)]
             for body in bodies:
                 if body not in index:
@@ -105,13 +132,43 @@ class DynamicSystem:
         if any(index[t.body] < 0 for t in tyres):
             raise ModelError("a tyre must sit on a moving body, not the ground")
         inertia = np.ascontiguousarray(cm.inertias, dtype=float).reshape(-1, 3, 3)
-        tabs = (cm.masses.astype(float), inertia, cm.gravity.astype(float), cm.fint, cm.fflt,
+        frames0 = kernels.body_frames(np.ascontiguousarray(cm.initial_state().p))
+        sinfo, sz = flat_tables() if surface is None else surface.tables()
+        rint, rflt, rcoef = rolling_tables(rolling_tyres, index, cm.r0, frames0, slip=True)
+        qint, qflt = torque_tables(torques, index, frames0, max(1, len(tyres)))
+        base = (cm.masses.astype(float), inertia, cm.gravity.astype(float), cm.fint, cm.fflt,
                 cint, cflt, curves, cm.bint, cm.bflt, cm.bcurves, tint, tflt)
-        return cls(cm, tuple(curve_elements), cm.bushings, tuple(tyres), tabs)
+        tabs = (*base, rint, rflt, rcoef, sinfo, sz, qint, qflt)
+        static_rint = rint.copy()
+        static_rint[:, 1] = 0  # the static equilibrium: the rolling tyres' vertical contact only
+        static_tabs = (*base, static_rint, rflt, rcoef, sinfo, sz, qint, qflt)
+        return cls(cm, tuple(curve_elements), cm.bushings, tuple(tyres), tabs, rolling_tyres, surface, torques,
+                   static_tabs)
 
     @property
     def n_drivers(self) -> int:
         return len(self.model.drivers)
+
+    @property
+    def n_inputs(self) -> int:
+        """Width of the per-step input row of the kernels: the vertical tyres' road (at least one
+        column), then the wheel torques."""
+        return max(1, len(self.tyres)) + len(self.torques)
+
+    def clear_surface_flag(self) -> None:
+        """Reset the off-surface flag the force kernel writes (before a run)."""
+        self.tabs[16][OFF] = 0.0
+
+    def off_surface(self) -> str | None:
+        """The message of a rolling tyre that left the road surface, None when none did."""
+        info = self.tabs[16]
+        if info[OFF] == 0.0:
+            return None
+        tyre = self.rolling_tyres[int(info[OFF_TYRE])]
+        lo_x, hi_x, lo_y, hi_y = self.surface.extent
+        return (f"rolling tyre '{tyre.name}' left the road surface: contact at x = {info[OFF_X]:.6g} m, "
+                f"y = {info[OFF_Y]:.6g} m, outside the grid x {lo_x:.6g}..{hi_x:.6g} m, "
+                f"y {lo_y:.6g}..{hi_y:.6g} m")
 
 
 @dataclass(frozen=True)
@@ -202,11 +259,20 @@ def _drive_arrays(n_steps, n_drivers, drive, what):
 
 def equilibrium(system: DynamicSystem, drive0, road0=None, state: State | None = None,
                 tol: float = 1e-10, max_iter: int = 60) -> tuple[State, np.ndarray]:
-    """Static equilibrium (state, lambda) with every force of the time loop, drivers at drive0."""
-    cm, tabs = system.model, system.tabs
+    """Static equilibrium (state, lambda) with every force of the time loop, drivers at drive0.
+
+    Rolling tyres count with their vertical contact only (their slip forces need velocities) and
+    wheel torques not at all; with rolling tyres the Newton step is the least-squares one, so the
+    directions without stiffness (the wheels' spin, a free vehicle's x, y and yaw on a level road)
+    stay where ``state`` puts them."""
+    cm = system.model
+    tabs = system.tabs if system.static_tabs is None else system.static_tabs
     nt = max(1, len(system.tyres))
-    road_z = np.zeros(nt) if road0 is None else np.asarray(road0[0], float).reshape(nt)
-    road_v = np.zeros(nt)
+    road_z = np.zeros(system.n_inputs)
+    if road0 is not None:
+        road_z[:nt] = np.asarray(road0[0], float).reshape(-1)[:nt]
+    road_v = np.zeros(system.n_inputs)
+    system.clear_surface_flag()
     drive0 = np.atleast_1d(np.asarray(drive0, float)) if cm.drivers else np.zeros(1)
     state = cm.initial_state() if state is None else state.copy()
     state = assemble(cm, state, drive0)
@@ -222,12 +288,20 @@ def equilibrium(system: DynamicSystem, drive0, road0=None, state: State | None =
         phi = kernels.constraint_values(r, p, cm.pint, cm.pflt, drive0, cm.m)
         res = np.concatenate([jac.T @ lam - q0, phi])
         scale = max(1.0, np.max(np.abs(q0)), np.max(np.abs(jac.T @ lam)))
+        off = system.off_surface()
+        if off is not None:
+            raise SolverError(f"model '{cm.name}': no static equilibrium at the start: {off}")
         if np.max(np.abs(res[:n])) < tol * scale and np.max(np.abs(phi), initial=0.0) < 1e-11:
             return State(r, p), lam
         s = integrator._tangent(r, p, vel, lam, np.zeros((n, n)), jac, q0, cm.pint, cm.pflt, cm.m, tabs,
                                 road_z, road_v, 0.0, 1.0)
         try:
-            step = np.linalg.solve(s, -res)
+            if system.rolling_tyres:
+                # rcond: a direction whose stiffness is round-off of the finite differences (1e-9 of
+                # the largest) is a free one, not a stiff one to move along
+                step = np.linalg.lstsq(s, -res, rcond=1e-9)[0]
+            else:
+                step = np.linalg.solve(s, -res)
         except np.linalg.LinAlgError:
             raise SolverError(f"model '{cm.name}': static tangent singular at the start: a free degree of "
                               f"freedom has no stiffness (add a spring, bushing or tyre)") from None
@@ -312,6 +386,17 @@ def output_table(system: DynamicSystem, frame: str, names=None):
         b = cm.index(ty.body)
         fb, fm = frame_of(b, b, np.eye(3))
         items.append((ty.name, [integrator.TYRE, k, b, 0, 0, fb, -1], [0, 0, 0, 1.0, *fm]))
+    for k, ty in enumerate(system.rolling_tyres):  # the loads at the contact (joint frame: e_x, e_y, n)
+        b = cm.index(ty.body)
+        fb, fm = frame_of(b, b, np.eye(3))
+        if frame == "joint":
+            fb = integrator.CONTACT_FRAME
+        items.append((ty.name, [integrator.ROLLING, k, b, 0, 0, fb, -1], [0, 0, 0, 1.0, *fm]))
+        items.append((f"{ty.name}.slip", [integrator.SLIP, k, b, 0, 0, -1, -1], [0, 0, 0, 1.0, *eye]))
+    for k, tq in enumerate(system.torques):
+        b = cm.index(tq.body_b)
+        fb, fm = frame_of(b, cm.index(tq.body_a), np.eye(3))
+        items.append((tq.name, [integrator.TORQUE, k, b, 0, 0, fb, -1], [0, 0, 0, 1.0, *fm]))
     if names is not None:
         known = [it[0] for it in items]
         missing = [nm for nm in names if nm not in known]
@@ -368,7 +453,7 @@ class TimeLoop:
         self._params, self._state = params, state
 
     @classmethod
-    def start(cls, system: DynamicSystem, step: float, drive=None, road=None, *, t0: float = 0.0,
+    def start(cls, system: DynamicSystem, step: float, drive=None, road=None, torque=None, *, t0: float = 0.0,
               frame: str = "global", outputs=None, rho_inf: float = 0.8, tol: float = 1e-8, max_iter: int = 25,
               refresh: int = 1000, state: State | None = None, equilibrate: bool = True, velocity=None,
               max_error: float = 0.0) -> tuple[TimeLoop, np.ndarray, np.ndarray]:
@@ -382,6 +467,8 @@ class TimeLoop:
         drive : (s, s', s'') arrays of at least 2 rows (steps 0 and 1) by n_drivers (SI): the
             start uses row 0 and the jerk estimate row 1.
         road : (z, z') arrays of at least 2 rows by n_tyres (m, m/s).
+        torque : array of at least 2 rows by n_torques, optional
+            The wheel torques' values (N m) at steps 0 and 1; default zero.
         t0, frame, outputs, rho_inf, tol, max_iter, refresh, state, equilibrate, velocity, max_error
             As for the one-block ``simulate``.
 
@@ -403,7 +490,8 @@ class TimeLoop:
             raise ModelError(f"model '{cm.name}': redundant constraints {report.redundant} / drivers "
                              f"{report.redundant_drivers}: the multipliers would not be unique")
         s, sd, sdd = _drive_arrays(1, system.n_drivers, None if drive is None else [d[:2] for d in drive], "drive")
-        road_z, road_v = _road_arrays(system, 1, None if road is None else [x[:2] for x in road])
+        road_z, road_v = _road_arrays(system, 1, None if road is None else [x[:2] for x in road],
+                                      None if torque is None else np.asarray(torque, float)[:2])
         names, oint, oflt = output_table(system, frame, outputs)
         if equilibrate:
             state, _ = equilibrium(system, s[0], (road_z[0], road_v[0]), state)
@@ -412,8 +500,11 @@ class TimeLoop:
                 raise InputError("equilibrate=False needs the starting state")
             state = assemble(cm, state, s[0])
         vel = consistent_velocity(system, state, sd[0], velocity)
+        system.clear_surface_flag()
         acc, lam, ok = integrator.initial_accelerations(state.r, state.p, vel, cm.pint, cm.pflt, cm.m,
                                                         system.tabs, sdd[0], road_z[0], road_v[0])
+        if system.off_surface() is not None:
+            raise SolverError(f"model '{cm.name}': at t = {t0:.6g} s {system.off_surface()}")
         if not ok:
             raise SolverError(f"model '{cm.name}': singular mass/constraint matrix at t = {t0:.6g} s "
                               f"(a body without mass in a free direction, or a lock-up)")
@@ -446,8 +537,8 @@ class TimeLoop:
         r, p, v = self._state[0], self._state[1], self._state[2]
         return State(r.copy(), p.copy()), v.reshape(-1, 6).copy()
 
-    def advance(self, drive=None, road=None, *, out: np.ndarray | None = None, monitor: np.ndarray | None = None,
-                keep=None) -> tuple[np.ndarray, np.ndarray]:
+    def advance(self, drive=None, road=None, torque=None, *, out: np.ndarray | None = None,
+                monitor: np.ndarray | None = None, keep=None) -> tuple[np.ndarray, np.ndarray]:
         """Integrate the next block of steps from the carried state.
 
         Parameters
@@ -456,6 +547,8 @@ class TimeLoop:
             ``steps_done + 1 .. steps_done + n`` (SI; s enters the loop, s' only the velocity
             residual of the monitor).
         road : (z, z') arrays (n, n_tyres): road height and rate under each tyre, m and m/s.
+        torque : array (n, n_torques), optional
+            The wheel torques' values at the block's steps, N m; default zero.
         out, monitor : optional preallocated (n, items, 7) and (n, 4) arrays to write into.
         keep : optional (states (n, nb, 13), accelerations (n, 6 nb), multipliers (n, m)) to fill.
 
@@ -473,19 +566,22 @@ class TimeLoop:
         """
         system = self.system
         cm = system.model
-        if drive is None:
-            n = None if road is None else np.asarray(road[0]).shape[0]
-        else:
+        if drive is not None:
             n = np.asarray(drive[0]).shape[0]
+        elif road is not None:
+            n = np.asarray(road[0]).shape[0]
+        else:
+            n = None if torque is None else np.asarray(torque).shape[0]
         if not n:
-            raise InputError("advance needs a block of at least one step (drive or road arrays)")
+            raise InputError("advance needs a block of at least one step (drive, road or torque arrays)")
         s, sd = _drive_arrays(n - 1, system.n_drivers, None if drive is None else (drive[0], drive[1]), "drive")[:2]
-        road_z, road_v = _road_arrays(system, n - 1, road)
+        road_z, road_v = _road_arrays(system, n - 1, road, torque)
         out = np.zeros((n, len(self.names), 7)) if out is None else out
         monitor = np.zeros((n, 4)) if monitor is None else monitor
         if keep is None:
             keep = (np.zeros((0, cm.nb, 13)), np.zeros((0, 6 * cm.nb)), np.zeros((0, cm.m)))
         h, am, af, beta, gamma, tol, max_iter, refresh, max_error = self._params
+        system.clear_surface_flag()
         status, k, row = interruptible(  # a signal stops the run within 50 ms (roadload._io._interrupt)
             integrator.advance, *self._state, cm.pint, cm.pflt, cm.m, system.tabs, s, sd, road_z, road_v,
             h, am, af, beta, gamma, tol, max_iter, refresh, self._oint, self._oflt, out, monitor, *keep, max_error)
@@ -494,17 +590,44 @@ class TimeLoop:
         return out, monitor
 
 
-def _road_arrays(system: DynamicSystem, n_steps: int, road):
+def _road_arrays(system: DynamicSystem, n_steps: int, road, torque=None):
+    """The kernels' per-step input rows (z, z'): the vertical tyres' road (at least one column),
+    then the wheel torques (N m; their rates are not used)."""
     nt = max(1, len(system.tyres))
     if road is None:
         if system.tyres:
             raise InputError("the model has tyres: give road = (z, z') arrays")
         zeros = np.zeros((n_steps + 1, nt))
-        return zeros, zeros
-    return tuple(np.ascontiguousarray(np.asarray(x, float).reshape(n_steps + 1, nt)) for x in road)
+        road = (zeros, zeros)
+    road = tuple(np.ascontiguousarray(np.asarray(x, float).reshape(n_steps + 1, nt)) for x in road)
+    values = _torque_values(system, n_steps, torque)
+    if values is None:
+        return road
+    z = np.ascontiguousarray(np.concatenate([road[0], values], axis=1))
+    v = np.ascontiguousarray(np.concatenate([road[1], np.zeros_like(values)], axis=1))
+    return z, v
 
 
-def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=None, *,
+def _torque_values(system: DynamicSystem, n_steps: int, torque) -> np.ndarray | None:
+    """The wheel torques' values (n_steps + 1, n_torques), N m (zero when not given); None without torques."""
+    nq = len(system.torques)
+    if not nq:
+        if torque is not None and np.asarray(torque).size:
+            raise InputError("torque given, but the system has no wheel torques (DynamicSystem.build(torques=...))")
+        return None
+    if torque is None:
+        return np.zeros((n_steps + 1, nq))
+    arr = np.asarray(torque, dtype=float)
+    if arr.ndim == 1 and nq == 1:
+        arr = arr.reshape(-1, 1)
+    if arr.shape != (n_steps + 1, nq) or not np.all(np.isfinite(arr)):
+        names = ", ".join(t.name for t in system.torques)
+        raise InputError(f"torque: expected ({n_steps + 1}, {nq}) finite values (N m, columns {names}), "
+                         f"got shape {arr.shape}")
+    return arr
+
+
+def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=None, torque=None, *,
              t0: float = 0.0, frame: str = "global", outputs=None, rho_inf: float = 0.8,
              tol: float = 1e-8, max_iter: int = 25, refresh: int = 1000, keep_states: bool = False,
              state: State | None = None, equilibrate: bool = True, velocity=None,
@@ -518,6 +641,7 @@ def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=
     drive : (s, s', s'') arrays of shape (n_steps + 1, n_drivers), the drivers' values at the
         step times (SI). Only s enters the time loop; s' and s'' make the initial state consistent.
     road : (z, z') arrays (n_steps + 1, n_tyres): road height under each tyre and its rate.
+    torque : array (n_steps + 1, n_torques), optional: the wheel torques' values, N m (default 0).
     state, equilibrate, velocity : the start. By default the static equilibrium at the first
         drive value (``state`` only a first guess). With ``equilibrate=False`` the run starts
         from ``state`` (assembled onto the constraints) with ``velocity`` (nb, 6) projected onto
@@ -544,8 +668,9 @@ def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=
         raise InputError(f"step must be > 0 s and n_steps >= 1, got {step}, {n_steps}")
     s, sd, sdd = _drive_arrays(n_steps, system.n_drivers, drive, "drive")
     road_z, road_v = _road_arrays(system, n_steps, road)
+    torque = _torque_values(system, n_steps, torque)
     loop, first, first_monitor = TimeLoop.start(
-        system, step, (s, sd, sdd), (road_z, road_v), t0=t0, frame=frame, outputs=outputs, rho_inf=rho_inf,
+        system, step, (s, sd, sdd), (road_z, road_v), torque, t0=t0, frame=frame, outputs=outputs, rho_inf=rho_inf,
         tol=tol, max_iter=max_iter, refresh=refresh, state=state, equilibrate=equilibrate, velocity=velocity,
         max_error=max_error)
     out = np.zeros((n_steps + 1, len(loop.names), 7))
@@ -562,7 +687,8 @@ def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=
         keep = (keep_q[1:], keep_acc[1:], keep_lam[1:])
     else:
         keep = (keep_q, keep_acc, keep_lam)
-    loop.advance((s[1:], sd[1:]), (road_z[1:], road_v[1:]), out=out[1:], monitor=monitor[1:], keep=keep)
+    loop.advance((s[1:], sd[1:]), (road_z[1:], road_v[1:]), None if torque is None else torque[1:], out=out[1:],
+                 monitor=monitor[1:], keep=keep)
     time = t0 + step * np.arange(n_steps + 1)
     return DynamicResult(system, time, loop.names, out, monitor, frame,
                          keep_q if keep_states else None, keep_acc if keep_states else None,
@@ -582,6 +708,9 @@ def _failure(system: DynamicSystem, status: int, k: int, row: int, time: float, 
                                       "position out of reach)",
            integrator.NOT_FINITE: "a value became non-finite (divergence)",
            integrator.STEP_TOO_LARGE: "step too large: the local error estimate exceeds max_error"}[status]
+    off = system.off_surface()
+    if off is not None:
+        return f"model '{cm.name}': dynamic solution stopped at t = {time:.6g} s (step {k}): {off}"
     return (f"model '{cm.name}': dynamic solution failed at t = {time:.6g} s (step {k}, h = {step:.3g} s): "
             f"{why}; largest residual at {where}")
 

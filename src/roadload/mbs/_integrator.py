@@ -54,8 +54,18 @@ from roadload.mbs._force_curves import add_curve_forces, add_tyre_forces
 from roadload.mbs._forces import _point_state
 from roadload.mbs._inertia import mass_matrix_from_frames as mass_matrix
 from roadload.mbs._kernels import body_frames
+from roadload.mbs._rolling import (
+    RECORD,
+    add_rolling_tyre_forces,
+    add_wheel_torques,
+    contact_wrench,
+    rolling_contact,
+    torque_vector,
+)
 
-JOINT, ELEMENT, CURVE, BUSHING, TYRE = 0, 1, 2, 3, 4
+JOINT, ELEMENT, CURVE, BUSHING, TYRE, ROLLING, SLIP, TORQUE = 0, 1, 2, 3, 4, 5, 6, 7
+#: the output frame code of a rolling tyre's loads in its contact frame (e_x, e_y, n)
+CONTACT_FRAME = -2
 
 #: constraint residual (m) at which a fully driven model's positions count as converged. q'' follows
 #: from the positions over beta h^2 (0.25e-6 s^2 at 1 kHz), so a residual of 1e-10 m would leave q''
@@ -78,8 +88,11 @@ def alpha_parameters(rho_inf: float) -> tuple[float, float, float, float]:
 
 @njit(cache=True)
 def forces_into(r, frames, vel, tabs, road_z, road_v, q, t):
-    """q = Q (6 nb): gravity, linear and curve elements, bushings, tyres, minus omega x J omega."""
-    masses, inertia, gravity, fint, fflt, cint, cflt, curves, bint, bflt, bcurves, tint, tflt = tabs
+    """q = Q (6 nb): gravity, linear and curve elements, bushings, tyres, rolling tyres, wheel torques,
+    minus omega x J omega. ``road_z`` is the step's input row: the vertical tyres' road heights, then
+    the wheel torques' values (N m) at their columns; ``road_v`` the road rates."""
+    (masses, inertia, gravity, fint, fflt, cint, cflt, curves, bint, bflt, bcurves, tint, tflt,
+     rint, rflt, rcoef, sinfo, sz, qint, qflt) = tabs
     fastpath.base_forces_into(r, frames, vel, masses, inertia, gravity, fint, fflt, q, t)
     if cint.shape[0] > 0:
         scratch = np.zeros((cint.shape[0], 3))
@@ -89,6 +102,10 @@ def forces_into(r, frames, vel, tabs, road_z, road_v, q, t):
     if tint.shape[0] > 0:
         tyre_out = np.zeros(tint.shape[0])
         add_tyre_forces(q, r, vel, frames, tint, tflt, road_z, road_v, tyre_out)
+    if rint.shape[0] > 0:
+        add_rolling_tyre_forces(q, r, vel, frames, rint, rflt, rcoef, sinfo, sz)
+    if qint.shape[0] > 0:
+        add_wheel_torques(q, frames, qint, qflt, road_z)
 
 
 @njit(cache=True)
@@ -225,7 +242,8 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
     """Wrench ``fx fy fz mx my mz`` and axial force of each output item, in its frame (out (k, 7)).
 
     ``frames`` are the bodies' rotation matrices, ``t`` (12, 3) and ``wr`` (6,) work arrays."""
-    masses, inertia, gravity, fint, fflt, cint, cflt, curves, bint, bflt, bcurves, tint, tflt = tabs
+    (masses, inertia, gravity, fint, fflt, cint, cflt, curves, bint, bflt, bcurves, tint, tflt,
+     rint, rflt, rcoef, sinfo, sz, qint, qflt) = tabs
     for k in range(oint.shape[0]):
         kind, idx, b = oint[k, 0], oint[k, 1], oint[k, 2]
         for e in range(6):
@@ -264,12 +282,30 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
             force, moment, _, _ = bushing_wrench(idx, r, vel, frames, bint, bflt, bcurves)
             wr[0:3] = force
             wr[3:6] = moment
-        else:
+        elif kind == TYRE:
             tyre_out = np.zeros(tint.shape[0])
             qd = np.zeros(6 * r.shape[0])
             add_tyre_forces(qd, r, vel, frames, tint, tflt, road_z, road_v, tyre_out)
             axial = tyre_out[idx]
             wr[2] = axial
+        elif kind == TORQUE:
+            axial, tq = torque_vector(idx, frames, qint, qflt, road_z)
+            wr[3:6] = tq
+        else:  # a rolling tyre's loads at the contact on the wheel, or its slips
+            rec = np.empty(RECORD)
+            rolling_contact(idx, r, vel, frames, rint, rflt, rcoef, sinfo, sz, rec)
+            if kind == SLIP:
+                for e in range(6):
+                    out[k, e] = rec[16 + e]
+                out[k, 6] = rec[14]
+                continue
+            contact_wrench(rec, wr)
+            axial = rec[14]
+            if oint[k, 5] == CONTACT_FRAME:
+                out[k, 0], out[k, 1], out[k, 2] = rec[12], rec[13], rec[14]
+                out[k, 3], out[k, 4], out[k, 5] = 0.0, 0.0, rec[15]
+                out[k, 6] = axial
+                continue
         fb = oint[k, 5]
         for c in range(3):  # out = (A_fb F)^T wrench with F = oflt[k, 4:13] (3 x 3), A of the ground = I
             col_f = 0.0

@@ -1,0 +1,342 @@
+"""The rolling tyre (Magic Formula forces at a point-follower contact) and the wheel torque.
+
+Rolling tyre, on a wheel body that spins on a revolute joint to its upright. At every force
+evaluation, from the wheel body's own pose and velocity (all global):
+
+* wheel centre C and spin axis a (the design axis, taken in its left-pointing sense, fixed in the
+  wheel body); road height h and slope (s_x, s_y) read from the :class:`RoadSurface` at the
+  lowest point of the wheel, normal n = (-s_x, -s_y, 1) / |.|; the contact frame (ISO-W): heading
+  e_x = a x n / |a x n| (longitudinal = wheel plane x ground), e_y = n x e_x, and n;
+* the point follower: P_g = C + R0 (a x e_x), the lowest point of the undeformed wheel; penetration
+  d = (h - z_Pg) n_z (its distance to the road's tangent plane), contact point P = P_g + d n;
+  loaded radius R_l = |P - C|;
+* the contact velocity V = v_C + (omega - (omega . a) a) x (P - C) (the wheel's velocity at P
+  without its spin), V_x = V . e_x, V_y = V . e_y; the spin rate Omega = omega . a;
+* Fz = C_z d + c_z d' (d' = -V . n), VERTICAL_STIFFNESS and VERTICAL_DAMPING of the .tir unless
+  given, and no force when d <= 0 or the sum is negative (never pulling);
+* slips: kappa = -(V_x - Omega R_e) / max(|V_x|, v_min), alpha = atan(V_y / max(|V_x|, v_min)),
+  inclination gamma = asin(a . n). R_e is MF-Tyre's effective rolling radius at the elastic load
+  C_z d (:func:`roadload.tyre.mf_effective_radius`: R0 - (Fz0 / C_z)(DREFF atan(BREFF C_z d / Fz0)
+  + FREFF C_z d / Fz0)), i.e. the radius at which the free-rolling wheel's spin matches its speed.
+  Low speed: v_min (VXLOW of the .tir, 1 m/s, unless given) bounds the denominators, so below
+  it the slips are the slip velocities over v_min and the forces fade in with them, linearly
+  from zero at zero slip velocity: no singularity at V_x -> 0 and no force on a wheel at rest.
+  The slip relaxation lengths are not modelled (steady-state slip);
+* Fx, Fy, Mz: the compiled combined-slip Magic Formula (:func:`roadload.tyre.mf_forces`, MF 6.1
+  or 5.2 by the file's FITTYP) at (Fz, kappa, alpha, gamma); the force Fx e_x + Fy e_y + Fz n and
+  the moment Mz n act at P on the wheel body. No rolling resistance moment (My = 0) and no
+  overturning moment (Mx = 0).
+
+In a static solution (the equilibrium that starts a run) only the vertical contact acts: the
+slip forces depend on velocities, which are zero there; the time loop starts with all of them.
+
+Wheel torque: a torque tau a_t on body b and -tau a_t on body a, a_t the axis fixed in body a
+(the upright: it does not spin); tau per step is an input like the road.
+
+Flat tables: ``rint[k] = [wheel body, slip forces on (1) / off (0)]``, ``rflt[k] = [local centre
+(3), local spin axis (3), R0, C_z, c_z, v_min]``, ``rcoef[k]`` the tyre's coefficient vector;
+``qint[k] = [body a, body b, column of the torque in the per-step input row]``, ``qflt[k] =
+[axis in body a (3)]``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from roadload.errors import ModelError
+from roadload.mbs._surface import OFF, OFF_TYRE, OFF_X, OFF_Y, surface_height
+from roadload.tyre import mf_effective_radius, mf_forces
+from roadload.tyre._mf_kernel import MF
+
+#: the slip channels of a rolling tyre's ``<name>.slip`` output, in the slots fx..mz, axial
+SLIP_CHANNELS = ("kappa", "alpha", "gamma", "vx", "omega", "effective_radius", "fz")
+#: length of the per-tyre contact record of :func:`rolling_contact`
+RECORD = 22
+
+
+def _vector(value, what: str) -> np.ndarray:
+    arr = np.asarray(value, dtype=float).reshape(-1)
+    if arr.shape != (3,) or not np.all(np.isfinite(arr)):
+        raise ModelError(f"{what} must be 3 finite numbers, got {value!r}")
+    return arr
+
+
+@dataclass(frozen=True)
+class RollingTyre:
+    """A Magic Formula tyre rolling on a :class:`RoadSurface`, on a spinning wheel body.
+
+    Contact, slips and forces as the module :mod:`roadload.mbs._rolling` describes (point follower
+    below the wheel centre, kappa from the spin and the contact velocity, alpha, camber; MF 6.1 /
+    5.2 combined-slip Fx, Fy, Mz at the contact point on the wheel).
+
+    Parameters
+    ----------
+    name : str
+        Name of the tyre (unique in the model); its loads come out under it, its slips under
+        ``<name>.slip``.
+    body : str
+        The wheel body (spinning on a revolute joint to its upright).
+    wheel_center : numpy.ndarray
+        Wheel centre, m, global at the design position, shape ``(3,)``.
+    spin_axis : numpy.ndarray
+        The wheel's spin axis, global at the design position, shape ``(3,)``; either sense (the
+        left-pointing one, positive global y, is taken, so e_x points forward).
+    radius : float or None
+        Unloaded radius R0, m; None takes UNLOADED_RADIUS of the coefficients.
+    coefficients : numpy.ndarray
+        The tyre's coefficient vector, :func:`roadload.tyre.mf_coefficients` of its .tir file (with
+        the side it is mounted on).
+    stiffness : float, optional
+        Vertical stiffness C_z, N/m; default VERTICAL_STIFFNESS of the coefficients.
+    damping : float, optional
+        Vertical damping c_z, N s/m; default VERTICAL_DAMPING of the coefficients.
+    min_speed : float, optional
+        v_min, m/s, the low-speed bound of the slip denominators; default VXLOW of the
+        coefficients (1 m/s when the file gives none).
+
+    Raises
+    ------
+    ModelError
+        A coefficient vector of the wrong length or with non-finite values, a non-positive radius,
+        stiffness or minimum speed, a negative damping, or a spin axis that is zero or vertical
+        (the tyre is named).
+    """
+
+    name: str
+    body: str
+    wheel_center: np.ndarray
+    spin_axis: np.ndarray
+    radius: float | None
+    coefficients: np.ndarray
+    stiffness: float | None = None
+    damping: float | None = None
+    min_speed: float | None = None
+
+    def __post_init__(self) -> None:
+        what = f"rolling tyre '{self.name}'"
+        coef = np.array(self.coefficients, dtype=float).reshape(-1)
+        if coef.shape != (len(MF),) or not np.all(np.isfinite(coef)):
+            raise ModelError(f"{what}: coefficients must be the {len(MF)} finite values of "
+                             f"roadload.tyre.mf_coefficients(tir), got shape {coef.shape}")
+        coef.flags.writeable = False
+        object.__setattr__(self, "coefficients", coef)
+        object.__setattr__(self, "wheel_center", _vector(self.wheel_center, f"{what}: wheel_center"))
+        axis = _vector(self.spin_axis, f"{what}: spin_axis")
+        norm = np.linalg.norm(axis)
+        if norm == 0.0 or abs(axis[2]) > 0.999 * norm:
+            raise ModelError(f"{what}: spin_axis {axis.tolist()} must be a non-zero, non-vertical direction")
+        axis = axis / norm
+        object.__setattr__(self, "spin_axis", -axis if axis[1] < 0.0 else axis)
+        defaults = {"radius": coef[MF.UNLOADED_RADIUS], "stiffness": coef[MF.VERTICAL_STIFFNESS],
+                    "damping": coef[MF.VERTICAL_DAMPING], "min_speed": coef[MF.VXLOW]}
+        for key, default in defaults.items():
+            value = default if getattr(self, key) is None else getattr(self, key)
+            try:
+                value = float(value)
+            except (TypeError, ValueError):
+                raise ModelError(f"{what}: {key} must be a number, got {value!r}") from None
+            ok = np.isfinite(value) and (value >= 0.0 if key == "damping" else value > 0.0)
+            if not ok:
+                raise ModelError(f"{what}: {key} = {value} must be finite and "
+                                 f"{'>= 0' if key == 'damping' else '> 0'}")
+            object.__setattr__(self, key, value)
+
+
+@dataclass(frozen=True)
+class WheelTorque:
+    """A torque about ``axis`` on ``body_b``, its reaction on ``body_a`` (drive or brake torque).
+
+    The axis is fixed in ``body_a`` (the upright, which does not spin); the torque's value, N m,
+    positive about ``axis``, is an input per step like the road
+    (``TimeLoop.advance(..., torque=)``, ``dynamics.simulate(..., torque=)``); its output is the
+    moment on ``body_b`` (``mx my mz``) and the torque itself (``axial``).
+
+    Parameters
+    ----------
+    name : str
+        Name of the torque (unique in the model).
+    body_a : str
+        The body that takes the reaction (the upright), or ``'ground'``.
+    body_b : str
+        The body driven (the wheel).
+    axis : numpy.ndarray
+        Direction of the torque, global at the design position, shape ``(3,)`` (normalised here).
+
+    Raises
+    ------
+    ModelError
+        A zero or non-finite axis, or the same body twice (the torque is named).
+    """
+
+    name: str
+    body_a: str
+    body_b: str
+    axis: np.ndarray
+
+    def __post_init__(self) -> None:
+        axis = _vector(self.axis, f"wheel torque '{self.name}': axis")
+        if np.linalg.norm(axis) == 0.0:
+            raise ModelError(f"wheel torque '{self.name}': axis must not be zero")
+        if self.body_a == self.body_b:
+            raise ModelError(f"wheel torque '{self.name}': body_a and body_b are both '{self.body_a}'")
+        object.__setattr__(self, "axis", axis / np.linalg.norm(axis))
+
+
+def rolling_tables(tyres, index, r0, frames0, slip: bool):
+    """(rint, rflt, rcoef) of the rolling tyres; points and axes into the wheel body's frame."""
+    rint, rflt, rcoef = [], [], []
+    for t in tyres:
+        b = index[t.body]
+        if b < 0:
+            raise ModelError(f"rolling tyre '{t.name}' must sit on a moving wheel body, not the ground")
+        rot = frames0[b]
+        rint.append([b, 1 if slip else 0])
+        rflt.append([*(rot.T @ (t.wheel_center - r0[b])), *(rot.T @ t.spin_axis), t.radius, t.stiffness,
+                     t.damping, t.min_speed])
+        rcoef.append(t.coefficients)
+    return (np.array(rint, dtype=np.int64).reshape(-1, 2), np.array(rflt, float).reshape(-1, 10),
+            np.array(rcoef, float).reshape(-1, len(MF)))
+
+
+def torque_tables(torques, index, frames0, first_column: int):
+    """(qint, qflt) of the wheel torques; the axis into body a's frame, column first_column + k."""
+    qint, qflt = [], []
+    for k, tq in enumerate(torques):
+        a, b = index[tq.body_a], index[tq.body_b]
+        qint.append([a, b, first_column + k])
+        qflt.append(frames0[a].T @ tq.axis if a >= 0 else tq.axis)
+    return np.array(qint, dtype=np.int64).reshape(-1, 3), np.array(qflt, float).reshape(-1, 3)
+
+
+@njit(cache=True)
+def _unit_cross(a0, a1, a2, b0, b1, b2):
+    c0, c1, c2 = a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0
+    norm = np.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
+    return c0 / norm, c1 / norm, c2 / norm
+
+
+@njit(cache=True)
+def rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res):
+    """The contact of rolling tyre k into ``res`` (:data:`RECORD`,): P (3), e_x (3), e_y (3), n (3),
+    Fx, Fy, Fz, Mz (contact frame), kappa, alpha, gamma, V_x, Omega, R_e. Off the surface: the
+    force entries NaN and the surface's flag written."""
+    b = rint[k, 0]
+    rot = frames[b]
+    cx = r[b, 0] + rot[0, 0] * rflt[k, 0] + rot[0, 1] * rflt[k, 1] + rot[0, 2] * rflt[k, 2]
+    cy = r[b, 1] + rot[1, 0] * rflt[k, 0] + rot[1, 1] * rflt[k, 1] + rot[1, 2] * rflt[k, 2]
+    cz = r[b, 2] + rot[2, 0] * rflt[k, 0] + rot[2, 1] * rflt[k, 1] + rot[2, 2] * rflt[k, 2]
+    a0 = rot[0, 0] * rflt[k, 3] + rot[0, 1] * rflt[k, 4] + rot[0, 2] * rflt[k, 5]
+    a1 = rot[1, 0] * rflt[k, 3] + rot[1, 1] * rflt[k, 4] + rot[1, 2] * rflt[k, 5]
+    a2 = rot[2, 0] * rflt[k, 3] + rot[2, 1] * rflt[k, 4] + rot[2, 2] * rflt[k, 5]
+    radius, kz, cdamp, vmin = rflt[k, 6], rflt[k, 7], rflt[k, 8], rflt[k, 9]
+    # the lowest point of the wheel: first under the centre's normal, then under its own (2 passes)
+    px, py = cx, cy
+    h = sx = sy = 0.0
+    n0 = n1 = n2 = ex0 = ex1 = ex2 = gx = gy = gz = 0.0
+    for _ in range(2):
+        h, sx, sy = surface_height(sinfo, sz, px, py)
+        if not np.isfinite(h):
+            sinfo[OFF], sinfo[OFF_TYRE], sinfo[OFF_X], sinfo[OFF_Y] = 1.0, k, px, py
+            for e in range(RECORD):
+                res[e] = np.nan
+            return
+        norm = np.sqrt(sx * sx + sy * sy + 1.0)
+        n0, n1, n2 = -sx / norm, -sy / norm, 1.0 / norm
+        ex0, ex1, ex2 = _unit_cross(a0, a1, a2, n0, n1, n2)
+        # down the wheel plane: a x e_x
+        gx = cx + radius * (a1 * ex2 - a2 * ex1)
+        gy = cy + radius * (a2 * ex0 - a0 * ex2)
+        gz = cz + radius * (a0 * ex1 - a1 * ex0)
+        px, py = gx, gy
+    ey0, ey1, ey2 = n1 * ex2 - n2 * ex1, n2 * ex0 - n0 * ex2, n0 * ex1 - n1 * ex0
+    pen = (h - gz) * n2
+    pcx, pcy, pcz = gx + pen * n0, gy + pen * n1, gz + pen * n2
+    # velocity at P of the wheel without its spin
+    w0, w1, w2 = vel[b, 3], vel[b, 4], vel[b, 5]
+    spin = w0 * a0 + w1 * a1 + w2 * a2
+    u0, u1, u2 = w0 - spin * a0, w1 - spin * a1, w2 - spin * a2
+    d0, d1, d2 = pcx - r[b, 0], pcy - r[b, 1], pcz - r[b, 2]
+    v0 = vel[b, 0] + u1 * d2 - u2 * d1
+    v1 = vel[b, 1] + u2 * d0 - u0 * d2
+    v2 = vel[b, 2] + u0 * d1 - u1 * d0
+    vx = v0 * ex0 + v1 * ex1 + v2 * ex2
+    vy = v0 * ey0 + v1 * ey1 + v2 * ey2
+    vn = v0 * n0 + v1 * n1 + v2 * n2
+    fz = 0.0
+    elastic = 0.0
+    if pen > 0.0:
+        elastic = kz * pen
+        fz = max(elastic - cdamp * vn, 0.0)
+    coef = rcoef[k]
+    re = mf_effective_radius(coef, radius, elastic)
+    den = max(abs(vx), vmin)
+    kappa = -(vx - spin * re) / den
+    alpha = np.arctan(vy / den)
+    gamma = np.arcsin(max(-1.0, min(1.0, a0 * n0 + a1 * n1 + a2 * n2)))
+    fx = fy = mz = 0.0
+    if fz > 0.0 and rint[k, 1] != 0:
+        fx, fy, mz = mf_forces(coef, fz, kappa, alpha, gamma)
+    res[0], res[1], res[2] = pcx, pcy, pcz
+    res[3], res[4], res[5] = ex0, ex1, ex2
+    res[6], res[7], res[8] = ey0, ey1, ey2
+    res[9], res[10], res[11] = n0, n1, n2
+    res[12], res[13], res[14], res[15] = fx, fy, fz, mz
+    res[16], res[17], res[18] = kappa, alpha, gamma
+    res[19], res[20], res[21] = vx, spin, re
+
+
+@njit(cache=True)
+def contact_wrench(res, wr):
+    """wr (6,) = the global force and moment (at P) of a contact record on the wheel."""
+    fx, fy, fz, mz = res[12], res[13], res[14], res[15]
+    for e in range(3):
+        wr[e] = fx * res[3 + e] + fy * res[6 + e] + fz * res[9 + e]
+        wr[3 + e] = mz * res[9 + e]
+
+
+@njit(cache=True)
+def add_rolling_tyre_forces(q, r, vel, frames, rint, rflt, rcoef, sinfo, sz):
+    """Add the rolling tyres' contact forces (at P, on the wheel bodies) to q."""
+    res = np.empty(RECORD)
+    wr = np.empty(6)
+    for k in range(rint.shape[0]):
+        rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res)
+        contact_wrench(res, wr)
+        b = rint[k, 0]
+        d0, d1, d2 = res[0] - r[b, 0], res[1] - r[b, 1], res[2] - r[b, 2]
+        q[6 * b + 0] += wr[0]
+        q[6 * b + 1] += wr[1]
+        q[6 * b + 2] += wr[2]
+        q[6 * b + 3] += d1 * wr[2] - d2 * wr[1] + wr[3]
+        q[6 * b + 4] += d2 * wr[0] - d0 * wr[2] + wr[4]
+        q[6 * b + 5] += d0 * wr[1] - d1 * wr[0] + wr[5]
+
+
+@njit(cache=True)
+def torque_vector(k, frames, qint, qflt, inputs):
+    """(tau, T (3,)): the value of torque k from the per-step input row and its global vector."""
+    a, col = qint[k, 0], qint[k, 2]
+    tau = inputs[col]
+    t = np.empty(3)
+    for e in range(3):
+        if a >= 0:
+            t[e] = tau * (frames[a, e, 0] * qflt[k, 0] + frames[a, e, 1] * qflt[k, 1] + frames[a, e, 2] * qflt[k, 2])
+        else:
+            t[e] = tau * qflt[k, e]
+    return tau, t
+
+
+@njit(cache=True)
+def add_wheel_torques(q, frames, qint, qflt, inputs):
+    """Add the wheel torques (values in ``inputs`` at their columns) to q: +T on b, -T on a."""
+    for k in range(qint.shape[0]):
+        a, b = qint[k, 0], qint[k, 1]
+        _, t = torque_vector(k, frames, qint, qflt, inputs)
+        for e in range(3):
+            if b >= 0:
+                q[6 * b + 3 + e] += t[e]
+            if a >= 0:
+                q[6 * a + 3 + e] -= t[e]

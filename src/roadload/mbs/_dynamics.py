@@ -593,19 +593,24 @@ class TimeLoop:
 def _road_arrays(system: DynamicSystem, n_steps: int, road, torque=None):
     """The kernels' per-step input rows (z, z'): the vertical tyres' road (at least one column),
     then the wheel torques (N m; their rates are not used)."""
-    nt = max(1, len(system.tyres))
-    if road is None:
-        if system.tyres:
-            raise InputError("the model has tyres: give road = (z, z') arrays")
-        zeros = np.zeros((n_steps + 1, nt))
-        road = (zeros, zeros)
-    road = tuple(np.ascontiguousarray(np.asarray(x, float).reshape(n_steps + 1, nt)) for x in road)
+    road = _tyre_road(system, n_steps, road)
     values = _torque_values(system, n_steps, torque)
     if values is None:
         return road
     z = np.ascontiguousarray(np.concatenate([road[0], values], axis=1))
     v = np.ascontiguousarray(np.concatenate([road[1], np.zeros_like(values)], axis=1))
     return z, v
+
+
+def _tyre_road(system: DynamicSystem, n_steps: int, road):
+    """The vertical tyres' road (z, z'), (n_steps + 1, max(1, n_tyres)) each."""
+    nt = max(1, len(system.tyres))
+    if road is None:
+        if system.tyres:
+            raise InputError("the model has tyres: give road = (z, z') arrays")
+        zeros = np.zeros((n_steps + 1, nt))
+        return zeros, zeros
+    return tuple(np.ascontiguousarray(np.asarray(x, float).reshape(n_steps + 1, nt)) for x in road)
 
 
 def _torque_values(system: DynamicSystem, n_steps: int, torque) -> np.ndarray | None:
@@ -667,7 +672,7 @@ def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=
     if not (step > 0 and np.isfinite(step)) or n_steps < 1:
         raise InputError(f"step must be > 0 s and n_steps >= 1, got {step}, {n_steps}")
     s, sd, sdd = _drive_arrays(n_steps, system.n_drivers, drive, "drive")
-    road_z, road_v = _road_arrays(system, n_steps, road)
+    road_z, road_v = _tyre_road(system, n_steps, road)
     torque = _torque_values(system, n_steps, torque)
     loop, first, first_monitor = TimeLoop.start(
         system, step, (s, sd, sdd), (road_z, road_v), torque, t0=t0, frame=frame, outputs=outputs, rho_inf=rho_inf,

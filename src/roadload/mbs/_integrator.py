@@ -62,6 +62,7 @@ from roadload.mbs._rolling import (
     rolling_contact,
     torque_vector,
 )
+from roadload.mbs._surface import OFF as OFF_SURFACE
 
 JOINT, ELEMENT, CURVE, BUSHING, TYRE, ROLLING, SLIP, TORQUE = 0, 1, 2, 3, 4, 5, 6, 7
 #: the output frame code of a rolling tyre's loads in its contact frame (e_x, e_y, n)
@@ -385,7 +386,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     3 non-finite, 4 error estimate above max_error; ``step`` the global step number reached;
     ``row`` the equation with the largest residual (0..6nb-1 forces, then constraint rows).
     """
-    masses, inertia = tabs[0], tabs[1]
+    masses, inertia, sinfo = tabs[0], tabs[1], tabs[16]
     nb = st_r.shape[0]
     n = 6 * nb
     k0 = counters[0]
@@ -457,10 +458,14 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                     jtl[i] += jac[row, i] * lr
             fmax = 0.0
             smax = 1.0
+            total = 0.0  # a NaN force would pass max() unseen; the sum carries it
             for i in range(n):
                 res[i] = mq[i] + jtl[i] - q0[i]
+                total += res[i]
                 fmax = max(fmax, abs(res[i]))
                 smax = max(smax, abs(q0[i]), abs(jtl[i]))
+            if sinfo[OFF_SURFACE] != 0.0 or not np.isfinite(total):  # a rolling tyre off its road
+                return NOT_FINITE, k, 0
             pmax = 0.0
             for row in range(m):
                 res[n + row] = phi[row] / bp

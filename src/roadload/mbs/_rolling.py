@@ -5,10 +5,14 @@ evaluation, from the wheel body's own pose and velocity (all global):
 
 * wheel centre C and spin axis a (the design axis, taken in its left-pointing sense, fixed in the
   wheel body); road height h and slope (s_x, s_y) read from the :class:`RoadSurface` at the
-  lowest point of the wheel, normal n = (-s_x, -s_y, 1) / |.|; the contact frame (ISO-W): heading
+  lowest point of the wheel (found in three passes: under the centre, then under the point the
+  previous normal gives; the slope is the surface's continuous central difference),
+  normal n = (-s_x, -s_y, 1) / |.|; the contact frame (ISO-W): heading
   e_x = a x n / |a x n| (longitudinal = wheel plane x ground), e_y = n x e_x, and n;
 * the point follower: P_g = C + R0 (a x e_x), the lowest point of the undeformed wheel; penetration
-  d = (h - z_Pg) n_z (its distance to the road's tangent plane), contact point P = P_g + d n;
+  d = (h_t - z_Pg) n_z, its distance to the road's tangent plane (h_t that plane's height under
+  P_g), contact point P = P_g + d n; for an upright wheel P - C is along n, so the normal force
+  passes through the wheel centre (no spin moment from a bump), as on a rigid disc;
   loaded radius R_l = |P - C|;
 * the contact velocity V = v_C + (omega - (omega . a) a) x (P - C) (the wheel's velocity at P
   without its spin), V_x = V . e_x, V_y = V . e_y; the spin rate Omega = omega . a;
@@ -47,7 +51,7 @@ import numpy as np
 from numba import njit
 
 from roadload.errors import ModelError
-from roadload.mbs._surface import OFF, OFF_TYRE, OFF_X, OFF_Y, surface_height
+from roadload.mbs._surface import OFF, OFF_TYRE, OFF_X, OFF_Y, contact_surface
 from roadload.tyre import mf_effective_radius, mf_forces
 from roadload.tyre._mf_kernel import MF
 
@@ -232,12 +236,14 @@ def rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res):
     a1 = rot[1, 0] * rflt[k, 3] + rot[1, 1] * rflt[k, 4] + rot[1, 2] * rflt[k, 5]
     a2 = rot[2, 0] * rflt[k, 3] + rot[2, 1] * rflt[k, 4] + rot[2, 2] * rflt[k, 5]
     radius, kz, cdamp, vmin = rflt[k, 6], rflt[k, 7], rflt[k, 8], rflt[k, 9]
-    # the lowest point of the wheel: first under the centre's normal, then under its own (2 passes)
+    # the lowest point of the wheel: under the centre's normal, then twice under that point's own
     px, py = cx, cy
     h = sx = sy = 0.0
     n0 = n1 = n2 = ex0 = ex1 = ex2 = gx = gy = gz = 0.0
-    for _ in range(2):
-        h, sx, sy = surface_height(sinfo, sz, px, py)
+    for it in range(3):
+        if it > 0:
+            px, py = gx, gy
+        h, sx, sy = contact_surface(sinfo, sz, px, py)
         if not np.isfinite(h):
             sinfo[OFF], sinfo[OFF_TYRE], sinfo[OFF_X], sinfo[OFF_Y] = 1.0, k, px, py
             for e in range(RECORD):
@@ -250,7 +256,8 @@ def rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res):
         gx = cx + radius * (a1 * ex2 - a2 * ex1)
         gy = cy + radius * (a2 * ex0 - a0 * ex2)
         gz = cz + radius * (a0 * ex1 - a1 * ex0)
-        px, py = gx, gy
+    # the road's tangent plane through the last point read, normal n: P_g's distance to it
+    h = h + sx * (gx - px) + sy * (gy - py)
     ey0, ey1, ey2 = n1 * ex2 - n2 * ex1, n2 * ex0 - n0 * ex2, n0 * ex1 - n1 * ex0
     pen = (h - gz) * n2
     pcx, pcy, pcz = gx + pen * n0, gy + pen * n1, gz + pen * n2

@@ -7,6 +7,13 @@ compiled force kernel (:func:`surface_height`) reads both at each rolling tyre's
 every Newton iteration, so a vehicle whose position is a state rolls over it (no per-step
 height table).
 
+For the contact normal the kernel takes the slope as the central difference over one node
+spacing either side (:func:`contact_surface`), ``(h(x + dx) - h(x - dx)) / 2 dx`` (one-sided at
+the grid's edges): the bilinear patch's own slope jumps at every node line, and a point follower
+whose normal jumped there would move its contact point by R0 times the jump (12 mm for a slope
+change of 0.03), a jump of the force that stalls Newton on a rough road; the central difference
+is continuous and equals the slope on a plane.
+
 Off the grid: a contact point outside ``[x0, x0 + (nx - 1) dx] x [y0, y0 + (ny - 1) dy]`` has no
 height. The kernel then returns NaN (the force becomes non-finite and the step stops) and writes
 the tyre and the point into the surface's flag array, from which the run's error names the tyre,
@@ -165,4 +172,21 @@ def surface_height(info, z, x, y):
     h = (z00 * (1.0 - fu) + z10 * fu) * (1.0 - fw) + (z01 * (1.0 - fu) + z11 * fu) * fw
     sx = ((z10 - z00) * (1.0 - fw) + (z11 - z01) * fw) / info[DX]
     sy = ((z01 - z00) * (1.0 - fu) + (z11 - z10) * fu) / info[DY]
+    return h, sx, sy
+
+
+@njit(cache=True)
+def contact_surface(info, z, x, y):
+    """(height, s_x, s_y) at global (x, y) for a tyre contact: the bilinear height and the slope as
+    central differences over one node spacing (sample points clamped to the grid); NaN height off
+    the grid."""
+    h, sx, sy = surface_height(info, z, x, y)
+    if info[FLAT] != 0.0 or not np.isfinite(h):
+        return h, sx, sy
+    lo_x, hi_x = info[X0], info[X0] + (info[NX] - 1.0) * info[DX]
+    lo_y, hi_y = info[Y0], info[Y0] + (info[NY] - 1.0) * info[DY]
+    xa, xb = max(lo_x, x - info[DX]), min(hi_x, x + info[DX])
+    ya, yb = max(lo_y, y - info[DY]), min(hi_y, y + info[DY])
+    sx = (surface_height(info, z, xb, y)[0] - surface_height(info, z, xa, y)[0]) / (xb - xa)
+    sy = (surface_height(info, z, x, yb)[0] - surface_height(info, z, x, ya)[0]) / (yb - ya)
     return h, sx, sy

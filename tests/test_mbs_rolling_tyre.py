@@ -1,0 +1,277 @@
+"""The rolling tyre in the multibody engine: a single-wheel rig against statics, moment balance and
+the numpy Magic Formula (roadload.tyre.MagicFormula, itself checked against MFeval).
+
+The rig: a sled driven along x at constant speed (translational joint to the ground, a point
+driver), a carrier on a vertical translational joint to the sled (the vertical load: its weight
+plus the wheel's), the wheel on a revolute joint to the carrier, the rolling tyre on the wheel.
+Gravity 9.81 m/s^2, step 1 ms, rho_inf 0.8.
+
+References and tolerances:
+
+* statics: the contact force equals the weight of carrier and wheel (Newton's first law); 1e-6
+  relative (the Newton tolerance of the equilibrium is 1e-10 of the largest force).
+* free rolling and braking, steady state: the wheel's moment balance about its spin axis gives
+  Fx R_l = tau (no bearing friction, no rolling resistance), and Fx is then the numpy Magic
+  Formula's at the kappa the engine reports; the spin rate is V (1 + kappa) / R_e with R_e from
+  MF-Tyre's effective-radius formula written out in the test from the .tir values. The transient
+  has decayed by 1e-8 after the 3 s simulated (the spin mode's time constant I / (K_x R^2 / V) is
+  ~1 ms, the vertical mode is damped 20 %), so 1e-6 relative (Fx) and 1e-7 (omega) are bounds on
+  the engine, not the transient.
+* slip angle: the heading yawed by psi gives alpha = -psi exactly (the contact velocity is the
+  carrier's), and the steady Fy, Mz are the numpy Magic Formula's at the engine's (Fz, kappa,
+  alpha, gamma): 1e-6 relative (transient decayed as above; the two formulas agree to the bit).
+* road surface: on a ramp the wheel centre sits at the road height of the contact x (numpy's
+  np.interp of the nodes at the contact point the geometry gives) plus the loaded radius along
+  the normal, within 1e-6 m (the static deflection changes with the slope by 1e-4 m; the
+  test takes the deflection from the engine's Fz, so what remains is the height look-up).
+* energy: a coasting wheel (sled free in x) on a wavy surface loses mechanical energy (kinetic +
+  potential + tyre spring); its transient excess falls with the grid spacing squared (the one
+  non-conservative part of the contact, see the test).
+"""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from roadload import mbs
+from roadload.errors import InputError, ModelError, SolverError
+from roadload.mbs._dynamics import kinetic_energy, simulate
+from roadload.tyre import MagicFormula, mf_coefficients, parse_tir, read_tir
+
+DATA = Path(__file__).parent / "data" / "tyre"
+G = 9.81
+CARRIER, WHEEL = 600.0, 20.0
+LOAD = (CARRIER + WHEEL) * G
+
+
+def _rig(name="MagicFormula61_Parameters", yaw=0.0, surface=None, torque=False, driven=True, damping=None,
+         x0=0.0, tir=None):
+    tir = read_tir(DATA / f"{name}.tir") if tir is None else tir
+    coef = mf_coefficients(tir)
+    p = tir.parameters()
+    r0, kz = p["UNLOADED_RADIUS"], p["VERTICAL_STIFFNESS"]
+    z_road = 0.0 if surface is None else float(surface.height(x0, 0.0))
+    wc = (x0, 0.0, z_road + r0 - LOAD / kz)
+    m = mbs.Model("rig", gravity=(0, 0, -G))
+    m.add_body("sled", mass=10.0, center_of_mass=wc, inertia=(1, 1, 1))
+    m.add_body("carrier", mass=CARRIER, center_of_mass=wc, inertia=(10, 10, 10))
+    m.add_body("wheel", mass=WHEEL, center_of_mass=wc, inertia=(0.8, 1.2, 0.8))
+    m.add_joint("slide", "translational", "ground", "sled", point=wc, axis=(1, 0, 0))
+    if driven:
+        m.add_driver("push", "ground", "sled", wc, (1, 0, 0))
+    m.add_joint("vertical", "translational", "sled", "carrier", point=wc, axis=(0, 0, 1))
+    axis = (-np.sin(yaw), np.cos(yaw), 0.0)
+    m.add_joint("hub", "revolute", "carrier", "wheel", point=wc, axis=axis)
+    # vertical damping 20 % of critical for the carrier on the tyre, so the start transient dies
+    c = 0.4 * np.sqrt(kz * (CARRIER + WHEEL)) if damping is None else damping
+    tyre = mbs.RollingTyre("tyre", "wheel", wc, axis, None, coef, damping=c)
+    torques = (mbs.WheelTorque("brake", "carrier", "wheel", axis),) if torque else ()
+    system = mbs.DynamicSystem.build(m, rolling_tyres=(tyre,), surface=surface, torques=torques)
+    return system, MagicFormula(tir), p
+
+
+def _run(system, speed, n, step=1e-3, torque=None, omega=None, driven=True):
+    t = np.arange(n + 1) * step
+    drive = None
+    if driven:
+        s = (speed * t).reshape(-1, 1)
+        drive = (s, np.full_like(s, speed), np.zeros_like(s))
+    vel = np.zeros((system.model.nb, 6))
+    vel[:, 0] = speed
+    vel[2, 4] = speed / 0.38 if omega is None else omega
+    return simulate(system, step, n, drive, torque=torque, velocity=vel, keep_states=True)
+
+
+def _effective_radius(p, fz_elastic):
+    rho = fz_elastic / p["FNOMIN"]
+    return p["UNLOADED_RADIUS"] - p["FNOMIN"] / p["VERTICAL_STIFFNESS"] * (
+        p["DREFF"] * np.arctan(p["BREFF"] * rho) + p["FREFF"] * rho)
+
+
+@pytest.mark.parametrize("name", ["MagicFormula61_Parameters", "MagicFormula52_Parameters"])
+def test_static_load_and_free_rolling(name):
+    system, mf, p = _rig(name)
+    res = _run(system, 10.0, 3000)
+    loads, slip = res.load("tyre"), res.load("tyre.slip")
+    assert loads[0, 2] == pytest.approx(LOAD, rel=1e-6)  # statics: the weight
+    fz, kappa, omega, re = loads[-1, 2], slip[-1, 0], slip[-1, 4], slip[-1, 5]
+    assert fz == pytest.approx(LOAD, rel=1e-6)
+    # free rolling: no torque about the spin axis, so Fx = 0 and kappa is the root of the MF's Fx
+    kappa0 = brentq(lambda k: float(mf.forces(fz, k, 0.0, 0.0).fx), -0.05, 0.05, xtol=1e-14)
+    assert abs(loads[-1, 0]) < 1e-6 * LOAD
+    assert kappa == pytest.approx(kappa0, abs=1e-7)
+    assert re == pytest.approx(_effective_radius(p, fz), rel=1e-12)  # no vertical motion left: Fz elastic
+    assert omega == pytest.approx(10.0 * (1.0 + kappa0) / re, rel=1e-7)
+
+
+def test_brake_torque_moment_balance_and_magic_formula_slip():
+    system, mf, p = _rig(torque=True)
+    tau = -600.0  # N m about the left-pointing spin axis: braking
+    n = 3000
+    res = _run(system, 10.0, n, torque=np.full((n + 1, 1), tau))
+    loads, slip = res.load("tyre"), res.load("tyre.slip")
+    wheel_z = res.states[-1, 2, 2]  # the road is z = 0: the loaded radius is the centre's height
+    fx = loads[-1, 0]
+    assert fx == pytest.approx(tau / wheel_z, rel=1e-6)  # Fx R_l = tau about the spin axis
+    assert res.load("brake")[-1, 6] == tau
+    assert res.load("brake")[-1, 4] == pytest.approx(tau, rel=1e-12)  # my: the torque on the wheel
+    kappa = brentq(lambda k: float(mf.forces(loads[-1, 2], k, 0.0, 0.0).fx) - fx, -0.2, 0.0, xtol=1e-14)
+    assert slip[-1, 0] == pytest.approx(kappa, abs=1e-7)
+    assert slip[-1, 0] < -1e-3  # it really brakes
+
+
+@pytest.mark.parametrize("psi_deg", [1.0, 3.0, -4.0])
+def test_slip_angle_rig_gives_the_magic_formula_side_force(psi_deg):
+    psi = np.radians(psi_deg)
+    system, mf, _ = _rig(yaw=psi)
+    res = _run(system, 15.0, 2500, omega=15.0 / 0.38)
+    slip = res.load("tyre.slip")
+    kappa, alpha, gamma = slip[-1, 0], slip[-1, 1], slip[-1, 2]
+    # the velocities of index-3 generalized-alpha meet the velocity constraints to O(h^2) only
+    # (monitor[:, 1]): the carrier's lateral velocity is 1e-7 m/s of 15 m/s, alpha 1e-8 rad off
+    assert alpha == pytest.approx(-psi, abs=1e-7)
+    assert abs(gamma) < 1e-9  # the revolute axis holds to the position tolerance, 1e-10 rad
+    # the loads in the contact frame (e_x, e_y, n): frame="joint"
+    contact = simulate(system, 1e-3, 2500, _drive(15.0, 2500), frame="joint",
+                       velocity=_velocity(system, 15.0, 15.0 / 0.38)).load("tyre")
+    fz = contact[-1, 2]
+    ref = mf.forces(fz, kappa, alpha, gamma)
+    assert contact[-1, 1] == pytest.approx(float(ref.fy), rel=1e-6)
+    assert contact[-1, 5] == pytest.approx(float(ref.mz), rel=1e-6)
+    assert contact[-1, 0] == pytest.approx(0.0, abs=1e-6 * LOAD)  # free rolling
+    assert np.sign(contact[-1, 1]) == np.sign(psi)  # yawed left (alpha < 0): pushed left
+    # the global lateral force is the contact one turned by the heading
+    glob = res.load("tyre")[-1]
+    assert glob[1] == pytest.approx(contact[-1, 0] * np.sin(psi) + contact[-1, 1] * np.cos(psi), rel=1e-6)
+
+
+def _drive(speed, n, step=1e-3):
+    s = (speed * np.arange(n + 1) * step).reshape(-1, 1)
+    return s, np.full_like(s, speed), np.zeros_like(s)
+
+
+def _velocity(system, speed, omega):
+    vel = np.zeros((system.model.nb, 6))
+    vel[:, 0] = speed
+    vel[2, 4] = omega
+    return vel
+
+
+def test_ramp_is_read_at_the_contact_point():
+    dx, slope, x_ramp = 0.05, 0.04, 2.0
+    x = np.arange(0.0, 20.0 + dx / 2, dx)
+    heights = np.where(x > x_ramp, slope * (x - x_ramp), 0.0)
+    surface = mbs.RoadSurface(0.0, dx, -1.0, 1.0, np.column_stack([heights] * 3))
+    system, _, p = _rig(surface=surface)
+    speed, n = 5.0, 3000
+    res = _run(system, speed, n)
+    loads = res.load("tyre")
+    k = n  # on the ramp, 13 m past its start: the transient of the ramp's kink has decayed
+    centre = res.states[k, 2, 0:3]
+    normal = np.array([-slope, 0.0, 1.0]) / np.hypot(slope, 1.0)
+    # the contact force along the normal (axial: Fz), the deflection from it (the spring only: steady)
+    fz = loads[k, 6]
+    assert loads[k, 0:3] @ normal == pytest.approx(fz, rel=1e-12)
+    deflection = fz / p["VERTICAL_STIFFNESS"]
+    loaded = p["UNLOADED_RADIUS"] - deflection
+    contact = centre - loaded * normal  # the contact point of an upright wheel: along the normal
+    assert contact[0] > x_ramp + 1.0
+    assert contact[2] == pytest.approx(np.interp(contact[0], x, heights), abs=1e-6)
+    # and before the ramp the wheel rolls level: the height was read at the contact, not ahead
+    before = int((x_ramp - 0.5) / speed / 1e-3)
+    assert abs(res.states[before, 2, 2] - res.states[0, 2, 2]) < 1e-6
+
+
+def test_leaving_the_surface_is_an_error_naming_tyre_time_and_x():
+    dx = 0.1
+    surface = mbs.RoadSurface(-1.0, dx, -1.0, 1.0, np.zeros((31, 3)))  # x -1 .. 2 m
+    system, _, _ = _rig(surface=surface)
+    off = r"t = 0\.2 s.*rolling tyre 'tyre' left the road surface: contact at x = 2 m.*grid x -1\.\.2 m"
+    with pytest.raises(SolverError, match=off):
+        _run(system, 10.0, 400)
+
+
+def _passive_tyre():
+    """The MF 6.1 file made passive for the energy check: R_e = R_l (DREFF = 0, FREFF = 1, so
+    R_e = R0 - Fz / Cz, the loaded radius of an upright wheel) and no longitudinal shifts (PHX, PVX,
+    RHX1 = 0, so Fx kappa >= 0). The contact force's power on the wheel is then -Fx kappa |V_x| -
+    Fy V_y <= 0 (no energy source); with MF-Tyre's R_e > R_l it would feed Fx Omega (R_e - R_l) in,
+    the known inconsistency of an effective rolling radius with a rigid-ring lever."""
+    text = (DATA / "MagicFormula61_Parameters.tir").read_text()
+    keys = {"DREFF": 0.0, "FREFF": 1.0, "PHX1": 0.0, "PHX2": 0.0, "PVX1": 0.0, "PVX2": 0.0, "RHX1": 0.0}
+    lines = [f"{line.split('=')[0].strip()} = {keys[line.split('=')[0].strip()]}"
+             if "=" in line and line.split("=")[0].strip() in keys else line for line in text.splitlines()]
+    return parse_tir("\n".join(lines), "passive.tir")
+
+
+def _coast_energy(dx):
+    """Energy history of the passive tyre's rig coasting (no driver, no tyre damping) at 10 m/s over
+    a wavy road of three sines (0.5 mm, wavelengths 0.7, 1.3, 2.9 m) sampled every ``dx``."""
+    x = -1.0 + dx * np.arange(int(30.0 / dx))
+    wave = sum(0.0005 * np.sin(2.0 * np.pi * x / w + ph) for w, ph in ((0.7, 0.3), (1.3, 1.0), (2.9, 2.0)))
+    heights = np.repeat((wave * np.clip(x - 0.5, 0.0, 1.0))[:, None], 3, axis=1)
+    system, _, p = _rig(surface=mbs.RoadSurface(-1.0, dx, -1.0, 1.0, heights), driven=False, damping=0.0,
+                        tir=_passive_tyre())
+    radius = p["UNLOADED_RADIUS"] - LOAD / p["VERTICAL_STIFFNESS"]
+    res = _run(system, 10.0, 2000, driven=False, omega=10.0 / radius)
+    fz = res.load("tyre")[:, 2]
+    potential = G * (res.states[:, :, 2] @ system.tabs[0]) + 0.5 * fz**2 / p["VERTICAL_STIFFNESS"]
+    return kinetic_energy(system, res.states) + potential, kinetic_energy(system, res.states[:1])[0], res
+
+
+def test_coasting_wheel_on_a_wavy_road_loses_energy():
+    """Energy: kinetic + potential (gravity) + the tyre spring's 1/2 Fz^2 / Cz.
+
+    With the passive tyre the slip forces only dissipate, the normal force is the gradient of the
+    spring energy but for the normal's slope being the surface's central difference (O(dx^2) off
+    the true slope on a smooth road): the work of that difference is the one energy source. So
+    the energy at the end is below the start, any transient excess falls with dx^2 (asserted: at
+    least 2.5x for half the spacing; 4x in the limit), and at dx = 1 cm it is below 1e-6 of the
+    kinetic energy (measured 5e-7). On a rough bilinear grid (slopes changing by several per cent
+    from node to node) the point follower is not energy-consistent (measured +0.15 % on a 4 mm
+    random road): such a road wants the enveloping filter first."""
+    coarse, _, _ = _coast_energy(0.02)
+    fine, kinetic0, res = _coast_energy(0.01)
+    assert res.states[-1, 0, 0] > 19.0  # it rolled over the wavy part
+    assert np.all(res.load("tyre")[:, 2] > 0.0)  # in contact throughout
+    assert fine[-1] < fine[0] and coarse[-1] < coarse[0]
+    excess_fine, excess_coarse = np.max(fine - fine[0]), np.max(coarse - coarse[0])
+    assert excess_fine < 1e-6 * kinetic0
+    assert excess_coarse > 2.5 * excess_fine
+
+
+def test_bad_input_is_refused_naming_the_item():
+    coef = mf_coefficients(read_tir(DATA / "MagicFormula61_Parameters.tir"))
+    with pytest.raises(InputError, match="dx must be > 0"):
+        mbs.RoadSurface(0.0, 0.0, 0.0, 1.0, np.zeros((3, 3)))
+    with pytest.raises(InputError, match="at least 2 nodes"):
+        mbs.RoadSurface(0.0, 1.0, 0.0, 1.0, np.zeros((1, 3)))
+    bad = np.zeros((3, 3))
+    bad[1, 2] = np.nan
+    with pytest.raises(InputError, match=r"z\[1, 2\] \(x = 1 m, y = 2 m\)"):
+        mbs.RoadSurface(0.0, 1.0, 0.0, 1.0, bad)
+    with pytest.raises(InputError, match="off the grid"):
+        mbs.RoadSurface(0.0, 1.0, 0.0, 1.0, np.zeros((3, 3))).height(5.0, 0.0)
+    with pytest.raises(ModelError, match="rolling tyre 'fl.tyre'.*coefficients"):
+        mbs.RollingTyre("fl.tyre", "wheel", (0, 0, 0.3), (0, 1, 0), 0.3, coef[:10])
+    with pytest.raises(ModelError, match="rolling tyre 'fl.tyre'.*spin_axis"):
+        mbs.RollingTyre("fl.tyre", "wheel", (0, 0, 0.3), (0, 0, 1), 0.3, coef)
+    with pytest.raises(ModelError, match="rolling tyre 'fl.tyre'.*stiffness"):
+        mbs.RollingTyre("fl.tyre", "wheel", (0, 0, 0.3), (0, 1, 0), 0.3, coef, stiffness=-1.0)
+    with pytest.raises(ModelError, match="wheel torque 'fl.drive'.*zero"):
+        mbs.WheelTorque("fl.drive", "upright", "wheel", (0, 0, 0))
+    system, _, _ = _rig(torque=True)
+    with pytest.raises(InputError, match=r"torque: expected \(11, 1\).*brake"):
+        _run(system, 10.0, 10, torque=np.zeros((11, 2)))
+
+
+def test_surface_heights_are_bilinear():
+    """RoadSurface.height against the bilinear formula written out (corner weights)."""
+    z = np.array([[0.0, 1.0], [2.0, 5.0]])
+    surface = mbs.RoadSurface(1.0, 0.5, -1.0, 2.0, z)
+    u, w = 0.3, 0.6
+    expected = (1 - u) * (1 - w) * 0.0 + u * (1 - w) * 2.0 + (1 - u) * w * 1.0 + u * w * 5.0
+    assert surface.height(1.0 + 0.5 * u, -1.0 + 2.0 * w) == pytest.approx(expected, rel=1e-15)
+    assert surface.height(1.5, 1.0) == pytest.approx(5.0)  # the far corner belongs to the grid

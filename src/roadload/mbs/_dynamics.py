@@ -297,9 +297,11 @@ def equilibrium(system: DynamicSystem, drive0, road0=None, state: State | None =
                                 road_z, road_v, 0.0, 1.0)
         try:
             if system.rolling_tyres:
-                # rcond: a direction whose stiffness is round-off of the finite differences (1e-9 of
-                # the largest) is a free one, not a stiff one to move along
-                step = np.linalg.lstsq(s, -res, rcond=1e-9)[0]
+                # rcond: a direction whose stiffness is the round-off of the forward differences
+                # (force round-off 1e-16 F over the 1e-7 perturbation: measured 1e-14 of the largest
+                # singular value on a free car) is a free one, not one to move along; a weak physical
+                # stiffness (a car's x-pitch coupling: 1e-10) is kept
+                step = np.linalg.lstsq(s, -res, rcond=1e-12)[0]
             else:
                 step = np.linalg.solve(s, -res)
         except np.linalg.LinAlgError:

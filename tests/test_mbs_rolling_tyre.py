@@ -275,3 +275,33 @@ def test_surface_heights_are_bilinear():
     expected = (1 - u) * (1 - w) * 0.0 + u * (1 - w) * 2.0 + (1 - u) * w * 1.0 + u * w * 5.0
     assert surface.height(1.0 + 0.5 * u, -1.0 + 2.0 * w) == pytest.approx(expected, rel=1e-15)
     assert surface.height(1.5, 1.0) == pytest.approx(5.0)  # the far corner belongs to the grid
+
+
+def test_low_speed_fade_and_a_start_from_rest():
+    """Below v_min (VXLOW = 1 m/s) the slips take v_min as denominator and the slip forces are the
+    Magic Formula's times w = (1 - cos(pi s / v_min)) / 2, s the contact speed: checked at 0.5 m/s
+    against the numpy MF at the engine's slips (1e-6 relative, as the slip-angle rig). From rest
+    (sled accelerated at 2 m/s^2 from 0, wheel at rest) the run passes V_x = 0 without a failure,
+    the forces are zero at the start and grow continuously."""
+    psi = np.radians(2.0)
+    system, mf, _ = _rig(yaw=psi)
+    speed = 0.5
+    spin = speed / system.rolling_tyres[0].effective_radius(LOAD)  # start rolling (see effective_radius)
+    res = simulate(system, 1e-3, 2000, _drive(speed, 2000), frame="joint", velocity=_velocity(system, speed, spin))
+    loads, slip = res.load("tyre"), res.load("tyre.slip")
+    kappa, alpha, vx, omega, re = slip[-1, 0], slip[-1, 1], slip[-1, 3], slip[-1, 4], slip[-1, 5]
+    assert alpha == pytest.approx(np.arctan(-speed * np.sin(psi) / 1.0), abs=1e-7)  # V_y / v_min
+    s = max(abs(vx), speed * np.sin(psi), abs(omega * re))
+    fade = 0.5 * (1.0 - np.cos(np.pi * s / 1.0))
+    ref = mf.forces(loads[-1, 2], kappa, alpha, 0.0)
+    assert loads[-1, 1] == pytest.approx(fade * float(ref.fy), rel=1e-6)
+    # from rest
+    system, _, _ = _rig()
+    n, step, accel = 2000, 1e-3, 2.0
+    t = np.arange(n + 1) * step
+    s = (0.5 * accel * t**2).reshape(-1, 1)
+    res = simulate(system, step, n, (s, accel * t.reshape(-1, 1), np.full_like(s, accel)))
+    fx = res.load("tyre")[:, 0]
+    assert fx[0] == 0.0
+    assert np.max(np.abs(np.diff(fx))) < 50.0  # N per ms: no jump through V_x = 0
+    assert res.load("tyre.slip")[-1, 4] > 0.9 * accel * t[-1] / 0.39  # the wheel was dragged into rolling

@@ -23,8 +23,11 @@ evaluation, from the wheel body's own pose and velocity (all global):
   C_z d (:func:`roadload.tyre.mf_effective_radius`: R0 - (Fz0 / C_z)(DREFF atan(BREFF C_z d / Fz0)
   + FREFF C_z d / Fz0)), i.e. the radius at which the free-rolling wheel's spin matches its speed.
   Low speed: v_min (VXLOW of the .tir, 1 m/s, unless given) bounds the denominators, so below
-  it the slips are the slip velocities over v_min and the forces fade in with them, linearly
-  from zero at zero slip velocity: no singularity at V_x -> 0 and no force on a wheel at rest.
+  it the slips are the slip velocities over v_min (no singularity at V_x -> 0), and the slip
+  forces Fx, Fy, Mz are faded in by w = (1 - cos(pi s / v_min)) / 2 for s < v_min (MFeval's
+  smooth low-speed reduction), s = max(|V_x|, |V_y|, |Omega R_e|) the contact's speed: no force
+  on a wheel at rest (the Magic Formula's shifts alone would push a standing car, 0.07 Fz for
+  the MF 6.1 example's PVX1), while a wheel spun up from rest, or sliding, takes hold.
   The slip relaxation lengths are not modelled (steady-state slip);
 * Fx, Fy, Mz: the compiled combined-slip Magic Formula (:func:`roadload.tyre.mf_forces`, MF 6.1
   or 5.2 by the file's FITTYP) at (Fz, kappa, alpha, gamma); the force Fx e_x + Fy e_y + Fz n and
@@ -147,6 +150,26 @@ class RollingTyre:
                 raise ModelError(f"{what}: {key} = {value} must be finite and "
                                  f"{'>= 0' if key == 'damping' else '> 0'}")
             object.__setattr__(self, key, value)
+
+    def effective_radius(self, fz: float) -> float:
+        """The effective rolling radius R_e (m) at the vertical load ``fz``, as the kernel takes it.
+
+        A run should start with each wheel spinning at about V / R_e (at the static load): the slip
+        forces are stiff in the spin (dFx / dOmega = K_x R_e^2 / V, ~7e3 N m s at 2 m/s against a
+        wheel's ~1 kg m^2), so a start several per cent off the rolling spin asks the Newton
+        iteration for a large jump in its first steps, which it may not make at low speed.
+
+        Parameters
+        ----------
+        fz : float
+            Vertical load, N (the elastic part, C_z d).
+
+        Returns
+        -------
+        float
+            R_e, m.
+        """
+        return float(mf_effective_radius(self.coefficients, self.radius, float(fz)))
 
 
 @dataclass(frozen=True)
@@ -286,6 +309,10 @@ def rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res):
     fx = fy = mz = 0.0
     if fz > 0.0 and rint[k, 1] != 0:
         fx, fy, mz = mf_forces(coef, fz, kappa, alpha, gamma)
+        speed = max(abs(vx), abs(vy), abs(spin * re))
+        if speed < vmin:
+            fade = 0.5 * (1.0 - np.cos(np.pi * speed / vmin))
+            fx, fy, mz = fade * fx, fade * fy, fade * mz
     res[0], res[1], res[2] = pcx, pcy, pcz
     res[3], res[4], res[5] = ex0, ex1, ex2
     res[6], res[7], res[8] = ey0, ey1, ey2

@@ -6,7 +6,10 @@
 driver (g = Phi_q^T lambda, [SuspensionLoadsMethod] eq. 5, moved to the joint point) and the force of every
 element, bushing and tyre: ``fx fy fz mx my mz`` on the body farther from the chassis (the
 joint's child, the element's body b) from its partner, plus the axial force (tension positive
-for a distance link, compression positive for springs, dampers, stops and tyres).
+for a distance link, compression positive for springs, dampers, stops and tyres). A rolling tyre
+gives its contact force and moment on the wheel at the contact point (axial: Fz; in the
+``joint`` frame the contact frame e_x, e_y, n) and, under ``<name>.slip``, its slips
+(``mbs.SLIP_CHANNELS``); a wheel torque its moment on body b (axial: the torque).
 
 Initial conditions (consistent, Arnold & Bruels 2007 sec. 4): the static equilibrium at the
 drive's first value (Newton on ``Q - Phi_q^T lambda = 0, Phi = 0`` with the same forces as the
@@ -188,7 +191,8 @@ class DynamicResult:
     time : numpy.ndarray
         Times of the steps, s, shape ``(n_steps + 1,)``.
     names : tuple of str
-        The outputs (joints, drivers, elements, bushings, tyres).
+        The outputs (joints, drivers, elements, bushings, tyres, rolling tyres and their
+        ``<name>.slip``, wheel torques).
     loads : numpy.ndarray
         ``(fx fy fz mx my mz axial)`` per step and output (N, N m), in ``frame``, shape
         ``(n_steps + 1, n_outputs, 7)``.

@@ -58,7 +58,8 @@ from roadload.mbs._surface import OFF, OFF_TYRE, OFF_X, OFF_Y, contact_surface
 from roadload.tyre import mf_effective_radius, mf_forces
 from roadload.tyre._mf_kernel import MF
 
-#: the slip channels of a rolling tyre's ``<name>.slip`` output, in the slots fx..mz, axial
+#: the channels of a rolling tyre's ``<name>.slip`` output, in its slots fx fy fz mx my mz axial:
+#: kappa (-), alpha (rad), gamma (rad), V_x (m/s), spin rate Omega (rad/s), R_e (m), Fz (N)
 SLIP_CHANNELS = ("kappa", "alpha", "gamma", "vx", "omega", "effective_radius", "fz")
 #: length of the per-tyre contact record of :func:`rolling_contact`
 RECORD = 22
@@ -75,9 +76,20 @@ def _vector(value, what: str) -> np.ndarray:
 class RollingTyre:
     """A Magic Formula tyre rolling on a :class:`RoadSurface`, on a spinning wheel body.
 
-    Contact, slips and forces as the module :mod:`roadload.mbs._rolling` describes (point follower
-    below the wheel centre, kappa from the spin and the contact velocity, alpha, camber; MF 6.1 /
-    5.2 combined-slip Fx, Fy, Mz at the contact point on the wheel).
+    Contact: a point follower, the lowest point of the undeformed wheel (radius R0, in the wheel
+    plane, towards the road's normal n) against the road's tangent plane; penetration d, normal
+    load Fz = C_z d + c_z d' while positive (never pulling). Contact frame (ISO-W): e_x = a x n
+    (longitudinal = wheel plane x ground), e_y = n x e_x, n. Slips from the wheel's own motion:
+    kappa = -(V_x - Omega R_e) / max(|V_x|, v_min), alpha = atan(V_y / max(|V_x|, v_min)),
+    inclination gamma = asin(a . n), with V the wheel's velocity at the contact point without its
+    spin, Omega its spin rate and R_e MF-Tyre's effective rolling radius
+    (:meth:`effective_radius`). Forces: the compiled MF 6.1 / 5.2 combined-slip Fx, Fy, Mz
+    (:func:`roadload.tyre.mf_forces`) at (Fz, kappa, alpha, gamma), faded in below v_min by
+    (1 - cos(pi s / v_min)) / 2 with s the contact speed, acting at the contact point on the
+    wheel; no rolling resistance or overturning moment. A static solution takes the vertical
+    contact only. Loads out under ``name`` (``fx fy fz mx my mz`` at the contact on the wheel; in
+    the ``joint`` frame the contact frame; axial = Fz), slips under ``<name>.slip``
+    (:data:`SLIP_CHANNELS`).
 
     Parameters
     ----------

@@ -3,12 +3,12 @@
 :class:`roadload.tyre.MagicFormula` evaluates MF 5.2 / 6.1 in numpy over arrays; a multibody time
 loop needs the same forces for one tyre at one operating point, thousands of times a second,
 inside a numba-compiled force kernel that cannot hold Python objects. :func:`mf_coefficients`
-turns a :class:`~roadload.tyre.TirFile` into a flat float vector (the layout :data:`MF` names,
+turns a :class:`~roadload.tyre.TirFile` into a flat float vector (the layout ``MF`` names,
 absent scaling factors 1, absent coefficients 0, as the numpy class reads them) and
 :func:`mf_forces` evaluates the combined-slip Fx, Fy, Mz from it: the same equations, the same
 order of operations and the same options as :meth:`MagicFormula.forces` with ``limits="ignore"``
 (Pacejka 2012, 4.E1-4.E78 with the MF-Tyre 6.1 paper's trail terms; the MF 5.2 manual's camber
-terms; see :mod:`roadload.tyre._magic_formula`), so the two agree to round-off
+terms; see roadload/tyre/_magic_formula.py), so the two agree to round-off
 (tests/test_tyre_mf_kernel.py). The numpy class stays the readable reference.
 
 The vector also carries what a rolling tyre needs besides the forces: the vertical stiffness and
@@ -68,10 +68,11 @@ def mf_coefficients(tir: TirFile, *, side: str | None = None, pressure: float | 
                     alpha_star: bool = False) -> np.ndarray:
     """The flat coefficient vector of a Magic Formula .tir file, for the compiled kernels.
 
-    Laid out as :data:`MF` names it; a scaling factor the file does not give is 1, a coefficient
-    0 (as :class:`~roadload.tyre.MagicFormula` reads them), PKY4 2, VERTICAL_DAMPING 0 and the
-    effective rolling radius parameters BREFF = DREFF = 0, FREFF = 1/3 (so R_e = R0 - d / 3, d the
-    deflection, when the file gives none), VXLOW (the low-speed bound of the slip, m/s) 1.
+    One entry per keyword in a fixed order (``roadload.tyre._mf_kernel.MF``); a scaling factor the
+    file does not give is 1, a coefficient 0 (as :class:`~roadload.tyre.MagicFormula` reads them),
+    PKY4 2, VERTICAL_DAMPING 0 and the effective rolling radius parameters BREFF = DREFF = 0,
+    FREFF = 1/3 (so R_e = R0 - d / 3, d the deflection, when the file gives none), and VXLOW (the
+    low-speed bound of the slip, m/s) 1.
 
     Parameters
     ----------

@@ -305,3 +305,39 @@ def test_low_speed_fade_and_a_start_from_rest():
     assert fx[0] == 0.0
     assert np.max(np.abs(np.diff(fx))) < 50.0  # N per ms: no jump through V_x = 0
     assert res.load("tyre.slip")[-1, 4] > 0.9 * accel * t[-1] / 0.39  # the wheel was dragged into rolling
+
+
+def test_newton_tangent_sees_the_tyre_stiffness_and_slip_damping():
+    """The iteration matrix's finite differences of the forces (roadload.mbs._integrator._tangent)
+    carry the rolling tyre: at the steady free-rolling state of the rig the wheel's vertical
+    stiffness is C_z (the .tir's VERTICAL_STIFFNESS: no other element acts on the wheel's height,
+    and the joints' Jacobian columns of a translation are constant), and its lateral slip damping
+    -dFy/dV_y is dFy/dalpha / V_x, dFy/dalpha the numpy Magic Formula's at the same operating point
+    by a central difference (independent of the engine). Tolerances: 1e-6 relative for C_z (a
+    linear spring: the forward difference is exact up to round-off, 1e-16 F / 1e-7 m ~ 1e-5 N/m of
+    3e5), 1e-5 for the damping (forward difference over 1e-6 m/s, 1e-7 rad of slip: truncation
+    F'' dalpha / 2 ~ 1e-6 of F'; the central reference's ~1e-9)."""
+    from roadload.mbs import _integrator as integrator
+    from roadload.mbs import _kernels as kernels
+
+    system, mf, p = _rig()
+    speed = 10.0
+    res = _run(system, speed, 1500, omega=speed / system.rolling_tyres[0].effective_radius(LOAD))
+    cm = system.model
+    state = res.states[-1]
+    r, q, vel = (np.ascontiguousarray(state[:, a:b]) for a, b in ((0, 3), (3, 7), (7, 13)))
+    lam = res.multipliers[-1]
+    n = 6 * cm.nb
+    jac = kernels.constraint_jacobian(r, q, cm.pint, cm.pflt, cm.m)
+    inputs = np.zeros(system.n_inputs)
+    q0 = integrator.applied(r, q, vel, system.tabs, inputs, inputs)
+    args = (r, q, vel, lam, np.zeros((n, n)), jac, q0, cm.pint, cm.pflt, cm.m, system.tabs, inputs, inputs)
+    stiffness = integrator._tangent(*args, 0.0, 1.0)[:n, :n]
+    damping = integrator._tangent(*args, 1.0, 0.0)[:n, :n]
+    wheel = cm.index("wheel")
+    assert stiffness[6 * wheel + 2, 6 * wheel + 2] == pytest.approx(p["VERTICAL_STIFFNESS"], rel=1e-6)
+    slip = res.load("tyre.slip")[-1]
+    fz, kappa = res.load("tyre")[-1, 2], slip[0]
+    d = 1e-5
+    dfy = float(mf.forces(fz, kappa, d, 0.0).fy - mf.forces(fz, kappa, -d, 0.0).fy) / (2 * d)
+    assert damping[6 * wheel + 1, 6 * wheel + 1] == pytest.approx(-dfy / slip[3], rel=1e-5)

@@ -78,18 +78,18 @@ class RollingTyre:
 
     Contact: a point follower, the lowest point of the undeformed wheel (radius R0, in the wheel
     plane, towards the road's normal n) against the road's tangent plane; penetration d, normal
-    load Fz = C_z d + c_z d' while positive (never pulling). Contact frame (ISO-W): e_x = a x n
-    (longitudinal = wheel plane x ground), e_y = n x e_x, n. Slips from the wheel's own motion:
-    kappa = -(V_x - Omega R_e) / max(|V_x|, v_min), alpha = atan(V_y / max(|V_x|, v_min)),
-    inclination gamma = asin(a . n), with V the wheel's velocity at the contact point without its
-    spin, Omega its spin rate and R_e MF-Tyre's effective rolling radius
-    (:meth:`effective_radius`). Forces: the compiled MF 6.1 / 5.2 combined-slip Fx, Fy, Mz
-    (:func:`roadload.tyre.mf_forces`) at (Fz, kappa, alpha, gamma), faded in below v_min by
-    (1 - cos(pi s / v_min)) / 2 with s the contact speed, acting at the contact point on the
-    wheel; no rolling resistance or overturning moment. A static solution takes the vertical
-    contact only. Loads out under ``name`` (``fx fy fz mx my mz`` at the contact on the wheel; in
-    the ``joint`` frame the contact frame; axial = Fz), slips under ``<name>.slip``
-    (:data:`SLIP_CHANNELS`).
+    load ``Fz = C_z d + c_z d'`` while positive (never pulling). Contact frame (ISO-W):
+    ``e_x = a x n`` (longitudinal = wheel plane x ground), ``e_y = n x e_x``, n. Slips from the
+    wheel's own motion: ``kappa = -(V_x - Omega R_e) / max(|V_x|, v_min)``,
+    ``alpha = atan(V_y / max(|V_x|, v_min))``, inclination ``gamma = asin(a . n)``, with V the
+    wheel's velocity at the contact point without its spin, Omega its spin rate and R_e MF-Tyre's
+    effective rolling radius (:meth:`effective_radius`). Forces: the compiled MF 6.1 / 5.2
+    combined-slip Fx, Fy, Mz (:func:`roadload.tyre.mf_forces`) at (Fz, kappa, alpha, gamma), faded
+    in below v_min by ``(1 - cos(pi s / v_min)) / 2`` with s the contact speed, acting at the
+    contact point on the wheel; no rolling resistance or overturning moment. A static solution
+    takes the vertical contact only. Loads out under ``name`` (``fx fy fz mx my mz`` at the
+    contact on the wheel; in the ``joint`` frame the contact frame; axial = Fz), slips under
+    ``<name>.slip`` (:data:`SLIP_CHANNELS`).
 
     Parameters
     ----------
@@ -167,8 +167,8 @@ class RollingTyre:
         """The effective rolling radius R_e (m) at the vertical load ``fz``, as the kernel takes it.
 
         A run should start with each wheel spinning at about V / R_e (at the static load): the slip
-        forces are stiff in the spin (dFx / dOmega = K_x R_e^2 / V, ~7e3 N m s at 2 m/s against a
-        wheel's ~1 kg m^2), so a start several per cent off the rolling spin asks the Newton
+        forces are stiff in the spin (``dFx / dOmega = K_x R_e^2 / V``, ~7e3 N m s at 2 m/s against
+        a wheel's ~1 kg m^2), so a start several per cent off the rolling spin asks the Newton
         iteration for a large jump in its first steps, which it may not make at low speed.
 
         Parameters

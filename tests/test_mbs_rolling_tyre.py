@@ -341,3 +341,21 @@ def test_newton_tangent_sees_the_tyre_stiffness_and_slip_damping():
     d = 1e-5
     dfy = float(mf.forces(fz, kappa, d, 0.0).fy - mf.forces(fz, kappa, -d, 0.0).fy) / (2 * d)
     assert damping[6 * wheel + 1, 6 * wheel + 1] == pytest.approx(-dfy / slip[3], rel=1e-5)
+
+
+def test_blocks_with_torque_input_give_the_one_block_run():
+    """TimeLoop.start + advance in blocks, the torque an input per block, reproduces the one-block
+    simulate bit for bit (the loop carries its whole state; the surface flag is reset per block)."""
+    from roadload.mbs._dynamics import TimeLoop
+
+    system, _, _ = _rig(torque=True)
+    n, speed = 300, 10.0
+    drive = _drive(speed, n)
+    torque = np.linspace(0.0, -400.0, n + 1).reshape(-1, 1)
+    vel = _velocity(system, speed, speed / system.rolling_tyres[0].effective_radius(LOAD))
+    whole = simulate(system, 1e-3, n, drive, torque=torque, velocity=vel)
+    loop, first, _ = TimeLoop.start(system, 1e-3, [d[:2] for d in drive], None, torque[:2], velocity=vel)
+    parts = [first]
+    for a, b in ((1, 101), (101, 102), (102, n + 1)):
+        parts.append(loop.advance((drive[0][a:b], drive[1][a:b]), None, torque[a:b])[0])
+    assert np.array_equal(np.concatenate(parts), whole.loads, equal_nan=True)  # joints: axial NaN

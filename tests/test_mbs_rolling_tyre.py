@@ -25,8 +25,7 @@ References and tolerances:
   the normal, within 1e-6 m (the static deflection changes with the slope by 1e-4 m; the
   test takes the deflection from the engine's Fz, so what remains is the height look-up).
 * energy: a coasting wheel (sled free in x) on a wavy surface loses mechanical energy (kinetic +
-  potential + tyre spring); its transient excess falls with the grid spacing squared (the one
-  non-conservative part of the contact, see the test).
+  potential + tyre spring); its transient excess is the integrator's, second order in the step.
 """
 
 from pathlib import Path
@@ -206,16 +205,17 @@ def _passive_tyre():
     return parse_tir("\n".join(lines), "passive.tir")
 
 
-def _coast_energy(dx):
-    """Energy history of the passive tyre's rig coasting (no driver, no tyre damping) at 10 m/s over
-    a wavy road of three sines (0.5 mm, wavelengths 0.7, 1.3, 2.9 m) sampled every ``dx``."""
+def _coast_energy(step):
+    """Energy history of the passive tyre's rig coasting (no driver, no tyre damping) at 10 m/s for
+    2 s over a wavy road of three sines (0.5 mm, wavelengths 0.7, 1.3, 2.9 m), nodes every 1 cm."""
+    dx = 0.01
     x = -1.0 + dx * np.arange(int(30.0 / dx))
     wave = sum(0.0005 * np.sin(2.0 * np.pi * x / w + ph) for w, ph in ((0.7, 0.3), (1.3, 1.0), (2.9, 2.0)))
     heights = np.repeat((wave * np.clip(x - 0.5, 0.0, 1.0))[:, None], 3, axis=1)
     system, _, p = _rig(surface=mbs.RoadSurface(-1.0, dx, -1.0, 1.0, heights), driven=False, damping=0.0,
                         tir=_passive_tyre())
     radius = p["UNLOADED_RADIUS"] - LOAD / p["VERTICAL_STIFFNESS"]
-    res = _run(system, 10.0, 2000, driven=False, omega=10.0 / radius)
+    res = _run(system, 10.0, int(round(2.0 / step)), step=step, driven=False, omega=10.0 / radius)
     fz = res.load("tyre")[:, 2]
     potential = G * (res.states[:, :, 2] @ system.tabs[0]) + 0.5 * fz**2 / p["VERTICAL_STIFFNESS"]
     return kinetic_energy(system, res.states) + potential, kinetic_energy(system, res.states[:1])[0], res
@@ -224,22 +224,22 @@ def _coast_energy(dx):
 def test_coasting_wheel_on_a_wavy_road_loses_energy():
     """Energy: kinetic + potential (gravity) + the tyre spring's 1/2 Fz^2 / Cz.
 
-    With the passive tyre the slip forces only dissipate, the normal force is the gradient of the
-    spring energy but for the normal's slope being the surface's central difference (O(dx^2) off
-    the true slope on a smooth road): the work of that difference is the one energy source. So
-    the energy at the end is below the start, any transient excess falls with dx^2 (asserted: at
-    least 2.5x for half the spacing; 4x in the limit), and at dx = 1 cm it is below 1e-6 of the
-    kinetic energy (measured 5e-7). On a rough bilinear grid (slopes changing by several per cent
-    from node to node) the point follower is not energy-consistent (measured +0.15 % on a 4 mm
-    random road): such a road wants the enveloping filter first."""
-    coarse, _, _ = _coast_energy(0.02)
-    fine, kinetic0, res = _coast_energy(0.01)
+    With the passive tyre the slip forces only dissipate, and the normal force is the gradient of
+    the spring energy on the road as the tyre feels it (the averaged height and its exact slope),
+    so the contact has no energy source. What remains is the integrator's energy error on the
+    wheel's vertical oscillation, second order in the step: the energy at the end is below the
+    start, the largest transient excess is below 1e-7 of the kinetic energy at 1 ms (measured
+    4e-8) and falls at least 3x when the step halves (measured 3.9x; a source in the model would
+    not fall). With a normal not matched to the height felt (the slope over R0 / 4 either side, the
+    height at the point) the same run gained 2e-5 of the kinetic energy, whatever the step."""
+    fine, kinetic0, res = _coast_energy(1e-3)
+    finer, _, _ = _coast_energy(5e-4)
     assert res.states[-1, 0, 0] > 19.0  # it rolled over the wavy part
     assert np.all(res.load("tyre")[:, 2] > 0.0)  # in contact throughout
-    assert fine[-1] < fine[0] and coarse[-1] < coarse[0]
-    excess_fine, excess_coarse = np.max(fine - fine[0]), np.max(coarse - coarse[0])
-    assert excess_fine < 1e-6 * kinetic0
-    assert excess_coarse > 2.5 * excess_fine
+    assert fine[-1] < fine[0] and finer[-1] < finer[0]
+    excess, excess_half = np.max(fine - fine[0]), np.max(finer - finer[0])
+    assert excess < 1e-7 * kinetic0
+    assert excess > 3.0 * excess_half
 
 
 def test_bad_input_is_refused_naming_the_item():

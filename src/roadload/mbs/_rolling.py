@@ -6,7 +6,8 @@ evaluation, from the wheel body's own pose and velocity (all global):
 * wheel centre C and spin axis a (the design axis, taken in its left-pointing sense, fixed in the
   wheel body); road height h and slope (s_x, s_y) read from the :class:`RoadSurface` at the
   lowest point of the wheel (found in three passes: under the centre, then under the point the
-  previous normal gives; the slope is the surface's continuous central difference),
+  previous normal gives), both of the road as the tyre feels it: the height averaged along x over
+  R0 / 4 either side and that average's exact slope (:mod:`roadload.mbs._surface`),
   normal n = (-s_x, -s_y, 1) / |.|; the contact frame (ISO-W): heading
   e_x = a x n / |a x n| (longitudinal = wheel plane x ground), e_y = n x e_x, and n;
 * the point follower: P_g = C + R0 (a x e_x), the lowest point of the undeformed wheel; penetration
@@ -61,6 +62,8 @@ from roadload.tyre._mf_kernel import MF
 #: the channels of a rolling tyre's ``<name>.slip`` output, in its slots fx fy fz mx my mz axial:
 #: kappa (-), alpha (rad), gamma (rad), V_x (m/s), spin rate Omega (rad/s), R_e (m), Fz (N)
 SLIP_CHANNELS = ("kappa", "alpha", "gamma", "vx", "omega", "effective_radius", "fz")
+#: half-length of the window along x over which a tyre averages the road, in tyre radii
+SLOPE_BASE = 0.25
 #: length of the per-tyre contact record of :func:`rolling_contact`
 RECORD = 22
 
@@ -77,7 +80,9 @@ class RollingTyre:
     """A Magic Formula tyre rolling on a :class:`RoadSurface`, on a spinning wheel body.
 
     Contact: a point follower, the lowest point of the undeformed wheel (radius R0, in the wheel
-    plane, towards the road's normal n) against the road's tangent plane; penetration d, normal
+    plane, towards the road's normal n) against the road's tangent plane, the road's height
+    averaged along x over R0 / 4 either side (at least a node spacing; a step of height H becomes
+    a ramp of R0 / 2, as a rigid disc meets it over ``sqrt(2 R0 H)``); penetration d, normal
     load ``Fz = C_z d + c_z d'`` while positive (never pulling). Contact frame (ISO-W):
     ``e_x = a x n`` (longitudinal = wheel plane x ground), ``e_y = n x e_x``, n. Slips from the
     wheel's own motion: ``kappa = -(V_x - Omega R_e) / max(|V_x|, v_min)``,
@@ -278,7 +283,7 @@ def rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res):
     for it in range(3):
         if it > 0:
             px, py = gx, gy
-        h, sx, sy = contact_surface(sinfo, sz, px, py)
+        h, sx, sy = contact_surface(sinfo, sz, px, py, SLOPE_BASE * radius)
         if not np.isfinite(h):
             sinfo[OFF], sinfo[OFF_TYRE], sinfo[OFF_X], sinfo[OFF_Y] = 1.0, k, px, py
             for e in range(RECORD):

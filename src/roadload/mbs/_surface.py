@@ -2,17 +2,21 @@
 
 ``RoadSurface(x0, dx, y0, dy, z)`` holds the heights ``z[i, j]`` (m) at ``x = x0 + i dx``,
 ``y = y0 + j dy`` (global ISO 8855 axes: x forward, y left, z up); between the nodes the height is
-bilinear, and its slope (dz/dx, dz/dy, for the contact normal) is that of the bilinear patch. The
-compiled force kernel (:func:`surface_height`) reads both at each rolling tyre's contact point at
-every Newton iteration, so a vehicle whose position is a state rolls over it (no per-step
-height table).
+bilinear (:func:`surface_height`). The compiled force kernel reads the height and the slope (for
+the contact normal) at each rolling tyre's contact point at every Newton iteration, so a vehicle
+whose position is a state rolls over it (no per-step height table).
 
-For the contact normal the kernel takes the slope as the central difference over one node
-spacing either side (:func:`contact_surface`), ``(h(x + dx) - h(x - dx)) / 2 dx`` (one-sided at
-the grid's edges): the bilinear patch's own slope jumps at every node line, and a point follower
-whose normal jumped there would move its contact point by R0 times the jump (12 mm for a slope
-change of 0.03), a jump of the force that stalls Newton on a rough road; the central difference
-is continuous and equals the slope on a plane.
+A tyre feels the road through its contact patch, not at a point: the kernel
+(:func:`contact_surface`) reads the height averaged along x over a window of ``base`` either side
+of the contact point (a rolling tyre takes R0 / 4, about half its contact length, or one node
+spacing if that is longer), and the slope of that averaged surface for the contact normal. Its
+x-slope is exactly ``(h(x + b) - h(x - b)) / 2 b``, continuous where the bilinear patch's own
+slope jumps at every node line, so the contact force is continuous and is the gradient of the
+tyre's spring energy (a point follower on the raw grid would move its contact point by R0 times
+each slope jump: a jump of the force that stalls Newton, and energy out of nothing). A step of
+height H becomes a ramp of 2 b (a rigid disc of radius R0 meets it over sqrt(2 R0 H): 0.15 m for
+3 cm); on a plane or a ramp the averaged height is the height itself. The averages come from the
+heights' cumulative integrals along x (``grid[1]``), at the cost of two look-ups.
 
 Off the grid: a contact point outside ``[x0, x0 + (nx - 1) dx] x [y0, y0 + (ny - 1) dy]`` has no
 height. The kernel then returns NaN (the force becomes non-finite and the step stops) and writes
@@ -22,7 +26,7 @@ stops with that message, never on a silently held edge height.
 
 Flat tables: ``info = [x0, dx, y0, dy, nx, ny, flat, off, tyre, x, y]`` (``flat`` = 1 for the
 level road z = 0 of a system built without a surface; the last four are the off-grid flag, written
-by the kernel) and ``z`` (nx, ny).
+by the kernel) and ``grid`` (2, nx, ny): the heights and their integrals along x.
 """
 
 from __future__ import annotations
@@ -133,28 +137,32 @@ class RoadSurface:
         return out
 
     def tables(self) -> tuple[np.ndarray, np.ndarray]:
-        """The flat tables of the force kernel: ``info`` (11,) and the heights (nx, ny).
+        """The flat tables of the force kernel: ``info`` (11,) and the grid (2, nx, ny).
 
         Returns
         -------
         info : numpy.ndarray
             ``[x0, dx, y0, dy, nx, ny, flat = 0, off-grid flag = 0, tyre, x, y]``.
-        z : numpy.ndarray
-            The heights, m, a contiguous copy.
+        grid : numpy.ndarray
+            ``grid[0]`` the heights (m), ``grid[1]`` their integral along x from x0 on each node line
+            (m^2, trapezoids: exact for the bilinear surface).
         """
         nx, ny = self.z.shape
         info = np.array([self.x0, self.dx, self.y0, self.dy, nx, ny, 0.0, 0.0, -1.0, 0.0, 0.0])
-        return info, np.ascontiguousarray(self.z, dtype=float).copy()
+        grid = np.zeros((2, nx, ny))
+        grid[0] = self.z
+        grid[1, 1:] = np.cumsum(0.5 * self.dx * (self.z[1:] + self.z[:-1]), axis=0)
+        return info, grid
 
 
 def flat_tables() -> tuple[np.ndarray, np.ndarray]:
     """The tables of the level road z = 0 everywhere (a system built without a surface)."""
     info = np.array([0.0, 1.0, 0.0, 1.0, 2.0, 2.0, 1.0, 0.0, -1.0, 0.0, 0.0])
-    return info, np.zeros((2, 2))
+    return info, np.zeros((2, 2, 2))
 
 
 @njit(cache=True)
-def surface_height(info, z, x, y):
+def surface_height(info, grid, x, y):
     """(height, dz/dx, dz/dy) at global (x, y); NaN height off the grid (the flag is not written here).
 
     Bilinear on the cell holding the point; a point on the last node line belongs to the last cell."""
@@ -168,6 +176,7 @@ def surface_height(info, z, x, y):
     i = min(int(u), nx - 2)
     j = min(int(w), ny - 2)
     fu, fw = u - i, w - j
+    z = grid[0]
     z00, z10, z01, z11 = z[i, j], z[i + 1, j], z[i, j + 1], z[i + 1, j + 1]
     h = (z00 * (1.0 - fu) + z10 * fu) * (1.0 - fw) + (z01 * (1.0 - fu) + z11 * fu) * fw
     sx = ((z10 - z00) * (1.0 - fw) + (z11 - z01) * fw) / info[DX]
@@ -176,17 +185,36 @@ def surface_height(info, z, x, y):
 
 
 @njit(cache=True)
-def contact_surface(info, z, x, y):
-    """(height, s_x, s_y) at global (x, y) for a tyre contact: the bilinear height and the slope as
-    central differences over one node spacing (sample points clamped to the grid); NaN height off
-    the grid."""
-    h, sx, sy = surface_height(info, z, x, y)
+def _along_x(info, grid, j, x):
+    """The integral of the height along the node line j from x0 to x (m^2): exact for the linear
+    pieces, from the cumulative trapezoids ``grid[1]``."""
+    nx = int(info[NX])
+    u = (x - info[X0]) / info[DX]
+    i = min(max(int(u), 0), nx - 2)
+    f = u - i
+    z = grid[0]
+    return grid[1, i, j] + info[DX] * (z[i, j] * f + 0.5 * (z[i + 1, j] - z[i, j]) * f * f)
+
+
+@njit(cache=True)
+def contact_surface(info, grid, x, y, base):
+    """(height, s_x, s_y) of the road as a tyre feels it at global (x, y): the bilinear height
+    averaged along x over ``base`` (m, at least one node spacing) either side, and its exact
+    gradient; NaN height when (x, y) is off the grid. The window is clamped to the grid."""
+    h = surface_height(info, grid, x, y)[0]
     if info[FLAT] != 0.0 or not np.isfinite(h):
-        return h, sx, sy
+        return h, 0.0, 0.0
     lo_x, hi_x = info[X0], info[X0] + (info[NX] - 1.0) * info[DX]
-    lo_y, hi_y = info[Y0], info[Y0] + (info[NY] - 1.0) * info[DY]
-    xa, xb = max(lo_x, x - info[DX]), min(hi_x, x + info[DX])
-    ya, yb = max(lo_y, y - info[DY]), min(hi_y, y + info[DY])
-    sx = (surface_height(info, z, xb, y)[0] - surface_height(info, z, xa, y)[0]) / (xb - xa)
-    sy = (surface_height(info, z, x, yb)[0] - surface_height(info, z, x, ya)[0]) / (yb - ya)
-    return h, sx, sy
+    bx = max(base, info[DX])
+    xa, xb = max(lo_x, x - bx), min(hi_x, x + bx)
+    ny = int(info[NY])
+    w = (y - info[Y0]) / info[DY]
+    j = min(int(w), ny - 2)
+    fw = w - j
+    span = xb - xa
+    mean0 = (_along_x(info, grid, j, xb) - _along_x(info, grid, j, xa)) / span
+    mean1 = (_along_x(info, grid, j + 1, xb) - _along_x(info, grid, j + 1, xa)) / span
+    hf = mean0 * (1.0 - fw) + mean1 * fw
+    sx = (surface_height(info, grid, xb, y)[0] - surface_height(info, grid, xa, y)[0]) / span
+    sy = (mean1 - mean0) / info[DY]
+    return hf, sx, sy

@@ -228,9 +228,10 @@ def test_coasting_wheel_on_a_wavy_road_loses_energy():
     the spring energy on the road as the tyre feels it (the averaged height and its exact slope),
     so the contact has no energy source. What remains is the integrator's energy error on the
     wheel's vertical oscillation, second order in the step: the energy at the end is below the
-    start, the largest transient excess is below 1e-7 of the kinetic energy at 1 ms (measured
-    4e-8) and falls at least 3x when the step halves (measured 3.9x; a source in the model would
-    not fall). With a normal not matched to the height felt (the slope over R0 / 4 either side, the
+    start, the largest transient excess is below 2e-7 of the kinetic energy at 1 ms (measured
+    8e-8; the wheel's vertical oscillation holds ~1e-4 of the kinetic energy and generalized-alpha
+    errs by ~(omega h)^2 = 1.6e-2 of it on the 20 Hz mode, 2e-6 at most) and falls at least 3x when
+    the step halves (measured 4.2x; a source in the model would not fall). With a normal not matched to the height felt (the slope over R0 / 4 either side, the
     height at the point) the same run gained 2e-5 of the kinetic energy, whatever the step."""
     fine, kinetic0, res = _coast_energy(1e-3)
     finer, _, _ = _coast_energy(5e-4)
@@ -238,7 +239,7 @@ def test_coasting_wheel_on_a_wavy_road_loses_energy():
     assert np.all(res.load("tyre")[:, 2] > 0.0)  # in contact throughout
     assert fine[-1] < fine[0] and finer[-1] < finer[0]
     excess, excess_half = np.max(fine - fine[0]), np.max(finer - finer[0])
-    assert excess < 1e-7 * kinetic0
+    assert excess < 2e-7 * kinetic0
     assert excess > 3.0 * excess_half
 
 

@@ -6,8 +6,9 @@ evaluation, from the wheel body's own pose and velocity (all global):
 * wheel centre C and spin axis a (the design axis, taken in its left-pointing sense, fixed in the
   wheel body); road height h and slope (s_x, s_y) read from the :class:`RoadSurface` at the
   lowest point of the wheel (found in three passes: under the centre, then under the point the
-  previous normal gives), both of the road as the tyre feels it: the height averaged along x over
-  R0 / 4 either side and that average's exact slope (:mod:`roadload.mbs._surface`),
+  previous normal gives), both of the road as the tyre feels it: the height averaged along x with
+  triangular weights over R0 / 4 either side and that average's exact slope
+  (:mod:`roadload.mbs._surface`),
   normal n = (-s_x, -s_y, 1) / |.|; the contact frame (ISO-W): heading
   e_x = a x n / |a x n| (longitudinal = wheel plane x ground), e_y = n x e_x, and n;
 * the point follower: P_g = C + R0 (a x e_x), the lowest point of the undeformed wheel; penetration
@@ -81,8 +82,9 @@ class RollingTyre:
 
     Contact: a point follower, the lowest point of the undeformed wheel (radius R0, in the wheel
     plane, towards the road's normal n) against the road's tangent plane, the road's height
-    averaged along x over R0 / 4 either side (at least a node spacing; a step of height H becomes
-    a ramp of R0 / 2, as a rigid disc meets it over ``sqrt(2 R0 H)``); penetration d, normal
+    averaged along x with triangular weights over R0 / 4 either side (at least a node spacing; a
+    step of height H becomes an S-curve of R0 / 2, as a rigid disc meets it over
+    ``sqrt(2 R0 H)``); penetration d, normal
     load ``Fz = C_z d + c_z d'`` while positive (never pulling). Contact frame (ISO-W):
     ``e_x = a x n`` (longitudinal = wheel plane x ground), ``e_y = n x e_x``, n. Slips from the
     wheel's own motion: ``kappa = -(V_x - Omega R_e) / max(|V_x|, v_min)``,

@@ -7,16 +7,17 @@ the contact normal) at each rolling tyre's contact point at every Newton iterati
 whose position is a state rolls over it (no per-step height table).
 
 A tyre feels the road through its contact patch, not at a point: the kernel
-(:func:`contact_surface`) reads the height averaged along x over a window of ``base`` either side
-of the contact point (a rolling tyre takes R0 / 4, about half its contact length, or one node
-spacing if that is longer), and the slope of that averaged surface for the contact normal. Its
-x-slope is exactly ``(h(x + b) - h(x - b)) / 2 b``, continuous where the bilinear patch's own
-slope jumps at every node line, so the contact force is continuous and is the gradient of the
-tyre's spring energy (a point follower on the raw grid would move its contact point by R0 times
-each slope jump: a jump of the force that stalls Newton, and energy out of nothing). A step of
-height H becomes a ramp of 2 b (a rigid disc of radius R0 meets it over sqrt(2 R0 H): 0.15 m for
-3 cm); on a plane or a ramp the averaged height is the height itself. The averages come from the
-heights' cumulative integrals along x (``grid[1]``), at the cost of two look-ups.
+(:func:`contact_surface`) reads the height averaged along x with triangular weights over a window
+of ``b`` either side of the contact point (a rolling tyre takes b = R0 / 4, about half its contact
+length, or one node spacing if that is longer), and the slope of that averaged surface for the
+contact normal. The average is smooth where the bilinear patch has kinks (its slope jumps at every
+node line): its slope is continuous even over a step, so the contact force is continuous and is
+the gradient of the tyre's spring energy (a point follower on the raw grid moves its contact point
+by R0 times each slope jump: a jump of the force that stalls Newton, and energy out of nothing). A
+step of height H becomes an S-curve of length 2 b (a rigid disc of radius R0 meets it over
+sqrt(2 R0 H): 0.15 m for 3 cm); on a plane or a ramp the averaged height is the height itself. The
+averages come from the heights' first and second integrals along x (``grid[1]``, ``grid[2]``), at
+the cost of six look-ups.
 
 Off the grid: a contact point outside ``[x0, x0 + (nx - 1) dx] x [y0, y0 + (ny - 1) dy]`` has no
 height. The kernel then returns NaN (the force becomes non-finite and the step stops) and writes
@@ -26,7 +27,7 @@ stops with that message, never on a silently held edge height.
 
 Flat tables: ``info = [x0, dx, y0, dy, nx, ny, flat, off, tyre, x, y]`` (``flat`` = 1 for the
 level road z = 0 of a system built without a surface; the last four are the off-grid flag, written
-by the kernel) and ``grid`` (2, nx, ny): the heights and their integrals along x.
+by the kernel) and ``grid`` (3, nx, ny): the heights and their first and second integrals along x.
 """
 
 from __future__ import annotations
@@ -144,21 +145,25 @@ class RoadSurface:
         info : numpy.ndarray
             ``[x0, dx, y0, dy, nx, ny, flat = 0, off-grid flag = 0, tyre, x, y]``.
         grid : numpy.ndarray
-            ``grid[0]`` the heights (m), ``grid[1]`` their integral along x from x0 on each node line
-            (m^2, trapezoids: exact for the bilinear surface).
+            Shape (3, nx, ny): ``grid[0]`` the heights (m), ``grid[1]`` their integral along x from x0
+            on each node line (m^2), ``grid[2]`` the integral of that (m^3), exact for the bilinear
+            surface.
         """
         nx, ny = self.z.shape
         info = np.array([self.x0, self.dx, self.y0, self.dy, nx, ny, 0.0, 0.0, -1.0, 0.0, 0.0])
-        grid = np.zeros((2, nx, ny))
+        grid = np.zeros((3, nx, ny))
         grid[0] = self.z
-        grid[1, 1:] = np.cumsum(0.5 * self.dx * (self.z[1:] + self.z[:-1]), axis=0)
+        for i in range(nx - 1):  # the integrals of the linear pieces, node to node
+            z0, dz = self.z[i], self.z[i + 1] - self.z[i]
+            grid[1, i + 1] = grid[1, i] + self.dx * (z0 + 0.5 * dz)
+            grid[2, i + 1] = grid[2, i] + self.dx * (grid[1, i] + self.dx * (0.5 * z0 + dz / 6.0))
         return info, grid
 
 
 def flat_tables() -> tuple[np.ndarray, np.ndarray]:
     """The tables of the level road z = 0 everywhere (a system built without a surface)."""
     info = np.array([0.0, 1.0, 0.0, 1.0, 2.0, 2.0, 1.0, 0.0, -1.0, 0.0, 0.0])
-    return info, np.zeros((2, 2, 2))
+    return info, np.zeros((3, 2, 2))
 
 
 @njit(cache=True)
@@ -185,36 +190,48 @@ def surface_height(info, grid, x, y):
 
 
 @njit(cache=True)
-def _along_x(info, grid, j, x):
-    """The integral of the height along the node line j from x0 to x (m^2): exact for the linear
-    pieces, from the cumulative trapezoids ``grid[1]``."""
+def _integrals(info, grid, j, x):
+    """(C, S) on node line j at x: C the height's integral along x from x0 (m^2), S the integral of
+    C (m^3), exact for the linear pieces (from their values at the nodes, ``grid[1]``, ``grid[2]``)."""
     nx = int(info[NX])
-    u = (x - info[X0]) / info[DX]
+    dx = info[DX]
+    u = (x - info[X0]) / dx
     i = min(max(int(u), 0), nx - 2)
     f = u - i
-    z = grid[0]
-    return grid[1, i, j] + info[DX] * (z[i, j] * f + 0.5 * (z[i + 1, j] - z[i, j]) * f * f)
+    z0, dz = grid[0, i, j], grid[0, i + 1, j] - grid[0, i, j]
+    c0 = grid[1, i, j]
+    c = c0 + dx * (z0 * f + 0.5 * dz * f * f)
+    s = grid[2, i, j] + dx * (c0 * f + dx * (0.5 * z0 * f * f + dz * f * f * f / 6.0))
+    return c, s
 
 
 @njit(cache=True)
 def contact_surface(info, grid, x, y, base):
     """(height, s_x, s_y) of the road as a tyre feels it at global (x, y): the bilinear height
-    averaged along x over ``base`` (m, at least one node spacing) either side, and its exact
-    gradient; NaN height when (x, y) is off the grid. The window is clamped to the grid."""
-    h = surface_height(info, grid, x, y)[0]
+    averaged along x with triangular weights over ``base`` (m, at least one node spacing) either
+    side, and its exact gradient; NaN height when (x, y) is off the grid. Near the grid's ends the
+    window shrinks to fit."""
+    h, sx, sy = surface_height(info, grid, x, y)
     if info[FLAT] != 0.0 or not np.isfinite(h):
-        return h, 0.0, 0.0
+        return h, sx, sy
     lo_x, hi_x = info[X0], info[X0] + (info[NX] - 1.0) * info[DX]
-    bx = max(base, info[DX])
-    xa, xb = max(lo_x, x - bx), min(hi_x, x + bx)
+    b = min(max(base, info[DX]), x - lo_x, hi_x - x)
+    if b < 1e-6 * info[DX]:
+        return h, sx, sy
     ny = int(info[NY])
     w = (y - info[Y0]) / info[DY]
     j = min(int(w), ny - 2)
     fw = w - j
-    span = xb - xa
-    mean0 = (_along_x(info, grid, j, xb) - _along_x(info, grid, j, xa)) / span
-    mean1 = (_along_x(info, grid, j + 1, xb) - _along_x(info, grid, j + 1, xa)) / span
-    hf = mean0 * (1.0 - fw) + mean1 * fw
-    sx = (surface_height(info, grid, xb, y)[0] - surface_height(info, grid, xa, y)[0]) / span
-    sy = (mean1 - mean0) / info[DY]
+    inv = 1.0 / (b * b)
+    out = np.zeros(2)
+    slope = np.zeros(2)
+    for e in range(2):
+        ca, sa = _integrals(info, grid, j + e, x - b)
+        cm, sm = _integrals(info, grid, j + e, x)
+        cb, sb = _integrals(info, grid, j + e, x + b)
+        out[e] = (sb - 2.0 * sm + sa) * inv
+        slope[e] = (cb - 2.0 * cm + ca) * inv
+    hf = out[0] * (1.0 - fw) + out[1] * fw
+    sx = slope[0] * (1.0 - fw) + slope[1] * fw
+    sy = (out[1] - out[0]) / info[DY]
     return hf, sx, sy

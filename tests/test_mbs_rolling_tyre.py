@@ -231,8 +231,9 @@ def test_coasting_wheel_on_a_wavy_road_loses_energy():
     start, the largest transient excess is below 2e-7 of the kinetic energy at 1 ms (measured
     8e-8; the wheel's vertical oscillation holds ~1e-4 of the kinetic energy and generalized-alpha
     errs by ~(omega h)^2 = 1.6e-2 of it on the 20 Hz mode, 2e-6 at most) and falls at least 3x when
-    the step halves (measured 4.2x; a source in the model would not fall). With a normal not matched to the height felt (the slope over R0 / 4 either side, the
-    height at the point) the same run gained 2e-5 of the kinetic energy, whatever the step."""
+    the step halves (measured 4.2x; a source in the model would not fall). With a normal not
+    matched to the height felt (the slope over R0 / 4 either side, the height at the point) the
+    same run gained 2e-5 of the kinetic energy, whatever the step."""
     fine, kinetic0, res = _coast_energy(1e-3)
     finer, _, _ = _coast_energy(5e-4)
     assert res.states[-1, 0, 0] > 19.0  # it rolled over the wavy part

@@ -361,3 +361,60 @@ def test_blocks_with_torque_input_give_the_one_block_run():
     for a, b in ((1, 101), (101, 102), (102, n + 1)):
         parts.append(loop.advance((drive[0][a:b], drive[1][a:b]), None, torque[a:b])[0])
     assert np.array_equal(np.concatenate(parts), whole.loads, equal_nan=True)  # joints: axial NaN
+
+
+def _four_wheel_car():
+    """A free chassis (1200 kg) on four corners: an upright on a vertical translational joint with a
+    spring (30 kN/m) and a damper (3 kN s/m), a wheel on a revolute, a rolling MF 6.1 tyre (the
+    right ones mounted as mirror images) and a wheel torque from the upright."""
+    tir = read_tir(DATA / "MagicFormula61_Parameters.tir")
+    p = tir.parameters()
+    z_wc = p["UNLOADED_RADIUS"] - 3400.0 / p["VERTICAL_STIFFNESS"]
+    m = mbs.Model("car", gravity=(0, 0, -G))
+    m.add_body("chassis", mass=1200.0, center_of_mass=(1.2, 0, 0.55), inertia=(500, 1800, 2000))
+    tyres, torques = [], []
+    for corner, x, y in (("fl", 2.7, 0.8), ("fr", 2.7, -0.8), ("rl", 0.0, 0.8), ("rr", 0.0, -0.8)):
+        wc, top = (x, y, z_wc), (x, y, z_wc + 0.4)
+        m.add_body(f"{corner}.upright", mass=30.0, center_of_mass=wc, inertia=(1, 1, 1))
+        m.add_body(f"{corner}.wheel", mass=15.0, center_of_mass=wc, inertia=(0.6, 1.0, 0.6))
+        m.add_joint(f"{corner}.strut", "translational", "chassis", f"{corner}.upright", point=wc, axis=(0, 0, 1))
+        m.add_element(f"{corner}.spring", "spring", "chassis", top, f"{corner}.upright", wc, stiffness=30e3,
+                      free_length=0.4 + 300.0 * G / 30e3)
+        m.add_element(f"{corner}.damper", "damper", "chassis", top, f"{corner}.upright", wc, damping=3000.0)
+        spindle = (0.0, 1.0 if y > 0 else -1.0, 0.0)
+        m.add_joint(f"{corner}.hub", "revolute", f"{corner}.upright", f"{corner}.wheel", point=wc, axis=spindle)
+        coef = mf_coefficients(tir, side="left" if y > 0 else "right")
+        tyres.append(mbs.RollingTyre(f"{corner}.tyre", f"{corner}.wheel", wc, spindle, None, coef))
+        torques.append(mbs.WheelTorque(f"{corner}.wheel_torque", f"{corner}.upright", f"{corner}.wheel",
+                                       (0.0, 1.0, 0.0)))
+    return mbs.DynamicSystem.build(m, rolling_tyres=tyres, torques=torques)
+
+
+def test_free_car_statics_and_momentum_balance():
+    """Four corners on a free chassis: the static equilibrium (least-squares Newton: the car's x, y,
+    yaw and the wheels' spin are free) puts the weight on the four tyres, 1e-9 relative (the
+    equilibrium's tolerance is 1e-10 of the largest force); driving on the rear wheels (50 N m
+    each), the tyres are the only external horizontal forces, so at every step their summed
+    global Fx and Fy equal the rate of the car's momentum, sum m_i a_i, from the integrator's own
+    accelerations: Newton's second law, 1e-6 of the weight (the Newton tolerance, 1e-8 of the
+    largest force, on each body's balance)."""
+    system = _four_wheel_car()
+    cm = system.model
+    weight = float(np.sum(system.tabs[0])) * G
+    speed, n = 15.0, 1000
+    vel = np.zeros((cm.nb, 6))
+    vel[:, 0] = speed
+    for tyre in system.rolling_tyres:
+        vel[cm.index(tyre.body), 4] = speed / tyre.effective_radius(weight / 4)
+    torque = np.zeros((n + 1, 4))
+    torque[:, 2:] = 50.0
+    res = simulate(system, 1e-3, n, None, torque=torque, velocity=vel, keep_states=True)
+    corners = ("fl", "fr", "rl", "rr")
+    static = sum(res.load(f"{c}.tyre")[0, 2] for c in corners)
+    assert static == pytest.approx(weight, rel=1e-9)
+    tyre_force = sum(res.load(f"{c}.tyre")[:, 0:2] for c in corners)
+    masses = system.tabs[0]
+    acc = res.accelerations.reshape(n + 1, cm.nb, 6)
+    momentum_rate = np.einsum("b,kbe->ke", masses, acc[:, :, 0:2])
+    assert np.max(np.abs(tyre_force[1:] - momentum_rate[1:])) < 1e-6 * weight
+    assert momentum_rate[-1, 0] > 0.5 * 2 * 50.0 / 0.4  # it is driven forward

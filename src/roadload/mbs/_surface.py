@@ -33,6 +33,7 @@ by the kernel) and ``grid`` (3, nx, ny): the heights and their first and second 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numba import njit
@@ -145,25 +146,33 @@ class RoadSurface:
         info : numpy.ndarray
             ``[x0, dx, y0, dy, nx, ny, flat = 0, off-grid flag = 0, tyre, x, y]``.
         grid : numpy.ndarray
-            Shape (3, nx, ny): ``grid[0]`` the heights (m), ``grid[1]`` their integral along x from x0
+            Read-only, shape (3, nx, ny): ``grid[0]`` the heights (m), ``grid[1]`` their integral along x from x0
             on each node line (m^2), ``grid[2]`` the integral of that (m^3), exact for the bilinear
             surface.
         """
         nx, ny = self.z.shape
         info = np.array([self.x0, self.dx, self.y0, self.dy, nx, ny, 0.0, 0.0, -1.0, 0.0, 0.0])
-        grid = np.zeros((3, nx, ny))
-        grid[0] = self.z
-        for i in range(nx - 1):  # the integrals of the linear pieces, node to node
-            z0, dz = self.z[i], self.z[i + 1] - self.z[i]
-            grid[1, i + 1] = grid[1, i] + self.dx * (z0 + 0.5 * dz)
-            grid[2, i + 1] = grid[2, i] + self.dx * (grid[1, i] + self.dx * (0.5 * z0 + dz / 6.0))
-        return info, grid
+        return info, self._grid
+
+    @cached_property
+    def _grid(self) -> np.ndarray:
+        """The heights and their first and second integrals along x (read-only, shared by systems)."""
+        z, dx = self.z, self.dx
+        grid = np.zeros((3, *z.shape))
+        grid[0] = z
+        z0, dz = z[:-1], z[1:] - z[:-1]  # the linear pieces, node to node
+        grid[1, 1:] = np.cumsum(dx * (z0 + 0.5 * dz), axis=0)
+        grid[2, 1:] = np.cumsum(dx * (grid[1, :-1] + dx * (0.5 * z0 + dz / 6.0)), axis=0)
+        grid.flags.writeable = False
+        return grid
 
 
 def flat_tables() -> tuple[np.ndarray, np.ndarray]:
     """The tables of the level road z = 0 everywhere (a system built without a surface)."""
     info = np.array([0.0, 1.0, 0.0, 1.0, 2.0, 2.0, 1.0, 0.0, -1.0, 0.0, 0.0])
-    return info, np.zeros((3, 2, 2))
+    grid = np.zeros((3, 2, 2))
+    grid.flags.writeable = False  # as a surface's (one array type for the kernels)
+    return info, grid
 
 
 @njit(cache=True)

@@ -418,3 +418,36 @@ def test_free_car_statics_and_momentum_balance():
     momentum_rate = np.einsum("b,kbe->ke", masses, acc[:, :, 0:2])
     assert np.max(np.abs(tyre_force[1:] - momentum_rate[1:])) < 1e-6 * weight
     assert momentum_rate[-1, 0] > 0.5 * 2 * 50.0 / 0.4  # it is driven forward
+
+
+def test_the_road_as_the_tyre_feels_it():
+    """roadload.mbs._surface.contact_surface against closed forms: on a plane the averaged height and
+    the slopes are the plane's own (1e-12: exact integration of linear pieces); over a step of H
+    the averaged height is 0 before the window reaches it and H once past, and its slope (the
+    triangular weight times H) never exceeds H / b and changes by at most H / b^2 per metre (the
+    weight's own slope), i.e. it is continuous; across a V-shaped cross-section the cross slope
+    is continuous over the node line the wheel runs along."""
+    from roadload.mbs._surface import contact_surface
+
+    dx, dy, b = 0.01, 0.5, 0.1
+    x = np.arange(0.0, 4.0 + dx / 2, dx)
+    y = np.arange(-1.0, 1.0 + dy / 2, dy)
+    plane = mbs.RoadSurface(0.0, dx, -1.0, dy, 0.1 + 0.02 * x[:, None] - 0.03 * y[None, :])
+    info, grid = plane.tables()
+    for px, py in ((1.234, 0.31), (2.5, -0.77), (3.0, 0.0)):
+        h, sx, sy = contact_surface(info, grid, px, py, b)
+        assert (h, sx, sy) == pytest.approx((0.1 + 0.02 * px - 0.03 * py, 0.02, -0.03), abs=1e-12)
+    height = 0.03
+    step = mbs.RoadSurface(0.0, dx, -1.0, dy, np.repeat(np.where(x >= 2.0, height, 0.0)[:, None], y.size, axis=1))
+    info, grid = step.tables()
+    xs = np.arange(1.5, 2.5, 1e-4)
+    felt = np.array([contact_surface(info, grid, px, 0.0, b) for px in xs])
+    assert np.all(np.abs(felt[xs < 2.0 - dx - b, 0]) < 1e-15)
+    assert np.allclose(felt[xs > 2.0 + b, 0], height, rtol=0, atol=1e-15)
+    assert np.max(felt[:, 1]) <= height / b * (1 + 1e-9)
+    assert np.max(np.abs(np.diff(felt[:, 1]))) <= height / b**2 * 1e-4 * (1 + 1e-6)
+    vee = mbs.RoadSurface(0.0, dx, -1.0, dy, np.repeat(0.05 * np.abs(y)[None, :], x.size, axis=0))
+    info, grid = vee.tables()
+    left = contact_surface(info, grid, 1.0, 1e-9, b)[2]
+    right = contact_surface(info, grid, 1.0, -1e-9, b)[2]
+    assert abs(left - right) < 1e-6

@@ -16,8 +16,11 @@ the gradient of the tyre's spring energy (a point follower on the raw grid moves
 by R0 times each slope jump: a jump of the force that stalls Newton, and energy out of nothing). A
 step of height H becomes an S-curve of length 2 b (a rigid disc of radius R0 meets it over
 sqrt(2 R0 H): 0.15 m for 3 cm); on a plane or a ramp the averaged height is the height itself. The
-averages come from the heights' first and second integrals along x (``grid[1]``, ``grid[2]``), at
-the cost of six look-ups.
+averages come from the heights' first and second integrals along x (``grid[1]``, ``grid[2]``). Across
+(y) the height stays linear between the node lines; the cross slope for the normal is the
+central difference over b or one node spacing either side, continuous across the node lines (a
+two-track grid's wheels run along them), at the price of not being the height's own y-gradient:
+the lateral part of the normal force is then not exactly conservative.
 
 Off the grid: a contact point outside ``[x0, x0 + (nx - 1) dx] x [y0, y0 + (ny - 1) dy]`` has no
 height. The kernel then returns NaN (the force becomes non-finite and the step stops) and writes
@@ -215,11 +218,33 @@ def _integrals(info, grid, j, x):
 
 
 @njit(cache=True)
+def _averaged(info, grid, x, y, b):
+    """(height, dheight/dx) at (x, y) of the surface averaged along x with triangular weights over b
+    either side (the node lines' averages, linear in y between them)."""
+    ny = int(info[NY])
+    w = (y - info[Y0]) / info[DY]
+    j = min(max(int(w), 0), ny - 2)
+    fw = w - j
+    inv = 1.0 / (b * b)
+    hf = 0.0
+    sx = 0.0
+    for e in range(2):
+        ca, sa = _integrals(info, grid, j + e, x - b)
+        cm, sm = _integrals(info, grid, j + e, x)
+        cb, sb = _integrals(info, grid, j + e, x + b)
+        weight = fw if e == 1 else 1.0 - fw
+        hf += weight * (sb - 2.0 * sm + sa) * inv
+        sx += weight * (cb - 2.0 * cm + ca) * inv
+    return hf, sx
+
+
+@njit(cache=True)
 def contact_surface(info, grid, x, y, base):
     """(height, s_x, s_y) of the road as a tyre feels it at global (x, y): the bilinear height
     averaged along x with triangular weights over ``base`` (m, at least one node spacing) either
-    side, and its exact gradient; NaN height when (x, y) is off the grid. Near the grid's ends the
-    window shrinks to fit."""
+    side and its exact x-slope, and the y-slope as the central difference of that average over
+    ``base`` (at least one node spacing) either side; NaN height when (x, y) is off the grid. Near
+    the grid's edges the windows shrink to fit."""
     h, sx, sy = surface_height(info, grid, x, y)
     if info[FLAT] != 0.0 or not np.isfinite(h):
         return h, sx, sy
@@ -227,20 +252,9 @@ def contact_surface(info, grid, x, y, base):
     b = min(max(base, info[DX]), x - lo_x, hi_x - x)
     if b < 1e-6 * info[DX]:
         return h, sx, sy
-    ny = int(info[NY])
-    w = (y - info[Y0]) / info[DY]
-    j = min(int(w), ny - 2)
-    fw = w - j
-    inv = 1.0 / (b * b)
-    out = np.zeros(2)
-    slope = np.zeros(2)
-    for e in range(2):
-        ca, sa = _integrals(info, grid, j + e, x - b)
-        cm, sm = _integrals(info, grid, j + e, x)
-        cb, sb = _integrals(info, grid, j + e, x + b)
-        out[e] = (sb - 2.0 * sm + sa) * inv
-        slope[e] = (cb - 2.0 * cm + ca) * inv
-    hf = out[0] * (1.0 - fw) + out[1] * fw
-    sx = slope[0] * (1.0 - fw) + slope[1] * fw
-    sy = (out[1] - out[0]) / info[DY]
+    hf, sx = _averaged(info, grid, x, y, b)
+    lo_y, hi_y = info[Y0], info[Y0] + (info[NY] - 1.0) * info[DY]
+    by = max(base, info[DY])
+    ya, yb = max(lo_y, y - by), min(hi_y, y + by)
+    sy = (_averaged(info, grid, x, yb, b)[0] - _averaged(info, grid, x, ya, b)[0]) / (yb - ya)
     return hf, sx, sy

@@ -152,7 +152,8 @@ def compare(model: str, duration: str, newton_tol: float | None = 1e-11) -> None
                 rel = abs(other[name] - entry[name]) / max(abs(entry[name]), 1e-300)
                 print(f"  rainflow {key:22s} {name:14s} in memory {entry[name]:.9g}, streamed {other[name]:.9g} "
                       f"(relative difference {rel:.1e})")
-    print(f"compare {model} {duration} (newton_tol {newton_tol or 'default'}): worst load channel {worst[0]:.2e} of its peak "
+    tol = newton_tol or "default"
+    print(f"compare {model} {duration} (newton_tol {tol}): worst load channel {worst[0]:.2e} of its peak "
           f"({worst[1]}); streamed {t_stream:.0f} s, in memory {t_memory:.0f} s wall")
 
 

@@ -14,6 +14,7 @@ import numpy as np
 
 from roadload import mbs, suspension
 from roadload.mbs._dynamics import DynamicSystem, equilibrium, kinetic_energy, simulate
+from roadload.signals import Signal
 from roadload.suspension._kinematics import corner_positions
 from roadload.suspension._simulate import corner_system
 
@@ -100,3 +101,19 @@ def test_corner_with_its_spring_only_conserves_energy():
     crossings = np.count_nonzero(np.diff(np.sign(wheel_z - wheel_z.mean())) != 0)
     assert exchanged > 1.0 and crossings >= 19  # it swings: ~3.9 Hz, 10 periods in 2.6 s
     assert np.ptp(energy) / exchanged < 1e-4
+
+
+def test_velocity_residual_of_a_driven_corner_falls_with_the_step_squared():
+    """The integrator does not impose Phi_q v = nu; its residual is O(h^2) (Arnold & Bruels 2007, sec. 3), so
+    halving the step divides the largest residual by about 4 (between 3 and 5). Measured against the drive's
+    own rate: the driver rows count as Phi_q v - s', not Phi_q v (before, the monitor reported the drive's
+    0.38 m/s peak rate as the residual)."""
+    susp = replace(suspension.load("examples/models/front_double_wishbone.toml"), bushings={})  # rigid pivots
+    peaks = []
+    for rate in (500.0, 1000.0):
+        t = np.arange(int(rate) + 1) / rate
+        z = 0.03 * np.sin(2 * np.pi * 2.0 * t)  # peak rate 0.377 m/s
+        drive = Signal.from_channels({"wheel_center_z": z}, rate, units={"wheel_center_z": "m"})
+        peaks.append(float(suspension.simulate(susp, drive).monitor["velocity_residual"].max()))
+    assert peaks[0] < 1e-3 * 0.377
+    assert 3.0 < peaks[0] / peaks[1] < 5.0

@@ -11,9 +11,9 @@ closest one.
 history once, the streamed chain block after block; a caller that trusts only part of a record feeds only
 that part), with one :class:`roadload.fatigue.RainflowCounter` per channel, so both chains count exactly
 the same cycles; the cycles each block closes go into running sums (:mod:`roadload.jobs._tally`), so an
-hours-long record holds no cycle table. Per channel it gives the cycles, the largest range, the pseudo-damage on a unit S-N line of
-slope ``outputs.sn_slope`` and, when ``outputs.fatigue`` assigns a curve of the job's ``[sn]`` section, the
-Palmgren-Miner damage D = sum n_i / N_i (SuspensionFatigueOpt, eq. 2), the repeats of the block to
+hours-long record holds no cycle table. Per channel it gives the cycles, the largest range, the pseudo-damage
+on a unit S-N line of slope ``outputs.sn_slope`` and, when ``outputs.fatigue`` assigns a curve of the job's
+``[sn]`` section, the Palmgren-Miner damage D = sum n_i / N_i (SuspensionFatigueOpt, eq. 2), the repeats of the block to
 reach the critical sum (eq. 3-4: Miner or relative Miner) and the damage-equivalent range
 (sum n_i S_i^k / n_eq)^(1/k); and its range-mean and from-to matrices as tables.
 """

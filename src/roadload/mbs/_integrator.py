@@ -582,6 +582,13 @@ def _monitor(phi, vel, jac, pint, m, drive_vel, row, iters):
     vmax = 0.0
     for i in range(m):
         pmax = max(pmax, abs(phi[i]))
+        driven = False
+        for k in range(pint.shape[0]):  # a driver's row is measured below, against its prescribed rate
+            if pint[k, 4] >= 0 and pint[k, 3] == i:
+                driven = True
+                break
+        if driven:
+            continue
         acc = 0.0
         for c in range(n):
             acc += jac[i, c] * v[c]

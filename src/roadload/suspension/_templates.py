@@ -206,26 +206,8 @@ def build(susp: Suspension, side: str = "left", hold_travel: str = "driver",
     hp = susp.hardpoints_for(side)
     lateral = 1.0 if side == "left" else -1.0
     model = mbs.Model(f"{susp.name} ({side})")
-    bushed = bushing_elements(susp, side) if compliant else {}
-    centres = _default_centres(susp.template, hp)
-    for name, props in susp.bodies.items():
-        com = centres[name] if props.center_of_mass is None else props.center_of_mass * (1, lateral, 1)
-        model.add_body(name, props.mass, com, inertia=props.inertia)
+    kingpin = _linkage(model, susp, side, compliant)
     steered = susp.template != "five_link"
-    if susp.template == "double_wishbone":
-        _double_wishbone(model, hp, bushed)
-        kingpin = (("upright", hp["lca_outer"]), ("upright", hp["uca_outer"]))
-    elif susp.template == "macpherson":
-        _macpherson(model, hp, bushed)
-        kingpin = (("upright", hp["lca_outer"]), ("ground", hp["top_mount"]))
-    else:
-        _five_link(model, hp)
-        kingpin = (("upright", (hp["lower_front_outer"] + hp["lower_rear_outer"]) / 2),
-                   ("upright", (hp["upper_front_outer"] + hp["upper_rear_outer"]) / 2))
-    if steered:
-        model.add_joint("rack_housing", "translational", "ground", "rack", hp["tierod_inner"], axis=Y_AXIS)
-    model.add_joint("tierod", "distance", "rack" if steered else "ground", "upright", hp["tierod_inner"],
-                    point_child=hp["tierod_outer"])
     if hold_travel == "driver":
         model.add_driver(TRAVEL, "ground", "upright", hp["wheel_center"], Z_AXIS)
     if steered:
@@ -247,6 +229,118 @@ def build(susp: Suspension, side: str = "left", hold_travel: str = "driver",
         raise ModelError(f"model file '{susp.path}': {exc}" if susp.path != "<memory>" else str(exc)) from None
     return Corner(susp, side, model, compiled, hp, spindle, kingpin, lateral, spring_el, damper_el,
                   steered)
+
+
+def _linkage(model, susp: Suspension, side: str, compliant: bool, rack: str | None = None):
+    """Bodies and joints of a corner (no drivers, no force elements) into ``model``, and its kingpin.
+
+    ``rack`` names a body already in the model that the tie rod pulls on in place of the
+    corner's own rack body and rack housing (a vehicle's rack shared by its two front corners).
+    """
+    hp = susp.hardpoints_for(side)
+    lateral = 1.0 if side == "left" else -1.0
+    bushed = bushing_elements(susp, side) if compliant else {}
+    centres = _default_centres(susp.template, hp)
+    for name, props in susp.bodies.items():
+        if name == "rack" and rack is not None:
+            continue
+        com = centres[name] if props.center_of_mass is None else props.center_of_mass * (1, lateral, 1)
+        model.add_body(name, props.mass, com, inertia=props.inertia)
+    steered = susp.template != "five_link"
+    if susp.template == "double_wishbone":
+        _double_wishbone(model, hp, bushed)
+        kingpin = (("upright", hp["lca_outer"]), ("upright", hp["uca_outer"]))
+    elif susp.template == "macpherson":
+        _macpherson(model, hp, bushed)
+        kingpin = (("upright", hp["lca_outer"]), ("ground", hp["top_mount"]))
+    else:
+        _five_link(model, hp)
+        kingpin = (("upright", (hp["lower_front_outer"] + hp["lower_rear_outer"]) / 2),
+                   ("upright", (hp["upper_front_outer"] + hp["upper_rear_outer"]) / 2))
+    if steered and rack is None:
+        model.add_joint("rack_housing", "translational", "ground", "rack", hp["tierod_inner"], axis=Y_AXIS)
+    model.add_joint("tierod", "distance", "rack" if steered else "ground", "upright", hp["tierod_inner"],
+                    point_child=hp["tierod_outer"])
+    return kingpin
+
+
+class _Renamed:
+    """A model seen through a corner's names: the template's names in, ``<prefix>.<name>`` out, its
+    ground the given chassis body and its rack a shared body (what :func:`build_into` adds through)."""
+
+    def __init__(self, model: mbs.Model, prefix: str, chassis: str, shared: dict[str, str]) -> None:
+        self.model, self.prefix, self.chassis, self.shared = model, prefix, chassis, shared
+
+    def body(self, name: str) -> str:
+        if name == mbs.GROUND:
+            return self.chassis
+        return self.shared.get(name, f"{self.prefix}.{name}")
+
+    def add_body(self, name, mass, center_of_mass, inertia=None):
+        return self.model.add_body(self.body(name), mass, center_of_mass, inertia=inertia)
+
+    def add_joint(self, name, kind, parent, child, point, **options):
+        return self.model.add_joint(f"{self.prefix}.{name}", kind, self.body(parent), self.body(child), point,
+                                    **options)
+
+    def add_element(self, name, kind, body_a, point_a, body_b, point_b, **options):
+        return self.model.add_element(f"{self.prefix}.{name}", kind, self.body(body_a), point_a,
+                                      self.body(body_b), point_b, **options)
+
+    def add_bushing(self, name, body_a, body_b, point, stiffness, damping=None, **options):
+        return self.model.add_bushing(f"{self.prefix}.{name}", self.body(body_a), self.body(body_b), point,
+                                      stiffness, damping, **options)
+
+
+def build_into(model: mbs.Model, susp: Suspension, side: str, prefix: str, chassis: str, *,
+               rack: str | None = None, compliant: bool = False) -> dict[str, str]:
+    """Add one corner's bodies, joints and force elements to a vehicle's model.
+
+    The corner is the template :func:`build` makes (the same code), with every name
+    ``<prefix>.<name>`` (``fl.lca``, ``fl.lca_outer``, ``fl.spring``), the chassis body in place of
+    its ground, no travel or rack driver, and, for a steered corner given ``rack``, that body
+    (shared by the axle's two corners, on its own housing) in place of the corner's rack and rack
+    housing. ``susp``'s hardpoints must already be where the vehicle has them (the vehicle moves
+    a rear axle's file to x = -wheelbase before it calls this).
+
+    Parameters
+    ----------
+    model : roadload.mbs.Model
+        The vehicle's model; it must already hold ``chassis`` (and ``rack`` when given).
+    susp : Suspension
+        The corner model in vehicle coordinates.
+    side : {'left', 'right'}
+        The corner; the right mirrors the left hardpoints (y -> -y).
+    prefix : str
+        The corner's name (``'fl'``), the first part of every name it adds.
+    chassis : str
+        The body that takes the place of the corner's ground.
+    rack : str, optional
+        The shared rack body of a steered corner; None for a corner without steering (five-link) or
+        to give the corner its own rack on its housing.
+    compliant : bool
+        Put the model file's ``[bushings]`` in place of the rigid pivot joints.
+
+    Returns
+    -------
+    dict of str to str
+        The corner's own names (``'upright'``, ``'spring'``, ...) to the names they have in ``model``,
+        for every body, joint, bushing and force element it added.
+    """
+    if side not in ("left", "right"):
+        raise InputError(f"side must be 'left' or 'right', got '{side}'")
+    shared = {"rack": rack} if rack is not None and susp.template != "five_link" else {}
+    view = _Renamed(model, prefix, chassis, shared)
+    before = _names(model)
+    _linkage(view, susp, side, compliant, rack=rack if shared else None)
+    _force_elements(view, susp, susp.hardpoints_for(side))
+    added = _names(model) - before
+    return {name[len(prefix) + 1:]: name for name in sorted(added)}
+
+
+def _names(model: mbs.Model) -> set[str]:
+    return (set(model.bodies) | {j.name for j in model.joints} | {e.name for e in model.elements}
+            | {b.name for b in model.bushings})
 
 
 def _joint_hardpoints(model: mbs.Model) -> dict[str, tuple[str, ...]]:

@@ -54,7 +54,7 @@ nitpicky = True  # every cross-reference resolves
 suppress_warnings = ["myst.header"]
 
 PACKAGES = ("signals", "road", "tyre", "vehicle", "vehicle.quarter_car", "mbs", "suspension", "fatigue",
-            "comfort", "fe", "models", "models.wheel_loader", "study", "report", "jobs")
+            "comfort", "fe", "car", "models", "models.wheel_loader", "study", "report", "jobs")
 
 
 def write_api_pages() -> None:

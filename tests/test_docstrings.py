@@ -22,7 +22,7 @@ import sys
 from pathlib import Path
 
 PACKAGES = ("signals", "road", "tyre", "vehicle", "vehicle.quarter_car", "mbs", "suspension", "fatigue",
-            "comfort", "fe", "models", "models.wheel_loader", "study", "report", "jobs")
+            "comfort", "fe", "car", "models", "models.wheel_loader", "study", "report", "jobs")
 ALLOW_LIST = Path(__file__).parent / "data" / "undocumented_parameters.txt"
 
 _SECTION = re.compile(r"^(\s*)(Parameters|Attributes|Other Parameters)\s*\n\1-{3,}\s*$", re.MULTILINE)

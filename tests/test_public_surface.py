@@ -13,7 +13,7 @@ from collections import defaultdict
 import pytest
 
 PACKAGES = ("signals", "road", "tyre", "vehicle", "vehicle.quarter_car", "mbs", "suspension", "fatigue",
-            "comfort", "models", "models.wheel_loader", "study", "report", "jobs")
+            "comfort", "car", "models", "models.wheel_loader", "study", "report", "jobs")
 #: sub-packages whose names their parent re-exports on purpose
 REEXPORTS = {"vehicle.quarter_car": "vehicle"}
 

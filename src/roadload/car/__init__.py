@@ -5,10 +5,22 @@
   ``[wheels]``; ``[points]``) into a :class:`VehicleSpec`;
 * ``build_vehicle(spec)`` assembles the :class:`Vehicle`: its chassis, the four corners' templates
   (``<corner>.<name>``), the shared steering rack with the driver ``steer``, a wheel per corner on a
-  revolute to its upright, the anti-roll bars (bar arms, torsion spring, drop links).
+  revolute to its upright, the anti-roll bars (bar arms, torsion spring, drop links);
+* ``static_solution(vehicle)`` / ``static_equilibrium(vehicle)``: the car at rest on a flat road (or in a
+  steady turn, ``lateral_acceleration=``) on its vertical tyres, with the wheel loads;
+* ``vertical_modes(vehicle)``: bounce, pitch, roll and wheel-hop frequencies of the linearised car with its
+  extra freedoms frozen, against :class:`roadload.vehicle.FullCar` with the same rates
+  (``equivalent_full_car``).
 """
 
 from roadload.car._assembly import CORNERS, Vehicle, build_vehicle
+from roadload.car._modes import (
+    VehicleLinearisation,
+    VerticalModes,
+    equivalent_full_car,
+    linearise_vehicle,
+    vertical_modes,
+)
 from roadload.car._statics import (
     VehicleStatics,
     static_equilibrium,
@@ -18,6 +30,7 @@ from roadload.car._statics import (
 )
 from roadload.car._vehicle_file import AntiRollBarSpec, VehicleSpec, load_vehicle, vehicle_from_dict
 
-__all__ = ["AntiRollBarSpec", "CORNERS", "Vehicle", "VehicleSpec", "VehicleStatics", "build_vehicle",
-           "load_vehicle", "static_equilibrium", "static_solution", "static_system", "vehicle_from_dict",
+__all__ = ["AntiRollBarSpec", "CORNERS", "Vehicle", "VehicleLinearisation", "VehicleSpec", "VehicleStatics",
+           "VerticalModes", "build_vehicle", "equivalent_full_car", "linearise_vehicle", "load_vehicle",
+           "static_equilibrium", "static_solution", "static_system", "vehicle_from_dict", "vertical_modes",
            "wheel_loads"]

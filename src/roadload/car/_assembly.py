@@ -233,7 +233,7 @@ def _assemble(spec: VehicleSpec, chassis_com: np.ndarray) -> dict:
     steered = front.template != "five_link"
     suspensions, names, centres, spindles, tyres = {}, {}, {}, {}, []
     offsets = {"front": 0.0, "rear": -spec.wheelbase}
-    for corner, (axle, side) in CORNERS.items():
+    for corner, (axle, _) in CORNERS.items():
         susp = spec.corners[axle]
         spindle_left = spindle_axis(susp.static_camber, susp.static_toe, 1.0)
         inertia = wheel_inertia(spec.wheel_spin_inertia, spec.wheel_diametral_inertia, spindle_left)

@@ -13,8 +13,8 @@ the wheel at the design contact point (x and y terms only, global axes: it adds 
 and a parking brake, a torsion spring from the upright to the wheel about the spindle. On a flat
 road at rest the brakes carry almost nothing and the carcass springs what the settling car's track
 change pulls (the example saloon: 160 N front, 250 N rear per wheel, left against right, so their
-sum is zero and, at the road, they make no pitch or vertical load); in cornering the carcass springs are where the lateral inertial
-load is reacted, at the contact patches, as on the road.
+sum is zero and, at the road, they make no pitch or vertical load); in cornering the carcass
+springs are where the lateral inertial load is reacted, at the contact patches, as on the road.
 
 Cornering (``lateral_acceleration`` a_y, m/s^2, + to the left as ISO 8855): the steady turn seen
 from the car (d'Alembert): a lateral inertial load -m a_y at every body's centre of mass, which is
@@ -34,6 +34,7 @@ from roadload.mbs._dynamics import DynamicSystem, equilibrium
 
 GRAVITY = 9.81
 BRAKE_RATE = 1.0e5  # N m/rad: a parking brake, stiff against the few N m a wheel at rest sees
+FREE_ROLLING = 1.0e-4  # longitudinal carcass rate of a free-rolling wheel, relative to the .tir's
 
 
 @dataclass(frozen=True)
@@ -87,13 +88,16 @@ def contact_points(vehicle: Vehicle) -> dict[str, np.ndarray]:
     return {c: vehicle.wheel_centers[c] * np.array([1.0, 1.0, 0.0]) for c in vehicle.corners}
 
 
-def holding_bushings(vehicle: Vehicle) -> list[mbs.Bushing]:
+def holding_bushings(vehicle: Vehicle, rolling: bool = False) -> list[mbs.Bushing]:
     """Carcass springs at the contact points and parking brakes at the wheel bearings (module docstring).
 
     Parameters
     ----------
     vehicle : Vehicle
         The built car.
+    rolling : bool
+        The wheels roll freely (a steady turn): the carcass spring's longitudinal rate is
+        ``FREE_ROLLING`` times the .tir's, enough to hold the car's x, too little to carry a force.
     """
     out = []
     for corner, cp in contact_points(vehicle).items():
@@ -104,7 +108,7 @@ def holding_bushings(vehicle: Vehicle) -> list[mbs.Bushing]:
             raise InputError(f"{tir.source}: the statics need LONGITUDINAL_STIFFNESS and LATERAL_STIFFNESS "
                              f"(N/m, [STRUCTURAL]) to hold the car on its tyres")
         force, length = tir.units.get("FORCE", 1.0), tir.units.get("LENGTH", 1.0)
-        kx, ky = kx * force / length, ky * force / length
+        kx, ky = kx * force / length * (FREE_ROLLING if rolling else 1.0), ky * force / length
         out.append(mbs.Bushing(f"{corner}.carcass", mbs.GROUND, vehicle.wheels[corner], cp,
                                stiffness=[kx, ky, 0.0, 0.0, 0.0, 0.0], damping=np.zeros(6), frame="global"))
         out.append(mbs.torsion_spring(f"{corner}.parking_brake", vehicle.uprights[corner], vehicle.wheels[corner],
@@ -112,7 +116,7 @@ def holding_bushings(vehicle: Vehicle) -> list[mbs.Bushing]:
     return out
 
 
-def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0) -> DynamicSystem:
+def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, rolling: bool = False) -> DynamicSystem:
     """The system the statics solve: the car, its vertical tyres, carcass springs and parking brakes.
 
     Parameters
@@ -121,15 +125,17 @@ def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0) -> Dynami
         The built car.
     lateral_acceleration : float
         Steady lateral acceleration, m/s^2 (+ to the left): gravity tilted to ``(0, -a_y, -g)``.
+    rolling : bool
+        The wheels roll freely (no longitudinal carcass force: :func:`holding_bushings`).
     """
     cm = vehicle.model.compile()
     if lateral_acceleration:
         cm = replace(cm, gravity=np.array([0.0, -float(lateral_acceleration), -GRAVITY]))
-    return DynamicSystem.build(cm, bushings=holding_bushings(vehicle), tyres=vehicle.vertical_tyres)
+    return DynamicSystem.build(cm, bushings=holding_bushings(vehicle, rolling), tyres=vehicle.vertical_tyres)
 
 
 def static_solution(vehicle: Vehicle, surface=None, *, lateral_acceleration: float = 0.0,
-                    steer: float = 0.0) -> VehicleStatics:
+                    steer: float = 0.0, rolling: bool | None = None) -> VehicleStatics:
     """The car at rest on a flat road (or in a steady turn), with its wheel loads.
 
     Parameters
@@ -142,6 +148,9 @@ def static_solution(vehicle: Vehicle, surface=None, *, lateral_acceleration: flo
         Steady lateral acceleration, m/s^2 (+ to the left, ISO 8855); 0 at rest.
     steer : float
         Rack travel relative to the chassis, m (+y).
+    rolling : bool, optional
+        The wheels roll freely, so the tyres carry no longitudinal force (:func:`holding_bushings`);
+        default True in a turn (a steady turn is driven), False at rest (a parked car, braked).
 
     Returns
     -------
@@ -153,7 +162,8 @@ def static_solution(vehicle: Vehicle, surface=None, *, lateral_acceleration: flo
     if not np.isfinite(lateral_acceleration) or abs(lateral_acceleration) > 2.0 * GRAVITY:
         raise InputError(f"lateral_acceleration = {lateral_acceleration} m/s^2: give a finite value within "
                          f"+-2 g")
-    system = static_system(vehicle, lateral_acceleration)
+    rolling = bool(lateral_acceleration) if rolling is None else rolling
+    system = static_system(vehicle, lateral_acceleration, rolling)
     state, lam = equilibrium(system, [steer])
     return VehicleStatics(state, lam, wheel_loads(vehicle, state), _carcass_forces(vehicle, system, state),
                           system, float(lateral_acceleration))

@@ -2,7 +2,8 @@
 
 * ``load(path)`` reads a model file (TOML); ``build(susp)``
   gives the mbs model of a corner (templates: double wishbone,
-  MacPherson, five-link);
+  MacPherson, five-link); ``build_into(model, susp, side, prefix, chassis)`` adds the same
+  template to a vehicle's model (names ``<prefix>.<name>``, its ground a chassis body);
 * ``kinematics(susp, travel, rack)``: K&C curves;
   ``roll_kinematics(susp, roll_angle)``: opposite travel;
   ``compliance(susp, wheel_load, travel)``: compliance steer/camber on bushings;
@@ -30,12 +31,12 @@ _HOME = {
     "roll_kinematics": "_roll",
     "gravity_wrench": "_member_forces", "member_forces": "_member_forces",
     "LoadHistories": "_simulate", "simulate": "_simulate",
-    "Corner": "_templates", "build": "_templates", "spindle_axis": "_templates",
+    "Corner": "_templates", "build": "_templates", "build_into": "_templates", "spindle_axis": "_templates",
 }
 
 __all__ = [
     "COLUMNS", "HARDPOINT_NAMES", "Corner", "LoadHistories", "PoorConditioningWarning", "StaticLoads", "Suspension",
-    "build", "compliance",
+    "build", "build_into", "compliance",
     "design_load_cases", "design_loads", "estimate_wheel_loads", "from_dict", "gravity_wrench", "hardpoints_table",
     "kinematics", "kinetostatic_jacobian", "load", "member_forces", "read_adams_hardpoints", "roll_kinematics",
     "simulate",

@@ -10,10 +10,13 @@
   steady turn, ``lateral_acceleration=``) on its vertical tyres, with the wheel loads;
 * ``vertical_modes(vehicle)``: bounce, pitch, roll and wheel-hop frequencies of the linearised car with its
   extra freedoms frozen, against :class:`roadload.vehicle.FullCar` with the same rates
-  (``equivalent_full_car``).
+  (``equivalent_full_car``);
+* ``lateral_load_transfer(vehicle, lateral_acceleration)``: steady cornering, the load moved to the outer
+  wheels per axle, against Milliken & Milliken's roll-stiffness hand calculation.
 """
 
 from roadload.car._assembly import CORNERS, Vehicle, build_vehicle
+from roadload.car._cornering import LoadTransfer, lateral_load_transfer
 from roadload.car._modes import (
     VehicleLinearisation,
     VerticalModes,
@@ -30,7 +33,7 @@ from roadload.car._statics import (
 )
 from roadload.car._vehicle_file import AntiRollBarSpec, VehicleSpec, load_vehicle, vehicle_from_dict
 
-__all__ = ["AntiRollBarSpec", "CORNERS", "Vehicle", "VehicleLinearisation", "VehicleSpec", "VehicleStatics",
-           "VerticalModes", "build_vehicle", "equivalent_full_car", "linearise_vehicle", "load_vehicle",
-           "static_equilibrium", "static_solution", "static_system", "vehicle_from_dict", "vertical_modes",
-           "wheel_loads"]
+__all__ = ["AntiRollBarSpec", "CORNERS", "LoadTransfer", "Vehicle", "VehicleLinearisation", "VehicleSpec",
+           "VehicleStatics", "VerticalModes", "build_vehicle", "equivalent_full_car", "lateral_load_transfer",
+           "linearise_vehicle", "load_vehicle", "static_equilibrium", "static_solution", "static_system",
+           "vehicle_from_dict", "vertical_modes", "wheel_loads"]

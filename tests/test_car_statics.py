@@ -54,3 +54,21 @@ def test_horizontal_carcass_forces_balance(statics):
 def test_static_equilibrium_is_the_state(vehicle, statics):
     state = car.static_equilibrium(vehicle)
     assert state.r == pytest.approx(statics.state.r, abs=1e-12)
+
+
+def test_compliant_front_with_force_curves_carries_the_weight():
+    """The corner file with bushings and a non-linear spring, damper and stops: the same laws hold."""
+    from roadload._io import read_toml
+    raw = read_toml(VEHICLE, "vehicle file")
+    raw["corners"]["front"] = {"model": "front_double_wishbone_bushings.toml", "bushings": True}
+    compliant = car.build_vehicle(car.vehicle_from_dict(raw, where="compliant", base=VEHICLE.parent))
+    assert {c.name for c in compliant.curve_elements} == {f"{c}.{e}" for c in ("fl", "fr")
+                                                          for e in ("damper", "bump_stop", "rebound_stop")}
+    assert "fl.damper" not in {e.name for e in compliant.model.elements}   # the curve replaces it
+    assert any(b.name == "fl.lca_front" for b in compliant.model.bushings)
+    statics = car.static_solution(compliant)
+    weight = G * compliant.total_mass
+    assert sum(statics.wheel_loads.values()) == pytest.approx(weight, rel=1e-6)
+    axles = statics.axle_loads()
+    spec = compliant.spec
+    assert axles["front"] / weight == pytest.approx((spec.wheelbase - spec.cg_to_front) / spec.wheelbase, rel=1e-3)

@@ -42,7 +42,8 @@ import numpy as np
 from roadload import mbs
 from roadload.car._vehicle_file import AntiRollBarSpec, VehicleSpec
 from roadload.errors import ModelError
-from roadload.mbs._force_curves import Tyre
+from roadload.mbs._force_curves import CurveElement, Tyre
+from roadload.suspension._bushings import curve_elements
 from roadload.suspension._model_file import BodyProperties, Suspension
 from roadload.suspension._templates import _default_centres, build_into, spindle_axis
 from roadload.tyre import VerticalTyre
@@ -81,6 +82,10 @@ class Vehicle:
         Corner -> the corner template's own names (``'spring'``) -> their names in the model (``'fl.spring'``).
     vertical_tyres : tuple of roadload.mbs.Tyre
         One vertical point follower per wheel (``'<corner>.tyre'``), from the .tir files.
+    curve_elements : tuple of roadload.mbs.CurveElement
+        The corners' non-linear springs, dampers and stops (``[force_curves]`` of a corner file,
+        ``'<corner>.spring'`` ...), each in place of the linear element of its name; they go to
+        :meth:`roadload.mbs.DynamicSystem.build` with the model.
     anti_roll_bars : dict of str to str
         Axle -> the bar's torsion spring (``'front_arb.bar'``).
     steer_driver : str
@@ -104,6 +109,7 @@ class Vehicle:
     suspensions: dict[str, Suspension]
     names: dict[str, dict[str, str]]
     vertical_tyres: tuple[Tyre, ...]
+    curve_elements: tuple[CurveElement, ...]
     anti_roll_bars: dict[str, str]
     steer_driver: str = STEER
     points: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
@@ -223,7 +229,7 @@ def build_vehicle(spec: VehicleSpec) -> Vehicle:
                    wheels={c: f"{c}.wheel" for c in CORNERS}, uprights={c: f"{c}.upright" for c in CORNERS},
                    wheel_centers=parts["wheel_centers"], spindles=parts["spindles"],
                    suspensions=parts["suspensions"], names=parts["names"], vertical_tyres=parts["tyres"],
-                   anti_roll_bars=parts["bars"], points=points)
+                   curve_elements=parts["curves"], anti_roll_bars=parts["bars"], points=points)
 
 
 def _assemble(spec: VehicleSpec, chassis_com: np.ndarray) -> dict:
@@ -231,7 +237,7 @@ def _assemble(spec: VehicleSpec, chassis_com: np.ndarray) -> dict:
     model.add_body(CHASSIS, spec.chassis_mass, chassis_com, inertia=spec.chassis_inertia)
     front = spec.corners["front"]
     steered = front.template != "five_link"
-    suspensions, names, centres, spindles, tyres = {}, {}, {}, {}, []
+    suspensions, names, centres, spindles, tyres, curves = {}, {}, {}, {}, [], []
     offsets = {"front": 0.0, "rear": -spec.wheelbase}
     for corner, (axle, _) in CORNERS.items():
         susp = spec.corners[axle]
@@ -244,6 +250,7 @@ def _assemble(spec: VehicleSpec, chassis_com: np.ndarray) -> dict:
         susp = suspensions[corner]
         names[corner] = build_into(model, susp, side, corner, CHASSIS, rack=RACK if axle == "front" else None,
                                    compliant=spec.bushings[axle])
+        curves += _curves(model, susp, side, corner, names[corner])
         lateral = 1.0 if side == "left" else -1.0
         wc = susp.hardpoints_for(side)["wheel_center"]
         spin = spindle_axis(susp.static_camber, susp.static_toe, lateral)
@@ -259,7 +266,21 @@ def _assemble(spec: VehicleSpec, chassis_com: np.ndarray) -> dict:
     for axle, bar in spec.anti_roll_bars.items():
         bars[axle] = _anti_roll_bar(model, axle, bar, offsets[axle])
     return {"model": model, "suspensions": suspensions, "names": names, "wheel_centers": centres,
-            "spindles": spindles, "tyres": tuple(tyres), "bars": bars}
+            "spindles": spindles, "tyres": tuple(tyres), "curves": tuple(curves), "bars": bars}
+
+
+def _curves(model: mbs.Model, susp: Suspension, side: str, corner: str, names: dict) -> list[CurveElement]:
+    """The corner's ``[force_curves]`` renamed into the vehicle, each replacing its linear element
+    (as :func:`roadload.suspension.simulate` does for a corner)."""
+    out = []
+    for curve in curve_elements(susp, side):
+        body = {b: CHASSIS if b == mbs.GROUND else f"{corner}.{b}" for b in (curve.body_a, curve.body_b)}
+        out.append(replace(curve, name=f"{corner}.{curve.name}", body_a=body[curve.body_a],
+                           body_b=body[curve.body_b]))
+        names[curve.name] = f"{corner}.{curve.name}"
+    replaced = {c.name for c in out}
+    model.elements = [e for e in model.elements if e.name not in replaced]
+    return out
 
 
 def _rack(model: mbs.Model, left: Suspension) -> None:

@@ -123,7 +123,8 @@ def linearise_vehicle(vehicle: Vehicle) -> VehicleLinearisation:
     VehicleLinearisation
         The matrices, the basis and the equilibrium.
     """
-    system = DynamicSystem.build(frozen_model(vehicle), tyres=vehicle.vertical_tyres)
+    system = DynamicSystem.build(frozen_model(vehicle), curve_elements=vehicle.curve_elements,
+                                 tyres=vehicle.vertical_tyres)
     cm, tabs = system.model, system.tabs
     state, lam = equilibrium(system, np.zeros(len(cm.drivers)))
     r, p = state.r, state.p

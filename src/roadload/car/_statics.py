@@ -131,7 +131,8 @@ def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, rolling: 
     cm = vehicle.model.compile()
     if lateral_acceleration:
         cm = replace(cm, gravity=np.array([0.0, -float(lateral_acceleration), -GRAVITY]))
-    return DynamicSystem.build(cm, bushings=holding_bushings(vehicle, rolling), tyres=vehicle.vertical_tyres)
+    return DynamicSystem.build(cm, curve_elements=vehicle.curve_elements, bushings=holding_bushings(vehicle, rolling),
+                               tyres=vehicle.vertical_tyres)
 
 
 def static_solution(vehicle: Vehicle, surface=None, *, lateral_acceleration: float = 0.0,

@@ -126,7 +126,7 @@ def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, rolling: 
     lateral_acceleration : float
         Steady lateral acceleration, m/s^2 (+ to the left): gravity tilted to ``(0, -a_y, -g)``.
     rolling : bool
-        The wheels roll freely (no longitudinal carcass force: :func:`holding_bushings`).
+        The wheels roll freely (no longitudinal carcass force).
     """
     cm = vehicle.model.compile()
     if lateral_acceleration:
@@ -150,7 +150,7 @@ def static_solution(vehicle: Vehicle, surface=None, *, lateral_acceleration: flo
     steer : float
         Rack travel relative to the chassis, m (+y).
     rolling : bool, optional
-        The wheels roll freely, so the tyres carry no longitudinal force (:func:`holding_bushings`);
+        The wheels roll freely, so the tyres carry no longitudinal force;
         default True in a turn (a steady turn is driven), False at rest (a parked car, braked).
 
     Returns

@@ -29,7 +29,7 @@ apart in :attr:`LoadTransfer.parts`, so the textbook figure is there too, :attr:
   over the axle, plus the axle's roll on its tyres): the outward lean of both wheels moves their load
   outward and gives back ``F_z (dy_l + dy_r)`` of the roll moment.
 
-The example saloon at 0.7 g: the textbook three parts are 2.5 % (front) and 3.5 % (rear) below the
+The example saloon at 0.7 g: the textbook three parts are 1.3 % (front) and 2.4 % (rear) below the
 multibody car; with the two terms the difference is under 0.5 %.
 """
 

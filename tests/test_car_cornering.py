@@ -12,6 +12,7 @@ textbook parts alone meet to within the two terms' size, a few per cent.
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from roadload import car
@@ -56,3 +57,34 @@ def test_right_turn_mirrors_the_left(vehicle, transfer):
     right = car.lateral_load_transfer(vehicle, -0.7 * G)
     for axle in ("front", "rear"):
         assert right.multibody[axle] == pytest.approx(transfer.multibody[axle], rel=1e-6)
+
+
+def test_drop_links_carry_the_bar_torque(vehicle, transfer):
+    """Moment balance of each bar arm about its pivot axis (the revolute takes no moment about it): the
+    drop link's force times its lever equals the torsion spring's torque k_bar x twist, less the arm's
+    own weight about the pivot (Newton-Euler for one body, with the twist read from the arms' poses)."""
+    from roadload.mbs import _kernels as kernels
+    statics = transfer.statics
+    cm = statics.system.model
+    state = statics.state
+    links = statics.drop_link_forces()
+    assert set(links) == {"front_arb.fl_link", "front_arb.fr_link", "rear_arb.rl_link", "rear_arb.rr_link"}
+    for axle in ("front", "rear"):
+        bar = vehicle.spec.anti_roll_bars[axle]
+        left, right = cm.index(f"{axle}_arb.{axle[0]}l_arm"), cm.index(f"{axle}_arb.{axle[0]}r_arm")
+        frames = kernels.body_frames(state.p)
+        relative = frames[left].T @ frames[right]
+        twist = np.arctan2(relative[0, 2] - relative[2, 0], relative[0, 0] + relative[2, 2])  # about y
+        torque = bar.stiffness * twist  # on the right arm about +y, opposite on the left
+        for corner, arm, bar_torque in ((f"{axle[0]}l", left, torque), (f"{axle[0]}r", right, -torque)):
+            joint = next(j for j in cm.joints if j.name == f"{axle}_arb.{corner}_link")
+            pivot = next(j for j in cm.joints if j.name == f"{axle}_arb.{corner}_pivot")
+            top = cm.point(state, joint.parent, cm.local(joint.parent, joint.point))
+            bottom = cm.point(state, joint.child, cm.local(joint.child, joint.point_child))
+            at = cm.point(state, pivot.child, cm.local(pivot.child, pivot.point))
+            along = (top - bottom) / np.linalg.norm(top - bottom)
+            axis = frames[cm.index(vehicle.chassis)] @ np.array([0.0, 1.0, 0.0])
+            link_moment = np.cross(top - at, -links[joint.name] * along) @ axis  # the link pulls the arm down
+            weight = cm.masses[arm] * cm.gravity
+            weight_moment = np.cross(state.r[arm] - at, weight) @ axis
+            assert link_moment + weight_moment + bar_torque == pytest.approx(0.0, abs=1e-6 * abs(bar_torque))

@@ -69,6 +69,20 @@ class VehicleStatics:
         return {"front": self.wheel_loads["fl"] + self.wheel_loads["fr"],
                 "rear": self.wheel_loads["rl"] + self.wheel_loads["rr"]}
 
+    def drop_link_forces(self) -> dict[str, float]:
+        """Anti-roll-bar drop link (``front_arb.fl_link`` ...) -> its axial force, N, tension positive."""
+        cm = self.system.model
+        wrenches = mbs.reactions(cm, self.state, multipliers=self.multipliers)
+        out = {}
+        for joint in cm.joints:
+            if joint.kind != "distance" or "_arb." not in joint.name:
+                continue
+            top = cm.point(self.state, joint.parent, cm.local(joint.parent, joint.point))
+            bottom = cm.point(self.state, joint.child, cm.local(joint.child, joint.point_child))
+            along = (top - bottom) / np.linalg.norm(top - bottom)
+            out[joint.name] = float(wrenches[joint.name][0:3] @ along)
+        return out
+
     def load_transfer(self) -> dict[str, float]:
         """``front`` and ``rear``: half the difference of the right and left wheel loads, N (the load
         moved to the outer wheels in a left turn)."""

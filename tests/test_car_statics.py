@@ -25,9 +25,9 @@ def vehicle():
     return car.build_vehicle(car.load_vehicle(VEHICLE))
 
 
-@pytest.fixture(scope="module")
-def statics(vehicle):
-    return car.static_solution(vehicle)
+@pytest.fixture(scope="module", params=["rolling", "vertical"])
+def statics(vehicle, request):
+    return car.static_solution(vehicle, tyres=request.param)
 
 
 def test_wheel_loads_carry_the_weight(vehicle, statics):
@@ -45,15 +45,34 @@ def test_axle_split_is_the_cg_lever_rule(vehicle, statics):
     assert statics.wheel_loads["rl"] == pytest.approx(statics.wheel_loads["rr"], rel=1e-9)
 
 
-def test_horizontal_carcass_forces_balance(statics):
-    """The carcass springs hold the settled car's track change, left against right: no net force."""
-    total = sum(statics.horizontal_loads.values())
-    assert np.abs(total) == pytest.approx([0.0, 0.0], abs=1e-6)
+def test_the_holds_carry_nothing_on_a_level_road(vehicle, statics):
+    """Nothing pushes a car at rest on a level road along or sideways: the drivers that hold its x, y and
+    yaw (the tyres have no horizontal stiffness at rest) carry zero, to the solver's tolerance."""
+    weight = G * vehicle.total_mass
+    assert abs(statics.holding["x"]) < 1e-8 * weight and abs(statics.holding["y"]) < 1e-8 * weight
+    assert abs(statics.holding["yaw"]) < 1e-8 * weight
 
 
-def test_static_equilibrium_is_the_state(vehicle, statics):
+def test_on_a_slope_the_holds_carry_the_downhill_weight(vehicle):
+    """On a road rising 5 % in x the rolling tyres push along their normals; equilibrium of the whole car
+    (Newton: tyre normals N n, the horizontal hold H, the weight W) gives H = W tan(theta) = 0.05 W and
+    the tyres' vertical components W."""
+    from roadload import mbs
+    x = np.arange(-10.0, 10.01, 0.5)
+    surface = mbs.RoadSurface(-10.0, 0.5, -3.0, 3.0, np.outer(0.05 * x, np.ones(3)))
+    slope = car.static_solution(vehicle, surface)
+    weight = G * vehicle.total_mass
+    assert slope.holding["x"] == pytest.approx(0.05 * weight, rel=1e-6)
+    assert sum(slope.wheel_loads.values()) == pytest.approx(weight, rel=1e-6)
+
+
+def test_static_equilibrium_is_the_state(vehicle):
     state = car.static_equilibrium(vehicle)
-    assert state.r == pytest.approx(statics.state.r, abs=1e-12)
+    assert state.r == pytest.approx(car.static_solution(vehicle, tyres="rolling").state.r, abs=1e-12)
+    # the rolling tyres push at the contact point, the point followers at the wheel centre: the same
+    # vertical stiffness, so the two equilibria lie within a fraction of a millimetre
+    vertical = car.static_solution(vehicle, tyres="vertical").state
+    assert state.r == pytest.approx(vertical.r, abs=5e-4)
 
 
 def test_compliant_front_with_force_curves_carries_the_weight():

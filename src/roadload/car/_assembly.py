@@ -29,8 +29,11 @@ keeps the rest, its centre of mass moved so the pair's centre of mass is the fil
 inertia the file's minus the wheel's and minus both parallel-axis terms about the file's centre of
 mass (Steiner), so mass, centre of mass and inertia tensor of upright plus wheel are unchanged.
 
-The tyres are not in the model: the vertical point followers (:attr:`Vehicle.vertical_tyres`, from
-the .tir files' vertical stiffness, damping and free radius) are for the statics and ride modes.
+The tyres are not in the model (they go to :meth:`roadload.mbs.DynamicSystem.build` with it): the
+rolling Magic Formula tyres and wheel torques of a run (:attr:`Vehicle.rolling_tyres`,
+:attr:`Vehicle.torques`), and the vertical point followers of the ride modes and the cornering hand
+calculation (:attr:`Vehicle.vertical_tyres`, from the .tir files' vertical stiffness, damping and free
+radius).
 """
 
 from __future__ import annotations
@@ -46,7 +49,7 @@ from roadload.mbs._force_curves import CurveElement, Tyre
 from roadload.suspension._bushings import curve_elements
 from roadload.suspension._model_file import BodyProperties, Suspension
 from roadload.suspension._templates import _default_centres, build_into, spindle_axis
-from roadload.tyre import VerticalTyre
+from roadload.tyre import VerticalTyre, mf_coefficients
 
 CORNERS = {"fl": ("front", "left"), "fr": ("front", "right"), "rl": ("rear", "left"), "rr": ("rear", "right")}
 CHASSIS, RACK, STEER = "chassis", "rack", "steer"
@@ -81,7 +84,8 @@ class Vehicle:
     names : dict of str to dict of str to str
         Corner -> the corner template's own names (``'spring'``) -> their names in the model (``'fl.spring'``).
     vertical_tyres : tuple of roadload.mbs.Tyre
-        One vertical point follower per wheel (``'<corner>.tyre'``), from the .tir files.
+        One vertical point follower per wheel at its centre (``'<corner>.tyre'``, the .tir's vertical
+        stiffness, damping and free radius): the tyres of the ride modes and the cornering hand calculation.
     curve_elements : tuple of roadload.mbs.CurveElement
         The corners' non-linear springs, dampers and stops (``[force_curves]`` of a corner file,
         ``'<corner>.spring'`` ...), each in place of the linear element of its name; they go to
@@ -92,10 +96,13 @@ class Vehicle:
         The steering driver, ``'steer'`` (rack travel relative to the chassis, m, +y).
     points : dict of str to (str, numpy.ndarray)
         Named points: ``(body, point at the design position, m)``.
-    rolling_tyres : tuple
-        The rolling tyres of the wheels (empty until the engine has them).
-    torques : tuple
-        The wheel torques (empty until the engine has them).
+    rolling_tyres : tuple of roadload.mbs.RollingTyre
+        The rolling Magic Formula tyre of each wheel (``'<corner>.tyre'``, from its axle's .tir file,
+        mirrored for the right side), for a run on a :class:`roadload.mbs.RoadSurface`.
+    torques : tuple of roadload.mbs.WheelTorque
+        One drive/brake torque per wheel, ``'<corner>.wheel_torque'``: on the wheel about its outboard
+        spindle axis, reacted by the upright (so a positive torque drives a left wheel forward and
+        a right wheel backward: the sign of the axis' y says which).
     """
 
     spec: VehicleSpec
@@ -225,11 +232,18 @@ def build_vehicle(spec: VehicleSpec) -> Vehicle:
     except ModelError as exc:
         raise ModelError(f"vehicle file '{spec.path}': {exc}") from None
     points = {name: (CHASSIS, p) for name, p in spec.points.items()}
+    rolling, torques = [], []
+    for corner, (axle, side) in CORNERS.items():
+        wheel, centre, spin = f"{corner}.wheel", parts["wheel_centers"][corner], parts["spindles"][corner]
+        coefficients = mf_coefficients(spec.tyres[axle], side=side)
+        rolling.append(mbs.RollingTyre(f"{corner}.tyre", wheel, centre, spin, None, coefficients))
+        torques.append(mbs.WheelTorque(f"{corner}.wheel_torque", f"{corner}.upright", wheel, spin))
     return Vehicle(spec=spec, model=model, corners=tuple(CORNERS), chassis=CHASSIS,
                    wheels={c: f"{c}.wheel" for c in CORNERS}, uprights={c: f"{c}.upright" for c in CORNERS},
                    wheel_centers=parts["wheel_centers"], spindles=parts["spindles"],
                    suspensions=parts["suspensions"], names=parts["names"], vertical_tyres=parts["tyres"],
-                   curve_elements=parts["curves"], anti_roll_bars=parts["bars"], points=points)
+                   curve_elements=parts["curves"], anti_roll_bars=parts["bars"], points=points,
+                   rolling_tyres=tuple(rolling), torques=tuple(torques))
 
 
 def _assemble(spec: VehicleSpec, chassis_com: np.ndarray) -> dict:

@@ -1,7 +1,8 @@
 """Steady cornering: lateral load transfer per axle, multibody and by the roll-stiffness hand calculation.
 
 The multibody figure is the quasi-static load case of :func:`roadload.car.static_solution` with a
-lateral acceleration: an inertial load -m a_y at every body's centre of mass, reacted at the contact
+lateral acceleration, on the vertical point-follower tyres (those the hand calculation's terms are
+written for): an inertial load -m a_y at every body's centre of mass, reacted at the contact
 patches by the tyres' lateral carcass springs (the wheels roll freely: no longitudinal force); the load
 transfer of an axle is half the change of its outer minus inner wheel loads from rest.
 
@@ -95,8 +96,8 @@ def lateral_load_transfer(vehicle: Vehicle, lateral_acceleration: float = 0.7 * 
     LoadTransfer
         Both figures per axle and the hand calculation's parts.
     """
-    at_rest = static_solution(vehicle)
-    turning = static_solution(vehicle, lateral_acceleration=lateral_acceleration)
+    at_rest = static_solution(vehicle, tyres="vertical")
+    turning = static_solution(vehicle, lateral_acceleration=lateral_acceleration, tyres="vertical")
     sign = 1.0 if lateral_acceleration >= 0 else -1.0
     multibody = {axle: sign * (turning.load_transfer()[axle] - at_rest.load_transfer()[axle])
                  for axle in ("front", "rear")}

@@ -1,8 +1,9 @@
 """Vertical ride modes of the multibody car, and the lumped full car with the same rates.
 
 Linearisation (:func:`linearise_vehicle`): the car on its four vertical tyres with the freedoms a ride model
-does not have frozen by drivers: the chassis' x, y (at its centre of mass) and yaw, the steering
-(``steer``), each wheel's spin relative to its upright. What is left are seven freedoms, the
+does not have frozen by drivers (:func:`roadload.car._statics.frozen_model`, the statics' holds): the
+chassis' x, y (at its centre of mass) and yaw, the steering (``steer``), each wheel's spin relative to
+its upright. What is left are seven freedoms, the
 :class:`roadload.vehicle.FullCar`'s: chassis heave, pitch and roll and four wheel travels. About the
 static equilibrium of that model, the stiffness K = d(Phi_q^T lambda - Q)/dq (the geometric
 stiffness of the reactions included) is the engine's own tangent
@@ -47,6 +48,7 @@ from scipy import linalg
 
 from roadload import mbs
 from roadload.car._assembly import CORNERS, RACK, Vehicle
+from roadload.car._statics import frozen_model
 from roadload.errors import SolverError
 from roadload.mbs import _integrator as integrator
 from roadload.mbs import _kernels as kernels
@@ -82,32 +84,6 @@ class VehicleLinearisation:
     null: np.ndarray
     state: mbs.State
     system: DynamicSystem
-
-
-def frozen_model(vehicle: Vehicle) -> mbs.Model:
-    """A copy of the car's model with drivers on the freedoms a ride model lacks (module docstring).
-
-    Parameters
-    ----------
-    vehicle : Vehicle
-        The built car.
-    """
-    src = vehicle.model
-    model = mbs.Model(f"{src.name} (ride freedoms)", gravity=src.gravity)
-    for body in src.bodies.values():
-        model.add_body(body.name, body.mass, body.center_of_mass, body.inertia)
-    model.joints = list(src.joints)
-    model.drivers = list(src.drivers)
-    model.elements = list(src.elements)
-    model.bushings = list(src.bushings)
-    cg = src.bodies[vehicle.chassis].center_of_mass
-    model.add_driver("hold_x", mbs.GROUND, vehicle.chassis, cg, (1.0, 0.0, 0.0))
-    model.add_driver("hold_y", mbs.GROUND, vehicle.chassis, cg, (0.0, 1.0, 0.0))
-    model.add_driver("hold_yaw", mbs.GROUND, vehicle.chassis, cg, (0.0, 0.0, 1.0), kind="angle")
-    for corner in vehicle.corners:
-        model.add_driver(f"hold_{corner}_spin", vehicle.uprights[corner], vehicle.wheels[corner],
-                         vehicle.wheel_centers[corner], vehicle.spindles[corner], kind="angle")
-    return model
 
 
 def linearise_vehicle(vehicle: Vehicle) -> VehicleLinearisation:

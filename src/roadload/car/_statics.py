@@ -1,36 +1,49 @@
-"""The car at rest on a flat road, and in steady cornering as a quasi-static load case.
+"""The car at rest on a road, and in steady cornering as a quasi-static load case.
 
 Statics (:func:`static_solution`): Newton on ``Q - Phi_q^T lambda = 0, Phi = 0`` with every force of
 the time loop (:func:`roadload.mbs._dynamics.equilibrium`): gravity, springs, bump stops, bushings,
-anti-roll bars and the four vertical point-follower tyres of the .tir files, the rack held by the
-``steer`` driver.
+anti-roll bars and the four tyres, the rack held by the ``steer`` driver. The tyres are the rolling
+Magic Formula tyres of the .tir files (``tyres='rolling'``, the default once the car has them: their
+vertical contact at the contact point, on a :class:`roadload.mbs.RoadSurface`) or the vertical point
+followers at the wheel centres (``tyres='vertical'``, flat road; the ride modes and the cornering hand
+calculation are written for them).
 
-Vertical tyres carry no horizontal force, which leaves the chassis' x, y and yaw and the wheels' spin
-without stiffness. A tyre at rest on the road does not slide: its carcass deflects, a spring at the
-contact patch with the .tir's ``LONGITUDINAL_STIFFNESS`` and ``LATERAL_STIFFNESS`` ([STRUCTURAL]); and
-a parked car's wheels are braked. So the statics add, per wheel, a carcass bushing from the ground to
-the wheel at the design contact point (x and y terms only, global axes: it adds no vertical force)
-and a parking brake, a torsion spring from the upright to the wheel about the spindle. On a flat
-road at rest the brakes carry almost nothing and the carcass springs what the settling car's track
-change pulls (the example saloon: 160 N front, 250 N rear per wheel, left against right, so their
-sum is zero and, at the road, they make no pitch or vertical load); in cornering the carcass
-springs are where the lateral inertial load is reacted, at the contact patches, as on the road.
+Neither kind carries a horizontal force at rest: a rolling tyre's slip forces fade in with the slip
+velocity and vanish at standstill, a point follower has none. That leaves the chassis' x, y and yaw
+and the wheels' spins without stiffness, so at rest they are held by drivers (those of
+:func:`frozen_model`: the chassis' x and y at its CG and its yaw to the ground, each wheel's spin to
+its upright). On a level road nothing pushes the car sideways or along, so their reactions
+(:attr:`VehicleStatics.holding`) are zero to round-off: they fix where the car stands without loading
+it, and the wheels settle with their track change unresisted, the state from which a run with rolling
+tyres starts consistently. On a slope they carry the downhill component of the weight (a parked
+car's brakes would).
 
 Cornering (``lateral_acceleration`` a_y, m/s^2, + to the left as ISO 8855): the steady turn seen
-from the car (d'Alembert): a lateral inertial load -m a_y at every body's centre of mass, which is
-gravity tilted to ``(0, -a_y, -g)``.
+from the car (d'Alembert), a lateral inertial load -m a_y at every body's centre of mass, which is
+gravity tilted to ``(0, -a_y, -g)``. It must be reacted at the contact patches, as on the road, so in a
+turn a carcass spring per wheel takes the place of the drivers: from the ground to the wheel at the
+design contact point, x and y only in global axes (no vertical force), the .tir's LATERAL_STIFFNESS
+across and FREE_ROLLING times its LONGITUDINAL_STIFFNESS along (a free-rolling wheel carries no
+longitudinal force; the weak spring only fixes the car's x), and a parking brake (a torsion spring
+from the upright to the wheel) on each wheel's spin. Yaw is held by the lateral springs of the two
+axles.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
 from roadload import mbs
 from roadload.car._assembly import CORNERS, Vehicle
-from roadload.errors import InputError
-from roadload.mbs._dynamics import DynamicSystem, equilibrium
+from roadload.errors import InputError, SolverError
+from roadload.mbs import _integrator as integrator
+from roadload.mbs import _kernels as kernels
+from roadload.mbs._dynamics import DynamicSystem, assemble, equilibrium
+from roadload.mbs._rolling import RECORD, rolling_contact
+from roadload.mbs._rotation import quat_from_rotation_vector, quat_multiply, rotation_matrix
+from roadload.mbs._surface import surface_height
 
 GRAVITY = 9.81
 BRAKE_RATE = 1.0e5  # N m/rad: a parking brake, stiff against the few N m a wheel at rest sees
@@ -50,11 +63,14 @@ class VehicleStatics:
     wheel_loads : dict of str to float
         Corner -> vertical tyre force, N (upward on the wheel).
     horizontal_loads : dict of str to numpy.ndarray
-        Corner -> the carcass spring's ``(fx, fy)`` on the wheel at the contact, N.
+        Corner -> the carcass spring's ``(fx, fy)`` on the wheel at the contact in a turn, N (zero at rest).
     system : roadload.mbs.DynamicSystem
-        The system solved (the vehicle's model with the tyres, carcass springs and parking brakes).
+        The system solved (:func:`static_system`).
     lateral_acceleration : float
         The steady lateral acceleration of the load case, m/s^2 (0 at rest).
+    holding : dict of str to float
+        At rest: what the holding drivers carry, ``x`` and ``y`` (N, on the chassis) and ``yaw`` (N m);
+        zero to round-off on a level road. Empty in a turn (the carcass springs hold the car).
     """
 
     state: mbs.State
@@ -63,6 +79,7 @@ class VehicleStatics:
     horizontal_loads: dict[str, np.ndarray]
     system: DynamicSystem
     lateral_acceleration: float = 0.0
+    holding: dict[str, float] = field(default_factory=dict)
 
     def axle_loads(self) -> dict[str, float]:
         """``front`` and ``rear``: the two wheel loads of each axle, N."""
@@ -130,8 +147,43 @@ def holding_bushings(vehicle: Vehicle, rolling: bool = False) -> list[mbs.Bushin
     return out
 
 
-def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, rolling: bool = False) -> DynamicSystem:
-    """The system the statics solve: the car, its vertical tyres, carcass springs and parking brakes.
+def frozen_model(vehicle: Vehicle) -> mbs.Model:
+    """A copy of the car's model with drivers on the freedoms no tyre holds at rest: ``hold_x``,
+    ``hold_y`` (the chassis' CG along x and y), ``hold_yaw`` (its rotation about z) and
+    ``hold_<corner>_spin`` (each wheel's spin relative to its upright), after the car's own ``steer``.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The built car.
+
+    Returns
+    -------
+    roadload.mbs.Model
+        The model with its seven holding drivers.
+    """
+    src = vehicle.model
+    model = mbs.Model(f"{src.name} (held)", gravity=src.gravity)
+    for body in src.bodies.values():
+        model.add_body(body.name, body.mass, body.center_of_mass, body.inertia)
+    model.joints = list(src.joints)
+    model.drivers = list(src.drivers)
+    model.elements = list(src.elements)
+    model.bushings = list(src.bushings)
+    cg = src.bodies[vehicle.chassis].center_of_mass
+    model.add_driver("hold_x", mbs.GROUND, vehicle.chassis, cg, (1.0, 0.0, 0.0))
+    model.add_driver("hold_y", mbs.GROUND, vehicle.chassis, cg, (0.0, 1.0, 0.0))
+    model.add_driver("hold_yaw", mbs.GROUND, vehicle.chassis, cg, (0.0, 0.0, 1.0), kind="angle")
+    for corner in vehicle.corners:
+        model.add_driver(f"hold_{corner}_spin", vehicle.uprights[corner], vehicle.wheels[corner],
+                         vehicle.wheel_centers[corner], vehicle.spindles[corner], kind="angle")
+    return model
+
+
+def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, tyres: str = "vertical",
+                  surface=None) -> DynamicSystem:
+    """The system the statics solve (module docstring): at rest the car with its holding drivers, in a
+    turn the car with carcass springs and parking brakes; with its vertical or its rolling tyres.
 
     Parameters
     ----------
@@ -139,67 +191,180 @@ def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, rolling: 
         The built car.
     lateral_acceleration : float
         Steady lateral acceleration, m/s^2 (+ to the left): gravity tilted to ``(0, -a_y, -g)``.
-    rolling : bool
-        The wheels roll freely (no longitudinal carcass force).
+    tyres : {'vertical', 'rolling'}
+        The point followers at the wheel centres, or the rolling Magic Formula tyres.
+    surface : roadload.mbs.RoadSurface, optional
+        The road of the rolling tyres; default the level road z = 0.
+
+    Returns
+    -------
+    roadload.mbs.DynamicSystem
+        The system (its drivers: ``steer``, then at rest the seven holds).
     """
-    cm = vehicle.model.compile()
+    if tyres not in ("vertical", "rolling"):
+        raise InputError(f"tyres='{tyres}': accepted 'vertical', 'rolling'")
+    if tyres == "rolling" and not vehicle.rolling_tyres:
+        raise InputError(f"vehicle '{vehicle.spec.name}' has no rolling tyres")
+    if tyres == "vertical" and surface is not None:
+        raise InputError("the vertical point followers stand on the level road only: give surface=None "
+                         "or tyres='rolling'")
     if lateral_acceleration:
-        cm = replace(cm, gravity=np.array([0.0, -float(lateral_acceleration), -GRAVITY]))
-    return DynamicSystem.build(cm, curve_elements=vehicle.curve_elements, bushings=holding_bushings(vehicle, rolling),
-                               tyres=vehicle.vertical_tyres)
+        cm = replace(vehicle.model.compile(),
+                     gravity=np.array([0.0, -float(lateral_acceleration), -GRAVITY]))
+        bushings = holding_bushings(vehicle, rolling=True)
+    else:
+        cm, bushings = frozen_model(vehicle).compile(), []
+    contact = ({"tyres": vehicle.vertical_tyres} if tyres == "vertical"
+               else {"rolling_tyres": vehicle.rolling_tyres, "surface": surface})
+    return DynamicSystem.build(cm, curve_elements=vehicle.curve_elements, bushings=bushings, **contact)
 
 
 def static_solution(vehicle: Vehicle, surface=None, *, lateral_acceleration: float = 0.0,
-                    steer: float = 0.0, rolling: bool | None = None) -> VehicleStatics:
-    """The car at rest on a flat road (or in a steady turn), with its wheel loads.
+                    steer: float = 0.0, tyres: str | None = None) -> VehicleStatics:
+    """The car at rest on a road (or in a steady turn), with its wheel loads.
 
     Parameters
     ----------
     vehicle : Vehicle
         The built car (:func:`roadload.car.build_vehicle`).
-    surface : None
-        The road: None for the flat road z = 0 (the only one the statics take).
+    surface : roadload.mbs.RoadSurface, optional
+        The road under the rolling tyres; default the level road z = 0.
     lateral_acceleration : float
         Steady lateral acceleration, m/s^2 (+ to the left, ISO 8855); 0 at rest.
     steer : float
         Rack travel relative to the chassis, m (+y).
-    rolling : bool, optional
-        The wheels roll freely, so the tyres carry no longitudinal force;
-        default True in a turn (a steady turn is driven), False at rest (a parked car, braked).
+    tyres : {'rolling', 'vertical'}, optional
+        The tyres the car stands on; default its rolling tyres when it has them, else the vertical
+        point followers.
 
     Returns
     -------
     VehicleStatics
         The equilibrium, the multipliers and the wheel loads.
     """
-    if surface is not None:
-        raise InputError("static_solution: only the flat road (surface=None) is supported for the statics")
     if not np.isfinite(lateral_acceleration) or abs(lateral_acceleration) > 2.0 * GRAVITY:
         raise InputError(f"lateral_acceleration = {lateral_acceleration} m/s^2: give a finite value within "
                          f"+-2 g")
-    rolling = bool(lateral_acceleration) if rolling is None else rolling
-    system = static_system(vehicle, lateral_acceleration, rolling)
-    state, lam = equilibrium(system, [steer])
-    return VehicleStatics(state, lam, wheel_loads(vehicle, state), _carcass_forces(vehicle, system, state),
-                          system, float(lateral_acceleration))
+    tyres = ("rolling" if vehicle.rolling_tyres else "vertical") if tyres is None else tyres
+    system = static_system(vehicle, lateral_acceleration, tyres, surface)
+    drive = np.zeros(len(system.model.drivers))
+    drive[0] = steer
+    if tyres == "rolling":
+        state, lam = _settle(system, drive, None if surface is None else _on_surface(vehicle, system, surface))
+    else:
+        state, lam = equilibrium(system, drive)
+    held = {}
+    if not lateral_acceleration:
+        wrenches = mbs.reactions(system.model, state, multipliers=lam)
+        held = {"x": float(wrenches["hold_x"][0]), "y": float(wrenches["hold_y"][1]),
+                "yaw": float(wrenches["hold_yaw"][5])}
+    return VehicleStatics(state, lam, contact_loads(vehicle, system, state),
+                          _carcass_forces(vehicle, system, state), system, float(lateral_acceleration), held)
+
+
+def _on_surface(vehicle: Vehicle, system: DynamicSystem, surface) -> mbs.State:
+    """The design position laid on the road: moved and tilted (small angles) onto the plane through the
+    road heights under the four wheel centres, so every tyre starts in contact."""
+    info, z = surface.tables()
+    centres = np.array([vehicle.wheel_centers[c] for c in vehicle.corners])
+    heights = np.array([surface_height(info, z, float(c[0]), float(c[1]))[0] for c in centres])
+    if not np.all(np.isfinite(heights)):
+        raise InputError(f"the road surface does not reach under every wheel of the car at rest "
+                         f"(wheel centres x {np.round(centres[:, 0], 3).tolist()} m, "
+                         f"y {np.round(centres[:, 1], 3).tolist()} m)")
+    a, b, c = np.linalg.lstsq(np.column_stack([np.ones(4), centres[:, 0], centres[:, 1]]), heights, rcond=None)[0]
+    turn = quat_from_rotation_vector(np.array([np.arctan(c), -np.arctan(b), 0.0]))
+    rot = rotation_matrix(turn)
+    cm = system.model
+    state = cm.initial_state()
+    state.r[:] = state.r @ rot.T + np.array([0.0, 0.0, a])
+    state.p[:] = np.array([quat_multiply(turn, q) for q in state.p])
+    return state
+
+
+def _settle(system: DynamicSystem, drive: np.ndarray, start: mbs.State | None = None, tol: float = 1e-10,
+            max_iter: int = 60):
+    """Newton on the statics of a held car on rolling tyres, with the exact step.
+
+    The engine's :func:`roadload.mbs._dynamics.equilibrium` takes least-squares steps when a system has
+    rolling tyres, so that a free car's unstiffened directions stay put; the car here has none (its
+    holds fix them), and the exact step converges where the least-squares one stalls near 1e-10 of the
+    largest force (the rolling contact's forward-difference tangent)."""
+    cm, tabs = system.model, system.static_tabs
+    system.clear_surface_flag()
+    state = assemble(cm, cm.initial_state() if start is None else start, drive)
+    r, p = state.r, state.p
+    n = 6 * cm.nb
+    vel, inputs = np.zeros((cm.nb, 6)), np.zeros(system.n_inputs)
+    jac = kernels.constraint_jacobian(r, p, cm.pint, cm.pflt, cm.m)
+    lam = np.linalg.lstsq(jac.T, integrator.applied(r, p, vel, tabs, inputs, inputs), rcond=None)[0]
+    for _ in range(max_iter):
+        jac = kernels.constraint_jacobian(r, p, cm.pint, cm.pflt, cm.m)
+        q0 = integrator.applied(r, p, vel, tabs, inputs, inputs)
+        phi = kernels.constraint_values(r, p, cm.pint, cm.pflt, drive, cm.m)
+        res = np.concatenate([jac.T @ lam - q0, phi])
+        off = system.off_surface()
+        if off is not None:
+            raise SolverError(f"vehicle model '{cm.name}': no static equilibrium: {off}")
+        scale = max(1.0, np.max(np.abs(q0)), np.max(np.abs(jac.T @ lam)))
+        if np.max(np.abs(res[:n])) < tol * scale and np.max(np.abs(phi), initial=0.0) < 1e-11:
+            return mbs.State(r, p), lam
+        tangent = integrator._tangent(r, p, vel, lam, np.zeros((n, n)), jac, q0, cm.pint, cm.pflt, cm.m, tabs,
+                                      inputs, inputs, 0.0, 1.0)
+        try:
+            step = np.linalg.solve(tangent, -res)
+        except np.linalg.LinAlgError:
+            raise SolverError(f"vehicle model '{cm.name}': the static tangent is singular (a wheel off the "
+                              f"road?)") from None
+        r, p = kernels.apply_increment(r, p, step[:n])
+        lam = lam + step[n:]
+    raise SolverError(f"vehicle model '{cm.name}': no static equilibrium in {max_iter} iterations "
+                      f"(force residual {np.max(np.abs(res[:n])):.3g} N)")
 
 
 def static_equilibrium(vehicle: Vehicle, surface=None) -> mbs.State:
-    """The car at rest on a flat road: its equilibrium configuration (a start for a run).
+    """The car at rest on a road: its equilibrium configuration (a start for a run).
 
     Parameters
     ----------
     vehicle : Vehicle
         The built car (:func:`roadload.car.build_vehicle`).
-    surface : None
-        The road: None for the flat road z = 0.
+    surface : roadload.mbs.RoadSurface, optional
+        The road under the rolling tyres; default the level road z = 0.
 
     Returns
     -------
     roadload.mbs.State
-        The equilibrium positions and orientations of every body.
+        The equilibrium positions and orientations of every body (in the order of ``vehicle.model``).
     """
     return static_solution(vehicle, surface).state
+
+
+def contact_loads(vehicle: Vehicle, system: DynamicSystem, state: mbs.State) -> dict[str, float]:
+    """Corner -> vertical (global z) force of its tyre on the wheel at rest, N.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The built car.
+    system : roadload.mbs.DynamicSystem
+        A system with the car's vertical or rolling tyres (:func:`static_system`).
+    state : roadload.mbs.State
+        A configuration of it.
+    """
+    if not system.rolling_tyres:
+        return wheel_loads(vehicle, state)
+    tabs = system.tabs if system.static_tabs is None else system.static_tabs
+    rint, rflt, rcoef, sinfo, sz = tabs[13:18]
+    frames = kernels.body_frames(state.p)
+    vel = np.zeros((system.model.nb, 6))
+    res = np.empty(RECORD)
+    out = {}
+    for k, tyre in enumerate(system.rolling_tyres):
+        rolling_contact(k, state.r, vel, frames, rint, rflt, rcoef, sinfo.copy(), sz, res)
+        fz = res[12] * res[5] + res[13] * res[8] + res[14] * res[11]  # Fx e_x + Fy e_y + Fz n, along z
+        out[tyre.name.split(".")[0]] = float(fz)
+    return out
 
 
 def wheel_loads(vehicle: Vehicle, state: mbs.State, road_height: float = 0.0) -> dict[str, float]:
@@ -225,4 +390,5 @@ def wheel_loads(vehicle: Vehicle, state: mbs.State, road_height: float = 0.0) ->
 
 def _carcass_forces(vehicle: Vehicle, system: DynamicSystem, state: mbs.State) -> dict[str, np.ndarray]:
     wrenches = mbs.bushing_results(system.model, state)
-    return {c: wrenches[f"{c}.carcass"][0:2].copy() for c in vehicle.corners}
+    return {c: (wrenches[f"{c}.carcass"][0:2].copy() if f"{c}.carcass" in wrenches else np.zeros(2))
+            for c in vehicle.corners}

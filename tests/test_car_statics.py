@@ -91,3 +91,24 @@ def test_compliant_front_with_force_curves_carries_the_weight():
     axles = statics.axle_loads()
     spec = compliant.spec
     assert axles["front"] / weight == pytest.approx((spec.wheelbase - spec.cg_to_front) / spec.wheelbase, rel=1e-3)
+
+
+def test_rest_state_is_an_equilibrium_of_the_free_rolling_car(vehicle):
+    """The start of a run: the car with its rolling tyres and wheel torques and nothing holding it (the
+    system a run integrates) is in equilibrium at the static state, its residual Q - Phi_q^T lambda
+    (lambda by least squares over the car's own joints) within 1e-8 of the weight: Newton's first law
+    for every body."""
+    from roadload import mbs
+    from roadload.mbs import _integrator as integrator
+    from roadload.mbs import _kernels as kernels
+    system = mbs.DynamicSystem.build(vehicle.model, curve_elements=vehicle.curve_elements,
+                                     rolling_tyres=vehicle.rolling_tyres, torques=vehicle.torques)
+    assert [t.name for t in system.rolling_tyres] == [f"{c}.tyre" for c in ("fl", "fr", "rl", "rr")]
+    assert [t.name for t in system.torques] == [f"{c}.wheel_torque" for c in ("fl", "fr", "rl", "rr")]
+    cm = system.model
+    state = car.static_equilibrium(vehicle)
+    inputs = np.zeros(system.n_inputs)
+    q = integrator.applied(state.r, state.p, np.zeros((cm.nb, 6)), system.static_tabs, inputs, inputs)
+    jac = kernels.constraint_jacobian(state.r, state.p, cm.pint, cm.pflt, cm.m)
+    lam = np.linalg.lstsq(jac.T, q, rcond=None)[0]
+    assert np.max(np.abs(q - jac.T @ lam)) < 1e-8 * G * vehicle.total_mass

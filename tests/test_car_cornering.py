@@ -26,9 +26,9 @@ def vehicle():
     return car.build_vehicle(car.load_vehicle(VEHICLE))
 
 
-@pytest.fixture(scope="module")
-def transfer(vehicle):
-    return car.lateral_load_transfer(vehicle, 0.7 * G)
+@pytest.fixture(scope="module", params=["rolling", "vertical"])
+def transfer(vehicle, request):
+    return car.lateral_load_transfer(vehicle, 0.7 * G, tyres=request.param)
 
 
 @pytest.mark.parametrize("axle", ["front", "rear"])
@@ -50,11 +50,15 @@ def test_textbook_parts_and_the_two_terms(transfer):
     """The three textbook parts alone stay within a few per cent (what the two first-order terms are worth)."""
     for axle in ("front", "rear"):
         assert transfer.textbook[axle] == pytest.approx(transfer.multibody[axle], rel=0.05)
-        assert transfer.parts[f"{axle}_wheel_lean"] < 0 < transfer.parts[f"{axle}_elastic"]
+        assert transfer.parts[f"{axle}_elastic"] > transfer.parts[f"{axle}_elastic_textbook"] > 0
+        if transfer.tyres == "vertical":
+            assert transfer.parts[f"{axle}_wheel_lean"] < 0
+        else:
+            assert transfer.parts[f"{axle}_wheel_lean"] == 0
 
 
 def test_right_turn_mirrors_the_left(vehicle, transfer):
-    right = car.lateral_load_transfer(vehicle, -0.7 * G)
+    right = car.lateral_load_transfer(vehicle, -0.7 * G, tyres=transfer.tyres)
     for axle in ("front", "rear"):
         assert right.multibody[axle] == pytest.approx(transfer.multibody[axle], rel=1e-6)
 

@@ -1,10 +1,10 @@
 """Steady cornering: lateral load transfer per axle, multibody and by the roll-stiffness hand calculation.
 
 The multibody figure is the quasi-static load case of :func:`roadload.car.static_solution` with a
-lateral acceleration, on the vertical point-follower tyres (those the hand calculation's terms are
-written for): an inertial load -m a_y at every body's centre of mass, reacted at the contact
-patches by the tyres' lateral carcass springs (the wheels roll freely: no longitudinal force); the load
-transfer of an axle is half the change of its outer minus inner wheel loads from rest.
+lateral acceleration: an inertial load -m a_y at every body's centre of mass, reacted at the contact
+patches by the tyres' lateral carcass springs (the wheels roll freely: no longitudinal force), on the
+rolling tyres (their normal force at the contact point) or the vertical point followers (at the wheel
+centre); the load transfer of an axle is half the change of its outer minus inner wheel loads from rest.
 
 The hand calculation is Milliken & Milliken's (MillikenMilliken1995, ch. 18): the lateral load transfer
 of each axle as the sum of three parts, per wheel
@@ -25,13 +25,16 @@ apart in :attr:`LoadTransfer.parts`, so the textbook figure is there too, :attr:
 
 * the sprung CG moves sideways by H phi as the body rolls, adding W_s H phi to the roll moment, so the
   roll angle is ``phi = m_s a_y H / (K_f + K_r - m_s g H)`` and the elastic part ``K_f phi / t_f``;
-* the point-follower tyres push up at the wheel centre, which leans over the contact point by
-  R sin(camber) (camber to the road from :func:`roadload.suspension.roll_kinematics` at the body's roll
-  over the axle, plus the axle's roll on its tyres): the outward lean of both wheels moves their load
-  outward and gives back ``F_z (dy_l + dy_r)`` of the roll moment.
+* for the vertical point followers only: they push up at the wheel centre, which leans over the
+  contact point by R sin(camber) (camber to the road from :func:`roadload.suspension.roll_kinematics`
+  at the body's roll over the axle, plus the axle's roll on its tyres): the outward lean of both
+  wheels moves their load outward and gives back ``F_z (dy_l + dy_r)`` of the roll moment. A rolling
+  tyre's normal force acts at its contact point, under the lean: the term is 0 for it.
 
-The example saloon at 0.7 g: the textbook three parts are 1.3 % (front) and 2.4 % (rear) below the
-multibody car; with the two terms the difference is under 0.5 %.
+The example saloon at 0.7 g on its rolling tyres: 1815 N front, 2013 N rear; the textbook three parts
+are 3.8 % and 4.2 % below, the hand calculation with the roll shift within 0.9 % and 0.1 %. On the point
+followers: 1771 N and 1972 N; the textbook parts 1.2 % and 2.0 % below, with both terms within 0.4 %
+and 0.1 %.
 """
 
 from __future__ import annotations
@@ -65,6 +68,8 @@ class LoadTransfer:
         m; ``front_roll_stiffness`` N m/rad; ``H`` m; ``roll_angle`` rad; and the rear's).
     statics : VehicleStatics
         The multibody load case.
+    tyres : str
+        The tyres of the multibody case, ``'rolling'`` or ``'vertical'``.
     """
 
     lateral_acceleration: float
@@ -72,6 +77,7 @@ class LoadTransfer:
     hand: dict[str, float]
     parts: dict[str, float]
     statics: VehicleStatics
+    tyres: str = "vertical"
 
     @property
     def textbook(self) -> dict[str, float]:
@@ -81,7 +87,8 @@ class LoadTransfer:
                 for axle in ("front", "rear")}
 
 
-def lateral_load_transfer(vehicle: Vehicle, lateral_acceleration: float = 0.7 * GRAVITY) -> LoadTransfer:
+def lateral_load_transfer(vehicle: Vehicle, lateral_acceleration: float = 0.7 * GRAVITY,
+                          tyres: str | None = None) -> LoadTransfer:
     """Steady-cornering load transfer per axle, multibody and by hand (module docstring).
 
     Parameters
@@ -90,22 +97,26 @@ def lateral_load_transfer(vehicle: Vehicle, lateral_acceleration: float = 0.7 * 
         The built car (:func:`roadload.car.build_vehicle`).
     lateral_acceleration : float
         Steady lateral acceleration, m/s^2 (+ to the left, the outer wheels on the right); default 0.7 g.
+    tyres : {'rolling', 'vertical'}, optional
+        The tyres the car stands on (:func:`roadload.car.static_solution`); default its rolling tyres when
+        it has them. The hand calculation's wheel-lean term is the point followers' only.
 
     Returns
     -------
     LoadTransfer
         Both figures per axle and the hand calculation's parts.
     """
-    at_rest = static_solution(vehicle, tyres="vertical")
-    turning = static_solution(vehicle, lateral_acceleration=lateral_acceleration, tyres="vertical")
+    tyres = ("rolling" if vehicle.rolling_tyres else "vertical") if tyres is None else tyres
+    at_rest = static_solution(vehicle, tyres=tyres)
+    turning = static_solution(vehicle, lateral_acceleration=lateral_acceleration, tyres=tyres)
     sign = 1.0 if lateral_acceleration >= 0 else -1.0
     multibody = {axle: sign * (turning.load_transfer()[axle] - at_rest.load_transfer()[axle])
                  for axle in ("front", "rear")}
-    hand, parts = _hand(vehicle, at_rest, abs(lateral_acceleration))
-    return LoadTransfer(float(lateral_acceleration), multibody, hand, parts, turning)
+    hand, parts = _hand(vehicle, at_rest, abs(lateral_acceleration), lean=tyres == "vertical")
+    return LoadTransfer(float(lateral_acceleration), multibody, hand, parts, turning, tyres)
 
 
-def _hand(vehicle: Vehicle, at_rest: VehicleStatics, a_y: float) -> tuple[dict, dict]:
+def _hand(vehicle: Vehicle, at_rest: VehicleStatics, a_y: float, lean: bool) -> tuple[dict, dict]:
     spec = vehicle.spec
     cm = vehicle.model.compile()
     state = at_rest.state
@@ -145,7 +156,7 @@ def _hand(vehicle: Vehicle, at_rest: VehicleStatics, a_y: float) -> tuple[dict, 
         parts[f"{axle}_elastic_textbook"] = a_y * m_s * arm * stiffness[axle] / total / track
         parts[f"{axle}_unsprung"] = a_y * m_u * float(cg_u[2]) / track
         parts[f"{axle}_wheel_lean"] = -_wheel_lean(vehicle, at_rest, axle, moment / suspension_only[axle],
-                                                   moment / tyre_only[axle]) / track
+                                                   moment / tyre_only[axle]) / track if lean else 0.0
         hand[axle] = sum(parts[f"{axle}_{k}"] for k in ("geometric", "elastic", "unsprung", "wheel_lean"))
     return hand, parts
 

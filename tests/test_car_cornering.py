@@ -1,13 +1,14 @@
 """Steady cornering at 0.7 g: lateral load transfer per axle of the multibody car against the hand
 calculation of Milliken & Milliken (MillikenMilliken1995, ch. 18: geometric, elastic and unsprung parts
 from the roll-centre heights of roadload.suspension.kinematics and the axles' roll stiffnesses), with
-its two first-order terms (module docstring of roadload.car._cornering).
+its first-order terms (the sprung CG's roll shift; for the point followers their wheel lean: module
+docstring of roadload.car._cornering), on the rolling tyres and on the vertical point followers.
 
 Outside references: that hand calculation, an independent second method (a few lines of statics over
 numbers the suspension's kinematics give) within 2 % per axle; and the moment balance of the whole car
 (the conservation law the textbook's three parts rest on: the total load transfer times the track is
 the inertial load's moment about the road, m a_y h, plus the weights' sideways shifts), which the
-textbook parts alone meet to within the two terms' size, a few per cent.
+textbook parts alone meet to within the terms' size, under 5 %.
 """
 
 from pathlib import Path

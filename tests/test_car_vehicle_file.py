@@ -151,3 +151,15 @@ def test_build_into_names_and_chassis():
     assert all(j.parent != mbs.GROUND for j in model.joints)
     report = mbs.degrees_of_freedom(model.compile())
     assert report.dof == 6 + 2 and report.redundant == ()   # the body's six, wheel travel and rack
+
+
+def test_drop_link_at_a_named_hardpoint(tmp_path):
+    """A drop link may sit at one of the corner file's hardpoints; a name it lacks is one clear error."""
+    from roadload import suspension
+    text = VEHICLE.read_text().replace('link_point = [-110.0, 680.0, 200.0]', 'link_point = "spring_lower"')
+    spec = car.load_vehicle(_write(tmp_path, text))
+    rear = suspension.load(MODELS / "rear_five_link.toml")
+    assert spec.anti_roll_bars["rear"].link_point == pytest.approx(rear.hardpoints["spring_lower"])
+    bad = VEHICLE.read_text().replace('link_point = [-110.0, 680.0, 200.0]', 'link_point = "spring_lowr"')
+    with pytest.raises(FileFormatError, match=r"anti_roll_bar\.rear\.link_point.*spring_lowr.*spring_lower"):
+        car.load_vehicle(_write(tmp_path, bad))

@@ -15,7 +15,8 @@ Layout (see ``examples/models/vehicle_saloon.toml``)::
     [anti_roll_bar.front|rear]   (optional) stiffness (N m/rad: torque per twist of one arm
                   against the other), pivot (the left bar bearing on the chassis), arm_end (the left
                   arm's drop-link end), link_body (the corner body the drop link pulls on: 'lca',
-                  'upright', ...), link_point (the drop link's lower end on it), mass (kg, the bar)
+                  'upright', ...), link_point (the drop link's lower end on it: [x, y, z] or the name
+                  of one of the corner file's hardpoints), mass (kg, the bar)
     [tyres]       front, rear: .tir files (relative to the vehicle file)
     [wheels]      mass (kg, rim + tyre), spin_inertia (kg m^2), diametral_inertia (optional,
                   default half the spin inertia: a thin ring): taken off each corner's upright,
@@ -80,7 +81,7 @@ class _AntiRollBar(StrictModel):
     pivot: Vector
     arm_end: Vector
     link_body: str
-    link_point: Vector
+    link_point: Vector | str
     mass: float = Field(default=2.0, gt=0)
 
 
@@ -286,8 +287,16 @@ def vehicle_from_dict(raw: dict, where: str = "<memory>", base: str | Path = "."
         if pivot[1] <= 0:
             raise FileFormatError(f"vehicle file '{where}': key 'anti_roll_bar.{axle}.pivot': the left bearing "
                                   f"needs y > 0 (the right one mirrors it)")
-        bars[axle] = AntiRollBarSpec(bar.stiffness, pivot, end, bar.link_body,
-                                     unit * np.asarray(bar.link_point, float), bar.mass)
+        if isinstance(bar.link_point, str):
+            hardpoints = corners[axle].hardpoints
+            if bar.link_point not in hardpoints:
+                raise FileFormatError(f"vehicle file '{where}': key 'anti_roll_bar.{axle}.link_point' = "
+                                      f"'{bar.link_point}' is not a hardpoint of the {axle} corner file; "
+                                      f"{did_you_mean(bar.link_point, hardpoints)}")
+            link = hardpoints[bar.link_point].copy()   # already SI, in the axle's coordinates
+        else:
+            link = unit * np.asarray(bar.link_point, float)
+        bars[axle] = AntiRollBarSpec(bar.stiffness, pivot, end, bar.link_body, link, bar.mass)
     tyres = {axle: _tir(base, getattr(data.tyres, axle), where, axle) for axle in AXLES}
     w = data.wheels
     for axle in AXLES:

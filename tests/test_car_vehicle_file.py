@@ -75,22 +75,26 @@ def test_whole_car_mass_and_cg_are_the_files(spec, vehicle):
     assert cg == pytest.approx([-spec.cg_to_front, 0.0, spec.cg_height], abs=1e-12)
 
 
-def test_wheel_split_keeps_upright_plus_wheel(spec, vehicle):
-    """Mass, centre of mass and inertia tensor of upright + wheel (parallel-axis theorem) equal the file's."""
+@pytest.mark.parametrize("corner", ["fl", "fr", "rl", "rr"])
+def test_wheel_split_keeps_upright_plus_wheel(spec, vehicle, corner):
+    """Mass, centre of mass and inertia tensor of upright + wheel (parallel-axis theorem) equal the file's
+    (the right corners' the mirror image's)."""
     m = vehicle.model.bodies
-    up, wheel = m["fl.upright"], m["fl.wheel"]
-    given = spec.corners["front"].bodies["upright"]
+    up, wheel = m[f"{corner}.upright"], m[f"{corner}.wheel"]
+    given = spec.corners["front" if corner[0] == "f" else "rear"].bodies["upright"]
     total = up.mass + wheel.mass
     com = (up.mass * up.center_of_mass + wheel.mass * wheel.center_of_mass) / total
+    mirror = np.array([1.0, 1.0 if corner[1] == "l" else -1.0, 1.0])
+    offset = np.array([0.0 if corner[0] == "f" else -spec.wheelbase, 0.0, 0.0])
     assert total == pytest.approx(given.mass)
-    assert com == pytest.approx(given.center_of_mass)
+    assert com == pytest.approx(given.center_of_mass * mirror + offset)
 
     def about(body, point):
         d = body.center_of_mass - point
         return body.inertia + body.mass * (d @ d * np.eye(3) - np.outer(d, d))
     assert about(up, com) + about(wheel, com) == pytest.approx(np.diag(given.inertia), abs=1e-12)
     assert wheel.mass == spec.wheel_mass
-    spin = vehicle.spindles["fl"]
+    spin = vehicle.spindles[corner]
     assert spin @ wheel.inertia @ spin == pytest.approx(spec.wheel_spin_inertia)
 
 

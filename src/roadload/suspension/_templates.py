@@ -56,6 +56,7 @@ from roadload.suspension._model_file import Suspension
 
 TRAVEL, RACK = "travel", "rack"
 Z_AXIS, Y_AXIS = np.array([0.0, 0.0, 1.0]), np.array([0.0, 1.0, 0.0])
+MIRROR = np.diag([1.0, -1.0, 1.0])
 
 
 @dataclass(frozen=True)
@@ -245,7 +246,10 @@ def _linkage(model, susp: Suspension, side: str, compliant: bool, rack: str | No
         if name == "rack" and rack is not None:
             continue
         com = centres[name] if props.center_of_mass is None else props.center_of_mass * (1, lateral, 1)
-        model.add_body(name, props.mass, com, inertia=props.inertia)
+        inertia = np.asarray(props.inertia, float)
+        if inertia.ndim == 2 and lateral < 0:  # the mirror image's tensor: products with y change sign
+            inertia = MIRROR @ inertia @ MIRROR
+        model.add_body(name, props.mass, com, inertia=inertia)
     steered = susp.template != "five_link"
     if susp.template == "double_wishbone":
         _double_wishbone(model, hp, bushed)

@@ -167,3 +167,10 @@ def test_drop_link_at_a_named_hardpoint(tmp_path):
     bad = VEHICLE.read_text().replace('link_point = [-110.0, 680.0, 200.0]', 'link_point = "spring_lowr"')
     with pytest.raises(FileFormatError, match=r"anti_roll_bar\.rear\.link_point.*spring_lowr.*spring_lower"):
         car.load_vehicle(_write(tmp_path, bad))
+
+
+def test_a_number_that_is_not_finite_names_its_key():
+    raw = read_toml(VEHICLE, "vehicle file")
+    raw["anti_roll_bar"]["front"]["pivot"] = [float("nan"), 420.0, 330.0]
+    with pytest.raises(FileFormatError, match=r"v\.toml'.*anti_roll_bar\.front\.pivot.*finite"):
+        car.vehicle_from_dict(raw, where="v.toml", base=MODELS)

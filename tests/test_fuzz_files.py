@@ -192,6 +192,12 @@ def _read_wheel_loader(path: Path) -> None:
     build_wheel_loader(load_wheel_loader(path), suspended=True)
 
 
+def _read_vehicle(path: Path) -> None:
+    """What a vehicle run does first: the vehicle file, its corner and tyre files, the assembled car."""
+    from roadload import car
+    car.build_vehicle(car.load_vehicle(path))
+
+
 def _outcome(reader, path: Path) -> None:
     """The property: a result or a roadload error; anything else propagates and fails the test."""
     try:
@@ -205,8 +211,8 @@ def _outcome(reader, path: Path) -> None:
 
 
 FILES = ([("job", name) for name in JOBS] + [("model", f"models/{name}") for name in MODELS]
-         + [("wheel_loader", "models/wheel_loader.toml")])
-READERS = {"job": _read_job, "model": _read_model, "wheel_loader": _read_wheel_loader}
+         + [("wheel_loader", "models/wheel_loader.toml"), ("vehicle", "models/vehicle_saloon.toml")])
+READERS = {"job": _read_job, "model": _read_model, "wheel_loader": _read_wheel_loader, "vehicle": _read_vehicle}
 
 
 @pytest.fixture(scope="module")

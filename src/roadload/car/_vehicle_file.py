@@ -36,7 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from pydantic import Field
+from pydantic import ConfigDict, Field
 
 from roadload._io import StrictModel, did_you_mean, read_toml, validate_file
 from roadload.errors import FileFormatError, InputError, ModelError, RoadloadError
@@ -49,7 +49,13 @@ AXLES = ("front", "rear")
 Vector = tuple[float, float, float]
 
 
-class _VehicleSection(StrictModel):
+class _Finite(StrictModel):
+    """A vehicle-file table: unknown keys refused (StrictModel), and no NaN or infinite number."""
+
+    model_config = ConfigDict(allow_inf_nan=False)
+
+
+class _VehicleSection(_Finite):
     name: str = "vehicle"
     length_unit: str = "mm"
     wheelbase: float = Field(gt=0)
@@ -61,22 +67,22 @@ class _VehicleSection(StrictModel):
     source: str = ""
 
 
-class _Chassis(StrictModel):
+class _Chassis(_Finite):
     mass: float = Field(gt=0)
     inertia: tuple[float, float, float]
 
 
-class _Corner(StrictModel):
+class _Corner(_Finite):
     model: str
     bushings: bool = False
 
 
-class _Corners(StrictModel):
+class _Corners(_Finite):
     front: _Corner
     rear: _Corner
 
 
-class _AntiRollBar(StrictModel):
+class _AntiRollBar(_Finite):
     stiffness: float = Field(gt=0)
     pivot: Vector
     arm_end: Vector
@@ -85,23 +91,23 @@ class _AntiRollBar(StrictModel):
     mass: float = Field(default=2.0, gt=0)
 
 
-class _AntiRollBars(StrictModel):
+class _AntiRollBars(_Finite):
     front: _AntiRollBar | None = None
     rear: _AntiRollBar | None = None
 
 
-class _Tyres(StrictModel):
+class _Tyres(_Finite):
     front: str
     rear: str
 
 
-class _Wheels(StrictModel):
+class _Wheels(_Finite):
     mass: float = Field(gt=0)
     spin_inertia: float = Field(gt=0)
     diametral_inertia: float | None = Field(default=None, gt=0)
 
 
-class _File(StrictModel):
+class _File(_Finite):
     vehicle: _VehicleSection
     chassis: _Chassis
     corners: _Corners

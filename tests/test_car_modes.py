@@ -46,3 +46,13 @@ def test_rates_come_from_the_corner_kinematics(comparison):
     table = suspension.kinematics(susp, [s])
     first_order = susp.spring_stiffness * float(table["spring_motion_ratio"].iloc[0]) ** 2
     assert comparison.lumped.front_stiffness == pytest.approx(first_order, rel=0.1)
+
+
+def test_macpherson_front_within_two_percent_too():
+    """The comparison is not one car's: with the MacPherson front every mode stays within 2 %."""
+    from roadload._io import read_toml
+    raw = read_toml(VEHICLE, "vehicle file")
+    raw["corners"]["front"] = {"model": "front_macpherson.toml"}
+    strut = car.vertical_modes(car.build_vehicle(car.vehicle_from_dict(raw, where="macpherson", base=VEHICLE.parent)))
+    for mode in _modes.MODE_NAMES:
+        assert strut.multibody[mode] == pytest.approx(strut.full_car[mode], rel=0.02), mode

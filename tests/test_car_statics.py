@@ -112,3 +112,16 @@ def test_rest_state_is_an_equilibrium_of_the_free_rolling_car(vehicle):
     jac = kernels.constraint_jacobian(state.r, state.p, cm.pint, cm.pflt, cm.m)
     lam = np.linalg.lstsq(jac.T, q, rcond=None)[0]
     assert np.max(np.abs(q - jac.T @ lam)) < 1e-8 * G * vehicle.total_mass
+
+
+def test_macpherson_front_the_same_laws():
+    """Another front template (the MacPherson strut file; its rack, strut rod and top mount on the chassis):
+    the weight and the CG's lever rule hold as for the double wishbone."""
+    from roadload._io import read_toml
+    raw = read_toml(VEHICLE, "vehicle file")
+    raw["corners"]["front"] = {"model": "front_macpherson.toml"}
+    strut = car.build_vehicle(car.vehicle_from_dict(raw, where="macpherson", base=VEHICLE.parent))
+    statics = car.static_solution(strut)
+    weight = G * strut.total_mass
+    assert sum(statics.wheel_loads.values()) == pytest.approx(weight, rel=1e-6)
+    assert statics.axle_loads()["front"] / weight == pytest.approx(0.55, rel=1e-3)

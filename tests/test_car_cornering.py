@@ -93,3 +93,15 @@ def test_drop_links_carry_the_bar_torque(vehicle, transfer):
             weight = cm.masses[arm] * cm.gravity
             weight_moment = np.cross(state.r[arm] - at, weight) @ axis
             assert link_moment + weight_moment + bar_torque == pytest.approx(0.0, abs=1e-6 * abs(bar_torque))
+
+
+def test_macpherson_front_within_two_percent_too():
+    """Not one car's agreement: the MacPherson front file (its wheel centre 25 mm lower than the tyres
+    stand it, so the roll centre is taken with the radius the car stands at) within 2 % per axle."""
+    from roadload._io import read_toml
+    raw = read_toml(VEHICLE, "vehicle file")
+    raw["corners"]["front"] = {"model": "front_macpherson.toml"}
+    strut = car.build_vehicle(car.vehicle_from_dict(raw, where="macpherson", base=VEHICLE.parent))
+    transfer = car.lateral_load_transfer(strut, 0.7 * G)
+    for axle in ("front", "rear"):
+        assert transfer.multibody[axle] == pytest.approx(transfer.hand[axle], rel=0.02)

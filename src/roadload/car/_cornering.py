@@ -12,13 +12,14 @@ of each axle as the sum of three parts, per wheel
     dW_f = a_y / t_f (m_s (b_s / l) z_rf + m_s H K_f / (K_f + K_r) + m_uf z_uf)
 
 (the rear's with a_s, z_rr, K_r, m_ur, z_ur): the geometric part, the axle's share of the sprung mass'
-lateral load carried through the roll centre (height z_rf from :func:`roadload.suspension.kinematics`
-at the car's static travel); the elastic part, the sprung mass' roll moment about the roll axis (H: the
-sprung CG above the roll axis) shared by the axles' roll stiffnesses; the unsprung part, the corner
-bodies' own lateral load at their CG height z_u. Roll stiffness of an axle: the springs' wheel rate
-(``wheel_rate`` of the kinematics, as the ride comparison) as k_w t^2 / 2, plus the anti-roll bar's
-k_bar (d theta / d s)^2 t^2, in series with the tyres' k_t t^2 / 2. Heights are those of the car at rest
-(the static equilibrium), the sprung body the chassis, rack and bar arms; the unsprung every corner body.
+lateral load carried through the roll centre (height z_rf from :func:`roadload.suspension.kinematics` at
+the car's static travel, with the wheel radius its tyres stand at); the elastic part, the sprung mass'
+roll moment about the roll axis (H: the sprung CG above the roll axis) shared by the axles' roll
+stiffnesses; the unsprung part, the corner bodies' own lateral load at their CG height z_u. Roll
+stiffness of an axle: the springs' wheel rate (``wheel_rate`` of the kinematics, as the ride comparison)
+as k_w t^2 / 2, plus the anti-roll bar's k_bar (d theta / d s)^2 t^2, in series with the tyres' k_t t^2
+/ 2. Heights are those of the car at rest (the static equilibrium), the sprung body the chassis, rack
+and bar arms; the unsprung every corner body.
 
 Two first-order terms the three parts leave out are added, each from the same data (they are listed
 apart in :attr:`LoadTransfer.parts`, so the textbook figure is there too, :attr:`LoadTransfer.textbook`):
@@ -31,10 +32,10 @@ apart in :attr:`LoadTransfer.parts`, so the textbook figure is there too, :attr:
   wheels moves their load outward and gives back ``F_z (dy_l + dy_r)`` of the roll moment. A rolling
   tyre's normal force acts at its contact point, under the lean: the term is 0 for it.
 
-The example saloon at 0.7 g on its rolling tyres: 1815 N front, 2013 N rear; the textbook three parts
-are 3.8 % and 4.2 % below, the hand calculation with the roll shift within 0.9 % and 0.1 %. On the point
-followers: 1771 N and 1972 N; the textbook parts 1.2 % and 2.0 % below, with both terms within 0.4 %
-and 0.1 %.
+The example saloon at 0.7 g on its rolling tyres: 1818 N front, 2019 N rear; the textbook three parts
+are 4.0 % and 4.4 % below, the hand calculation with the roll shift within 0.7 % and 0.3 %. On the point
+followers: 1774 N and 1977 N; the textbook parts 1.4 % and 2.2 % below, with both terms within 0.2 %.
+With the MacPherson front file instead: within 0.8 % on either tyre.
 """
 
 from __future__ import annotations
@@ -44,7 +45,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from roadload.car._assembly import RACK, Vehicle
-from roadload.car._modes import equivalent_full_car
+from roadload.car._modes import equivalent_full_car, on_its_tyres
 from roadload.car._statics import GRAVITY, VehicleStatics, static_solution
 from roadload.suspension._kinematics import kinematics
 from roadload.suspension._roll import roll_kinematics
@@ -132,7 +133,7 @@ def _hand(vehicle: Vehicle, at_rest: VehicleStatics, a_y: float, lean: bool) -> 
     for axle in ("front", "rear"):
         track = _track(spec, axle)
         s = rates[f"{axle}_static_travel"]
-        table = kinematics(spec.corners[axle], np.array([s]))
+        table = kinematics(on_its_tyres(vehicle, axle, state), np.array([s]))
         centre[axle] = float(table["roll_centre_height"].to_numpy()[0])
         suspension_only[axle] = rates[f"{axle}_wheel_rate"] * track ** 2 / 2.0 + rates[f"{axle}_arb_roll_stiffness"]
         tyre_only[axle] = tyre_rate[axle] * track ** 2 / 2.0
@@ -170,7 +171,7 @@ def _wheel_lean(vehicle: Vehicle, at_rest: VehicleStatics, axle: str, body_roll:
     lean outward: the load acts at the wheel centre, which leans over the contact point by R sin(camber),
     camber to the road from :func:`roadload.suspension.roll_kinematics` at the body's roll over the
     axle, plus the axle's own roll on its tyres."""
-    susp = vehicle.spec.corners[axle]
+    susp = on_its_tyres(vehicle, axle, at_rest.state)
     # a left turn rolls the body to the right: left side up, phi > 0 about +x; the tyres roll the axle alike
     table = roll_kinematics(susp, np.array([0.0, body_roll]))
     radius = float(vehicle.wheel_centers[f"{axle[0]}l"][2])

@@ -14,7 +14,8 @@ matrices are N^T M N and N^T K N.
 The lumped car (:func:`equivalent_full_car`) is built from the same data, every number taken from
 the corner model by the suspension's own kinematics, not by hand:
 
-* wheel rate (N/m): ``wheel_rate`` of :func:`roadload.suspension.kinematics` at the static travel:
+* wheel rate (N/m): ``wheel_rate`` of :func:`roadload.suspension.kinematics` at the static travel (the
+  corner with the radius its tyres stand at, :func:`on_its_tyres`):
   d(vertical contact load)/d(wheel-centre travel), spring and motion ratio (and its change with
   travel under the spring's preload) included, the bump stop out of contact;
 * unsprung mass (kg): the kinetic-energy equivalent of the corner's bodies (upright with wheel, arms)
@@ -41,7 +42,7 @@ travel, as the multibody car is linearised there.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy import linalg
@@ -250,6 +251,34 @@ def static_travel(vehicle: Vehicle, state: mbs.State) -> dict[str, float]:
     return out
 
 
+def on_its_tyres(vehicle: Vehicle, axle: str, state: mbs.State | None = None):
+    """The axle's corner model with the wheel radius the car stands on: the wheel centres' height above
+    the level road in ``state`` (the loaded radius of its tyres), so the kinematics' contact point (roll
+    centre, wheel load) is the road's; the file's own radius without a state.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The built car.
+    axle : {'front', 'rear'}
+        The axle.
+    state : roadload.mbs.State, optional
+        A static equilibrium of the car on the level road z = 0.
+
+    Returns
+    -------
+    Suspension
+        The corner model (axle coordinates).
+    """
+    susp = vehicle.spec.corners[axle]
+    if state is None:
+        return susp
+    cm = vehicle.model.compile()
+    heights = [cm.point(state, vehicle.wheels[c], cm.local(vehicle.wheels[c], vehicle.wheel_centers[c]))[2]
+               for c in (f"{axle[0]}l", f"{axle[0]}r")]
+    return replace(susp, wheel_radius=float(np.mean(heights)))
+
+
 def equivalent_full_car(vehicle: Vehicle, state: mbs.State | None = None) -> tuple[FullCar, dict, np.ndarray]:
     """The lumped full car of the same vehicle (what each number is: module docstring).
 
@@ -272,7 +301,7 @@ def equivalent_full_car(vehicle: Vehicle, state: mbs.State | None = None) -> tup
     travel = static_travel(vehicle, state) if state is not None else dict.fromkeys(vehicle.corners, 0.0)
     rates: dict[str, float] = {}
     for axle, corner in (("front", "fl"), ("rear", "rl")):
-        susp = spec.corners[axle]
+        susp = on_its_tyres(vehicle, axle, state)
         s = 0.5 * (travel[corner] + travel[corner[0] + "r"])
         rates[f"{axle}_static_travel"] = s
         table = kinematics(susp, np.array([s - 1e-3, s, s + 1e-3]))

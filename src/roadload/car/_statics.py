@@ -22,9 +22,10 @@ Cornering (``lateral_acceleration`` a_y, m/s^2, + to the left as ISO 8855): the 
 from the car (d'Alembert), a lateral inertial load -m a_y at every body's centre of mass, which is
 gravity tilted to ``(0, -a_y, -g)``. It must be reacted at the contact patches, as on the road, so in a
 turn a carcass spring per wheel takes the place of the drivers: from the ground to the wheel at the
-design contact point, x and y only in global axes (no vertical force), the .tir's LATERAL_STIFFNESS
-across and FREE_ROLLING times its LONGITUDINAL_STIFFNESS along (a free-rolling wheel carries no
-longitudinal force; the weak spring only fixes the car's x), and a parking brake (a torsion spring
+point of it that touches the road at rest (:func:`contact_points`; so its force acts at the road),
+x and y only in global axes (no vertical force), the .tir's LATERAL_STIFFNESS across and
+FREE_ROLLING times its LONGITUDINAL_STIFFNESS along (a free-rolling wheel carries no longitudinal
+force; the weak spring only fixes the car's x), and a parking brake (a torsion spring
 from the upright to the wheel) on each wheel's spin. Yaw is held by the lateral springs of the two
 axles.
 """
@@ -107,19 +108,31 @@ class VehicleStatics:
                 "rear": 0.5 * (self.wheel_loads["rr"] - self.wheel_loads["rl"])}
 
 
-def contact_points(vehicle: Vehicle) -> dict[str, np.ndarray]:
-    """Corner -> the point-follower's contact point at the design position (below the wheel centre on
-    the road z = 0), m.
+def contact_points(vehicle: Vehicle, rest: mbs.State | None = None) -> dict[str, np.ndarray]:
+    """Corner -> the design-position point of the wheel that is its contact point on the road z = 0: below
+    the wheel centre, at the road in the design position, or, given the car at rest, the point of the
+    wheel that then touches the road (the wheel centre's rise from design taken off), m.
 
     Parameters
     ----------
     vehicle : Vehicle
         The built car.
+    rest : roadload.mbs.State, optional
+        The car at rest on the level road.
     """
-    return {c: vehicle.wheel_centers[c] * np.array([1.0, 1.0, 0.0]) for c in vehicle.corners}
+    out = {}
+    cm = vehicle.model.compile()
+    for c in vehicle.corners:
+        centre = vehicle.wheel_centers[c]
+        rise = 0.0
+        if rest is not None:
+            wheel = vehicle.wheels[c]
+            rise = float(cm.point(rest, wheel, cm.local(wheel, centre))[2] - centre[2])
+        out[c] = np.array([centre[0], centre[1], -rise])
+    return out
 
 
-def holding_bushings(vehicle: Vehicle, rolling: bool = False) -> list[mbs.Bushing]:
+def holding_bushings(vehicle: Vehicle, rolling: bool = False, rest: mbs.State | None = None) -> list[mbs.Bushing]:
     """Carcass springs at the contact points and parking brakes at the wheel bearings (module docstring).
 
     Parameters
@@ -129,9 +142,12 @@ def holding_bushings(vehicle: Vehicle, rolling: bool = False) -> list[mbs.Bushin
     rolling : bool
         The wheels roll freely (a steady turn): the carcass spring's longitudinal rate is
         ``FREE_ROLLING`` times the .tir's, enough to hold the car's x, too little to carry a force.
+    rest : roadload.mbs.State, optional
+        The car at rest: the carcass springs then sit at the points of the wheels that touch the road
+        there (:func:`contact_points`), so their lateral force acts at the road.
     """
     out = []
-    for corner, cp in contact_points(vehicle).items():
+    for corner, cp in contact_points(vehicle, rest).items():
         tir = vehicle.spec.tyres[vehicle.axle(corner)]
         values = tir.parameters()
         kx, ky = values.get("LONGITUDINAL_STIFFNESS"), values.get("LATERAL_STIFFNESS")
@@ -181,7 +197,7 @@ def frozen_model(vehicle: Vehicle) -> mbs.Model:
 
 
 def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, tyres: str = "vertical",
-                  surface=None) -> DynamicSystem:
+                  surface=None, rest: mbs.State | None = None) -> DynamicSystem:
     """The system the statics solve (module docstring): at rest the car with its holding drivers, in a
     turn the car with carcass springs and parking brakes; with its vertical or its rolling tyres.
 
@@ -195,6 +211,8 @@ def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, tyres: st
         The point followers at the wheel centres, or the rolling Magic Formula tyres.
     surface : roadload.mbs.RoadSurface, optional
         The road of the rolling tyres; default the level road z = 0.
+    rest : roadload.mbs.State, optional
+        In a turn: the car at rest, where the carcass springs touch the road (:func:`holding_bushings`).
 
     Returns
     -------
@@ -211,7 +229,7 @@ def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, tyres: st
     if lateral_acceleration:
         cm = replace(vehicle.model.compile(),
                      gravity=np.array([0.0, -float(lateral_acceleration), -GRAVITY]))
-        bushings = holding_bushings(vehicle, rolling=True)
+        bushings = holding_bushings(vehicle, rolling=True, rest=rest)
     else:
         cm, bushings = frozen_model(vehicle).compile(), []
     contact = ({"tyres": vehicle.vertical_tyres} if tyres == "vertical"
@@ -246,7 +264,12 @@ def static_solution(vehicle: Vehicle, surface=None, *, lateral_acceleration: flo
         raise InputError(f"lateral_acceleration = {lateral_acceleration} m/s^2: give a finite value within "
                          f"+-2 g")
     tyres = ("rolling" if vehicle.rolling_tyres else "vertical") if tyres is None else tyres
-    system = static_system(vehicle, lateral_acceleration, tyres, surface)
+    rest = None
+    if lateral_acceleration:
+        if surface is not None:
+            raise InputError("a steady turn is solved on the level road: give surface=None")
+        rest = static_solution(vehicle, tyres=tyres, steer=steer).state
+    system = static_system(vehicle, lateral_acceleration, tyres, surface, rest)
     drive = np.zeros(len(system.model.drivers))
     drive[0] = steer
     if tyres == "rolling":

@@ -98,11 +98,9 @@ def test_rest_state_is_an_equilibrium_of_the_free_rolling_car(vehicle):
     system a run integrates) is in equilibrium at the static state, its residual Q - Phi_q^T lambda
     (lambda by least squares over the car's own joints) within 1e-8 of the weight: Newton's first law
     for every body."""
-    from roadload import mbs
     from roadload.mbs import _integrator as integrator
     from roadload.mbs import _kernels as kernels
-    system = mbs.DynamicSystem.build(vehicle.model, curve_elements=vehicle.curve_elements,
-                                     rolling_tyres=vehicle.rolling_tyres, torques=vehicle.torques)
+    system = vehicle.dynamic_system()
     assert [t.name for t in system.rolling_tyres] == [f"{c}.tyre" for c in ("fl", "fr", "rl", "rr")]
     assert [t.name for t in system.torques] == [f"{c}.wheel_torque" for c in ("fl", "fr", "rl", "rr")]
     cm = system.model

@@ -133,6 +133,23 @@ class Vehicle:
         """
         return CORNERS[corner][0]
 
+    def dynamic_system(self, surface=None) -> mbs.DynamicSystem:
+        """The system a run integrates: the model, the corners' force curves, the rolling tyres on
+        ``surface`` and the wheel torques.
+
+        Parameters
+        ----------
+        surface : roadload.mbs.RoadSurface, optional
+            The road; default the level road z = 0.
+
+        Returns
+        -------
+        roadload.mbs.DynamicSystem
+            The system (its one driver: ``steer``).
+        """
+        return mbs.DynamicSystem.build(self.model, curve_elements=self.curve_elements,
+                                       rolling_tyres=self.rolling_tyres, surface=surface, torques=self.torques)
+
     @property
     def total_mass(self) -> float:
         """Mass of the whole car (every body of the model), kg."""

@@ -174,3 +174,12 @@ def test_a_number_that_is_not_finite_names_its_key():
     raw["anti_roll_bar"]["front"]["pivot"] = [float("nan"), 420.0, 330.0]
     with pytest.raises(FileFormatError, match=r"v\.toml'.*anti_roll_bar\.front\.pivot.*finite"):
         car.vehicle_from_dict(raw, where="v.toml", base=MODELS)
+
+
+def test_a_chassis_too_light_for_the_cg_is_refused():
+    """A whole-car CG the corners' own weight already puts out of reach: one error naming the keys."""
+    raw = read_toml(VEHICLE, "vehicle file")
+    raw["chassis"]["mass"] = 5.0
+    raw["vehicle"]["cg_height"] = 100.0   # below the corners' own CG: the chassis would sit under the road
+    with pytest.raises(FileFormatError, match=r"chassis\.mass.*vehicle\.cg_height"):
+        car.build_vehicle(car.vehicle_from_dict(raw, where="v.toml", base=MODELS))

@@ -44,7 +44,7 @@ import numpy as np
 
 from roadload import mbs
 from roadload.car._vehicle_file import AntiRollBarSpec, VehicleSpec
-from roadload.errors import ModelError
+from roadload.errors import FileFormatError, ModelError, RoadloadError
 from roadload.mbs._force_curves import CurveElement, Tyre
 from roadload.suspension._bushings import curve_elements
 from roadload.suspension._model_file import BodyProperties, Suspension
@@ -242,6 +242,11 @@ def build_vehicle(spec: VehicleSpec) -> Vehicle:
     total = spec.chassis_mass + sum(b.mass for b in others)
     target = np.array([-spec.cg_to_front, 0.0, spec.cg_height])
     chassis_com = (total * target - moment) / spec.chassis_mass
+    if not (-spec.wheelbase < chassis_com[0] < 0.0 and chassis_com[2] > 0.0):
+        raise FileFormatError(f"vehicle file '{spec.path}': keys 'chassis.mass' and 'vehicle.cg_height' / "
+                              f"'vehicle.cg_to_front': the whole car's CG there needs the chassis' CG at x = "
+                              f"{chassis_com[0]:.3f} m, z = {chassis_com[2]:.3f} m, outside the wheelbase or below "
+                              f"the ground (the corners weigh {total - spec.chassis_mass:.1f} kg)")
     parts = _assemble(spec, chassis_com)
     model = parts["model"]
     try:
@@ -252,7 +257,10 @@ def build_vehicle(spec: VehicleSpec) -> Vehicle:
     rolling, torques = [], []
     for corner, (axle, side) in CORNERS.items():
         wheel, centre, spin = f"{corner}.wheel", parts["wheel_centers"][corner], parts["spindles"][corner]
-        coefficients = mf_coefficients(spec.tyres[axle], side=side)
+        try:
+            coefficients = mf_coefficients(spec.tyres[axle], side=side)
+        except RoadloadError as exc:
+            raise FileFormatError(f"vehicle file '{spec.path}': key 'tyres.{axle}': {exc}") from None
         rolling.append(mbs.RollingTyre(f"{corner}.tyre", wheel, centre, spin, None, coefficients))
         torques.append(mbs.WheelTorque(f"{corner}.wheel_torque", f"{corner}.upright", wheel, spin))
     return Vehicle(spec=spec, model=model, corners=tuple(CORNERS), chassis=CHASSIS,

@@ -275,3 +275,87 @@ def test_surface_heights_are_bilinear():
     expected = (1 - u) * (1 - w) * 0.0 + u * (1 - w) * 2.0 + (1 - u) * w * 1.0 + u * w * 5.0
     assert surface.height(1.0 + 0.5 * u, -1.0 + 2.0 * w) == pytest.approx(expected, rel=1e-15)
     assert surface.height(1.5, 1.0) == pytest.approx(5.0)  # the far corner belongs to the grid
+
+
+def test_low_speed_fade_and_a_start_from_rest():
+    """Below v_min (VXLOW = 1 m/s) the slips take v_min as denominator and the slip forces are the
+    Magic Formula's times w = (1 - cos(pi s / v_min)) / 2, s the contact speed: checked at 0.5 m/s
+    against the numpy MF at the engine's slips (1e-6 relative, as the slip-angle rig). From rest
+    (sled accelerated at 2 m/s^2 from 0, wheel at rest) the run passes V_x = 0 without a failure,
+    the forces are zero at the start and grow continuously."""
+    psi = np.radians(2.0)
+    system, mf, _ = _rig(yaw=psi)
+    speed = 0.5
+    spin = speed / system.rolling_tyres[0].effective_radius(LOAD)  # start rolling (see effective_radius)
+    res = simulate(system, 1e-3, 2000, _drive(speed, 2000), frame="joint", velocity=_velocity(system, speed, spin))
+    loads, slip = res.load("tyre"), res.load("tyre.slip")
+    kappa, alpha, vx, omega, re = slip[-1, 0], slip[-1, 1], slip[-1, 3], slip[-1, 4], slip[-1, 5]
+    assert alpha == pytest.approx(np.arctan(-speed * np.sin(psi) / 1.0), abs=1e-7)  # V_y / v_min
+    s = max(abs(vx), speed * np.sin(psi), abs(omega * re))
+    fade = 0.5 * (1.0 - np.cos(np.pi * s / 1.0))
+    ref = mf.forces(loads[-1, 2], kappa, alpha, 0.0)
+    assert loads[-1, 1] == pytest.approx(fade * float(ref.fy), rel=1e-6)
+    # from rest
+    system, _, _ = _rig()
+    n, step, accel = 2000, 1e-3, 2.0
+    t = np.arange(n + 1) * step
+    s = (0.5 * accel * t**2).reshape(-1, 1)
+    res = simulate(system, step, n, (s, accel * t.reshape(-1, 1), np.full_like(s, accel)))
+    fx = res.load("tyre")[:, 0]
+    assert fx[0] == 0.0
+    assert np.max(np.abs(np.diff(fx))) < 50.0  # N per ms: no jump through V_x = 0
+    assert res.load("tyre.slip")[-1, 4] > 0.9 * accel * t[-1] / 0.39  # the wheel was dragged into rolling
+
+
+def test_newton_tangent_sees_the_tyre_stiffness_and_slip_damping():
+    """The iteration matrix's finite differences of the forces (roadload.mbs._integrator._tangent)
+    carry the rolling tyre: at the steady free-rolling state of the rig the wheel's vertical
+    stiffness is C_z (the .tir's VERTICAL_STIFFNESS: no other element acts on the wheel's height,
+    and the joints' Jacobian columns of a translation are constant), and its lateral slip damping
+    -dFy/dV_y is dFy/dalpha / V_x, dFy/dalpha the numpy Magic Formula's at the same operating point
+    by a central difference (independent of the engine). Tolerances: 1e-6 relative for C_z (a
+    linear spring: the forward difference is exact up to round-off, 1e-16 F / 1e-7 m ~ 1e-5 N/m of
+    3e5), 1e-5 for the damping (forward difference over 1e-6 m/s, 1e-7 rad of slip: truncation
+    F'' dalpha / 2 ~ 1e-6 of F'; the central reference's ~1e-9)."""
+    from roadload.mbs import _integrator as integrator
+    from roadload.mbs import _kernels as kernels
+
+    system, mf, p = _rig()
+    speed = 10.0
+    res = _run(system, speed, 1500, omega=speed / system.rolling_tyres[0].effective_radius(LOAD))
+    cm = system.model
+    state = res.states[-1]
+    r, q, vel = (np.ascontiguousarray(state[:, a:b]) for a, b in ((0, 3), (3, 7), (7, 13)))
+    lam = res.multipliers[-1]
+    n = 6 * cm.nb
+    jac = kernels.constraint_jacobian(r, q, cm.pint, cm.pflt, cm.m)
+    inputs = np.zeros(system.n_inputs)
+    q0 = integrator.applied(r, q, vel, system.tabs, inputs, inputs)
+    args = (r, q, vel, lam, np.zeros((n, n)), jac, q0, cm.pint, cm.pflt, cm.m, system.tabs, inputs, inputs)
+    stiffness = integrator._tangent(*args, 0.0, 1.0)[:n, :n]
+    damping = integrator._tangent(*args, 1.0, 0.0)[:n, :n]
+    wheel = cm.index("wheel")
+    assert stiffness[6 * wheel + 2, 6 * wheel + 2] == pytest.approx(p["VERTICAL_STIFFNESS"], rel=1e-6)
+    slip = res.load("tyre.slip")[-1]
+    fz, kappa = res.load("tyre")[-1, 2], slip[0]
+    d = 1e-5
+    dfy = float(mf.forces(fz, kappa, d, 0.0).fy - mf.forces(fz, kappa, -d, 0.0).fy) / (2 * d)
+    assert damping[6 * wheel + 1, 6 * wheel + 1] == pytest.approx(-dfy / slip[3], rel=1e-5)
+
+
+def test_blocks_with_torque_input_give_the_one_block_run():
+    """TimeLoop.start + advance in blocks, the torque an input per block, reproduces the one-block
+    simulate bit for bit (the loop carries its whole state; the surface flag is reset per block)."""
+    from roadload.mbs._dynamics import TimeLoop
+
+    system, _, _ = _rig(torque=True)
+    n, speed = 300, 10.0
+    drive = _drive(speed, n)
+    torque = np.linspace(0.0, -400.0, n + 1).reshape(-1, 1)
+    vel = _velocity(system, speed, speed / system.rolling_tyres[0].effective_radius(LOAD))
+    whole = simulate(system, 1e-3, n, drive, torque=torque, velocity=vel)
+    loop, first, _ = TimeLoop.start(system, 1e-3, [d[:2] for d in drive], None, torque[:2], velocity=vel)
+    parts = [first]
+    for a, b in ((1, 101), (101, 102), (102, n + 1)):
+        parts.append(loop.advance((drive[0][a:b], drive[1][a:b]), None, torque[a:b])[0])
+    assert np.array_equal(np.concatenate(parts), whole.loads, equal_nan=True)  # joints: axial NaN

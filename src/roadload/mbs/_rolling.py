@@ -23,8 +23,11 @@ evaluation, from the wheel body's own pose and velocity (all global):
   C_z d (:func:`roadload.tyre.mf_effective_radius`: R0 - (Fz0 / C_z)(DREFF atan(BREFF C_z d / Fz0)
   + FREFF C_z d / Fz0)), i.e. the radius at which the free-rolling wheel's spin matches its speed.
   Low speed: v_min (VXLOW of the .tir, 1 m/s, unless given) bounds the denominators, so below
-  it the slips are the slip velocities over v_min and the forces fade in with them, linearly
-  from zero at zero slip velocity: no singularity at V_x -> 0 and no force on a wheel at rest.
+  it the slips are the slip velocities over v_min (no singularity at V_x -> 0), and the slip
+  forces Fx, Fy, Mz are faded in by w = (1 - cos(pi s / v_min)) / 2 for s < v_min (MFeval's
+  smooth low-speed reduction), s = max(|V_x|, |V_y|, |Omega R_e|) the contact's speed: no force
+  on a wheel at rest (the Magic Formula's shifts alone would push a standing car, 0.07 Fz for
+  the MF 6.1 example's PVX1), while a wheel spun up from rest, or sliding, takes hold.
   The slip relaxation lengths are not modelled (steady-state slip);
 * Fx, Fy, Mz: the compiled combined-slip Magic Formula (:func:`roadload.tyre.mf_forces`, MF 6.1
   or 5.2 by the file's FITTYP) at (Fz, kappa, alpha, gamma); the force Fx e_x + Fy e_y + Fz n and
@@ -55,7 +58,8 @@ from roadload.mbs._surface import OFF, OFF_TYRE, OFF_X, OFF_Y, contact_surface
 from roadload.tyre import mf_effective_radius, mf_forces
 from roadload.tyre._mf_kernel import MF
 
-#: the slip channels of a rolling tyre's ``<name>.slip`` output, in the slots fx..mz, axial
+#: the channels of a rolling tyre's ``<name>.slip`` output, in its slots fx fy fz mx my mz axial:
+#: kappa (-), alpha (rad), gamma (rad), V_x (m/s), spin rate Omega (rad/s), R_e (m), Fz (N)
 SLIP_CHANNELS = ("kappa", "alpha", "gamma", "vx", "omega", "effective_radius", "fz")
 #: length of the per-tyre contact record of :func:`rolling_contact`
 RECORD = 22
@@ -72,9 +76,20 @@ def _vector(value, what: str) -> np.ndarray:
 class RollingTyre:
     """A Magic Formula tyre rolling on a :class:`RoadSurface`, on a spinning wheel body.
 
-    Contact, slips and forces as the module :mod:`roadload.mbs._rolling` describes (point follower
-    below the wheel centre, kappa from the spin and the contact velocity, alpha, camber; MF 6.1 /
-    5.2 combined-slip Fx, Fy, Mz at the contact point on the wheel).
+    Contact: a point follower, the lowest point of the undeformed wheel (radius R0, in the wheel
+    plane, towards the road's normal n) against the road's tangent plane; penetration d, normal
+    load ``Fz = C_z d + c_z d'`` while positive (never pulling). Contact frame (ISO-W):
+    ``e_x = a x n`` (longitudinal = wheel plane x ground), ``e_y = n x e_x``, n. Slips from the
+    wheel's own motion: ``kappa = -(V_x - Omega R_e) / max(|V_x|, v_min)``,
+    ``alpha = atan(V_y / max(|V_x|, v_min))``, inclination ``gamma = asin(a . n)``, with V the
+    wheel's velocity at the contact point without its spin, Omega its spin rate and R_e MF-Tyre's
+    effective rolling radius (:meth:`effective_radius`). Forces: the compiled MF 6.1 / 5.2
+    combined-slip Fx, Fy, Mz (:func:`roadload.tyre.mf_forces`) at (Fz, kappa, alpha, gamma), faded
+    in below v_min by ``(1 - cos(pi s / v_min)) / 2`` with s the contact speed, acting at the
+    contact point on the wheel; no rolling resistance or overturning moment. A static solution
+    takes the vertical contact only. Loads out under ``name`` (``fx fy fz mx my mz`` at the
+    contact on the wheel; in the ``joint`` frame the contact frame; axial = Fz), slips under
+    ``<name>.slip`` (:data:`SLIP_CHANNELS`).
 
     Parameters
     ----------
@@ -147,6 +162,26 @@ class RollingTyre:
                 raise ModelError(f"{what}: {key} = {value} must be finite and "
                                  f"{'>= 0' if key == 'damping' else '> 0'}")
             object.__setattr__(self, key, value)
+
+    def effective_radius(self, fz: float) -> float:
+        """The effective rolling radius R_e (m) at the vertical load ``fz``, as the kernel takes it.
+
+        A run should start with each wheel spinning at about V / R_e (at the static load): the slip
+        forces are stiff in the spin (``dFx / dOmega = K_x R_e^2 / V``, ~7e3 N m s at 2 m/s against
+        a wheel's ~1 kg m^2), so a start several per cent off the rolling spin asks the Newton
+        iteration for a large jump in its first steps, which it may not make at low speed.
+
+        Parameters
+        ----------
+        fz : float
+            Vertical load, N (the elastic part, C_z d).
+
+        Returns
+        -------
+        float
+            R_e, m.
+        """
+        return float(mf_effective_radius(self.coefficients, self.radius, float(fz)))
 
 
 @dataclass(frozen=True)
@@ -286,6 +321,10 @@ def rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res):
     fx = fy = mz = 0.0
     if fz > 0.0 and rint[k, 1] != 0:
         fx, fy, mz = mf_forces(coef, fz, kappa, alpha, gamma)
+        speed = max(abs(vx), abs(vy), abs(spin * re))
+        if speed < vmin:
+            fade = 0.5 * (1.0 - np.cos(np.pi * speed / vmin))
+            fx, fy, mz = fade * fx, fade * fy, fade * mz
     res[0], res[1], res[2] = pcx, pcy, pcz
     res[3], res[4], res[5] = ex0, ex1, ex2
     res[6], res[7], res[8] = ey0, ey1, ey2

@@ -25,8 +25,7 @@ References and tolerances:
   the normal, within 1e-6 m (the static deflection changes with the slope by 1e-4 m; the
   test takes the deflection from the engine's Fz, so what remains is the height look-up).
 * energy: a coasting wheel (sled free in x) on a wavy surface loses mechanical energy (kinetic +
-  potential + tyre spring); its transient excess falls with the grid spacing squared (the one
-  non-conservative part of the contact, see the test).
+  potential + tyre spring); its transient excess is the integrator's, second order in the step.
 """
 
 from pathlib import Path
@@ -206,16 +205,17 @@ def _passive_tyre():
     return parse_tir("\n".join(lines), "passive.tir")
 
 
-def _coast_energy(dx):
-    """Energy history of the passive tyre's rig coasting (no driver, no tyre damping) at 10 m/s over
-    a wavy road of three sines (0.5 mm, wavelengths 0.7, 1.3, 2.9 m) sampled every ``dx``."""
+def _coast_energy(step):
+    """Energy history of the passive tyre's rig coasting (no driver, no tyre damping) at 10 m/s for
+    2 s over a wavy road of three sines (0.5 mm, wavelengths 0.7, 1.3, 2.9 m), nodes every 1 cm."""
+    dx = 0.01
     x = -1.0 + dx * np.arange(int(30.0 / dx))
     wave = sum(0.0005 * np.sin(2.0 * np.pi * x / w + ph) for w, ph in ((0.7, 0.3), (1.3, 1.0), (2.9, 2.0)))
     heights = np.repeat((wave * np.clip(x - 0.5, 0.0, 1.0))[:, None], 3, axis=1)
     system, _, p = _rig(surface=mbs.RoadSurface(-1.0, dx, -1.0, 1.0, heights), driven=False, damping=0.0,
                         tir=_passive_tyre())
     radius = p["UNLOADED_RADIUS"] - LOAD / p["VERTICAL_STIFFNESS"]
-    res = _run(system, 10.0, 2000, driven=False, omega=10.0 / radius)
+    res = _run(system, 10.0, int(round(2.0 / step)), step=step, driven=False, omega=10.0 / radius)
     fz = res.load("tyre")[:, 2]
     potential = G * (res.states[:, :, 2] @ system.tabs[0]) + 0.5 * fz**2 / p["VERTICAL_STIFFNESS"]
     return kinetic_energy(system, res.states) + potential, kinetic_energy(system, res.states[:1])[0], res
@@ -224,22 +224,24 @@ def _coast_energy(dx):
 def test_coasting_wheel_on_a_wavy_road_loses_energy():
     """Energy: kinetic + potential (gravity) + the tyre spring's 1/2 Fz^2 / Cz.
 
-    With the passive tyre the slip forces only dissipate, the normal force is the gradient of the
-    spring energy but for the normal's slope being the surface's central difference (O(dx^2) off
-    the true slope on a smooth road): the work of that difference is the one energy source. So
-    the energy at the end is below the start, any transient excess falls with dx^2 (asserted: at
-    least 2.5x for half the spacing; 4x in the limit), and at dx = 1 cm it is below 1e-6 of the
-    kinetic energy (measured 5e-7). On a rough bilinear grid (slopes changing by several per cent
-    from node to node) the point follower is not energy-consistent (measured +0.15 % on a 4 mm
-    random road): such a road wants the enveloping filter first."""
-    coarse, _, _ = _coast_energy(0.02)
-    fine, kinetic0, res = _coast_energy(0.01)
+    With the passive tyre the slip forces only dissipate, and the normal force is the gradient of
+    the spring energy on the road as the tyre feels it (the averaged height and its exact slope),
+    so the contact has no energy source. What remains is the integrator's energy error on the
+    wheel's vertical oscillation, second order in the step: the energy at the end is below the
+    start, the largest transient excess is below 2e-7 of the kinetic energy at 1 ms (measured
+    8e-8; the wheel's vertical oscillation holds ~1e-4 of the kinetic energy and generalized-alpha
+    errs by ~(omega h)^2 = 1.6e-2 of it on the 20 Hz mode, 2e-6 at most) and falls at least 3x when
+    the step halves (measured 4.2x; a source in the model would not fall). With a normal not
+    matched to the height felt (the slope over R0 / 4 either side, the height at the point) the
+    same run gained 2e-5 of the kinetic energy, whatever the step."""
+    fine, kinetic0, res = _coast_energy(1e-3)
+    finer, _, _ = _coast_energy(5e-4)
     assert res.states[-1, 0, 0] > 19.0  # it rolled over the wavy part
     assert np.all(res.load("tyre")[:, 2] > 0.0)  # in contact throughout
-    assert fine[-1] < fine[0] and coarse[-1] < coarse[0]
-    excess_fine, excess_coarse = np.max(fine - fine[0]), np.max(coarse - coarse[0])
-    assert excess_fine < 1e-6 * kinetic0
-    assert excess_coarse > 2.5 * excess_fine
+    assert fine[-1] < fine[0] and finer[-1] < finer[0]
+    excess, excess_half = np.max(fine - fine[0]), np.max(finer - finer[0])
+    assert excess < 2e-7 * kinetic0
+    assert excess > 3.0 * excess_half
 
 
 def test_bad_input_is_refused_naming_the_item():
@@ -359,3 +361,93 @@ def test_blocks_with_torque_input_give_the_one_block_run():
     for a, b in ((1, 101), (101, 102), (102, n + 1)):
         parts.append(loop.advance((drive[0][a:b], drive[1][a:b]), None, torque[a:b])[0])
     assert np.array_equal(np.concatenate(parts), whole.loads, equal_nan=True)  # joints: axial NaN
+
+
+def _four_wheel_car():
+    """A free chassis (1200 kg) on four corners: an upright on a vertical translational joint with a
+    spring (30 kN/m) and a damper (3 kN s/m), a wheel on a revolute, a rolling MF 6.1 tyre (the
+    right ones mounted as mirror images) and a wheel torque from the upright."""
+    tir = read_tir(DATA / "MagicFormula61_Parameters.tir")
+    p = tir.parameters()
+    z_wc = p["UNLOADED_RADIUS"] - 3400.0 / p["VERTICAL_STIFFNESS"]
+    m = mbs.Model("car", gravity=(0, 0, -G))
+    m.add_body("chassis", mass=1200.0, center_of_mass=(1.2, 0, 0.55), inertia=(500, 1800, 2000))
+    tyres, torques = [], []
+    for corner, x, y in (("fl", 2.7, 0.8), ("fr", 2.7, -0.8), ("rl", 0.0, 0.8), ("rr", 0.0, -0.8)):
+        wc, top = (x, y, z_wc), (x, y, z_wc + 0.4)
+        m.add_body(f"{corner}.upright", mass=30.0, center_of_mass=wc, inertia=(1, 1, 1))
+        m.add_body(f"{corner}.wheel", mass=15.0, center_of_mass=wc, inertia=(0.6, 1.0, 0.6))
+        m.add_joint(f"{corner}.strut", "translational", "chassis", f"{corner}.upright", point=wc, axis=(0, 0, 1))
+        m.add_element(f"{corner}.spring", "spring", "chassis", top, f"{corner}.upright", wc, stiffness=30e3,
+                      free_length=0.4 + 300.0 * G / 30e3)
+        m.add_element(f"{corner}.damper", "damper", "chassis", top, f"{corner}.upright", wc, damping=3000.0)
+        spindle = (0.0, 1.0 if y > 0 else -1.0, 0.0)
+        m.add_joint(f"{corner}.hub", "revolute", f"{corner}.upright", f"{corner}.wheel", point=wc, axis=spindle)
+        coef = mf_coefficients(tir, side="left" if y > 0 else "right")
+        tyres.append(mbs.RollingTyre(f"{corner}.tyre", f"{corner}.wheel", wc, spindle, None, coef))
+        torques.append(mbs.WheelTorque(f"{corner}.wheel_torque", f"{corner}.upright", f"{corner}.wheel",
+                                       (0.0, 1.0, 0.0)))
+    return mbs.DynamicSystem.build(m, rolling_tyres=tyres, torques=torques)
+
+
+def test_free_car_statics_and_momentum_balance():
+    """Four corners on a free chassis: the static equilibrium (least-squares Newton: the car's x, y,
+    yaw and the wheels' spin are free) puts the weight on the four tyres, 1e-9 relative (the
+    equilibrium's tolerance is 1e-10 of the largest force); driving on the rear wheels (50 N m
+    each), the tyres are the only external horizontal forces, so at every step their summed
+    global Fx and Fy equal the rate of the car's momentum, sum m_i a_i, from the integrator's own
+    accelerations: Newton's second law, 1e-6 of the weight (the Newton tolerance, 1e-8 of the
+    largest force, on each body's balance)."""
+    system = _four_wheel_car()
+    cm = system.model
+    weight = float(np.sum(system.tabs[0])) * G
+    speed, n = 15.0, 1000
+    vel = np.zeros((cm.nb, 6))
+    vel[:, 0] = speed
+    for tyre in system.rolling_tyres:
+        vel[cm.index(tyre.body), 4] = speed / tyre.effective_radius(weight / 4)
+    torque = np.zeros((n + 1, 4))
+    torque[:, 2:] = 50.0
+    res = simulate(system, 1e-3, n, None, torque=torque, velocity=vel, keep_states=True)
+    corners = ("fl", "fr", "rl", "rr")
+    static = sum(res.load(f"{c}.tyre")[0, 2] for c in corners)
+    assert static == pytest.approx(weight, rel=1e-9)
+    tyre_force = sum(res.load(f"{c}.tyre")[:, 0:2] for c in corners)
+    masses = system.tabs[0]
+    acc = res.accelerations.reshape(n + 1, cm.nb, 6)
+    momentum_rate = np.einsum("b,kbe->ke", masses, acc[:, :, 0:2])
+    assert np.max(np.abs(tyre_force[1:] - momentum_rate[1:])) < 1e-6 * weight
+    assert momentum_rate[-1, 0] > 0.5 * 2 * 50.0 / 0.4  # it is driven forward
+
+
+def test_the_road_as_the_tyre_feels_it():
+    """roadload.mbs._surface.contact_surface against closed forms: on a plane the averaged height and
+    the slopes are the plane's own (1e-12: exact integration of linear pieces); over a step of H
+    the averaged height is 0 before the window reaches it and H once past, and its slope (the
+    triangular weight times H) never exceeds H / b and changes by at most H / b^2 per metre (the
+    weight's own slope), i.e. it is continuous; across a V-shaped cross-section the cross slope
+    is continuous over the node line the wheel runs along."""
+    from roadload.mbs._surface import contact_surface
+
+    dx, dy, b = 0.01, 0.5, 0.1
+    x = np.arange(0.0, 4.0 + dx / 2, dx)
+    y = np.arange(-1.0, 1.0 + dy / 2, dy)
+    plane = mbs.RoadSurface(0.0, dx, -1.0, dy, 0.1 + 0.02 * x[:, None] - 0.03 * y[None, :])
+    info, grid = plane.tables()
+    for px, py in ((1.234, 0.31), (2.5, -0.77), (3.0, 0.0)):
+        h, sx, sy = contact_surface(info, grid, px, py, b)
+        assert (h, sx, sy) == pytest.approx((0.1 + 0.02 * px - 0.03 * py, 0.02, -0.03), abs=1e-12)
+    height = 0.03
+    step = mbs.RoadSurface(0.0, dx, -1.0, dy, np.repeat(np.where(x >= 2.0, height, 0.0)[:, None], y.size, axis=1))
+    info, grid = step.tables()
+    xs = np.arange(1.5, 2.5, 1e-4)
+    felt = np.array([contact_surface(info, grid, px, 0.0, b) for px in xs])
+    assert np.all(np.abs(felt[xs < 2.0 - dx - b, 0]) < 1e-15)
+    assert np.allclose(felt[xs > 2.0 + b, 0], height, rtol=0, atol=1e-15)
+    assert np.max(felt[:, 1]) <= height / b * (1 + 1e-9)
+    assert np.max(np.abs(np.diff(felt[:, 1]))) <= height / b**2 * 1e-4 * (1 + 1e-6)
+    vee = mbs.RoadSurface(0.0, dx, -1.0, dy, np.repeat(0.05 * np.abs(y)[None, :], x.size, axis=0))
+    info, grid = vee.tables()
+    left = contact_surface(info, grid, 1.0, 1e-9, b)[2]
+    right = contact_surface(info, grid, 1.0, -1e-9, b)[2]
+    assert abs(left - right) < 1e-6

@@ -212,7 +212,7 @@ def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, tyres: st
     surface : roadload.mbs.RoadSurface, optional
         The road of the rolling tyres; default the level road z = 0.
     rest : roadload.mbs.State, optional
-        In a turn: the car at rest, where the carcass springs touch the road (:func:`holding_bushings`).
+        In a turn: the car at rest, where the carcass springs touch the road (the module docstring).
 
     Returns
     -------

@@ -333,6 +333,67 @@ def _crg_along_path(contact, path_xy, step: float, track_width: float | None, pa
                for side in (1.0, -1.0)]
 
 
+def read_crg_grid(path: str | os.PathLike, x_range: tuple[float, float] | None = None,
+                  y_range: tuple[float, float] | None = None, dx: float | None = None,
+                  dy: float | None = None) -> tuple[float, float, float, float, np.ndarray]:
+    """Sample an OpenCRG road surface on a uniform x-y grid (the ``[crg]`` extra, pycrg).
+
+    The heights are OpenCRG's own evaluation at the grid's nodes in the file's x-y frame; beyond the
+    road's edges OpenCRG holds the edge heights (its default border mode).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The OpenCRG file.
+    x_range : (float, float), optional
+        x covered, m; default the box of the road's four corners (reference line start and end, at its
+        lateral limits).
+    y_range : (float, float), optional
+        y covered, m; default as for ``x_range``.
+    dx : float, optional
+        Spacing along x, m; default the file's u increment.
+    dy : float, optional
+        Spacing along y, m; default the file's v increment.
+
+    Returns
+    -------
+    tuple
+        ``(x0, dx, y0, dy, z)``: z (m) of shape ``(nx, ny)`` at ``(x0 + i dx, y0 + j dy)``.
+    """
+    pycrg = require("pycrg", "crg", "reading OpenCRG files")
+    path = Path(path)
+    if not path.is_file():
+        raise FileFormatError(f"{path}: no such OpenCRG file")
+    try:
+        with pycrg.DataSet.open(str(path)) as dataset:
+            du, dv = (float(i) for i in dataset.increments())
+            with dataset.create_contact_point() as contact:
+                (u0, u1), (v0, v1) = dataset.u_range(), dataset.v_range()
+                cx, cy = contact.uv_to_xy_many(np.array([u0, u0, u1, u1]), np.array([v0, v1, v0, v1]))
+                ranges = []
+                for given, corners, step, name in ((x_range, cx, dx if dx is not None else du, "x"),
+                                                   (y_range, cy, dy if dy is not None else dv, "y")):
+                    lo, hi = (float(np.min(corners)), float(np.max(corners))) if given is None else map(float, given)
+                    if not (np.isfinite(step) and step > 0):
+                        raise InputError(f"d{name} must be a positive number of m; got {step}")
+                    if not (np.isfinite(lo) and np.isfinite(hi) and hi > lo):
+                        raise InputError(f"{name}_range must be (low, high) m with low < high; got {given}")
+                    ranges.append((lo, step, int(np.floor((hi - lo) / step * (1 + 1e-12))) + 1))
+                (x0, sx, nx), (y0, sy, ny) = ranges
+                if nx < 2 or ny < 2:
+                    raise InputError(f"{path}: the grid needs at least two nodes each way; x_range/dx give {nx}, "
+                                     f"y_range/dy give {ny}")
+                gx, gy = np.meshgrid(x0 + sx * np.arange(nx), y0 + sy * np.arange(ny), indexing="ij")
+                z = np.asarray(contact.xy_to_z_many(gx.ravel(), gy.ravel()), dtype=float).reshape(nx, ny)
+    except pycrg.OpenCRGError as exc:
+        raise FileFormatError(f"{path}: OpenCRG could not evaluate the file: {exc}") from None
+    bad = np.argwhere(~np.isfinite(z))
+    if bad.size:
+        i, j = bad[0]
+        raise InputError(f"{path}: no road surface at x = {x0 + i * sx:g} m, y = {y0 + j * sy:g} m")
+    return x0, sx, y0, sy, z
+
+
 # ---------------------------------------------------------------------------------- helpers
 def _read_lines(path: Path) -> list[str]:
     try:

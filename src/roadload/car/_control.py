@@ -1,0 +1,376 @@
+"""The driver of the full car: a speed controller (drive and brake torque) and steering inputs.
+
+Each is a small digital controller: :meth:`update` is called at its own rate (``rate``, Hz; 100 Hz by
+default) with what it measures, and its output is held until the next call (a zero-order hold: the
+engine's :meth:`roadload.mbs.TimeLoop.advance` runs the block of steps between two calls with that input).
+100 Hz rather than every step: one ``advance`` call costs about 0.2 ms of overhead besides its steps
+(measured on a corner at 1 kHz: 0.28 ms per one-step call against 0.09 ms per step in blocks of ten or
+more), and a driver's bandwidth is a few hertz.
+
+Speed (:class:`SpeedController`): the longitudinal force ``F = m (a_ref + kp e + ki int e)`` with
+``e = v_ref - v`` (PI plus the profile's acceleration as feed-forward: the point mass ``m v' = F - F_r``
+then follows a speed ramp with zero error and, against any constant resistance F_r, holds a speed with
+zero steady-state error), saturated at the drive and brake torque limits with conditional integration
+(the integral is frozen while the output saturates in the direction the error pushes: anti-windup). The
+total wheel torque ``F R`` is split per axle (drive and brake each by their own front share) and
+equally between the two wheels of an axle.
+
+Steering (road-wheel angle, rad, positive to the left as ISO 8855's yaw): :class:`StepSteer` (a ramp to
+a constant angle, ISO 7401), :class:`SineSteer` and :class:`ConstantRadius`: Ackermann feed-forward
+``delta = (L + K v^2) / R`` (K the understeer gradient, rad per m/s^2; Gillespie, Fundamentals of Vehicle
+Dynamics, eq. 6-17) plus a PI feedback on the yaw-rate error ``v / R - r``, so the car holds the radius
+without knowing K exactly.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from roadload.errors import InputError
+
+#: corner names of the car (front/rear, left/right)
+CORNERS = ("fl", "fr", "rl", "rr")
+
+
+def _positive(value: float, name: str, unit: str) -> float:
+    if not (np.isfinite(value) and value > 0):
+        raise InputError(f"{name} must be a positive number of {unit}; got {value}")
+    return float(value)
+
+
+def _share(value: float, name: str) -> float:
+    if not (np.isfinite(value) and 0.0 <= value <= 1.0):
+        raise InputError(f"{name} must be a share between 0 and 1; got {value}")
+    return float(value)
+
+
+@dataclass(frozen=True)
+class SpeedProfile:
+    """A target speed, piecewise linear in time, held beyond its ends.
+
+    Attributes
+    ----------
+    times : numpy.ndarray
+        Knot times, s, increasing.
+    speeds : numpy.ndarray
+        Target speeds at the knots, m/s (>= 0).
+    """
+
+    times: np.ndarray
+    speeds: np.ndarray
+
+    def __post_init__(self) -> None:
+        t = np.atleast_1d(np.asarray(self.times, dtype=float))
+        v = np.atleast_1d(np.asarray(self.speeds, dtype=float))
+        if t.shape != v.shape or t.ndim != 1 or t.size < 1:
+            raise InputError(f"a speed profile needs as many times as speeds; got {t.shape} and {v.shape}")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(v)) and np.all(v >= 0)):
+            raise InputError("a speed profile's times and speeds must be finite, the speeds >= 0 m/s")
+        if np.any(np.diff(t) <= 0):
+            raise InputError("a speed profile's times must increase strictly")
+        object.__setattr__(self, "times", t)
+        object.__setattr__(self, "speeds", v)
+
+    @classmethod
+    def constant(cls, speed: float) -> SpeedProfile:
+        """A constant target speed.
+
+        Parameters
+        ----------
+        speed : float
+            m/s.
+        """
+        return cls(np.array([0.0]), np.array([float(speed)]))
+
+    @classmethod
+    def braking(cls, speed: float, deceleration: float, start: float, final_speed: float = 0.0) -> SpeedProfile:
+        """Constant speed, then a constant deceleration from ``start`` down to ``final_speed``.
+
+        Parameters
+        ----------
+        speed : float
+            Speed before the braking, m/s.
+        deceleration : float
+            Deceleration, m/s^2 (> 0).
+        start : float
+            Time the braking begins, s.
+        final_speed : float
+            Speed the braking ends at, m/s (below ``speed``).
+        """
+        _positive(deceleration, "deceleration", "m/s^2")
+        if not 0.0 <= final_speed < speed:
+            raise InputError(f"final_speed must be in [0, speed={speed}) m/s; got {final_speed}")
+        return cls(np.array([start, start + (speed - final_speed) / deceleration]),
+                   np.array([float(speed), float(final_speed)]))
+
+    def speed(self, t: float) -> float:
+        """Target speed at time ``t`` (s), m/s.
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        """
+        return float(np.interp(t, self.times, self.speeds))
+
+    def acceleration(self, t: float) -> float:
+        """Slope of the target at time ``t`` (s), m/s^2 (the feed-forward; 0 outside the knots).
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        """
+        k = int(np.searchsorted(self.times, t, side="right")) - 1
+        if k < 0 or k >= self.times.size - 1:
+            return 0.0
+        return float((self.speeds[k + 1] - self.speeds[k]) / (self.times[k + 1] - self.times[k]))
+
+
+@dataclass
+class SpeedController:
+    """PI speed controller with acceleration feed-forward, torque limits and anti-windup.
+
+    Parameters
+    ----------
+    profile : SpeedProfile
+        The target speed.
+    mass : float
+        Mass the controller accelerates (the whole car), kg.
+    wheel_radius : float
+        Rolling radius that turns force into wheel torque, m.
+    kp : float
+        Proportional gain on the speed error, 1/s (the P-only closed loop's time constant is 1 / kp).
+    ki : float
+        Integral gain, 1/s^2.
+    max_drive_torque : float
+        Largest total drive torque at the wheels, N m.
+    max_brake_torque : float
+        Largest total brake torque at the wheels, N m.
+    drive_front : float
+        Front axle's share of the drive torque (0: rear-wheel drive, 1: front-wheel drive).
+    brake_front : float
+        Front axle's share of the brake torque.
+    rate : float
+        Update rate, Hz.
+    anti_windup : bool
+        Freeze the integral while the output saturates (on by default).
+
+    Attributes
+    ----------
+    integral : float
+        The integrated speed error, m.
+    torque : float
+        The last total wheel torque, N m (positive drives).
+    saturated : bool
+        Whether the last output was at a limit.
+    """
+
+    profile: SpeedProfile
+    mass: float
+    wheel_radius: float
+    kp: float = 2.0
+    ki: float = 1.0
+    max_drive_torque: float = 4000.0
+    max_brake_torque: float = 10000.0
+    drive_front: float = 0.0
+    brake_front: float = 0.7
+    rate: float = 100.0
+    anti_windup: bool = True
+    integral: float = field(default=0.0, init=False)
+    torque: float = field(default=0.0, init=False)
+    saturated: bool = field(default=False, init=False)
+
+    def __post_init__(self) -> None:
+        _positive(self.mass, "mass", "kg")
+        _positive(self.wheel_radius, "wheel_radius", "m")
+        _positive(self.rate, "rate", "Hz")
+        _positive(self.max_drive_torque, "max_drive_torque", "N m")
+        _positive(self.max_brake_torque, "max_brake_torque", "N m")
+        for value, name in ((self.kp, "kp"), (self.ki, "ki")):
+            if not (np.isfinite(value) and value >= 0):
+                raise InputError(f"speed controller gain {name} must be a number >= 0; got {value}")
+        _share(self.drive_front, "drive_front")
+        _share(self.brake_front, "brake_front")
+
+    def update(self, t: float, speed: float) -> float:
+        """The total wheel torque for the next period from the speed measured at ``t``.
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        speed : float
+            Measured forward speed, m/s.
+
+        Returns
+        -------
+        float
+            Total wheel torque, N m (positive drives, negative brakes).
+        """
+        error = self.profile.speed(t) - speed
+        force = self.mass * (self.profile.acceleration(t) + self.kp * error + self.ki * self.integral)
+        wanted = force * self.wheel_radius
+        torque = min(max(wanted, -self.max_brake_torque), self.max_drive_torque)
+        self.saturated = torque != wanted
+        # conditional integration: no integration while saturated in the direction the error pushes
+        if not (self.anti_windup and self.saturated and np.sign(error) == np.sign(wanted - torque)):
+            self.integral += error / self.rate
+        self.torque = torque
+        return torque
+
+    def corner_torques(self, torque: float | None = None) -> dict[str, float]:
+        """The total wheel torque split per axle and equally per wheel.
+
+        Parameters
+        ----------
+        torque : float, optional
+            Total wheel torque, N m; default the last output.
+
+        Returns
+        -------
+        dict of str to float
+            Corner (``fl fr rl rr``) -> its wheel torque, N m.
+        """
+        total = self.torque if torque is None else float(torque)
+        front = (self.drive_front if total >= 0 else self.brake_front) * total
+        rear = total - front
+        return {"fl": 0.5 * front, "fr": 0.5 * front, "rl": 0.5 * rear, "rr": 0.5 * rear}
+
+
+class StepSteer:
+    """A step steer (ISO 7401): the road-wheel angle ramped from 0 to ``angle`` over ``ramp`` from ``start``.
+
+    Parameters
+    ----------
+    angle : float
+        Road-wheel angle after the step, rad (positive to the left).
+    start : float
+        Time the ramp begins, s.
+    ramp : float
+        Ramp time, s (> 0; ISO 7401 asks for a steering-wheel ramp of at most 0.15 s).
+    rate : float
+        Update rate, Hz.
+    """
+
+    def __init__(self, angle: float, start: float = 0.5, ramp: float = 0.1, rate: float = 100.0) -> None:
+        self.angle, self.start = float(angle), float(start)
+        self.ramp = _positive(ramp, "ramp", "s")
+        self.rate = _positive(rate, "rate", "Hz")
+
+    def update(self, t: float, speed: float = 0.0, yaw_rate: float = 0.0) -> float:
+        """Road-wheel angle at ``t``, rad.
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        speed : float
+            Forward speed, m/s (unused).
+        yaw_rate : float
+            Yaw rate, rad/s (unused).
+        """
+        return self.angle * min(max((t - self.start) / self.ramp, 0.0), 1.0)
+
+
+class SineSteer:
+    """A sinusoidal road-wheel angle ``amplitude sin(2 pi f (t - start))`` for ``cycles`` periods.
+
+    Parameters
+    ----------
+    amplitude : float
+        Road-wheel angle amplitude, rad.
+    frequency : float
+        Hz (> 0).
+    start : float
+        Time the sine begins, s.
+    cycles : float or None
+        Periods steered; None for ever.
+    rate : float
+        Update rate, Hz.
+    """
+
+    def __init__(self, amplitude: float, frequency: float, start: float = 0.5, cycles: float | None = 1.0,
+                 rate: float = 100.0) -> None:
+        self.amplitude, self.start = float(amplitude), float(start)
+        self.frequency = _positive(frequency, "frequency", "Hz")
+        self.cycles = None if cycles is None else _positive(cycles, "cycles", "periods")
+        self.rate = _positive(rate, "rate", "Hz")
+
+    def update(self, t: float, speed: float = 0.0, yaw_rate: float = 0.0) -> float:
+        """Road-wheel angle at ``t``, rad.
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        speed : float
+            Forward speed, m/s (unused).
+        yaw_rate : float
+            Yaw rate, rad/s (unused).
+        """
+        phase = self.frequency * (t - self.start)
+        if phase < 0 or (self.cycles is not None and phase > self.cycles):
+            return 0.0
+        return self.amplitude * float(np.sin(2.0 * np.pi * phase))
+
+
+class ConstantRadius:
+    """Steady cornering on a circle of ``radius``: Ackermann feed-forward plus PI yaw-rate feedback.
+
+    ``delta = (L + K v^2) / R + kp (v / R - r) + ki int (v / R - r) dt`` (Gillespie eq. 6-17 for the
+    feed-forward); with ``ki > 0`` the yaw rate settles at ``v / R`` whatever the true understeer.
+
+    Parameters
+    ----------
+    radius : float
+        Radius of the circle, m (positive: a left turn).
+    wheelbase : float
+        m.
+    understeer_gradient : float
+        K of the feed-forward, rad per m/s^2 (0: the kinematic Ackermann angle L / R).
+    kp : float
+        Proportional gain on the yaw-rate error, s (rad of road-wheel angle per rad/s).
+    ki : float
+        Integral gain, rad of road-wheel angle per rad of yaw-angle error.
+    start : float
+        Time the steering begins (ramped over ``ramp``), s.
+    ramp : float
+        Time over which the feed-forward is ramped in, s.
+    rate : float
+        Update rate, Hz.
+    """
+
+    def __init__(self, radius: float, wheelbase: float, understeer_gradient: float = 0.0, kp: float = 0.05,
+                 ki: float = 0.5, start: float = 0.0, ramp: float = 1.0, rate: float = 100.0) -> None:
+        if not (np.isfinite(radius) and radius != 0):
+            raise InputError(f"radius must be a non-zero number of m (positive: left); got {radius}")
+        self.radius = float(radius)
+        self.wheelbase = _positive(wheelbase, "wheelbase", "m")
+        self.understeer_gradient, self.kp, self.ki = float(understeer_gradient), float(kp), float(ki)
+        self.start, self.ramp = float(start), _positive(ramp, "ramp", "s")
+        self.rate = _positive(rate, "rate", "Hz")
+        self.integral = 0.0
+
+    def update(self, t: float, speed: float = 0.0, yaw_rate: float = 0.0) -> float:
+        """Road-wheel angle for the next period from the speed and yaw rate measured at ``t``, rad.
+
+        Parameters
+        ----------
+        t : float
+            Time, s.
+        speed : float
+            Forward speed, m/s.
+        yaw_rate : float
+            Yaw rate, rad/s.
+        """
+        fade = min(max((t - self.start) / self.ramp, 0.0), 1.0)
+        if fade <= 0.0:
+            return 0.0
+        target = fade * speed / self.radius
+        feed_forward = fade * (self.wheelbase + self.understeer_gradient * speed**2) / self.radius
+        error = target - yaw_rate
+        self.integral += error / self.rate
+        return feed_forward + self.kp * error + self.ki * self.integral

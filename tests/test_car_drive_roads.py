@@ -38,7 +38,12 @@ def test_iso8608_tracks_are_the_generator_profiles_at_the_wheel_paths():
     start = int(round(3.0 / 0.05))
     np.testing.assert_array_equal(left.z[start:], reference.z_left)
     np.testing.assert_array_equal(right.z[start:], reference.z_right)
-    assert left.x[start] == pytest.approx(5.0) and np.all(left.z[:start] == reference.z_left[0])
+    assert left.x[start] == pytest.approx(5.0)
+    # the lead-in: level at 0 up to its last metre, then the half-cosine blend into the first height
+    blended = int(round(1.0 / 0.05))
+    assert np.all(left.z[:start - blended] == 0.0) and np.all(right.z[:start - blended] == 0.0)
+    blend = left.z[start - blended:start] / reference.z_left[0]
+    assert np.all(np.diff(blend) >= 0) and blend[-1] == pytest.approx(1.0, abs=0.01)
     x = 5.0 + np.random.default_rng(1).uniform(0.0, 100.0, 500)
     np.testing.assert_allclose(grid.height(x, TRACK / 2), np.interp(x, 5.0 + reference.x, reference.z_left),
                                rtol=0, atol=1e-15)

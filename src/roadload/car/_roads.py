@@ -12,8 +12,10 @@ is a state can roll over it. This module turns what :mod:`roadload.road` generat
   or narrower track, or a rolling car's contact point, sees);
 * an OpenCRG file is sampled on the grid by OpenCRG itself (:func:`roadload.road._io.read_crg_grid`).
 
-Ahead of the profile's first sample (where the car stands at the start, its rear axle behind the
-front) the grid holds each track's first height, so the start is level along x and continuous.
+Before the profile's first sample lies a level lead-in at z = 0 (where the car stands at the start, its
+rear axle a wheelbase behind the front; the car's statics are those of the level road), blended into
+each track's first height over its last metre by a half cosine, so the road is continuous in height and
+slope.
 """
 
 from __future__ import annotations
@@ -25,6 +27,8 @@ import numpy as np
 from roadload.errors import InputError
 from roadload.road import Profile
 
+#: length of the lead-in's blend from the level z = 0 into the profile's first heights, m
+BLEND = 1.0
 #: road event kinds :func:`event_surface` lays on a track, with the road function that makes each
 EVENT_KINDS = ("bump", "hump", "pothole", "kerb", "cleat")
 
@@ -157,8 +161,8 @@ def profile_surface(profile: Profile, track_width: float, *, x0: float = 0.0, le
     x0 : float
         Global x of the profile's first sample, m.
     lead_in : float
-        Length held level at each track's first height before ``x0``, m (>= 0): where the car stands at
-        the start (its rear axle a wheelbase behind the front).
+        Length of level road (z = 0) before ``x0``, m (>= 0), its last metre blended into the profile's
+        first heights: where the car stands at the start (its rear axle a wheelbase behind the front).
 
     Returns
     -------
@@ -173,8 +177,12 @@ def profile_surface(profile: Profile, track_width: float, *, x0: float = 0.0, le
     left = np.asarray(profile.z_left, dtype=float)
     right = left if profile.z_right is None else np.asarray(profile.z_right, dtype=float)
     before = int(np.ceil(lead_in / dx - 1e-9))
-    left = np.concatenate([np.full(before, left[0]), left])
-    right = np.concatenate([np.full(before, right[0]), right])
+    # level at z = 0 (where the car's statics stand it), blended into each track's first height by a
+    # half cosine over the lead-in's last metre: continuous in height and slope at both ends
+    u = np.clip((np.arange(before) - (before - BLEND / dx)) / (BLEND / dx), 0.0, 1.0)
+    blend = 0.5 * (1.0 - np.cos(np.pi * u))
+    left = np.concatenate([blend * left[0], left])
+    right = np.concatenate([blend * right[0], right])
     z = np.column_stack([right, right, left, left])
     return RoadGrid(x0 - before * dx, dx, -1.5 * track_width, track_width, z)
 

@@ -1,0 +1,307 @@
+"""Driving the full car over a road: ``simulate(vehicle, surface, duration, step, speed=, steer=)``.
+
+The run (the engine's generalized-alpha :class:`roadload.mbs.TimeLoop`, SuspensionLoadsMethod eq. 1):
+
+1. the system: the car's model, its rolling Magic Formula tyres on the road surface and the wheel
+   torques (:meth:`roadload.mbs.DynamicSystem.build`);
+2. the start: the static equilibrium on the road (the rolling tyres' vertical contact; the free
+   x, y, yaw and spins stay where the design puts them), every body moving forward at the profile's
+   first speed and each wheel spinning at that speed over its effective radius, projected onto the
+   constraints (``Phi_q v = nu``);
+3. the time loop in blocks of one controller period (``control_rate``, 100 Hz by default,
+   :mod:`roadload.car._control`): at each block's start the driver reads the chassis' forward speed
+   and yaw rate, the speed controller gives the wheel torques (held over the block) and the steering
+   the road-wheel angle, turned into rack travel by the front corners' steering ratio and ramped
+   linearly over the block (a rack step would be a velocity jump of the constrained rack);
+4. the outputs (:mod:`roadload.car._drive_output`): load histories of every joint, bushing and
+   element (``<corner>.<element>``, ``front_arb.bar``, ``rack_housing``, the tyres), chassis
+   accelerations at the named points, the wheel-centre motion of each corner relative to the chassis
+   (what :func:`roadload.suspension.simulate` takes), the tyres' forces and slips, the car's motion.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from roadload.car._control import SpeedController, SpeedProfile
+from roadload.car._drive_output import VehicleResult, vehicle_result
+from roadload.errors import InputError
+
+#: outputs of the engine that are the steering's, not a corner's
+CAR_LEVEL = ("rack_housing", "steer")
+
+
+def steering_ratio(vehicle, delta: float = 0.002) -> float:
+    """Rack travel per radian of mean front road-wheel angle (m/rad), at the design position.
+
+    From the front corner's K&C curves (:func:`roadload.suspension.kinematics`): the toe of the left and
+    right wheels at rack travels of +-``delta``; a left wheel's toe-in is a right steer, a right wheel's a
+    left one, so the road-wheel angle (positive to the left) is ``(toe_right - toe_left) / 2``.
+
+    Parameters
+    ----------
+    vehicle : roadload.car.Vehicle
+        The built car.
+    delta : float
+        Rack travel of the central difference, m.
+
+    Returns
+    -------
+    float
+        m of rack travel (+y) per rad of road-wheel angle (+ left).
+    """
+    from roadload import suspension
+
+    susp = vehicle.spec.corners["front"]
+    rack = np.array([-delta, delta])
+    toe = {side: suspension.kinematics(susp, np.zeros(2), rack=rack, side=side)["toe"].to_numpy()
+           for side in ("left", "right")}
+    angle = 0.5 * (toe["right"] - toe["left"])
+    slope = (angle[1] - angle[0]) / (2.0 * delta)
+    if not np.isfinite(slope) or abs(slope) < 1e-6:
+        raise InputError(f"vehicle '{vehicle.spec.name}': the front corners do not steer with the rack")
+    return float(1.0 / slope)
+
+
+def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=None, steer=None,
+             control_rate: float = 100.0, frame: str = "chassis", outputs=None, rho_inf: float = 0.8,
+             tol: float = 1e-8, refresh: int = 1000, speed_gains: tuple[float, float] = (2.0, 1.0),
+             progress=None) -> VehicleResult:
+    """Drive the car over ``surface`` for ``duration`` seconds: load histories at every part.
+
+    Parameters
+    ----------
+    vehicle : roadload.car.Vehicle
+        The built car (:func:`roadload.car.build_vehicle`); its front wheels stand at x = 0 at the start,
+        the car drives towards +x.
+    surface : roadload.car.RoadGrid or roadload.mbs.RoadSurface
+        The road (:mod:`roadload.car._roads`); it must cover the wheels' paths over the whole run.
+    duration : float
+        Simulated time, s.
+    step : float
+        Integration step, s (1 ms: 1 kHz).
+    speed : float, SpeedProfile or SpeedController
+        The target speed, m/s (a constant), a profile (a braking event) or a configured controller.
+    steer : StepSteer, SineSteer, ConstantRadius or None
+        The steering input (road-wheel angle); None drives straight with the rack held at 0.
+    control_rate : float
+        Rate of the driver's controllers, Hz (a block of ``1 / (control_rate step)`` steps each).
+    frame : {'chassis', 'global'}
+        Axes of the load histories: the chassis' (the frame of a corner on a fixed ground) or global.
+    outputs : sequence of str, optional
+        The engine outputs to report (default all).
+    rho_inf : float
+        Spectral radius of the integrator at infinite frequency.
+    tol : float
+        Newton tolerance on the force residual relative to the largest force.
+    refresh : int
+        Steps between rebuilds of the iteration matrix.
+    speed_gains : (float, float)
+        ``(kp, ki)`` of the speed controller made from ``speed`` (1/s, 1/s^2).
+    progress : callable, optional
+        ``progress(fraction)`` told after every block.
+
+    Returns
+    -------
+    VehicleResult
+        Loads, accelerations at the named points, wheel-centre motions, tyres and the car's motion.
+
+    Raises
+    ------
+    InputError
+        A bad duration, step, speed or frame, or a road that does not cover the run.
+    SolverError
+        The integration failed (time, element), or a tyre left the road surface.
+    """
+    from roadload import mbs
+    from roadload.mbs._dynamics import DynamicSystem, TimeLoop
+
+    duration = _positive(duration, "duration", "s")
+    step = _positive(step, "step", "s")
+    if frame not in ("chassis", "global"):
+        raise InputError(f"frame '{frame}' unknown; accepted: chassis, global")
+    vehicle = rolling(vehicle)
+    road = surface.surface() if hasattr(surface, "surface") else surface
+    if not isinstance(road, mbs.RoadSurface):
+        raise InputError(f"surface must be a roadload.car.RoadGrid or roadload.mbs.RoadSurface; got "
+                         f"{type(surface).__name__}")
+    controller = _speed_controller(vehicle, speed, control_rate, speed_gains)
+    _check_coverage(vehicle, road, controller.profile, duration)
+    system = DynamicSystem.build(vehicle.model, rolling_tyres=vehicle.rolling_tyres, surface=road,
+                                 torques=vehicle.torques)
+    cm = system.model
+    n_steps = int(round(duration / step))
+    per_block = max(1, int(round(1.0 / (control_rate * step))))
+    rack_gain = steering_ratio(vehicle) if steer is not None else 0.0
+    torque_sign = np.array([np.sign(np.asarray(t.axis, float)[1]) or 1.0 for t in system.torques])
+    torque_corner = [t.name.split(".")[0] for t in system.torques]
+    chassis = cm.index(vehicle.chassis)
+
+    v0 = controller.profile.speed(0.0)
+    zeros = np.zeros((2, system.n_drivers))
+    loop, first, first_monitor = TimeLoop.start(
+        system, step, (zeros, zeros, zeros), None, np.zeros((2, len(system.torques))), frame="global",
+        outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh, state=start_on_road(vehicle, road),
+        equilibrate=False, velocity=_rolling_velocity(vehicle, cm, v0))
+    loads = np.empty((n_steps + 1, len(loop.names), 7))
+    monitor = np.empty((n_steps + 1, 4))
+    states = np.empty((n_steps + 1, cm.nb, 13))
+    accelerations = np.empty((n_steps + 1, 6 * cm.nb))
+    commands = np.zeros((n_steps + 1, 4))  # target speed, total torque, road-wheel angle, rack
+    loads[0], monitor[0] = first[0], first_monitor[0]
+    start, vel = loop.current_state()
+    states[0, :, 0:3], states[0, :, 3:7], states[0, :, 7:13] = start.r, start.p, vel
+    accelerations[0] = loop._state[4]
+    rack = 0.0
+    done = 0
+    while done < n_steps:
+        n = min(per_block, n_steps - done)
+        t = done * step
+        state, vel = loop.current_state()
+        forward, yaw_rate = _chassis_speed(state.p[chassis], vel[chassis])
+        total = controller.update(t, forward)
+        by_corner = controller.corner_torques(total)
+        torque = np.tile(torque_sign * np.array([by_corner[c] for c in torque_corner]), (n, 1))
+        angle = steer.update(t, forward, yaw_rate) if steer is not None else 0.0
+        target_rack = angle * rack_gain
+        fraction = np.arange(1, n + 1) / n
+        s = (rack + (target_rack - rack) * fraction)[:, None] * np.ones((1, system.n_drivers))
+        sd = np.full((n, system.n_drivers), (target_rack - rack) / (n * step))
+        rows = slice(done + 1, done + n + 1)
+        keep = (states[rows], accelerations[rows], np.empty((n, cm.m)))
+        loop.advance((s, sd), None, torque, out=loads[rows], monitor=monitor[rows], keep=keep)
+        commands[rows] = (controller.profile.speed(t), total, angle, 0.0)
+        commands[rows, 3] = s[:, 0]
+        rack = target_rack
+        done += n
+        if progress is not None:
+            progress(done / n_steps)
+    commands[0] = (v0, 0.0, 0.0, 0.0)
+    return vehicle_result(vehicle, system, loop.names, loads, monitor, states, accelerations, commands, step,
+                          frame, rack_gain)
+
+
+def rolling(vehicle):
+    """The car with a rolling Magic Formula tyre (``<corner>.tyre``) and a wheel torque
+    (``<corner>.wheel_torque``, upright to wheel about the spindle) per wheel, from its .tir files, where
+    the built car has none yet.
+
+    Parameters
+    ----------
+    vehicle : roadload.car.Vehicle
+        The built car.
+
+    Returns
+    -------
+    roadload.car.Vehicle
+        ``vehicle`` itself when it has its rolling tyres and torques, else a copy with them.
+    """
+    if vehicle.rolling_tyres and vehicle.torques:
+        return vehicle
+    from dataclasses import replace
+
+    from roadload import mbs
+    from roadload.tyre import mf_coefficients
+
+    tyres, torques = [], []
+    for corner in vehicle.corners:
+        side = "left" if corner.endswith("l") else "right"
+        coefficients = mf_coefficients(vehicle.spec.tyres[vehicle.axle(corner)], side=side)
+        tyres.append(mbs.RollingTyre(f"{corner}.tyre", vehicle.wheels[corner], vehicle.wheel_centers[corner],
+                                     vehicle.spindles[corner], None, coefficients))
+        torques.append(mbs.WheelTorque(f"{corner}.wheel_torque", vehicle.uprights[corner], vehicle.wheels[corner],
+                                       vehicle.spindles[corner]))
+    return replace(vehicle, rolling_tyres=tuple(tyres), torques=tuple(torques))
+
+
+def start_on_road(vehicle, road):
+    """The car at rest at the start: its static equilibrium on the level road z = 0 (the car's statics,
+    :func:`roadload.car.static_solution`), which the lead-in of :mod:`roadload.car._roads` gives under all
+    four wheels.
+
+    The statics hold the chassis' x, y, yaw and the wheels' spin by carcass springs and parking brakes
+    that carry a few N at most; the time loop starts from the state without them (its rolling tyres'
+    vertical contact is the vertical point followers' of the statics, from the same .tir files).
+
+    Parameters
+    ----------
+    vehicle : roadload.car.Vehicle
+        The built car.
+    road : roadload.mbs.RoadSurface
+        The road under it; level at z = 0 under every wheel at the start.
+
+    Returns
+    -------
+    roadload.mbs.State
+        The equilibrium configuration.
+    """
+    from roadload import car
+
+    xs = np.array([c[0] for c in vehicle.wheel_centers.values()])
+    ys = np.array([c[1] for c in vehicle.wheel_centers.values()])
+    heights = _road_heights(road, xs, ys)
+    if np.max(np.abs(heights)) > 1e-9:
+        raise InputError(f"the road under the standing car is not level at z = 0 (heights {np.round(heights, 6)} m "
+                         f"under the wheels): give it a lead-in (roadload.car._roads, lead_in >= the wheelbase)")
+    return car.static_solution(vehicle).state
+
+
+def _road_heights(road, x, y) -> np.ndarray:
+    """Bilinear heights of the engine's road at points (m), as the tyres read them."""
+    from roadload.car._roads import RoadGrid
+
+    return RoadGrid(road.x0, road.dx, road.y0, road.dy, road.z).height(x, y)
+
+
+def _positive(value: float, name: str, unit: str) -> float:
+    if not (np.isfinite(value) and value > 0):
+        raise InputError(f"{name} must be a positive number of {unit}; got {value}")
+    return float(value)
+
+
+def _speed_controller(vehicle, speed, control_rate: float, gains) -> SpeedController:
+    """The speed controller of ``speed``: a configured one as it is, else PI on the car's mass."""
+    if isinstance(speed, SpeedController):
+        return speed
+    if speed is None:
+        raise InputError("simulate needs speed=: a target speed (m/s), a SpeedProfile or a SpeedController")
+    profile = speed if isinstance(speed, SpeedProfile) else SpeedProfile.constant(_positive(speed, "speed", "m/s"))
+    radius = float(np.mean([t.radius for t in vehicle.rolling_tyres]))
+    return SpeedController(profile, vehicle.total_mass, radius, kp=gains[0], ki=gains[1], rate=control_rate)
+
+
+def _check_coverage(vehicle, road, profile: SpeedProfile, duration: float) -> None:
+    """The road must hold every wheel's path: from behind the rear wheels to the front ones' last x."""
+    t = np.linspace(0.0, duration, 200)
+    travelled = float(np.trapezoid([profile.speed(x) for x in t], t)) * 1.2 + 1.0  # 20 %: the controller's slack
+    xs = [float(c[0]) for c in vehicle.wheel_centers.values()]
+    ys = [float(c[1]) for c in vehicle.wheel_centers.values()]
+    radius = max(t.radius or 0.35 for t in vehicle.rolling_tyres)
+    lo_x, hi_x, lo_y, hi_y = road.extent
+    need = (min(xs) - radius, max(xs) + travelled + radius)
+    if need[0] < lo_x or need[1] > hi_x or min(ys) - 0.3 < lo_y or max(ys) + 0.3 > hi_y:
+        raise InputError(f"the road covers x {lo_x:.6g}..{hi_x:.6g} m, y {lo_y:.6g}..{hi_y:.6g} m; the run needs "
+                         f"x {need[0]:.6g}..{need[1]:.6g} m (the wheels from the start to {duration:g} s at the "
+                         f"profile's speed, 20 % spare) and y {min(ys) - 0.3:.6g}..{max(ys) + 0.3:.6g} m: lengthen "
+                         f"the road or give it a lead-in")
+
+
+def _rolling_velocity(vehicle, cm, v0: float) -> np.ndarray:
+    """Every body moving at v0 along +x, each wheel spinning forward at v0 over its loaded radius."""
+    vel = np.zeros((cm.nb, 6))
+    vel[:, 0] = v0
+    for tyre in vehicle.rolling_tyres:
+        b = cm.index(tyre.body)
+        axis = np.asarray(tyre.spin_axis, float)
+        axis = axis / np.linalg.norm(axis) * (1.0 if axis[1] >= 0 else -1.0)
+        radius = float(tyre.radius) if tyre.radius else 0.3
+        vel[b, 3:6] = axis * v0 / (0.98 * radius)  # about 2 % deflection: the loaded radius
+    return vel
+
+
+def _chassis_speed(p: np.ndarray, vel: np.ndarray) -> tuple[float, float]:
+    """Forward speed (along the chassis' horizontal heading, m/s) and yaw rate (rad/s) of the chassis."""
+    e0, e1, e2, e3 = p
+    heading = np.array([2.0 * (e0 * e0 + e1 * e1) - 1.0, 2.0 * (e1 * e2 + e0 * e3)])
+    heading = heading / np.hypot(*heading)
+    return float(heading @ vel[0:2]), float(vel[5])

@@ -1,0 +1,84 @@
+"""Driving the full car (roadload.car.simulate) against the laws it must keep.
+
+References: Newton's second law for the whole car on a level road at constant speed (the four tyres'
+vertical forces carry the weight: the chassis' vertical acceleration averages out); the final-value
+theorem for the PI speed controller (zero steady-state speed error); the steady-state kinematics of a rigid
+body on a circle (a_y = v r); the run's names against the corner templates' (every joint, bushing and element
+of every corner, ``<corner>.<element>``).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from roadload import car
+from roadload.car._control import ConstantRadius
+from roadload.car._drive import simulate
+from roadload.car._roads import event_surface
+from roadload.errors import InputError
+
+VEHICLE = Path(__file__).resolve().parents[1] / "examples" / "models" / "vehicle_saloon.toml"
+G = 9.81
+
+
+@pytest.fixture(scope="module")
+def saloon():
+    return car.build_vehicle(car.load_vehicle(VEHICLE))
+
+
+@pytest.fixture(scope="module")
+def level_run(saloon):
+    road = event_surface(60.0, 0.02, [], 1.56, lead_in=5.0)
+    return simulate(saloon, road, 3.0, 1e-3, speed=10.0)
+
+
+def test_level_road_carries_the_weight_at_the_speed(saloon, level_run):
+    """Over the last second of 3 s the four vertical tyre forces sum to the weight (mean, 1e-4: the start
+    from the vertical point followers' statics sets off a bounce of 80 N, 0.5 %, which has decayed to about 1 N
+    by then) and the mean speed is the target (PI: 1e-3)."""
+    last = slice(-1000, None)
+    total = sum(level_run.tyres[c]["fz"][last] for c in saloon.corners)
+    assert np.mean(total) == pytest.approx(saloon.total_mass * G, rel=1e-4)
+    assert np.mean(level_run.motion["speed"][last]) == pytest.approx(10.0, rel=1e-3)
+    # the front/rear split of the vertical loads is the file's 55 % (the car's own statics, 0.1 %)
+    front = np.mean(level_run.tyres["fl"]["fz"][last] + level_run.tyres["fr"]["fz"][last])
+    assert front / np.mean(total) == pytest.approx(0.55, rel=1e-3)
+
+
+def test_every_part_of_every_corner_is_reported(saloon, level_run):
+    """Each corner's template names (Vehicle.names) are in the run as <corner>.<element>, with axial for
+    links and force elements; the wheel-centre motion of every corner has the corner drive's channels."""
+    for corner in saloon.corners:
+        for name in saloon.names[corner].values():
+            if name in saloon.model.bodies:
+                continue  # a body (the wheel, an arm), not a load
+            assert name in level_run, name
+        assert level_run[f"{corner}.spring"].names[-1] == "axial"
+        expected = ("wheel_center_x", "wheel_center_y", "wheel_center_z") + (("rack",) if corner[0] == "f" else ())
+        assert level_run.wheel_centers[corner].names == expected
+    assert "front_arb.bar" in level_run and "rear_arb.bar" in level_run
+    assert set(level_run.accelerations) == set(saloon.points)
+
+
+def test_steady_circle(saloon):
+    """Constant radius 40 m at 12 m/s (0.37 g): the yaw-rate feedback holds r = v / R (1 %, once the
+    PI has settled), and the lateral acceleration is v r, the steady circle's kinematics (1 %)."""
+    road = event_surface(80.0, 0.05, [], 1.56, lead_in=5.0)
+    grid = type(road)(road.x0, road.dx, -40.0, 20.0, np.zeros((road.z.shape[0], 5)))
+    steer = ConstantRadius(40.0, 2.75, start=0.2, ramp=1.0)
+    run = simulate(saloon, grid, 5.0, 1e-3, speed=12.0, steer=steer)
+    last = slice(-500, None)
+    m = run.motion
+    speed, yaw_rate = np.mean(m["speed"][last]), np.mean(m["yaw_rate"][last])
+    assert yaw_rate == pytest.approx(speed / 40.0, rel=0.01)
+    assert np.mean(m["ay"][last]) == pytest.approx(speed * yaw_rate, rel=0.01)
+    assert np.mean(m["steer_angle"][last]) > 2.75 / 40.0  # an understeering car needs more than Ackermann
+
+
+def test_short_road_is_refused_before_the_run(saloon):
+    road = event_surface(10.0, 0.02, [], 1.56, lead_in=5.0)
+    with pytest.raises(InputError, match="the road covers x .* the run needs"):
+        simulate(saloon, road, 3.0, 1e-3, speed=10.0)

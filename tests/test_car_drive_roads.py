@@ -87,6 +87,18 @@ def test_belgian_block_paths_are_the_generator_tracks():
     np.testing.assert_array_equal(joints_left, joints_right)
 
 
+def test_enveloped_paths_are_the_enveloped_profile():
+    """With a contact length the paths are road.envelope of the generator's profile (the tyre's moving
+    average), exactly; a step between setts becomes a ramp over the 15-sample window, so the steepest change
+    per sample falls at least five-fold (two joints can share a window: 2/15 at worst)."""
+    grid = belgian_block_surface(30.0, 0.01, 4, TRACK, envelope=0.15)
+    reference = road.envelope(road.belgian_block(30.0, 0.01, 4, two_tracks=True), 0.15)
+    np.testing.assert_array_equal(grid.along(TRACK / 2).z, reference.z_left)
+    np.testing.assert_array_equal(grid.along(-TRACK / 2).z, reference.z_right)
+    raw = road.belgian_block(30.0, 0.01, 4, two_tracks=True).z_left
+    assert np.max(np.abs(np.diff(reference.z_left))) <= np.max(np.abs(np.diff(raw))) / 5.0
+
+
 def test_events_on_their_tracks():
     """A rectangular pothole on the left path only, a ramped kerb on the right, a half-sine bump on both:
     each path is road.flat plus the road functions' heights of its events."""

@@ -10,16 +10,37 @@
   steady turn, ``lateral_acceleration=``) on its vertical tyres, with the wheel loads;
 * ``vertical_modes(vehicle)``: bounce, pitch, roll and wheel-hop frequencies of the linearised car with its
   extra freedoms frozen, against :class:`roadload.vehicle.FullCar` with the same rates
-  (``equivalent_full_car``).
+  (``equivalent_full_car``);
+* driving it (:func:`simulate_vehicle`, also reachable as ``car.simulate``, the name issue 20's branches agreed
+  on; ``__all__`` lists it once, as no public name may be exported by two packages and
+  ``suspension.simulate`` exists): the car over a road surface (:class:`RoadGrid`: ``iso8608_surface``,
+  ``belgian_block_surface``, ``event_surface`` with :class:`RoadEvent`, ``crg_surface``) under a speed
+  controller (:class:`SpeedController` on a :class:`SpeedProfile`) and a steering input (:class:`StepSteer`,
+  :class:`SineSteer`, :class:`ConstantRadius`), into a :class:`VehicleResult`: load histories of every part,
+  chassis accelerations at the named points, wheel-centre motions, tyres.
 """
 
 from roadload.car._assembly import CORNERS, Vehicle, build_vehicle
+from roadload.car._control import ConstantRadius, SineSteer, SpeedController, SpeedProfile, StepSteer
+from roadload.car._drive import simulate as simulate  # noqa: F401 (the contract name; see the docstring)
+from roadload.car._drive import simulate as simulate_vehicle
+from roadload.car._drive import steering_ratio
+from roadload.car._drive_output import VehicleResult
 from roadload.car._modes import (
     VehicleLinearisation,
     VerticalModes,
     equivalent_full_car,
     linearise_vehicle,
     vertical_modes,
+)
+from roadload.car._roads import (
+    RoadEvent,
+    RoadGrid,
+    belgian_block_surface,
+    crg_surface,
+    event_surface,
+    iso8608_surface,
+    profile_surface,
 )
 from roadload.car._statics import (
     VehicleStatics,
@@ -33,4 +54,8 @@ from roadload.car._vehicle_file import AntiRollBarSpec, VehicleSpec, load_vehicl
 __all__ = ["AntiRollBarSpec", "CORNERS", "Vehicle", "VehicleLinearisation", "VehicleSpec", "VehicleStatics",
            "VerticalModes", "build_vehicle", "equivalent_full_car", "linearise_vehicle", "load_vehicle",
            "static_equilibrium", "static_solution", "static_system", "vehicle_from_dict", "vertical_modes",
-           "wheel_loads"]
+           "wheel_loads",
+           # driving the car
+           "ConstantRadius", "RoadEvent", "RoadGrid", "SineSteer", "SpeedController", "SpeedProfile", "StepSteer",
+           "VehicleResult", "belgian_block_surface", "crg_surface", "event_surface", "iso8608_surface",
+           "profile_surface", "simulate_vehicle", "steering_ratio"]

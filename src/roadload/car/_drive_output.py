@@ -11,8 +11,8 @@
 * ``wheel_centers``: per corner, ``wheel_center_x wheel_center_y wheel_center_z`` (m) of the wheel
   centre relative to the chassis, from the design position, in chassis axes, and ``rack`` (m) for a
   steered corner: the drive :func:`roadload.suspension.simulate` takes for that corner;
-* ``tyres``: per corner, the rolling tyre's forces at the contact (``fx fy fz mx my mz``, N, N m, its
-  contact frame) and slips (``kappa alpha gamma vx omega effective_radius``);
+* ``tyres``: per corner, the rolling tyre's forces on the wheel at the contact (``fx fy fz mx my mz``, N,
+  N m, global axes: the road's, in ``loads`` too) and slips (``kappa alpha gamma vx omega effective_radius``);
 * ``motion``: the chassis' ``x y z roll pitch yaw`` (m, rad), ``speed`` (forward, m/s), ``yaw_rate``
   (rad/s), ``ax ay`` (m/s^2, chassis axes), and the driver's ``target_speed`` (m/s), ``wheel_torque``
   (total, N m), ``steer_angle`` (rad) and ``rack`` (m).
@@ -21,7 +21,7 @@
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -71,7 +71,6 @@ class VehicleResult(Mapping):
     monitor: Signal
     frame: str
     steering_ratio: float = 0.0
-    raw: object = field(default=None, repr=False, compare=False)
 
     def __getitem__(self, name: str) -> Signal:
         try:

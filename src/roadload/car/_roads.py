@@ -149,7 +149,8 @@ class RoadGrid:
         return mbs.RoadSurface(*self.arrays())
 
 
-def profile_surface(profile: Profile, track_width: float, *, x0: float = 0.0, lead_in: float = 0.0) -> RoadGrid:
+def profile_surface(profile: Profile, track_width: float, *, x0: float = 0.0, lead_in: float = 0.0,
+                    envelope: float | None = None) -> RoadGrid:
     """A two-track profile as a road grid whose nodes lie on the wheel paths ``y = +-track_width / 2``.
 
     Parameters
@@ -163,12 +164,20 @@ def profile_surface(profile: Profile, track_width: float, *, x0: float = 0.0, le
     lead_in : float
         Length of level road (z = 0) before ``x0``, m (>= 0), its last metre blended into the profile's
         first heights: where the car stands at the start (its rear axle a wheelbase behind the front).
+    envelope : float, optional
+        Contact-patch length, m: the profile is first enveloped by :func:`roadload.road.envelope` (the mean
+        height over the patch), so that a point follower rides over a joint or a vertical face as a tyre
+        bridges it instead of meeting a step; None: the profile as it is.
 
     Returns
     -------
     RoadGrid
         Four lateral nodes at ``y = -1.5 B, -0.5 B, 0.5 B, 1.5 B``; rows at the profile's spacing.
     """
+    if envelope is not None:
+        from roadload import road
+
+        profile = road.envelope(profile, envelope)
     if not (np.isfinite(track_width) and track_width > 0):
         raise InputError(f"track_width must be a positive number of m; got {track_width}")
     if not (np.isfinite(lead_in) and lead_in >= 0):
@@ -188,7 +197,8 @@ def profile_surface(profile: Profile, track_width: float, *, x0: float = 0.0, le
 
 
 def iso8608_surface(road_class: str, length: float, dx: float, seed: int, track_width: float, *,
-                    waviness: float = 2.0, x0: float = 0.0, lead_in: float = 0.0) -> RoadGrid:
+                    waviness: float = 2.0, x0: float = 0.0, lead_in: float = 0.0,
+                    envelope: float | None = None) -> RoadGrid:
     """An ISO 8608 random road on two tracks, coherent as an isotropic surface at the car's track width.
 
     The right track is ``Z_R = gamma Z_L + sqrt(1 - gamma^2) Z_I`` with gamma the isotropic coherence of
@@ -213,6 +223,8 @@ def iso8608_surface(road_class: str, length: float, dx: float, seed: int, track_
         Global x of the profile's first sample, m.
     lead_in : float
         Level length before ``x0``, m.
+    envelope : float, optional
+        Contact-patch length of the enveloping (:func:`profile_surface`), m; None: none.
 
     Returns
     -------
@@ -223,11 +235,11 @@ def iso8608_surface(road_class: str, length: float, dx: float, seed: int, track_
 
     profile = road.iso8608(road_class, length=length, dx=dx, seed=seed, waviness=waviness,
                            track_width=track_width)
-    return profile_surface(profile, track_width, x0=x0, lead_in=lead_in)
+    return profile_surface(profile, track_width, x0=x0, lead_in=lead_in, envelope=envelope)
 
 
 def belgian_block_surface(length: float, dx: float, seed: int, track_width: float, *, x0: float = 0.0,
-                          lead_in: float = 0.0, **blocks) -> RoadGrid:
+                          lead_in: float = 0.0, envelope: float | None = None, **blocks) -> RoadGrid:
     """A Belgian block (pave) track on both wheel paths: the courses across the road (joints at the same x
     on both paths), each path's setts at their own random heights (:func:`roadload.road.belgian_block`).
 
@@ -245,6 +257,8 @@ def belgian_block_surface(length: float, dx: float, seed: int, track_width: floa
         Global x of the pave's first sample, m.
     lead_in : float
         Level length before ``x0``, m.
+    envelope : float, optional
+        Contact-patch length of the enveloping (:func:`profile_surface`), m; None: none.
     **blocks
         ``block_length``, ``gap``, ``height_std``, ``gap_depth``, ``length_std``, ``crown`` (m) as
         :func:`roadload.road.belgian_block` takes them.
@@ -257,7 +271,7 @@ def belgian_block_surface(length: float, dx: float, seed: int, track_width: floa
     from roadload import road
 
     profile = road.belgian_block(length, dx, seed, two_tracks=True, **blocks)
-    return profile_surface(profile, track_width, x0=x0, lead_in=lead_in)
+    return profile_surface(profile, track_width, x0=x0, lead_in=lead_in, envelope=envelope)
 
 
 @dataclass(frozen=True)
@@ -317,7 +331,7 @@ class RoadEvent:
 
 
 def event_surface(length: float, dx: float, events, track_width: float, *, x0: float = 0.0,
-                  lead_in: float = 0.0) -> RoadGrid:
+                  lead_in: float = 0.0, envelope: float | None = None) -> RoadGrid:
     """A level road with discrete events (:mod:`roadload.road` bumps, humps, potholes, kerbs, cleats) laid
     on its tracks.
 
@@ -335,6 +349,8 @@ def event_surface(length: float, dx: float, events, track_width: float, *, x0: f
         Global x of the road's first sample, m.
     lead_in : float
         Level length before ``x0``, m.
+    envelope : float, optional
+        Contact-patch length of the enveloping (:func:`profile_surface`), m; None: none.
 
     Returns
     -------
@@ -347,7 +363,7 @@ def event_surface(length: float, dx: float, events, track_width: float, *, x0: f
     for event in events:
         dz = event.heights(profile.x)
         profile = profile.add(dz, track=event.track)
-    return profile_surface(profile, track_width, x0=x0, lead_in=lead_in)
+    return profile_surface(profile, track_width, x0=x0, lead_in=lead_in, envelope=envelope)
 
 
 def crg_surface(path, *, x_range: tuple[float, float] | None = None, y_range: tuple[float, float] | None = None,

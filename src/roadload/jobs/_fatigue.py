@@ -69,6 +69,10 @@ def job_channels(job: Job) -> dict[str, tuple[tuple[str, ...], tuple[str, ...]]]
         _susp, names = _model(job)
         return {"suspension_position": (("travel", "rack"), ("m", "m")),
                 "member_forces": (tuple(names), ("N",) * len(names)), "wheel_loads": (WHEEL_LOADS, WHEEL_UNITS)}
+    if job.model is not None and job.model.kind == "vehicle":  # the full car, from its vehicle file (jobs/_vehicle.py)
+        from roadload.jobs._vehicle import vehicle_channels
+
+        return vehicle_channels(job)
     if isinstance(job.source, RoadSource):
         out["excitation"] = (("road_z",), ("m",))
         drive = ("road_z",)
@@ -168,6 +172,9 @@ def resolve(entry: str, catalogue: Catalogue, where: str) -> tuple[str, str, str
     """
     if "." in entry:
         head, channel = entry.split(".", 1)
+        last_head, last_channel = entry.rsplit(".", 1)
+        if f"{LOADS}{last_head}" in catalogue:  # a full car's element names hold a dot: fl.lca_outer.magnitude
+            head, channel = last_head, last_channel
         signal = f"{LOADS}{head}" if f"{LOADS}{head}" in catalogue else head
         if signal not in catalogue:
             elements = sorted(s[len(LOADS):] for s in catalogue if s.startswith(LOADS))
@@ -272,6 +279,8 @@ def check_job(job: Job) -> list[Counted]:
     if not needs:
         if job.model is not None and job.model.kind == "suspension" and job.model.elements:
             job_channels(job)  # model.elements is checked against the model file all the same
+        if job.model is not None and job.model.kind == "vehicle":
+            job_channels(job)  # the vehicle file, its seat point and the road's length before the drive
         return []
     catalogue = job_channels(job)
     if job.fe is not None:

@@ -83,6 +83,17 @@ def run_job(job: Job, progress: Progress | None = None) -> RunResult:
             result.summary.setdefault("channels", {})[name] = channel_statistics(sig)
         return result
 
+    if job.model is not None and job.model.kind == "vehicle":  # the full car over a road surface
+        from roadload.jobs._vehicle import run_vehicle
+
+        run_vehicle(job, result, step)
+        step("evaluation")
+        for name, sig in result.signals.items():
+            result.summary.setdefault("channels", {})[name] = channel_statistics(sig)
+        if job.outputs.rainflow or job.outputs.fatigue:
+            _rainflow(job, result, lambda sig: sig)
+        return result
+
     step("excitation")
     if isinstance(job.source, MemberForcesSource):  # user story 3: measured member forces -> wheel loads
         from roadload.jobs._kinetostatic import run_kinetostatic

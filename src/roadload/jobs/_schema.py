@@ -196,6 +196,101 @@ class WheelLoaderModel(_Strict):
         return value
 
 
+class RoadEventSpec(_Strict):
+    """A discrete event on a track of a level road (:class:`roadload.car.RoadEvent`)."""
+
+    kind: Literal["bump", "hump", "pothole", "kerb", "cleat"]
+    start: float = Field(description="distance from the road's start where the event begins, m")
+    length: NonNegative = Field(description="length along the road, m (a kerb: its ramp; 0 a vertical face)")
+    height: Positive = Field(description="height, m (a pothole: its depth)")
+    track: Literal["left", "right", "both"] = "both"
+    shape: str | None = Field(None, description="the road function's shape (pothole: rectangular or rounded; "
+                                                "hump: circular, flat_top or sinusoidal; cleat: rectangular, "
+                                                "triangular or half_round)")
+
+
+class SurfaceSource(_Strict):
+    """A road surface both tracks of a full car roll over (:mod:`roadload.car._roads`): ISO 8608 with the
+    isotropic coherence at the car's track width, Belgian block, discrete events or an OpenCRG file."""
+
+    kind: Literal["surface"]
+    road: Literal["iso8608", "belgian_block", "events", "crg"]
+    length: Positive = Field(100.0, description="road length, m (after the lead-in)")
+    dx: Positive = Field(0.01, description="sample spacing along the road, m")
+    seed: int = 1
+    lead_in: NonNegative = Field(5.0, description="level road before the profile, m (where the car stands at "
+                                                  "the start: at least its wheelbase)")
+    road_class: Literal["A", "B", "C", "D", "E", "F", "G", "H"] = "C"
+    waviness: Positive = 2.0
+    block_length: Positive = Field(0.15, description="Belgian block: mean sett length, m")
+    gap: NonNegative = Field(0.02, description="Belgian block: joint width, m")
+    height_std: NonNegative = Field(0.008, description="Belgian block: standard deviation of the sett tops, m")
+    gap_depth: NonNegative = Field(0.015, description="Belgian block: joint depth below the sett tops, m")
+    events: list[RoadEventSpec] = Field(default_factory=list, description="events: [[source.events]] tables")
+    contact_length: NonNegative = Field(0.25, description="tyre enveloping: the profile averaged over this "
+                                                          "contact-patch length, m (roadload.road.envelope; 0.25: "
+                                                          "ASTM E1926's 250 mm), so the point-follower tyres ride "
+                                                          "over joints and faces; 0: none")
+    file: str | None = Field(None, description="OpenCRG file, relative to the job file (road = \"crg\")")
+
+    @model_validator(mode="after")
+    def _road_inputs(self):
+        if self.road == "crg" and self.file is None:
+            raise ValueError("road = \"crg\" needs file = the OpenCRG file")
+        if self.road != "crg" and self.file is not None:
+            raise ValueError(f"file is the OpenCRG file of road = \"crg\"; road = \"{self.road}\" does not read one")
+        if self.road == "events" and not self.events:
+            raise ValueError("road = \"events\" needs at least one [[source.events]] table")
+        return self
+
+
+class SteerSpec(_Strict):
+    """The steering input of a full-car run (:mod:`roadload.car._control`), road-wheel angles in degrees."""
+
+    kind: Literal["straight", "step", "sine", "radius"] = "straight"
+    angle_deg: float = Field(0.0, description="step: road-wheel angle after the step, deg (+ left)")
+    amplitude_deg: float = Field(0.0, description="sine: road-wheel angle amplitude, deg")
+    frequency: Positive = Field(0.5, description="sine: Hz")
+    cycles: Positive = Field(1.0, description="sine: periods")
+    radius: float = Field(0.0, description="radius: the circle's radius, m (+ left)")
+    start: NonNegative = Field(0.5, description="time the input begins, s")
+    ramp: Positive = Field(0.2, description="step: ramp time; radius: fade-in time, s")
+
+
+class BrakingSpec(_Strict):
+    """A braking event: a constant deceleration from ``start`` to ``final_speed_kmh``."""
+
+    start: NonNegative = Field(description="time the braking begins, s")
+    deceleration: Positive = Field(description="m/s^2")
+    final_speed_kmh: NonNegative = Field(0.0, description="speed the braking ends at, km/h")
+
+
+class VehicleModel(_Strict):
+    """The full multibody car of a vehicle file (:mod:`roadload.car`) driven over the job's road surface:
+    load histories at every joint, bushing, spring, damper, bump stop and anti-roll bar of the four
+    corners, chassis accelerations at the named points (ISO 2631-1 at the seat), wheel-centre motions."""
+
+    kind: Literal["vehicle"]
+    file: str = Field(description="vehicle file (TOML), relative to the job file")
+    speed_kmh: Positive = Field(description="target speed, km/h")
+    duration: Positive = Field(description="simulated time, s")
+    rate: Positive = Field(1000.0, description="integration rate, Hz")
+    control_rate: Positive = Field(100.0, description="rate of the driver's speed and steering controllers, Hz")
+    braking: BrakingSpec | None = None
+    steer: SteerSpec = SteerSpec()
+    seat: str | None = Field(None, description="the vehicle file's [points] entry for ISO 2631-1 (default the "
+                                               "first point whose name holds 'seat')")
+    frame: Literal["chassis", "global"] = "chassis"
+    newton_tol: Annotated[float, Field(ge=1e-13, le=1e-4)] = 1e-8
+
+    @model_validator(mode="after")
+    def _braking_below_speed(self):
+        if self.braking is not None and self.braking.final_speed_kmh >= self.speed_kmh:
+            raise ValueError(f"braking.final_speed_kmh ({self.braking.final_speed_kmh}) must be below speed_kmh "
+                             f"({self.speed_kmh})")
+        return self
+
+
 class LoadLifeCurve(_Strict):
     """A named S-N curve of the job (``[sn.<name>]``) in the counted channel's unit: a load-life curve
     in N for a force channel (SuspensionFatigueOpt, eq. 2-4: Basquin line with a knee, Palmgren-Miner
@@ -279,11 +374,12 @@ class Job(_Strict):
     ----------
     name : str
         The job's name (the default results folder is ``results/<name>``).
-    source : RoadSource or MeasurementSource or MemberForcesSource
-        The excitation: a generated or read road, a measurement file, or measured member forces.
+    source : RoadSource or MeasurementSource or MemberForcesSource or SurfaceSource
+        The excitation: a generated or read road, a measurement file, measured member forces, or the road
+        surface of a full car.
     conditioning : Conditioning
         Band-pass (Hz), integration and resampling of a measurement.
-    model : QuarterCarModel or SuspensionModel or KinetostaticModel or WheelLoaderModel or None
+    model : QuarterCarModel or SuspensionModel or KinetostaticModel or WheelLoaderModel or VehicleModel or None
         The model driven by the excitation, or None for conditioning only.
     outputs : Outputs
         Rainflow channels, S-N data, plots and file options.
@@ -298,9 +394,10 @@ class Job(_Strict):
     """
 
     name: str = "job"
-    source: Annotated[RoadSource | MeasurementSource | MemberForcesSource, Field(discriminator="kind")]
+    source: Annotated[RoadSource | MeasurementSource | MemberForcesSource | SurfaceSource,
+                      Field(discriminator="kind")]
     conditioning: Conditioning = Conditioning()
-    model: Annotated[QuarterCarModel | SuspensionModel | KinetostaticModel | WheelLoaderModel,
+    model: Annotated[QuarterCarModel | SuspensionModel | KinetostaticModel | WheelLoaderModel | VehicleModel,
                      Field(discriminator="kind")] | None = None
     outputs: Outputs = Outputs()
     fe: FESection | None = None
@@ -335,6 +432,18 @@ class Job(_Strict):
                                  "[model] speeds_kmh (km/h); remove source.speed")
             if not wheel_loader and self.source.speed is None:
                 raise ValueError("source.speed (m/s) is required for a road source")
+        return self
+
+    @model_validator(mode="after")
+    def _surface_with_vehicle(self):
+        surface = isinstance(self.source, SurfaceSource)
+        vehicle = isinstance(self.model, VehicleModel)
+        if surface != vehicle:
+            raise ValueError("a surface source and a vehicle model go together: [source] kind = \"surface\" "
+                             "with [model] kind = \"vehicle\" (a full car rolls over a road surface)")
+        if vehicle and self.fe is not None:
+            raise ValueError("[fe] maps one corner's loads; a vehicle job reports all four corners (run the "
+                             "corner's job on the vehicle's wheel-centre motion for a damage map)")
         return self
 
     def resolve(self, path: str) -> Path:
@@ -375,4 +484,5 @@ def load_job(path: str | Path) -> Job:
 
 
 _TAGS = {("source", "road"), ("source", "measurement"), ("source", "member_forces"), ("model", "quarter_car"),
-         ("model", "suspension"), ("model", "kinetostatic"), ("model", "wheel_loader")}
+         ("model", "suspension"), ("model", "kinetostatic"), ("model", "wheel_loader"), ("source", "surface"),
+         ("model", "vehicle")}

@@ -117,6 +117,8 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
     summary, si_groups, summary_text = read_results(folder, envelopes)
     if summary["job"].get("model") == "wheel_loader":
         return _wheel_loader_report(folder, summary, summary_text, step)
+    if summary["job"].get("model") == "vehicle":
+        return _vehicle_report(folder, summary, si_groups, summary_text, step, display)
     groups = {name: display.signal(sig) for name, sig in si_groups.items()}
     si_unit_of = {n: u for sig in si_groups.values() for n, u in zip(sig.names, sig.units)}
     summary = {**summary, "channels": display.statistics(summary.get("channels", {}))}
@@ -230,6 +232,40 @@ def _wheel_loader_report(folder: Path, summary: dict, summary_text: str, step: P
     page_sections = _built(builders, step)
     job = summary["job"]
     subtitle = f"source: road · model: wheel_loader · roadload {roadload.__version__}"
+    plotly_js = _plotly_js() if any(s.charts() for s in page_sections) else None
+    return render_page(f"roadload results: {job.get('name', '')}", subtitle, page_sections, plotly_js)
+
+
+def _vehicle_report(folder: Path, summary: dict, si_groups: dict[str, Signal], summary_text: str, step: Progress,
+                    display: DisplayUnits) -> str:
+    """The page of a full-car job (:mod:`roadload.report._vehicle`): the drive, the loads of the four
+    corners, the wheel-centre motions, the chassis accelerations, ISO 2631-1 at the seat, rainflow."""
+    from roadload.report import _vehicle as vehicle
+
+    groups = {name: display.signal(sig) for name, sig in si_groups.items()}
+    si_unit_of = {n: u for sig in si_groups.values() for n, u in zip(sig.names, sig.units)}
+    shown = {**summary, "channels": display.statistics(summary.get("channels", {}))}
+    if shown.get("rainflow"):
+        shown["rainflow"] = display.rainflow(shown["rainflow"], si_unit_of)
+    plots = summary["job"].get("plots", True)
+    builders: list[tuple[str, Callable[[], Section | None]]] = [
+        ("job and model", lambda: sections.job_section(summary)),
+        ("drive", lambda: vehicle.drive_section(summary, si_groups) if plots else None),
+        ("peak loads per corner", lambda: vehicle.corner_peaks_section(summary)),
+        ("loads per corner", lambda: vehicle.corner_loads_section(summary, si_groups) if plots else None),
+        ("wheel centres", lambda: vehicle.wheel_center_section(si_groups) if plots else None),
+        ("accelerations", lambda: vehicle.accelerations_section(si_groups) if plots else None),
+        ("comfort", lambda: evaluation.comfort_section(summary.get("comfort"),
+                                                       _running_rms(summary.get("comfort"), si_groups) if plots
+                                                       else None)),
+        ("rainflow", lambda: _rainflow(shown, groups, plots, folder, display)),
+        ("channel statistics", lambda: sections.channels_section(shown.get("channels", {}))),
+        ("results folder", lambda: sections.folder_section(_files(folder), summary_text)),
+    ]
+    page_sections = _built(builders, step)
+    job = summary["job"]
+    subtitle = " · ".join(part for part in (f"source: {job.get('source')}", "model: vehicle",
+                                            f"roadload {roadload.__version__}", display.describe()) if part)
     plotly_js = _plotly_js() if any(s.charts() for s in page_sections) else None
     return render_page(f"roadload results: {job.get('name', '')}", subtitle, page_sections, plotly_js)
 

@@ -173,8 +173,9 @@ def resolve(entry: str, catalogue: Catalogue, where: str) -> tuple[str, str, str
     if "." in entry:
         head, channel = entry.split(".", 1)
         last_head, last_channel = entry.rsplit(".", 1)
-        if f"{LOADS}{last_head}" in catalogue:  # a full car's element names hold a dot: fl.lca_outer.magnitude
-            head, channel = last_head, last_channel
+        known = f"{LOADS}{head}" in catalogue or head in catalogue
+        if f"{LOADS}{last_head}" in catalogue or (not known and "." in last_head):
+            head, channel = last_head, last_channel  # a full car's element names hold a dot: fl.lca_outer.magnitude
         signal = f"{LOADS}{head}" if f"{LOADS}{head}" in catalogue else head
         if signal not in catalogue:
             elements = sorted(s[len(LOADS):] for s in catalogue if s.startswith(LOADS))

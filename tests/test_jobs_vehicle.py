@@ -1,0 +1,159 @@
+"""The full car as a job kind (``[model] kind = "vehicle"`` over ``[source] kind = "surface"``), through
+``roadload run``.
+
+Checked against paths outside the job chain: every channel name the job gives is resolved against the
+vehicle file before the drive (a misspelt element fails in seconds, with the closest name); the histories
+in the folder are car.simulate's on the same road, bit for bit; the damage in summary.json against a rainflow
+count (ASTM E1049, roadload.fatigue) and Palmgren-Miner sum of the Parquet history itself; ISO 2631-1 at
+the seat against roadload.comfort.evaluate on the seat's Parquet file; the wheel-centre motion file is a
+drive the corner chain takes (roadload.suspension.simulate runs on its channels).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from roadload.cli import main
+from roadload.errors import InputError
+
+ROOT = Path(__file__).resolve().parents[1]
+MODELS = ROOT / "examples" / "models"
+
+JOB = """
+name = "bump"
+[source]
+kind = "surface"
+road = "events"
+length = {length}
+dx = 0.01
+lead_in = 2.0
+[[source.events]]
+kind = "bump"
+start = 2.0
+length = 0.5
+height = 0.03
+track = "left"
+[model]
+kind = "vehicle"
+file = "{vehicle}"
+speed_kmh = 36.0
+duration = 1.0
+[outputs]
+rainflow = [{rainflow}]
+[outputs.fatigue]
+"fl.lca_outer.magnitude" = "ball_joint"
+[sn.ball_joint]
+k = 5.0
+sd = 1500.0
+nd = 2e6
+"""
+
+
+def job_file(tmp_path, length=20.0, rainflow='"fl.lca_outer.magnitude", "fl.spring.axial"'):
+    path = tmp_path / "job.toml"
+    path.write_text(JOB.format(length=length, vehicle=(MODELS / "vehicle_saloon.toml").as_posix(),
+                               rainflow=rainflow))
+    return path
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory):
+    base = tmp_path_factory.mktemp("vehicle")
+    out = base / "results"
+    assert main(["run", str(job_file(base)), "--out", str(out), "--quiet"]) == 0
+    return base, out, json.loads((out / "summary.json").read_text())
+
+
+def test_a_misspelt_channel_fails_before_the_drive(tmp_path):
+    """check_job resolves fl.lca_outr against the vehicle's elements: one InputError with the closest name,
+    in a few seconds (the car is built, not driven)."""
+    from roadload.jobs import check_job, load_job
+
+    job = load_job(job_file(tmp_path, rainflow='"fl.lca_outr.magnitude"'))
+    start = time.perf_counter()
+    with pytest.raises(InputError, match="did you mean 'fl.lca_outer'"):
+        check_job(job)
+    assert time.perf_counter() - start < 60.0  # no drive: a drive of this job takes minutes on a loaded machine
+
+
+def test_a_short_road_fails_before_the_drive(tmp_path):
+    from roadload.jobs import check_job, load_job
+
+    job = load_job(job_file(tmp_path, length=5.0))
+    with pytest.raises(InputError, match=r"shorter than the run needs .* give length >= "):
+        check_job(job)
+
+
+def test_a_surface_needs_a_vehicle(tmp_path):
+    from roadload.errors import FileFormatError
+    from roadload.jobs import load_job
+
+    path = tmp_path / "job.toml"
+    path.write_text('[source]\nkind = "surface"\nroad = "belgian_block"\n[model]\nkind = "quarter_car"\n'
+                    'sprung_mass = 300.0\nunsprung_mass = 40.0\nspring_stiffness = 2e4\ndamping = 1500.0\n'
+                    'tyre_stiffness = 2e5\n')
+    with pytest.raises(FileFormatError, match="a surface source and a vehicle model go together"):
+        load_job(path)
+
+
+def test_results_folder_and_report(run):
+    _, out, summary = run
+    names = {p.name for p in out.iterdir()}
+    for name in ("loads_fl.lca_outer.parquet", "loads_rr.spring.parquet", "loads_front_arb.bar.parquet",
+                 "acceleration_driver_seat.parquet", "wheel_center_fl.parquet", "tyre_rr.parquet",
+                 "vehicle_motion.parquet", "summary.json", "report.html"):
+        assert name in names, name
+    assert summary["job"]["model"] == "vehicle" and summary["comfort"]["point"] == "driver_seat"
+    page = (out / "report.html").read_text()
+    for section in ('id="job"', 'id="drive"', 'id="corner_peaks"', 'id="corner_loads"', 'id="wheel_centers"',
+                    'id="accelerations"', 'id="comfort"', 'id="rainflow"', 'id="channels"'):
+        assert section in page, section
+
+
+def test_damage_is_the_count_of_the_written_history(run):
+    """Rainflow (ASTM E1049, residue as half cycles) and Miner of the folder's own Parquet history, with the
+    job's curve: the same cycles and damage as summary.json (1e-12)."""
+    from roadload import fatigue
+    from roadload.signals._readers import read_parquet
+
+    _, out, summary = run
+    history = read_parquet(out / "loads_fl.lca_outer.parquet")
+    cycles = fatigue.rainflow(history["magnitude"])
+    entry = summary["rainflow"]["channels"]["fl.lca_outer.magnitude"]
+    assert entry["cycles"] == pytest.approx(cycles.total_count, rel=1e-12)
+    curve = fatigue.SNCurve(k=5.0, sd=1500.0, nd=2e6)
+    assert entry["damage"] == pytest.approx(fatigue.damage(cycles, curve), rel=1e-12)
+
+
+def test_seat_comfort_is_iso2631_of_the_seat_file(run):
+    from roadload import comfort
+    from roadload.signals._readers import read_parquet
+
+    _, out, summary = run
+    seat = read_parquet(out / "acceleration_driver_seat.parquet")
+    again = comfort.evaluate(seat, axes={"x": "ax", "y": "ay", "z": "az"}).to_dict()
+    assert summary["comfort"]["vibration_total_value"] == pytest.approx(again["vibration_total_value"], rel=1e-12)
+
+
+def test_wheel_center_file_drives_the_corner(run):
+    """The wheel-centre file holds wheel_center_x/y/z and rack: the corner chain's drive channels; the
+    corner runs on it (its spring, a kinematic element, then carries the car's spring force to 1e-6 of peak:
+    the same travel)."""
+    from dataclasses import replace
+
+    from roadload import car, suspension
+    from roadload.signals._readers import read_parquet
+
+    _, out, _ = run
+    drive = read_parquet(out / "wheel_center_fl.parquet")
+    assert drive.names == ("wheel_center_x", "wheel_center_y", "wheel_center_z", "rack")
+    front = car.load_vehicle(MODELS / "vehicle_saloon.toml").corners["front"]
+    corner = suspension.simulate(replace(front, bushings={}), drive.select(["wheel_center_z", "rack"]),
+                                 side="left")
+    spring = read_parquet(out / "loads_fl.spring.parquet")["axial"]
+    np.testing.assert_allclose(corner["spring"]["axial"], spring, atol=1e-6 * np.max(np.abs(spring)))

@@ -1,0 +1,128 @@
+"""Benchmark: the real-time factor of the full multibody car (roadload.car.simulate, 1 kHz) against four
+independent corners (roadload.suspension.simulate) on the same run's wheel-centre motions, in the same
+process; and where the car's time goes.
+
+The car: the bundled saloon (examples/models/vehicle_saloon.toml: double wishbone front, five-link rear, two
+anti-roll bars, four MF 6.1 rolling tyres, the speed controller at 100 Hz) on the example's Belgian block at
+30 km/h (tyres enveloped over 250 mm), and on a level road at the same speed. The peer: each corner's model
+file driven by that corner's wheel-centre motion relative to the chassis (the load cascade; rigid pivots as
+in the car), one after the other: the work a four-corner schedule does for the same record. The exudyn peer
+of bench_dynamics.py is one corner; the same car in exudyn was not built (see benchmarks/README.md).
+
+Where the time goes: the matrix the Newton iteration factors has 6 nb + m rows (nb bodies, m constraint
+rows), so its LU costs (6 nb + m)^3 / 3 flops; it is rebuilt every 1000 steps and after any step that needed
+more than 4 iterations (roadload.mbs._integrator); every iteration evaluates the forces (the tyres' Magic
+Formula among them) and the constraint Jacobian. The script prints the sizes, the iterations per step, the
+steps that forced a rebuild, the cost of one LU at either size, and a cProfile split of one car run.
+
+Run: PYTHONPATH=src python benchmarks/bench_vehicle.py [--seconds 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import os
+import pstats
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+from scipy.linalg import lu_factor
+
+from roadload import car, suspension
+from roadload.car._roads import belgian_block_surface, event_surface
+from roadload.suspension._simulate import corner_system
+
+ROOT = Path(__file__).resolve().parents[1]
+VEHICLE = ROOT / "examples" / "models" / "vehicle_saloon.toml"
+SPEED = 30.0 / 3.6
+STEP = 1e-3
+
+
+def timed(function, *args, **kwargs):
+    start, cpu = time.perf_counter(), time.process_time()
+    out = function(*args, **kwargs)
+    return out, time.perf_counter() - start, time.process_time() - cpu
+
+
+def roads(vehicle, seconds: float):
+    length = SPEED * seconds * 1.2 + 3.0
+    behind = 2.75 + 1.0
+    pave = belgian_block_surface(length, 0.01, 1, 1.56, x0=2.0, lead_in=2.0 + behind, envelope=0.25)
+    level = event_surface(length + 2.0, 0.01, [], 1.56, lead_in=behind)
+    return {"belgian block": pave, "level road": level}
+
+
+def corners(vehicle, run):
+    """The four corners on the car's wheel-centre motions, one after the other; (wall, CPU) of each."""
+    times = {}
+    for corner in vehicle.corners:
+        axle, side = vehicle.axle(corner), "left" if corner.endswith("l") else "right"
+        model = replace(vehicle.spec.corners[axle], bushings={})
+        channels = ["wheel_center_z"] + (["rack"] if axle == "front" else [])
+        drive = run.wheel_centers[corner].select(channels)
+        _, wall, cpu = timed(suspension.simulate, model, drive, side=side)
+        times[corner] = (wall, cpu)
+    return times
+
+
+def lu_seconds(n: int, repeats: int = 200) -> float:
+    a = np.random.default_rng(0).standard_normal((n, n)) + n * np.eye(n)
+    start = time.perf_counter()
+    for _ in range(repeats):
+        lu_factor(a)
+    return (time.perf_counter() - start) / repeats
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--seconds", type=float, default=3.0, help="simulated time per run, s")
+    seconds = parser.parse_args().seconds
+    vehicle = car.build_vehicle(car.load_vehicle(VEHICLE))
+    surfaces = roads(vehicle, seconds)
+    car.simulate(vehicle, surfaces["level road"], 0.05, STEP, speed=SPEED)  # compile
+    print(f"roadload full car vs four corners, {seconds:g} s at 1 kHz, {SPEED * 3.6:g} km/h; load average "
+          f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
+    print(f"{'road':15s} {'car wall':>9s} {'car CPU':>8s} {'RTF wall':>9s} {'RTF CPU':>8s} {'corners wall':>13s} "
+          f"{'corners CPU':>12s} {'car / corners (CPU)':>20s} {'iter/step':>9s} {'rebuilds':>9s}")
+    runs = {}
+    for name, surface in surfaces.items():
+        run, wall, cpu = timed(car.simulate, vehicle, surface, seconds, STEP, speed=SPEED)
+        runs[name] = run
+        four = corners(vehicle, run)
+        c_wall, c_cpu = sum(w for w, _ in four.values()), sum(c for _, c in four.values())
+        iterations = run.monitor["newton_iterations"]
+        rebuilds = int(np.sum(iterations > 4)) + int(iterations.size // 1000)
+        print(f"{name:15s} {wall:9.2f} {cpu:8.2f} {seconds / wall:9.2f} {seconds / cpu:8.2f} {c_wall:13.2f} "
+              f"{c_cpu:12.2f} {cpu / c_cpu:20.1f} {iterations[1:].mean():9.2f} {rebuilds:9d}")
+    # sizes and the cost of one factorisation
+    from roadload.mbs._dynamics import DynamicSystem
+
+    rolling = car._drive.rolling(vehicle)
+    system = DynamicSystem.build(rolling.model, rolling_tyres=rolling.rolling_tyres, torques=rolling.torques)
+    nb, m = system.model.nb, system.model.m
+    corner, _ = corner_system(replace(vehicle.spec.corners["front"], bushings={}), "left")
+    nb_c, m_c = corner.model.nb, corner.model.m
+    n_car, n_corner = 6 * nb + m, 6 * nb_c + m_c
+    print(f"\nbodies {nb}, constraint rows {m}: iteration matrix {n_car} x {n_car}; a front corner: {nb_c} "
+          f"bodies, {m_c} rows, {n_corner} x {n_corner}")
+    lu_car, lu_corner = lu_seconds(n_car), lu_seconds(n_corner)
+    print(f"one LU (scipy, LAPACK getrf): car {lu_car * 1e6:.0f} us, corner {lu_corner * 1e6:.0f} us; "
+          f"(n_car / n_corner)^3 = {(n_car / n_corner) ** 3:.1f}")
+    profile = cProfile.Profile()
+    profile.enable()
+    car.simulate(vehicle, surfaces["belgian block"], min(seconds, 1.0), STEP, speed=SPEED)
+    profile.disable()
+    stats = pstats.Stats(profile)
+    total = stats.total_tt
+    print(f"\ncProfile of {min(seconds, 1.0):g} s on the Belgian block ({total:.2f} s in all):")
+    wanted = ("advance", "static_solution", "steering_ratio", "vehicle_result", "start", "build")
+    for (filename, _, function), row in sorted(stats.stats.items(), key=lambda kv: -kv[1][3]):
+        if function in wanted and "roadload" in filename:
+            print(f"  {function:18s} {row[3]:7.2f} s cumulative  ({Path(filename).parent.name}/{Path(filename).name})")
+
+
+if __name__ == "__main__":
+    main()

@@ -82,3 +82,21 @@ def test_short_road_is_refused_before_the_run(saloon):
     road = event_surface(10.0, 0.02, [], 1.56, lead_in=5.0)
     with pytest.raises(InputError, match="the road covers x .* the run needs"):
         simulate(saloon, road, 3.0, 1e-3, speed=10.0)
+
+
+def test_braking_event(saloon):
+    """12 -> 4 m/s at 4 m/s^2 from 0.5 s: with the profile's deceleration as feed-forward the car follows it
+    (mean over the ramp's second half within 2 % of 4 m/s^2; the PI only trims the tyres' slip), the brake
+    torque splits 70/30 front/rear, and so do the tyres' longitudinal forces: F_x = T / R_e less the wheels'
+    spin-down I_w a / R_e^2 (about 1 % of F_x here), 2 %."""
+    from roadload.car._control import SpeedProfile
+
+    road = event_surface(60.0, 0.02, [], 1.56, lead_in=5.0)
+    run = simulate(saloon, road, 2.5, 1e-3, speed=SpeedProfile.braking(12.0, 4.0, start=0.5, final_speed=4.0))
+    window = slice(1500, 2500)
+    m = run.motion
+    assert np.mean(m["ax"][window]) == pytest.approx(-4.0, rel=0.02)
+    front = np.mean(run.tyres["fl"]["fx"][window] + run.tyres["fr"]["fx"][window])
+    rear = np.mean(run.tyres["rl"]["fx"][window] + run.tyres["rr"]["fx"][window])
+    assert front / (front + rear) == pytest.approx(0.7, rel=0.02)
+    assert np.all(m["wheel_torque"][window] < 0)

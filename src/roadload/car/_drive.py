@@ -25,7 +25,7 @@ import numpy as np
 
 from roadload.car._control import SpeedController, SpeedProfile
 from roadload.car._drive_output import VehicleResult, vehicle_result
-from roadload.errors import InputError
+from roadload.errors import InputError, SolverError
 
 #: outputs of the engine that are the steering's, not a corner's
 CAR_LEVEL = ("rack_housing", "steer")
@@ -75,7 +75,8 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
         The built car (:func:`roadload.car.build_vehicle`); its front wheels stand at x = 0 at the start,
         the car drives towards +x.
     surface : roadload.car.RoadGrid or roadload.mbs.RoadSurface
-        The road (:mod:`roadload.car._roads`); it must cover the wheels' paths over the whole run.
+        The road (:func:`roadload.car.belgian_block_surface` and the other surfaces); it must cover the
+        wheels' paths over the whole run.
     duration : float
         Simulated time, s.
     step : float
@@ -169,7 +170,11 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
         sd = np.full((n, system.n_drivers), (target_rack - rack) / (n * step))
         rows = slice(done + 1, done + n + 1)
         keep = (states[rows], accelerations[rows], np.empty((n, cm.m)))
-        loop.advance((s, sd), None, torque, out=loads[rows], monitor=monitor[rows], keep=keep)
+        try:
+            loop.advance((s, sd), None, torque, out=loads[rows], monitor=monitor[rows], keep=keep)
+        except SolverError as failure:  # a landing or a kerb face within the block: that block in finer steps
+            loop = _finer_block(loop, failure, (rack, s, sd), torque, (loads[rows], monitor[rows], keep), t,
+                                dict(frame="global", outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh))
         commands[rows] = (controller.profile.speed(t), total, angle, 0.0)
         commands[rows, 3] = s[:, 0]
         rack = target_rack
@@ -179,6 +184,72 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
     commands[0] = (v0, 0.0, 0.0, 0.0)
     return vehicle_result(vehicle, system, loop.names, loads, monitor, states, accelerations, commands, step,
                           frame, rack_gain)
+
+
+#: sub-steps per step of a block the time loop failed on
+FINER = 5
+
+
+def _finer_block(loop, failure, rack, torque, into, t: float, options: dict):
+    """The block the loop could not integrate, in ``FINER`` steps per step from its start; then a new loop
+    at the run's step from the block's end (the outputs at the run's steps are the fine loop's every
+    ``FINER``-th). The generalized-alpha history restarts twice (consistent accelerations from the state):
+    a few steps of the integrator's start-up, where a landing wheel or a kerb face was anyway.
+
+    Parameters
+    ----------
+    loop : roadload.mbs.TimeLoop
+        The run's loop, at the block's start (a failed advance leaves it there).
+    failure : SolverError
+        What the loop reported.
+    rack : tuple
+        (rack at the block's start, rack per step (n, drivers), rack rate per step (n, drivers)), m, m/s.
+    torque : numpy.ndarray
+        Wheel torques per step, (n, torques), N m.
+    into : tuple
+        (loads, monitor, (states, accelerations, multipliers)) of the block's steps, filled here.
+    t : float
+        Time of the block's start, s.
+    options : dict
+        The loop's frame, outputs, rho_inf, tol and refresh.
+
+    Returns
+    -------
+    roadload.mbs.TimeLoop
+        A loop at the run's step, at the block's end.
+    """
+    from roadload.mbs._dynamics import TimeLoop
+
+    system, step = loop.system, loop.step
+    rack0, s, sd = rack
+    n = s.shape[0]
+    fine = step / FINER
+    state, vel = loop.current_state()
+    t_fine = np.arange(1, n * FINER + 1) / FINER
+    s_fine = np.column_stack([np.interp(t_fine, np.arange(n + 1), np.concatenate([[rack0], s[:, j]]))
+                              for j in range(s.shape[1])])
+    sd_fine = np.repeat(sd, FINER, axis=0)
+    torque_fine = np.repeat(torque, FINER, axis=0)
+    first = np.vstack([[np.full(s.shape[1], rack0)], s_fine[:1]])
+    try:
+        fine_loop, _, _ = TimeLoop.start(system, fine, (first, np.vstack([sd_fine[:1]] * 2), np.zeros_like(first)),
+                                         None, torque_fine[:2], t0=t, state=state, equilibrate=False, velocity=vel,
+                                         **options)
+        keep = (np.empty((n * FINER, system.model.nb, 13)), np.empty((n * FINER, 6 * system.model.nb)),
+                np.empty((n * FINER, system.model.m)))
+        out, monitor = fine_loop.advance((s_fine, sd_fine), None, torque_fine, keep=keep)
+    except SolverError as again:
+        raise SolverError(f"{failure}; and in steps of {fine:.3g} s: {again}") from None
+    loads, monitor_rows, (states, accelerations, multipliers) = into
+    every = slice(FINER - 1, None, FINER)
+    loads[:], monitor_rows[:] = out[every], monitor[every]
+    states[:], accelerations[:], multipliers[:] = keep[0][every], keep[1][every], keep[2][every]
+    end, end_vel = fine_loop.current_state()
+    restarted, _, _ = TimeLoop.start(system, step, (np.vstack([s[-1:]] * 2), np.vstack([sd[-1:]] * 2),
+                                                    np.zeros((2, s.shape[1]))), None, torque[:2] if n > 1
+                                     else np.vstack([torque] * 2), t0=t + n * step, state=end, equilibrate=False,
+                                     velocity=end_vel, **options)
+    return restarted
 
 
 def rolling(vehicle):

@@ -157,3 +157,13 @@ def test_wheel_center_file_drives_the_corner(run):
                                  side="left")
     spring = read_parquet(out / "loads_fl.spring.parquet")["axial"]
     np.testing.assert_allclose(corner["spring"]["axial"], spring, atol=1e-6 * np.max(np.abs(spring)))
+
+
+def test_the_bundled_example_names_real_channels():
+    """examples/full_vehicle_belgian_block.toml: every channel and curve it names is one the run gives (the
+    example's own run is the user's: `roadload run examples/full_vehicle_belgian_block.toml`)."""
+    from roadload.jobs import check_job, load_job
+
+    counted = check_job(load_job(ROOT / "examples" / "full_vehicle_belgian_block.toml"))
+    assert {c.key for c in counted} >= {"fl.lca_outer.magnitude", "front_arb.bar.my"}
+    assert next(c for c in counted if c.key == "fl.lca_outer.magnitude").curve == "ball_joint"

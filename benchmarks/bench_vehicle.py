@@ -15,7 +15,8 @@ more than 4 iterations (roadload.mbs._integrator); every iteration evaluates the
 Formula among them) and the constraint Jacobian. The script prints the sizes, the iterations per step, the
 steps that forced a rebuild, the cost of one LU at either size, and a cProfile split of one car run.
 
-Run: PYTHONPATH=src python benchmarks/bench_vehicle.py [--seconds 3]
+Run: OPENBLAS_NUM_THREADS=1 PYTHONPATH=src python benchmarks/bench_vehicle.py [--seconds 3]
+(one BLAS thread: on the shared 2 cores scipy's threaded LU of a 202-row matrix took 30 ms against 0.5 ms)
 """
 
 from __future__ import annotations
@@ -87,7 +88,7 @@ def main() -> None:
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
     print(f"{'road':15s} {'car wall':>9s} {'car CPU':>8s} {'RTF wall':>9s} {'RTF CPU':>8s} {'corners wall':>13s} "
           f"{'corners CPU':>12s} {'car / corners (CPU)':>20s} {'iter/step':>9s} {'rebuilds':>9s}")
-    runs = {}
+    runs, figures = {}, {}
     for name, surface in surfaces.items():
         run, wall, cpu = timed(car.simulate, vehicle, surface, seconds, STEP, speed=SPEED)
         runs[name] = run
@@ -95,6 +96,7 @@ def main() -> None:
         c_wall, c_cpu = sum(w for w, _ in four.values()), sum(c for _, c in four.values())
         iterations = run.monitor["newton_iterations"]
         rebuilds = int(np.sum(iterations > 4)) + int(iterations.size // 1000)
+        figures[name] = (cpu, iterations[1:].sum(), rebuilds)
         print(f"{name:15s} {wall:9.2f} {cpu:8.2f} {seconds / wall:9.2f} {seconds / cpu:8.2f} {c_wall:13.2f} "
               f"{c_cpu:12.2f} {cpu / c_cpu:20.1f} {iterations[1:].mean():9.2f} {rebuilds:9d}")
     # sizes and the cost of one factorisation
@@ -111,6 +113,15 @@ def main() -> None:
     lu_car, lu_corner = lu_seconds(n_car), lu_seconds(n_corner)
     print(f"one LU (scipy, LAPACK getrf): car {lu_car * 1e6:.0f} us, corner {lu_corner * 1e6:.0f} us; "
           f"(n_car / n_corner)^3 = {(n_car / n_corner) ** 3:.1f}")
+    # a rebuild's cost: the level road's CPU per Newton iteration (hardly any rebuilds) prices the pave's
+    # iterations; what is left of the pave's CPU is its rebuilds'
+    cpu_level, iters_level, _ = figures["level road"]
+    cpu_pave, iters_pave, rebuilds_pave = figures["belgian block"]
+    per_iteration = cpu_level / iters_level
+    per_rebuild = (cpu_pave - per_iteration * iters_pave) / max(rebuilds_pave, 1)
+    print(f"CPU per Newton iteration (level road) {per_iteration * 1e6:.0f} us; per rebuild of the iteration "
+          f"matrix (pave, the rest) {per_rebuild * 1e3:.1f} ms, of which one LU of {n_car} rows is "
+          f"{lu_car * 1e3:.2f} ms: the rest is its assembly (the rolling tyres' tangent by finite differences)")
     profile = cProfile.Profile()
     profile.enable()
     car.simulate(vehicle, surfaces["belgian block"], min(seconds, 1.0), STEP, speed=SPEED)

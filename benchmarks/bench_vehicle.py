@@ -100,10 +100,7 @@ def main() -> None:
         print(f"{name:15s} {wall:9.2f} {cpu:8.2f} {seconds / wall:9.2f} {seconds / cpu:8.2f} {c_wall:13.2f} "
               f"{c_cpu:12.2f} {cpu / c_cpu:20.1f} {iterations[1:].mean():9.2f} {rebuilds:9d}")
     # sizes and the cost of one factorisation
-    from roadload.mbs._dynamics import DynamicSystem
-
-    rolling = car._drive.rolling(vehicle)
-    system = DynamicSystem.build(rolling.model, rolling_tyres=rolling.rolling_tyres, torques=rolling.torques)
+    system = vehicle.dynamic_system()
     nb, m = system.model.nb, system.model.m
     corner, _ = corner_system(replace(vehicle.spec.corners["front"], bushings={}), "left")
     nb_c, m_c = corner.model.nb, corner.model.m

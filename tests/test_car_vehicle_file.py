@@ -75,22 +75,26 @@ def test_whole_car_mass_and_cg_are_the_files(spec, vehicle):
     assert cg == pytest.approx([-spec.cg_to_front, 0.0, spec.cg_height], abs=1e-12)
 
 
-def test_wheel_split_keeps_upright_plus_wheel(spec, vehicle):
-    """Mass, centre of mass and inertia tensor of upright + wheel (parallel-axis theorem) equal the file's."""
+@pytest.mark.parametrize("corner", ["fl", "fr", "rl", "rr"])
+def test_wheel_split_keeps_upright_plus_wheel(spec, vehicle, corner):
+    """Mass, centre of mass and inertia tensor of upright + wheel (parallel-axis theorem) equal the file's
+    (the right corners' the mirror image's)."""
     m = vehicle.model.bodies
-    up, wheel = m["fl.upright"], m["fl.wheel"]
-    given = spec.corners["front"].bodies["upright"]
+    up, wheel = m[f"{corner}.upright"], m[f"{corner}.wheel"]
+    given = spec.corners["front" if corner[0] == "f" else "rear"].bodies["upright"]
     total = up.mass + wheel.mass
     com = (up.mass * up.center_of_mass + wheel.mass * wheel.center_of_mass) / total
+    mirror = np.array([1.0, 1.0 if corner[1] == "l" else -1.0, 1.0])
+    offset = np.array([0.0 if corner[0] == "f" else -spec.wheelbase, 0.0, 0.0])
     assert total == pytest.approx(given.mass)
-    assert com == pytest.approx(given.center_of_mass)
+    assert com == pytest.approx(given.center_of_mass * mirror + offset)
 
     def about(body, point):
         d = body.center_of_mass - point
         return body.inertia + body.mass * (d @ d * np.eye(3) - np.outer(d, d))
     assert about(up, com) + about(wheel, com) == pytest.approx(np.diag(given.inertia), abs=1e-12)
     assert wheel.mass == spec.wheel_mass
-    spin = vehicle.spindles["fl"]
+    spin = vehicle.spindles[corner]
     assert spin @ wheel.inertia @ spin == pytest.approx(spec.wheel_spin_inertia)
 
 
@@ -151,3 +155,31 @@ def test_build_into_names_and_chassis():
     assert all(j.parent != mbs.GROUND for j in model.joints)
     report = mbs.degrees_of_freedom(model.compile())
     assert report.dof == 6 + 2 and report.redundant == ()   # the body's six, wheel travel and rack
+
+
+def test_drop_link_at_a_named_hardpoint(tmp_path):
+    """A drop link may sit at one of the corner file's hardpoints; a name it lacks is one clear error."""
+    from roadload import suspension
+    text = VEHICLE.read_text().replace('link_point = [-110.0, 680.0, 200.0]', 'link_point = "spring_lower"')
+    spec = car.load_vehicle(_write(tmp_path, text))
+    rear = suspension.load(MODELS / "rear_five_link.toml")
+    assert spec.anti_roll_bars["rear"].link_point == pytest.approx(rear.hardpoints["spring_lower"])
+    bad = VEHICLE.read_text().replace('link_point = [-110.0, 680.0, 200.0]', 'link_point = "spring_lowr"')
+    with pytest.raises(FileFormatError, match=r"anti_roll_bar\.rear\.link_point.*spring_lowr.*spring_lower"):
+        car.load_vehicle(_write(tmp_path, bad))
+
+
+def test_a_number_that_is_not_finite_names_its_key():
+    raw = read_toml(VEHICLE, "vehicle file")
+    raw["anti_roll_bar"]["front"]["pivot"] = [float("nan"), 420.0, 330.0]
+    with pytest.raises(FileFormatError, match=r"v\.toml'.*anti_roll_bar\.front\.pivot.*finite"):
+        car.vehicle_from_dict(raw, where="v.toml", base=MODELS)
+
+
+def test_a_chassis_too_light_for_the_cg_is_refused():
+    """A whole-car CG the corners' own weight already puts out of reach: one error naming the keys."""
+    raw = read_toml(VEHICLE, "vehicle file")
+    raw["chassis"]["mass"] = 5.0
+    raw["vehicle"]["cg_height"] = 100.0   # below the corners' own CG: the chassis would sit under the road
+    with pytest.raises(FileFormatError, match=r"chassis\.mass.*vehicle\.cg_height"):
+        car.build_vehicle(car.vehicle_from_dict(raw, where="v.toml", base=MODELS))

@@ -11,6 +11,8 @@
 * ``vertical_modes(vehicle)``: bounce, pitch, roll and wheel-hop frequencies of the linearised car with its
   extra freedoms frozen, against :class:`roadload.vehicle.FullCar` with the same rates
   (``equivalent_full_car``);
+* ``lateral_load_transfer(vehicle, lateral_acceleration)``: steady cornering, the load moved to the outer
+  wheels per axle, against Milliken & Milliken's roll-stiffness hand calculation;
 * driving it (:func:`simulate_vehicle`, also reachable as ``car.simulate``, the name issue 20's branches agreed
   on; ``__all__`` lists it once, as no public name may be exported by two packages and
   ``suspension.simulate`` exists): the car over a road surface (:class:`RoadGrid`: ``iso8608_surface``,
@@ -22,6 +24,7 @@
 
 from roadload.car._assembly import CORNERS, Vehicle, build_vehicle
 from roadload.car._control import ConstantRadius, SineSteer, SpeedController, SpeedProfile, StepSteer
+from roadload.car._cornering import LoadTransfer, lateral_load_transfer
 from roadload.car._drive import simulate as simulate  # noqa: F401 (the contract name; see the docstring)
 from roadload.car._drive import simulate as simulate_vehicle
 from roadload.car._drive import steering_ratio
@@ -51,10 +54,10 @@ from roadload.car._statics import (
 )
 from roadload.car._vehicle_file import AntiRollBarSpec, VehicleSpec, load_vehicle, vehicle_from_dict
 
-__all__ = ["AntiRollBarSpec", "CORNERS", "Vehicle", "VehicleLinearisation", "VehicleSpec", "VehicleStatics",
-           "VerticalModes", "build_vehicle", "equivalent_full_car", "linearise_vehicle", "load_vehicle",
-           "static_equilibrium", "static_solution", "static_system", "vehicle_from_dict", "vertical_modes",
-           "wheel_loads",
+__all__ = ["AntiRollBarSpec", "CORNERS", "LoadTransfer", "Vehicle", "VehicleLinearisation", "VehicleSpec",
+           "VehicleStatics", "VerticalModes", "build_vehicle", "equivalent_full_car", "lateral_load_transfer",
+           "linearise_vehicle", "load_vehicle", "static_equilibrium", "static_solution", "static_system",
+           "vehicle_from_dict", "vertical_modes", "wheel_loads",
            # driving the car
            "ConstantRadius", "RoadEvent", "RoadGrid", "SineSteer", "SpeedController", "SpeedProfile", "StepSteer",
            "VehicleResult", "belgian_block_surface", "crg_surface", "event_surface", "iso8608_surface",

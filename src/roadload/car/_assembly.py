@@ -29,8 +29,11 @@ keeps the rest, its centre of mass moved so the pair's centre of mass is the fil
 inertia the file's minus the wheel's and minus both parallel-axis terms about the file's centre of
 mass (Steiner), so mass, centre of mass and inertia tensor of upright plus wheel are unchanged.
 
-The tyres are not in the model: the vertical point followers (:attr:`Vehicle.vertical_tyres`, from
-the .tir files' vertical stiffness, damping and free radius) are for the statics and ride modes.
+The tyres are not in the model (they go to :meth:`roadload.mbs.DynamicSystem.build` with it): the
+rolling Magic Formula tyres and wheel torques of a run (:attr:`Vehicle.rolling_tyres`,
+:attr:`Vehicle.torques`), and the vertical point followers of the ride modes and the cornering hand
+calculation (:attr:`Vehicle.vertical_tyres`, from the .tir files' vertical stiffness, damping and free
+radius).
 """
 
 from __future__ import annotations
@@ -41,11 +44,12 @@ import numpy as np
 
 from roadload import mbs
 from roadload.car._vehicle_file import AntiRollBarSpec, VehicleSpec
-from roadload.errors import ModelError
-from roadload.mbs._force_curves import Tyre
+from roadload.errors import FileFormatError, ModelError, RoadloadError
+from roadload.mbs._force_curves import CurveElement, Tyre
+from roadload.suspension._bushings import curve_elements
 from roadload.suspension._model_file import BodyProperties, Suspension
 from roadload.suspension._templates import _default_centres, build_into, spindle_axis
-from roadload.tyre import VerticalTyre
+from roadload.tyre import VerticalTyre, mf_coefficients
 
 CORNERS = {"fl": ("front", "left"), "fr": ("front", "right"), "rl": ("rear", "left"), "rr": ("rear", "right")}
 CHASSIS, RACK, STEER = "chassis", "rack", "steer"
@@ -80,17 +84,25 @@ class Vehicle:
     names : dict of str to dict of str to str
         Corner -> the corner template's own names (``'spring'``) -> their names in the model (``'fl.spring'``).
     vertical_tyres : tuple of roadload.mbs.Tyre
-        One vertical point follower per wheel (``'<corner>.tyre'``), from the .tir files.
+        One vertical point follower per wheel at its centre (``'<corner>.tyre'``, the .tir's vertical
+        stiffness, damping and free radius): the tyres of the ride modes and the cornering hand calculation.
+    curve_elements : tuple of roadload.mbs.CurveElement
+        The corners' non-linear springs, dampers and stops (``[force_curves]`` of a corner file,
+        ``'<corner>.spring'`` ...), each in place of the linear element of its name; they go to
+        :meth:`roadload.mbs.DynamicSystem.build` with the model.
     anti_roll_bars : dict of str to str
         Axle -> the bar's torsion spring (``'front_arb.bar'``).
     steer_driver : str
         The steering driver, ``'steer'`` (rack travel relative to the chassis, m, +y).
     points : dict of str to (str, numpy.ndarray)
         Named points: ``(body, point at the design position, m)``.
-    rolling_tyres : tuple
-        The rolling tyres of the wheels (empty until the engine has them).
-    torques : tuple
-        The wheel torques (empty until the engine has them).
+    rolling_tyres : tuple of roadload.mbs.RollingTyre
+        The rolling Magic Formula tyre of each wheel (``'<corner>.tyre'``, from its axle's .tir file,
+        mirrored for the right side), for a run on a :class:`roadload.mbs.RoadSurface`.
+    torques : tuple of roadload.mbs.WheelTorque
+        One drive/brake torque per wheel, ``'<corner>.wheel_torque'``: on the wheel about its outboard
+        spindle axis, reacted by the upright (so a positive torque drives a left wheel forward and
+        a right wheel backward: the sign of the axis' y says which).
     """
 
     spec: VehicleSpec
@@ -104,6 +116,7 @@ class Vehicle:
     suspensions: dict[str, Suspension]
     names: dict[str, dict[str, str]]
     vertical_tyres: tuple[Tyre, ...]
+    curve_elements: tuple[CurveElement, ...]
     anti_roll_bars: dict[str, str]
     steer_driver: str = STEER
     points: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
@@ -119,6 +132,23 @@ class Vehicle:
             One of ``fl fr rl rr``.
         """
         return CORNERS[corner][0]
+
+    def dynamic_system(self, surface=None) -> mbs.DynamicSystem:
+        """The system a run integrates: the model, the corners' force curves, the rolling tyres on
+        ``surface`` and the wheel torques.
+
+        Parameters
+        ----------
+        surface : roadload.mbs.RoadSurface, optional
+            The road; default the level road z = 0.
+
+        Returns
+        -------
+        roadload.mbs.DynamicSystem
+            The system (its one driver: ``steer``).
+        """
+        return mbs.DynamicSystem.build(self.model, curve_elements=self.curve_elements,
+                                       rolling_tyres=self.rolling_tyres, surface=surface, torques=self.torques)
 
     @property
     def total_mass(self) -> float:
@@ -212,6 +242,11 @@ def build_vehicle(spec: VehicleSpec) -> Vehicle:
     total = spec.chassis_mass + sum(b.mass for b in others)
     target = np.array([-spec.cg_to_front, 0.0, spec.cg_height])
     chassis_com = (total * target - moment) / spec.chassis_mass
+    if not (-spec.wheelbase < chassis_com[0] < 0.0 and chassis_com[2] > 0.0):
+        raise FileFormatError(f"vehicle file '{spec.path}': keys 'chassis.mass' and 'vehicle.cg_height' / "
+                              f"'vehicle.cg_to_front': the whole car's CG there needs the chassis' CG at x = "
+                              f"{chassis_com[0]:.3f} m, z = {chassis_com[2]:.3f} m, outside the wheelbase or below "
+                              f"the ground (the corners weigh {total - spec.chassis_mass:.1f} kg)")
     parts = _assemble(spec, chassis_com)
     model = parts["model"]
     try:
@@ -219,11 +254,21 @@ def build_vehicle(spec: VehicleSpec) -> Vehicle:
     except ModelError as exc:
         raise ModelError(f"vehicle file '{spec.path}': {exc}") from None
     points = {name: (CHASSIS, p) for name, p in spec.points.items()}
+    rolling, torques = [], []
+    for corner, (axle, side) in CORNERS.items():
+        wheel, centre, spin = f"{corner}.wheel", parts["wheel_centers"][corner], parts["spindles"][corner]
+        try:
+            coefficients = mf_coefficients(spec.tyres[axle], side=side)
+        except RoadloadError as exc:
+            raise FileFormatError(f"vehicle file '{spec.path}': key 'tyres.{axle}': {exc}") from None
+        rolling.append(mbs.RollingTyre(f"{corner}.tyre", wheel, centre, spin, None, coefficients))
+        torques.append(mbs.WheelTorque(f"{corner}.wheel_torque", f"{corner}.upright", wheel, spin))
     return Vehicle(spec=spec, model=model, corners=tuple(CORNERS), chassis=CHASSIS,
                    wheels={c: f"{c}.wheel" for c in CORNERS}, uprights={c: f"{c}.upright" for c in CORNERS},
                    wheel_centers=parts["wheel_centers"], spindles=parts["spindles"],
                    suspensions=parts["suspensions"], names=parts["names"], vertical_tyres=parts["tyres"],
-                   anti_roll_bars=parts["bars"], points=points)
+                   curve_elements=parts["curves"], anti_roll_bars=parts["bars"], points=points,
+                   rolling_tyres=tuple(rolling), torques=tuple(torques))
 
 
 def _assemble(spec: VehicleSpec, chassis_com: np.ndarray) -> dict:
@@ -231,7 +276,7 @@ def _assemble(spec: VehicleSpec, chassis_com: np.ndarray) -> dict:
     model.add_body(CHASSIS, spec.chassis_mass, chassis_com, inertia=spec.chassis_inertia)
     front = spec.corners["front"]
     steered = front.template != "five_link"
-    suspensions, names, centres, spindles, tyres = {}, {}, {}, {}, []
+    suspensions, names, centres, spindles, tyres, curves = {}, {}, {}, {}, [], []
     offsets = {"front": 0.0, "rear": -spec.wheelbase}
     for corner, (axle, _) in CORNERS.items():
         susp = spec.corners[axle]
@@ -244,6 +289,7 @@ def _assemble(spec: VehicleSpec, chassis_com: np.ndarray) -> dict:
         susp = suspensions[corner]
         names[corner] = build_into(model, susp, side, corner, CHASSIS, rack=RACK if axle == "front" else None,
                                    compliant=spec.bushings[axle])
+        curves += _curves(model, susp, side, corner, names[corner])
         lateral = 1.0 if side == "left" else -1.0
         wc = susp.hardpoints_for(side)["wheel_center"]
         spin = spindle_axis(susp.static_camber, susp.static_toe, lateral)
@@ -259,7 +305,21 @@ def _assemble(spec: VehicleSpec, chassis_com: np.ndarray) -> dict:
     for axle, bar in spec.anti_roll_bars.items():
         bars[axle] = _anti_roll_bar(model, axle, bar, offsets[axle])
     return {"model": model, "suspensions": suspensions, "names": names, "wheel_centers": centres,
-            "spindles": spindles, "tyres": tuple(tyres), "bars": bars}
+            "spindles": spindles, "tyres": tuple(tyres), "curves": tuple(curves), "bars": bars}
+
+
+def _curves(model: mbs.Model, susp: Suspension, side: str, corner: str, names: dict) -> list[CurveElement]:
+    """The corner's ``[force_curves]`` renamed into the vehicle, each replacing its linear element
+    (as :func:`roadload.suspension.simulate` does for a corner)."""
+    out = []
+    for curve in curve_elements(susp, side):
+        body = {b: CHASSIS if b == mbs.GROUND else f"{corner}.{b}" for b in (curve.body_a, curve.body_b)}
+        out.append(replace(curve, name=f"{corner}.{curve.name}", body_a=body[curve.body_a],
+                           body_b=body[curve.body_b]))
+        names[curve.name] = f"{corner}.{curve.name}"
+    replaced = {c.name for c in out}
+    model.elements = [e for e in model.elements if e.name not in replaced]
+    return out
 
 
 def _rack(model: mbs.Model, left: Suspension) -> None:

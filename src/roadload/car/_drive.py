@@ -115,21 +115,22 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
         The integration failed (time, element), or a tyre left the road surface.
     """
     from roadload import mbs
-    from roadload.mbs._dynamics import DynamicSystem, TimeLoop
+    from roadload.mbs._dynamics import TimeLoop
 
     duration = _positive(duration, "duration", "s")
     step = _positive(step, "step", "s")
     if frame not in ("chassis", "global"):
         raise InputError(f"frame '{frame}' unknown; accepted: chassis, global")
-    vehicle = rolling(vehicle)
+    if not vehicle.rolling_tyres or not vehicle.torques:
+        raise InputError(f"vehicle '{vehicle.spec.name}' has no rolling tyres or wheel torques: build it with "
+                         f"roadload.car.build_vehicle from a vehicle file with [tyres]")
     road = surface.surface() if hasattr(surface, "surface") else surface
     if not isinstance(road, mbs.RoadSurface):
         raise InputError(f"surface must be a roadload.car.RoadGrid or roadload.mbs.RoadSurface; got "
                          f"{type(surface).__name__}")
     controller = _speed_controller(vehicle, speed, control_rate, speed_gains)
     _check_coverage(vehicle, road, controller.profile, duration)
-    system = DynamicSystem.build(vehicle.model, rolling_tyres=vehicle.rolling_tyres, surface=road,
-                                 torques=vehicle.torques)
+    system = vehicle.dynamic_system(road)
     cm = system.model
     n_steps = int(round(duration / step))
     per_block = max(1, int(round(1.0 / (control_rate * step))))
@@ -250,39 +251,6 @@ def _finer_block(loop, failure, rack, torque, into, t: float, options: dict):
                                      else np.vstack([torque] * 2), t0=t + n * step, state=end, equilibrate=False,
                                      velocity=end_vel, **options)
     return restarted
-
-
-def rolling(vehicle):
-    """The car with a rolling Magic Formula tyre (``<corner>.tyre``) and a wheel torque
-    (``<corner>.wheel_torque``, upright to wheel about the spindle) per wheel, from its .tir files, where
-    the built car has none yet.
-
-    Parameters
-    ----------
-    vehicle : roadload.car.Vehicle
-        The built car.
-
-    Returns
-    -------
-    roadload.car.Vehicle
-        ``vehicle`` itself when it has its rolling tyres and torques, else a copy with them.
-    """
-    if vehicle.rolling_tyres and vehicle.torques:
-        return vehicle
-    from dataclasses import replace
-
-    from roadload import mbs
-    from roadload.tyre import mf_coefficients
-
-    tyres, torques = [], []
-    for corner in vehicle.corners:
-        side = "left" if corner.endswith("l") else "right"
-        coefficients = mf_coefficients(vehicle.spec.tyres[vehicle.axle(corner)], side=side)
-        tyres.append(mbs.RollingTyre(f"{corner}.tyre", vehicle.wheels[corner], vehicle.wheel_centers[corner],
-                                     vehicle.spindles[corner], None, coefficients))
-        torques.append(mbs.WheelTorque(f"{corner}.wheel_torque", vehicle.uprights[corner], vehicle.wheels[corner],
-                                       vehicle.spindles[corner]))
-    return replace(vehicle, rolling_tyres=tuple(tyres), torques=tuple(torques))
 
 
 def start_on_road(vehicle, road):

@@ -112,11 +112,9 @@ def result_channels(vehicle, outputs=None) -> dict:
         ``loads``, ``accelerations``, ``wheel_centers``, ``tyres``: name -> (channel names, units);
         ``motion``: (channel names, units).
     """
-    from roadload.car._drive import rolling
-    from roadload.mbs._dynamics import DynamicSystem, output_table
+    from roadload.mbs._dynamics import output_table
 
-    vehicle = rolling(vehicle)
-    system = DynamicSystem.build(vehicle.model, rolling_tyres=vehicle.rolling_tyres, torques=vehicle.torques)
+    system = vehicle.dynamic_system()
     names, _, _ = output_table(system, "global", outputs)
     axial = _axial_names(system)
     slips = {f"{t.name}.slip" for t in system.rolling_tyres}

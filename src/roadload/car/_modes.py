@@ -1,8 +1,9 @@
 """Vertical ride modes of the multibody car, and the lumped full car with the same rates.
 
 Linearisation (:func:`linearise_vehicle`): the car on its four vertical tyres with the freedoms a ride model
-does not have frozen by drivers: the chassis' x, y (at its centre of mass) and yaw, the steering
-(``steer``), each wheel's spin relative to its upright. What is left are seven freedoms, the
+does not have frozen by drivers (:func:`roadload.car._statics.frozen_model`, the statics' holds): the
+chassis' x, y (at its centre of mass) and yaw, the steering (``steer``), each wheel's spin relative to
+its upright. What is left are seven freedoms, the
 :class:`roadload.vehicle.FullCar`'s: chassis heave, pitch and roll and four wheel travels. About the
 static equilibrium of that model, the stiffness K = d(Phi_q^T lambda - Q)/dq (the geometric
 stiffness of the reactions included) is the engine's own tangent
@@ -13,7 +14,8 @@ matrices are N^T M N and N^T K N.
 The lumped car (:func:`equivalent_full_car`) is built from the same data, every number taken from
 the corner model by the suspension's own kinematics, not by hand:
 
-* wheel rate (N/m): ``wheel_rate`` of :func:`roadload.suspension.kinematics` at the static travel:
+* wheel rate (N/m): ``wheel_rate`` of :func:`roadload.suspension.kinematics` at the static travel (the
+  corner with the radius its tyres stand at, :func:`on_its_tyres`):
   d(vertical contact load)/d(wheel-centre travel), spring and motion ratio (and its change with
   travel under the spring's preload) included, the bump stop out of contact;
 * unsprung mass (kg): the kinetic-energy equivalent of the corner's bodies (upright with wheel, arms)
@@ -40,13 +42,14 @@ travel, as the multibody car is linearised there.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 from scipy import linalg
 
 from roadload import mbs
 from roadload.car._assembly import CORNERS, RACK, Vehicle
+from roadload.car._statics import frozen_model
 from roadload.errors import SolverError
 from roadload.mbs import _integrator as integrator
 from roadload.mbs import _kernels as kernels
@@ -84,32 +87,6 @@ class VehicleLinearisation:
     system: DynamicSystem
 
 
-def frozen_model(vehicle: Vehicle) -> mbs.Model:
-    """A copy of the car's model with drivers on the freedoms a ride model lacks (module docstring).
-
-    Parameters
-    ----------
-    vehicle : Vehicle
-        The built car.
-    """
-    src = vehicle.model
-    model = mbs.Model(f"{src.name} (ride freedoms)", gravity=src.gravity)
-    for body in src.bodies.values():
-        model.add_body(body.name, body.mass, body.center_of_mass, body.inertia)
-    model.joints = list(src.joints)
-    model.drivers = list(src.drivers)
-    model.elements = list(src.elements)
-    model.bushings = list(src.bushings)
-    cg = src.bodies[vehicle.chassis].center_of_mass
-    model.add_driver("hold_x", mbs.GROUND, vehicle.chassis, cg, (1.0, 0.0, 0.0))
-    model.add_driver("hold_y", mbs.GROUND, vehicle.chassis, cg, (0.0, 1.0, 0.0))
-    model.add_driver("hold_yaw", mbs.GROUND, vehicle.chassis, cg, (0.0, 0.0, 1.0), kind="angle")
-    for corner in vehicle.corners:
-        model.add_driver(f"hold_{corner}_spin", vehicle.uprights[corner], vehicle.wheels[corner],
-                         vehicle.wheel_centers[corner], vehicle.spindles[corner], kind="angle")
-    return model
-
-
 def linearise_vehicle(vehicle: Vehicle) -> VehicleLinearisation:
     """M and K of the seven ride freedoms about the static equilibrium (module docstring).
 
@@ -123,7 +100,8 @@ def linearise_vehicle(vehicle: Vehicle) -> VehicleLinearisation:
     VehicleLinearisation
         The matrices, the basis and the equilibrium.
     """
-    system = DynamicSystem.build(frozen_model(vehicle), tyres=vehicle.vertical_tyres)
+    system = DynamicSystem.build(frozen_model(vehicle), curve_elements=vehicle.curve_elements,
+                                 tyres=vehicle.vertical_tyres)
     cm, tabs = system.model, system.tabs
     state, lam = equilibrium(system, np.zeros(len(cm.drivers)))
     r, p = state.r, state.p
@@ -273,6 +251,34 @@ def static_travel(vehicle: Vehicle, state: mbs.State) -> dict[str, float]:
     return out
 
 
+def on_its_tyres(vehicle: Vehicle, axle: str, state: mbs.State | None = None):
+    """The axle's corner model with the wheel radius the car stands on: the wheel centres' height above
+    the level road in ``state`` (the loaded radius of its tyres), so the kinematics' contact point (roll
+    centre, wheel load) is the road's; the file's own radius without a state.
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The built car.
+    axle : {'front', 'rear'}
+        The axle.
+    state : roadload.mbs.State, optional
+        A static equilibrium of the car on the level road z = 0.
+
+    Returns
+    -------
+    Suspension
+        The corner model (axle coordinates).
+    """
+    susp = vehicle.spec.corners[axle]
+    if state is None:
+        return susp
+    cm = vehicle.model.compile()
+    heights = [cm.point(state, vehicle.wheels[c], cm.local(vehicle.wheels[c], vehicle.wheel_centers[c]))[2]
+               for c in (f"{axle[0]}l", f"{axle[0]}r")]
+    return replace(susp, wheel_radius=float(np.mean(heights)))
+
+
 def equivalent_full_car(vehicle: Vehicle, state: mbs.State | None = None) -> tuple[FullCar, dict, np.ndarray]:
     """The lumped full car of the same vehicle (what each number is: module docstring).
 
@@ -295,7 +301,7 @@ def equivalent_full_car(vehicle: Vehicle, state: mbs.State | None = None) -> tup
     travel = static_travel(vehicle, state) if state is not None else dict.fromkeys(vehicle.corners, 0.0)
     rates: dict[str, float] = {}
     for axle, corner in (("front", "fl"), ("rear", "rl")):
-        susp = spec.corners[axle]
+        susp = on_its_tyres(vehicle, axle, state)
         s = 0.5 * (travel[corner] + travel[corner[0] + "r"])
         rates[f"{axle}_static_travel"] = s
         table = kinematics(susp, np.array([s - 1e-3, s, s + 1e-3]))

@@ -15,7 +15,8 @@ Layout (see ``examples/models/vehicle_saloon.toml``)::
     [anti_roll_bar.front|rear]   (optional) stiffness (N m/rad: torque per twist of one arm
                   against the other), pivot (the left bar bearing on the chassis), arm_end (the left
                   arm's drop-link end), link_body (the corner body the drop link pulls on: 'lca',
-                  'upright', ...), link_point (the drop link's lower end on it), mass (kg, the bar)
+                  'upright', ...), link_point (the drop link's lower end on it: [x, y, z] or the name
+                  of one of the corner file's hardpoints), mass (kg, the bar)
     [tyres]       front, rear: .tir files (relative to the vehicle file)
     [wheels]      mass (kg, rim + tyre), spin_inertia (kg m^2), diametral_inertia (optional,
                   default half the spin inertia: a thin ring): taken off each corner's upright,
@@ -35,7 +36,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
-from pydantic import Field
+from pydantic import ConfigDict, Field
 
 from roadload._io import StrictModel, did_you_mean, read_toml, validate_file
 from roadload.errors import FileFormatError, InputError, ModelError, RoadloadError
@@ -48,7 +49,13 @@ AXLES = ("front", "rear")
 Vector = tuple[float, float, float]
 
 
-class _VehicleSection(StrictModel):
+class _Finite(StrictModel):
+    """A vehicle-file table: unknown keys refused (StrictModel), and no NaN or infinite number."""
+
+    model_config = ConfigDict(allow_inf_nan=False)
+
+
+class _VehicleSection(_Finite):
     name: str = "vehicle"
     length_unit: str = "mm"
     wheelbase: float = Field(gt=0)
@@ -60,47 +67,47 @@ class _VehicleSection(StrictModel):
     source: str = ""
 
 
-class _Chassis(StrictModel):
+class _Chassis(_Finite):
     mass: float = Field(gt=0)
     inertia: tuple[float, float, float]
 
 
-class _Corner(StrictModel):
+class _Corner(_Finite):
     model: str
     bushings: bool = False
 
 
-class _Corners(StrictModel):
+class _Corners(_Finite):
     front: _Corner
     rear: _Corner
 
 
-class _AntiRollBar(StrictModel):
+class _AntiRollBar(_Finite):
     stiffness: float = Field(gt=0)
     pivot: Vector
     arm_end: Vector
     link_body: str
-    link_point: Vector
+    link_point: Vector | str
     mass: float = Field(default=2.0, gt=0)
 
 
-class _AntiRollBars(StrictModel):
+class _AntiRollBars(_Finite):
     front: _AntiRollBar | None = None
     rear: _AntiRollBar | None = None
 
 
-class _Tyres(StrictModel):
+class _Tyres(_Finite):
     front: str
     rear: str
 
 
-class _Wheels(StrictModel):
+class _Wheels(_Finite):
     mass: float = Field(gt=0)
     spin_inertia: float = Field(gt=0)
     diametral_inertia: float | None = Field(default=None, gt=0)
 
 
-class _File(StrictModel):
+class _File(_Finite):
     vehicle: _VehicleSection
     chassis: _Chassis
     corners: _Corners
@@ -286,8 +293,16 @@ def vehicle_from_dict(raw: dict, where: str = "<memory>", base: str | Path = "."
         if pivot[1] <= 0:
             raise FileFormatError(f"vehicle file '{where}': key 'anti_roll_bar.{axle}.pivot': the left bearing "
                                   f"needs y > 0 (the right one mirrors it)")
-        bars[axle] = AntiRollBarSpec(bar.stiffness, pivot, end, bar.link_body,
-                                     unit * np.asarray(bar.link_point, float), bar.mass)
+        if isinstance(bar.link_point, str):
+            hardpoints = corners[axle].hardpoints
+            if bar.link_point not in hardpoints:
+                raise FileFormatError(f"vehicle file '{where}': key 'anti_roll_bar.{axle}.link_point' = "
+                                      f"'{bar.link_point}' is not a hardpoint of the {axle} corner file; "
+                                      f"{did_you_mean(bar.link_point, hardpoints)}")
+            link = hardpoints[bar.link_point].copy()   # already SI, in the axle's coordinates
+        else:
+            link = unit * np.asarray(bar.link_point, float)
+        bars[axle] = AntiRollBarSpec(bar.stiffness, pivot, end, bar.link_body, link, bar.mass)
     tyres = {axle: _tir(base, getattr(data.tyres, axle), where, axle) for axle in AXLES}
     w = data.wheels
     for axle in AXLES:

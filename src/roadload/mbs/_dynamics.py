@@ -6,7 +6,10 @@
 driver (g = Phi_q^T lambda, [SuspensionLoadsMethod] eq. 5, moved to the joint point) and the force of every
 element, bushing and tyre: ``fx fy fz mx my mz`` on the body farther from the chassis (the
 joint's child, the element's body b) from its partner, plus the axial force (tension positive
-for a distance link, compression positive for springs, dampers, stops and tyres).
+for a distance link, compression positive for springs, dampers, stops and tyres). A rolling tyre
+gives its contact force and moment on the wheel at the contact point (axial: Fz; in the
+``joint`` frame the contact frame e_x, e_y, n) and, under ``<name>.slip``, its slips
+(``mbs.SLIP_CHANNELS``); a wheel torque its moment on body b (axial: the torque).
 
 Initial conditions (consistent, Arnold & Bruels 2007 sec. 4): the static equilibrium at the
 drive's first value (Newton on ``Q - Phi_q^T lambda = 0, Phi = 0`` with the same forces as the
@@ -188,7 +191,8 @@ class DynamicResult:
     time : numpy.ndarray
         Times of the steps, s, shape ``(n_steps + 1,)``.
     names : tuple of str
-        The outputs (joints, drivers, elements, bushings, tyres).
+        The outputs (joints, drivers, elements, bushings, tyres, rolling tyres and their
+        ``<name>.slip``, wheel torques).
     loads : numpy.ndarray
         ``(fx fy fz mx my mz axial)`` per step and output (N, N m), in ``frame``, shape
         ``(n_steps + 1, n_outputs, 7)``.
@@ -297,9 +301,11 @@ def equilibrium(system: DynamicSystem, drive0, road0=None, state: State | None =
                                 road_z, road_v, 0.0, 1.0)
         try:
             if system.rolling_tyres:
-                # rcond: a direction whose stiffness is round-off of the finite differences (1e-9 of
-                # the largest) is a free one, not a stiff one to move along
-                step = np.linalg.lstsq(s, -res, rcond=1e-9)[0]
+                # rcond: a direction whose stiffness is the round-off of the forward differences
+                # (force round-off 1e-16 F over the 1e-7 perturbation: measured 1e-14 of the largest
+                # singular value on a free car) is a free one, not one to move along; a weak physical
+                # stiffness (a car's x-pitch coupling: 1e-10) is kept
+                step = np.linalg.lstsq(s, -res, rcond=1e-12)[0]
             else:
                 step = np.linalg.solve(s, -res)
         except np.linalg.LinAlgError:
@@ -593,19 +599,24 @@ class TimeLoop:
 def _road_arrays(system: DynamicSystem, n_steps: int, road, torque=None):
     """The kernels' per-step input rows (z, z'): the vertical tyres' road (at least one column),
     then the wheel torques (N m; their rates are not used)."""
-    nt = max(1, len(system.tyres))
-    if road is None:
-        if system.tyres:
-            raise InputError("the model has tyres: give road = (z, z') arrays")
-        zeros = np.zeros((n_steps + 1, nt))
-        road = (zeros, zeros)
-    road = tuple(np.ascontiguousarray(np.asarray(x, float).reshape(n_steps + 1, nt)) for x in road)
+    road = _tyre_road(system, n_steps, road)
     values = _torque_values(system, n_steps, torque)
     if values is None:
         return road
     z = np.ascontiguousarray(np.concatenate([road[0], values], axis=1))
     v = np.ascontiguousarray(np.concatenate([road[1], np.zeros_like(values)], axis=1))
     return z, v
+
+
+def _tyre_road(system: DynamicSystem, n_steps: int, road):
+    """The vertical tyres' road (z, z'), (n_steps + 1, max(1, n_tyres)) each."""
+    nt = max(1, len(system.tyres))
+    if road is None:
+        if system.tyres:
+            raise InputError("the model has tyres: give road = (z, z') arrays")
+        zeros = np.zeros((n_steps + 1, nt))
+        return zeros, zeros
+    return tuple(np.ascontiguousarray(np.asarray(x, float).reshape(n_steps + 1, nt)) for x in road)
 
 
 def _torque_values(system: DynamicSystem, n_steps: int, torque) -> np.ndarray | None:
@@ -667,7 +678,7 @@ def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=
     if not (step > 0 and np.isfinite(step)) or n_steps < 1:
         raise InputError(f"step must be > 0 s and n_steps >= 1, got {step}, {n_steps}")
     s, sd, sdd = _drive_arrays(n_steps, system.n_drivers, drive, "drive")
-    road_z, road_v = _road_arrays(system, n_steps, road)
+    road_z, road_v = _tyre_road(system, n_steps, road)
     torque = _torque_values(system, n_steps, torque)
     loop, first, first_monitor = TimeLoop.start(
         system, step, (s, sd, sdd), (road_z, road_v), torque, t0=t0, frame=frame, outputs=outputs, rho_inf=rho_inf,

@@ -17,7 +17,7 @@ import pytest
 from roadload import car
 from roadload.car._control import ConstantRadius
 from roadload.car._drive import simulate
-from roadload.car._roads import event_surface
+from roadload.car._roads import RoadEvent, event_surface
 from roadload.errors import InputError
 
 VEHICLE = Path(__file__).resolve().parents[1] / "examples" / "models" / "vehicle_saloon.toml"
@@ -100,3 +100,36 @@ def test_braking_event(saloon):
     rear = np.mean(run.tyres["rl"]["fx"][window] + run.tyres["rr"]["fx"][window])
     assert front / (front + rear) == pytest.approx(0.7, rel=0.02)
     assert np.all(m["wheel_torque"][window] < 0)
+
+
+def test_a_failed_block_is_redone_in_finer_steps(saloon, monkeypatch):
+    """A block the time loop cannot take (forced here, on a 20 mm bump under the front-left wheel) is redone
+    in steps five times finer from its start and the run goes on. Against the same run uninterrupted (an
+    independent second integration): identical before the block; over the block and 30 ms after it within
+    5e-3 of the corner's largest load (the lower ball joint's 6 kN peak; 1.7e-3 measured: the restarts of the
+    generalized-alpha history at the block's start and end each set off a transient of a few steps, 10 N in the
+    upper ball joint, which rho_inf = 0.8 damps); after that within 1e-3 of each channel's own peak (6e-4
+    measured: the two integrations' discretisation errors at 1 ms and 0.2 ms on the bump)."""
+    from roadload.errors import SolverError
+    from roadload.mbs._dynamics import TimeLoop
+
+    road = event_surface(30.0, 0.01, [RoadEvent("bump", 4.0, 0.6, 0.02, track="left")], 1.56, lead_in=5.0)
+    reference = simulate(saloon, road, 1.0, 1e-3, speed=10.0)
+    original = TimeLoop.advance
+    armed = [True]
+
+    def failing(self, *args, **kwargs):
+        if armed[0] and self.steps_done >= 400:
+            armed[0] = False
+            raise SolverError("a block the loop cannot take")
+        return original(self, *args, **kwargs)
+
+    monkeypatch.setattr(TimeLoop, "advance", failing)
+    redone = simulate(saloon, road, 1.0, 1e-3, speed=10.0)
+    assert not armed[0]
+    largest = np.max(reference["fl.lca_outer"]["magnitude"])
+    for element in ("fl.lca_outer", "fl.uca_outer", "fl.tierod", "fl.spring", "rl.spring", "fl.tyre"):
+        ours, theirs = redone[element]["magnitude"], reference[element]["magnitude"]
+        np.testing.assert_array_equal(ours[:401], theirs[:401])
+        assert np.max(np.abs(ours[401:440] - theirs[401:440])) <= 5e-3 * largest, element
+        assert np.max(np.abs(ours[440:] - theirs[440:])) <= 1e-3 * np.max(np.abs(theirs)), element

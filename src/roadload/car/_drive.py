@@ -195,7 +195,8 @@ def _finer_block(loop, failure, rack, torque, into, t: float, options: dict):
     """The block the loop could not integrate, in ``FINER`` steps per step from its start; then a new loop
     at the run's step from the block's end (the outputs at the run's steps are the fine loop's every
     ``FINER``-th). The generalized-alpha history restarts twice (consistent accelerations from the state):
-    a few steps of the integrator's start-up, where a landing wheel or a kerb face was anyway.
+    each restart sets off a numerical transient of a few steps (about 2e-3 of the corner's largest load,
+    tests/test_car_drive.py), where a landing wheel or a kerb face was anyway.
 
     Parameters
     ----------

@@ -36,9 +36,9 @@ def level_run(saloon):
 
 
 def test_level_road_carries_the_weight_at_the_speed(saloon, level_run):
-    """Over the last second of 3 s the four vertical tyre forces sum to the weight (mean, 1e-4: the start
-    from the vertical point followers' statics sets off a bounce of 80 N, 0.5 %, which has decayed to about 1 N
-    by then) and the mean speed is the target (PI: 1e-3)."""
+    """Over the last second of 3 s the four vertical tyre forces sum to the weight (mean, 1e-4: at speed the
+    tyres take up the toe and camber forces the statics do not have, which sets off a bounce of 40 N, 0.3 %,
+    decayed to about 1 N by then) and the mean speed is the target (PI: 1e-3)."""
     last = slice(-1000, None)
     total = sum(level_run.tyres[c]["fz"][last] for c in saloon.corners)
     assert np.mean(total) == pytest.approx(saloon.total_mass * G, rel=1e-4)

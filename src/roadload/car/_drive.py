@@ -140,11 +140,12 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
     chassis = cm.index(vehicle.chassis)
 
     v0 = controller.profile.speed(0.0)
+    statics = start_on_road(vehicle, road)
     zeros = np.zeros((2, system.n_drivers))
     loop, first, first_monitor = TimeLoop.start(
         system, step, (zeros, zeros, zeros), None, np.zeros((2, len(system.torques))), frame="global",
-        outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh, state=start_on_road(vehicle, road),
-        equilibrate=False, velocity=_rolling_velocity(vehicle, cm, v0))
+        outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh, state=statics.state,
+        equilibrate=False, velocity=_rolling_velocity(vehicle, cm, v0, statics.wheel_loads))
     loads = np.empty((n_steps + 1, len(loop.names), 7))
     monitor = np.empty((n_steps + 1, 4))
     states = np.empty((n_steps + 1, cm.nb, 13))
@@ -255,42 +256,27 @@ def _finer_block(loop, failure, rack, torque, into, t: float, options: dict):
 
 
 def start_on_road(vehicle, road):
-    """The car at rest at the start: its static equilibrium on the level road z = 0 (the car's statics,
-    :func:`roadload.car.static_solution`), which the lead-in of :mod:`roadload.car._roads` gives under all
-    four wheels.
+    """The car at rest at the start: its static equilibrium on ``road`` on its rolling tyres' vertical
+    contact (the car's statics, :func:`roadload.car.static_solution` with ``tyres='rolling'``).
 
     The statics hold the chassis' x, y, yaw and the wheels' spin by carcass springs and parking brakes
-    that carry a few N at most; the time loop starts from the state without them (its rolling tyres'
-    vertical contact is the vertical point followers' of the statics, from the same .tir files).
+    that carry a few N at most; the time loop starts from the state without them.
 
     Parameters
     ----------
     vehicle : roadload.car.Vehicle
         The built car.
     road : roadload.mbs.RoadSurface
-        The road under it; level at z = 0 under every wheel at the start.
+        The road under it.
 
     Returns
     -------
-    roadload.mbs.State
-        The equilibrium configuration.
+    roadload.car.VehicleStatics
+        The equilibrium configuration and its wheel loads.
     """
     from roadload import car
 
-    xs = np.array([c[0] for c in vehicle.wheel_centers.values()])
-    ys = np.array([c[1] for c in vehicle.wheel_centers.values()])
-    heights = _road_heights(road, xs, ys)
-    if np.max(np.abs(heights)) > 1e-9:
-        raise InputError(f"the road under the standing car is not level at z = 0 (heights {np.round(heights, 6)} m "
-                         f"under the wheels): give it a lead-in (roadload.car._roads, lead_in >= the wheelbase)")
-    return car.static_solution(vehicle).state
-
-
-def _road_heights(road, x, y) -> np.ndarray:
-    """Bilinear heights of the engine's road at points (m), as the tyres read them."""
-    from roadload.car._roads import RoadGrid
-
-    return RoadGrid(road.x0, road.dx, road.y0, road.dy, road.z).height(x, y)
+    return car.static_solution(vehicle, road, tyres="rolling")
 
 
 def _positive(value: float, name: str, unit: str) -> float:
@@ -326,18 +312,20 @@ def _check_coverage(vehicle, road, profile: SpeedProfile, duration: float) -> No
                          f"the road or give it a lead-in")
 
 
-def _rolling_velocity(vehicle, cm, v0: float) -> np.ndarray:
-    """Every body moving at v0 along +x, each wheel spinning forward at v0 over its loaded radius."""
+def _rolling_velocity(vehicle, cm, v0: float, wheel_loads: dict) -> np.ndarray:
+    """Every body moving at v0 along +x, each wheel spinning forward at v0 over its effective rolling radius
+    at its static load (:func:`roadload.tyre.mf_effective_radius`): the free-rolling spin, no slip."""
+    from roadload.tyre import mf_effective_radius
+
     vel = np.zeros((cm.nb, 6))
     vel[:, 0] = v0
     for tyre in vehicle.rolling_tyres:
         b = cm.index(tyre.body)
         axis = np.asarray(tyre.spin_axis, float)
         axis = axis / np.linalg.norm(axis) * (1.0 if axis[1] >= 0 else -1.0)
-        radius = float(tyre.radius) if tyre.radius else 0.3
-        vel[b, 3:6] = axis * v0 / (0.98 * radius)  # about 2 % deflection: the loaded radius
+        radius = mf_effective_radius(tyre.coefficients, tyre.radius, wheel_loads[tyre.name.split(".")[0]])
+        vel[b, 3:6] = axis * v0 / radius
     return vel
-
 
 def _chassis_speed(p: np.ndarray, vel: np.ndarray) -> tuple[float, float]:
     """Forward speed (along the chassis' horizontal heading, m/s) and yaw rate (rad/s) of the chassis."""

@@ -133,3 +133,28 @@ def test_a_failed_block_is_redone_in_finer_steps(saloon, monkeypatch):
         np.testing.assert_array_equal(ours[:401], theirs[:401])
         assert np.max(np.abs(ours[401:440] - theirs[401:440])) <= 5e-3 * largest, element
         assert np.max(np.abs(ours[440:] - theirs[440:])) <= 1e-3 * np.max(np.abs(theirs)), element
+
+
+def test_steady_turn_load_transfer_against_the_statics(saloon):
+    """Half a g on a 40 m circle (14 m/s): the lateral load transfer of the two axles together, against the
+    car's own quasi-static d'Alembert solution at the measured a_y (car.lateral_load_transfer: gravity tilted
+    to (0, -a_y, -g)) plus what only the moving car has, the wheels' gyroscopic moment: each spinning wheel's
+    angular momentum I_s omega_s turned at the yaw rate r needs 4 I_s omega_s r about x from the road, that is
+    4 I_s omega_s r / B more transfer (1.3 % here). Within 2 %, as the car's statics against the hand
+    calculation; 1.25 % remains, not separated here (the statics' carcass springs let the car shift on its
+    contact patches, the turn is steered, the PI still trims)."""
+    from roadload.car._roads import RoadGrid
+
+    radius, a_y = 40.0, 0.5 * G
+    speed = float(np.sqrt(a_y * radius))
+    grid = RoadGrid(-5.0, 0.1, -45.0, 5.0, np.zeros((1100, 20)))
+    run = simulate(saloon, grid, 6.0, 1e-3, speed=speed, steer=ConstantRadius(radius, 2.75, start=0.2, ramp=1.5))
+    last = slice(-500, None)
+    m = run.motion
+    fz = {c: np.mean(run.tyres[c]["fz"][last]) for c in saloon.corners}
+    dynamic = 0.5 * (fz["fr"] - fz["fl"]) + 0.5 * (fz["rr"] - fz["rl"])
+    static = car.lateral_load_transfer(saloon, float(np.mean(m["ay"][last]))).multibody
+    spin = np.mean([np.mean(run.tyres[c]["omega"][last]) for c in saloon.corners])
+    track = float(saloon.wheel_centers["fl"][1] - saloon.wheel_centers["fr"][1])
+    gyroscopic = 4.0 * saloon.spec.wheel_spin_inertia * abs(spin) * np.mean(m["yaw_rate"][last]) / track
+    assert dynamic == pytest.approx(static["front"] + static["rear"] + gyroscopic, rel=0.02)

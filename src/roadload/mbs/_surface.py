@@ -2,17 +2,25 @@
 
 ``RoadSurface(x0, dx, y0, dy, z)`` holds the heights ``z[i, j]`` (m) at ``x = x0 + i dx``,
 ``y = y0 + j dy`` (global ISO 8855 axes: x forward, y left, z up); between the nodes the height is
-bilinear, and its slope (dz/dx, dz/dy, for the contact normal) is that of the bilinear patch. The
-compiled force kernel (:func:`surface_height`) reads both at each rolling tyre's contact point at
-every Newton iteration, so a vehicle whose position is a state rolls over it (no per-step
-height table).
+bilinear (:func:`surface_height`). The compiled force kernel reads the height and the slope (for
+the contact normal) at each rolling tyre's contact point at every Newton iteration, so a vehicle
+whose position is a state rolls over it (no per-step height table).
 
-For the contact normal the kernel takes the slope as the central difference over one node
-spacing either side (:func:`contact_surface`), ``(h(x + dx) - h(x - dx)) / 2 dx`` (one-sided at
-the grid's edges): the bilinear patch's own slope jumps at every node line, and a point follower
-whose normal jumped there would move its contact point by R0 times the jump (12 mm for a slope
-change of 0.03), a jump of the force that stalls Newton on a rough road; the central difference
-is continuous and equals the slope on a plane.
+A tyre feels the road through its contact patch, not at a point: the kernel
+(:func:`contact_surface`) reads the height averaged along x with triangular weights over a window
+of ``b`` either side of the contact point (a rolling tyre takes b = R0 / 4, about half its contact
+length, or one node spacing if that is longer), and the slope of that averaged surface for the
+contact normal. The average is smooth where the bilinear patch has kinks (its slope jumps at every
+node line): its slope is continuous even over a step, so the contact force is continuous and is
+the gradient of the tyre's spring energy (a point follower on the raw grid moves its contact point
+by R0 times each slope jump: a jump of the force that stalls Newton, and energy out of nothing). A
+step of height H becomes an S-curve of length 2 b (a rigid disc of radius R0 meets it over
+sqrt(2 R0 H): 0.15 m for 3 cm); on a plane or a ramp the averaged height is the height itself. The
+averages come from the heights' first and second integrals along x (``grid[1]``, ``grid[2]``). Across
+(y) the height stays linear between the node lines; the cross slope for the normal is the
+central difference over b or one node spacing either side, continuous across the node lines (a
+two-track grid's wheels run along them), at the price of not being the height's own y-gradient:
+the lateral part of the normal force is then not exactly conservative.
 
 Off the grid: a contact point outside ``[x0, x0 + (nx - 1) dx] x [y0, y0 + (ny - 1) dy]`` has no
 height. The kernel then returns NaN (the force becomes non-finite and the step stops) and writes
@@ -22,12 +30,13 @@ stops with that message, never on a silently held edge height.
 
 Flat tables: ``info = [x0, dx, y0, dy, nx, ny, flat, off, tyre, x, y]`` (``flat`` = 1 for the
 level road z = 0 of a system built without a surface; the last four are the off-grid flag, written
-by the kernel) and ``z`` (nx, ny).
+by the kernel) and ``grid`` (3, nx, ny): the heights and their first and second integrals along x.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numba import njit
@@ -133,28 +142,44 @@ class RoadSurface:
         return out
 
     def tables(self) -> tuple[np.ndarray, np.ndarray]:
-        """The flat tables of the force kernel: ``info`` (11,) and the heights (nx, ny).
+        """The flat tables of the force kernel: ``info`` (11,) and the grid (2, nx, ny).
 
         Returns
         -------
         info : numpy.ndarray
             ``[x0, dx, y0, dy, nx, ny, flat = 0, off-grid flag = 0, tyre, x, y]``.
-        z : numpy.ndarray
-            The heights, m, a contiguous copy.
+        grid : numpy.ndarray
+            Read-only, shape (3, nx, ny): ``grid[0]`` the heights (m), ``grid[1]`` their integral along x from x0
+            on each node line (m^2), ``grid[2]`` the integral of that (m^3), exact for the bilinear
+            surface.
         """
         nx, ny = self.z.shape
         info = np.array([self.x0, self.dx, self.y0, self.dy, nx, ny, 0.0, 0.0, -1.0, 0.0, 0.0])
-        return info, np.ascontiguousarray(self.z, dtype=float).copy()
+        return info, self._grid
+
+    @cached_property
+    def _grid(self) -> np.ndarray:
+        """The heights and their first and second integrals along x (read-only, shared by systems)."""
+        z, dx = self.z, self.dx
+        grid = np.zeros((3, *z.shape))
+        grid[0] = z
+        z0, dz = z[:-1], z[1:] - z[:-1]  # the linear pieces, node to node
+        grid[1, 1:] = np.cumsum(dx * (z0 + 0.5 * dz), axis=0)
+        grid[2, 1:] = np.cumsum(dx * (grid[1, :-1] + dx * (0.5 * z0 + dz / 6.0)), axis=0)
+        grid.flags.writeable = False
+        return grid
 
 
 def flat_tables() -> tuple[np.ndarray, np.ndarray]:
     """The tables of the level road z = 0 everywhere (a system built without a surface)."""
     info = np.array([0.0, 1.0, 0.0, 1.0, 2.0, 2.0, 1.0, 0.0, -1.0, 0.0, 0.0])
-    return info, np.zeros((2, 2))
+    grid = np.zeros((3, 2, 2))
+    grid.flags.writeable = False  # as a surface's (one array type for the kernels)
+    return info, grid
 
 
 @njit(cache=True)
-def surface_height(info, z, x, y):
+def surface_height(info, grid, x, y):
     """(height, dz/dx, dz/dy) at global (x, y); NaN height off the grid (the flag is not written here).
 
     Bilinear on the cell holding the point; a point on the last node line belongs to the last cell."""
@@ -168,6 +193,7 @@ def surface_height(info, z, x, y):
     i = min(int(u), nx - 2)
     j = min(int(w), ny - 2)
     fu, fw = u - i, w - j
+    z = grid[0]
     z00, z10, z01, z11 = z[i, j], z[i + 1, j], z[i, j + 1], z[i + 1, j + 1]
     h = (z00 * (1.0 - fu) + z10 * fu) * (1.0 - fw) + (z01 * (1.0 - fu) + z11 * fu) * fw
     sx = ((z10 - z00) * (1.0 - fw) + (z11 - z01) * fw) / info[DX]
@@ -176,17 +202,59 @@ def surface_height(info, z, x, y):
 
 
 @njit(cache=True)
-def contact_surface(info, z, x, y):
-    """(height, s_x, s_y) at global (x, y) for a tyre contact: the bilinear height and the slope as
-    central differences over one node spacing (sample points clamped to the grid); NaN height off
-    the grid."""
-    h, sx, sy = surface_height(info, z, x, y)
+def _integrals(info, grid, j, x):
+    """(C, S) on node line j at x: C the height's integral along x from x0 (m^2), S the integral of
+    C (m^3), exact for the linear pieces (from their values at the nodes, ``grid[1]``, ``grid[2]``)."""
+    nx = int(info[NX])
+    dx = info[DX]
+    u = (x - info[X0]) / dx
+    i = min(max(int(u), 0), nx - 2)
+    f = u - i
+    z0, dz = grid[0, i, j], grid[0, i + 1, j] - grid[0, i, j]
+    c0 = grid[1, i, j]
+    c = c0 + dx * (z0 * f + 0.5 * dz * f * f)
+    s = grid[2, i, j] + dx * (c0 * f + dx * (0.5 * z0 * f * f + dz * f * f * f / 6.0))
+    return c, s
+
+
+@njit(cache=True)
+def _averaged(info, grid, x, y, b):
+    """(height, dheight/dx) at (x, y) of the surface averaged along x with triangular weights over b
+    either side (the node lines' averages, linear in y between them)."""
+    ny = int(info[NY])
+    w = (y - info[Y0]) / info[DY]
+    j = min(max(int(w), 0), ny - 2)
+    fw = w - j
+    inv = 1.0 / (b * b)
+    hf = 0.0
+    sx = 0.0
+    for e in range(2):
+        ca, sa = _integrals(info, grid, j + e, x - b)
+        cm, sm = _integrals(info, grid, j + e, x)
+        cb, sb = _integrals(info, grid, j + e, x + b)
+        weight = fw if e == 1 else 1.0 - fw
+        hf += weight * (sb - 2.0 * sm + sa) * inv
+        sx += weight * (cb - 2.0 * cm + ca) * inv
+    return hf, sx
+
+
+@njit(cache=True)
+def contact_surface(info, grid, x, y, base):
+    """(height, s_x, s_y) of the road as a tyre feels it at global (x, y): the bilinear height
+    averaged along x with triangular weights over ``base`` (m, at least one node spacing) either
+    side and its exact x-slope, and the y-slope as the central difference of that average over
+    ``base`` (at least one node spacing) either side; NaN height when (x, y) is off the grid. Near
+    the grid's edges the windows shrink to fit."""
+    h, sx, sy = surface_height(info, grid, x, y)
     if info[FLAT] != 0.0 or not np.isfinite(h):
         return h, sx, sy
     lo_x, hi_x = info[X0], info[X0] + (info[NX] - 1.0) * info[DX]
+    b = min(max(base, info[DX]), x - lo_x, hi_x - x)
+    if b < 1e-6 * info[DX]:
+        return h, sx, sy
+    hf, sx = _averaged(info, grid, x, y, b)
     lo_y, hi_y = info[Y0], info[Y0] + (info[NY] - 1.0) * info[DY]
-    xa, xb = max(lo_x, x - info[DX]), min(hi_x, x + info[DX])
-    ya, yb = max(lo_y, y - info[DY]), min(hi_y, y + info[DY])
-    sx = (surface_height(info, z, xb, y)[0] - surface_height(info, z, xa, y)[0]) / (xb - xa)
-    sy = (surface_height(info, z, x, yb)[0] - surface_height(info, z, x, ya)[0]) / (yb - ya)
-    return h, sx, sy
+    by = max(base, info[DY])
+    ya, yb = max(lo_y, y - by), min(hi_y, y + by)
+    sy = (_averaged(info, grid, x, yb, b)[0] - _averaged(info, grid, x, ya, b)[0]) / (yb - ya)
+    return hf, sx, sy

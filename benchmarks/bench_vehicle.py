@@ -4,7 +4,7 @@ process; and where the car's time goes.
 
 The car: the bundled saloon (examples/models/vehicle_saloon.toml: double wishbone front, five-link rear, two
 anti-roll bars, four MF 6.1 rolling tyres, the speed controller at 100 Hz) on the example's Belgian block at
-30 km/h (tyres enveloped over 250 mm), and on a level road at the same speed. The peer: each corner's model
+30 km/h, and on a level road at the same speed. The peer: each corner's model
 file driven by that corner's wheel-centre motion relative to the chassis (the load cascade; rigid pivots as
 in the car), one after the other: the work a four-corner schedule does for the same record. The exudyn peer
 of bench_dynamics.py is one corner; the same car in exudyn was not built (see benchmarks/README.md).
@@ -51,7 +51,7 @@ def timed(function, *args, **kwargs):
 def roads(vehicle, seconds: float):
     length = SPEED * seconds * 1.2 + 3.0
     behind = 2.75 + 1.0
-    pave = belgian_block_surface(length, 0.01, 1, 1.56, x0=2.0, lead_in=2.0 + behind, envelope=0.25)
+    pave = belgian_block_surface(length, 0.01, 1, 1.56, x0=2.0, lead_in=2.0 + behind)
     level = event_surface(length + 2.0, 0.01, [], 1.56, lead_in=behind)
     return {"belgian block": pave, "level road": level}
 

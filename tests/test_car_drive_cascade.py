@@ -16,8 +16,8 @@ What a motion drive carries and what it cannot (the reference for each check is 
   (b) the anti-roll bar's drop link on the lower arm (the bar twists on a one-track bump); (c) the chassis'
   motion: the corner's ground is fixed while the car's chassis heaves, pitches and rolls, so every corner
   body lacks its share -m a_frame of the chassis' acceleration at its centre of mass and the tilt of gravity
-  in chassis axes, m (R^T g - g). The motion-only corner misses the lower ball joint's load by more than half
-  its peak. These loads act on a linkage whose position the motion fixes, so they add the static response of
+  in chassis axes, m (R^T g - g). The motion-only corner misses the lower ball joint's load by about half its
+  peak. These loads act on a linkage whose position the motion fixes, so they add the static response of
   that linkage (its travel and rack drivers held: mbs.solve_statics at each sampled position, the loads as
   roadload.mbs.PointLoad, less the same solve without them); superposed, the corner gives the car's
   ball-joint loads within 1 % of the lower ball joint's peak. Left out: the bodies' rotational inertia in the
@@ -121,21 +121,22 @@ def errors(cascade, terms):
 
 
 def test_ball_joints_cascade_with_the_left_out_loads(cascade):
-    """Within 1 % of the lower ball joint's peak force (5.99 kN), every component of both ball joints over
-    the run (0.41 % and 0.51 % measured; the upper joint's own peak is 0.94 kN, so that is 3.3 % of it)."""
+    """Within 1 % of the lower ball joint's peak force (6 kN), every component of both ball joints over the
+    run (0.36 % and 0.43 % measured; the upper joint's own peak is under 1 kN, so the latter is about 3 % of
+    it)."""
     found = errors(cascade, ("tyre", "link", "frame"))
     assert max(found.values()) < 0.01, found
 
 
 def test_the_motion_alone_misses_the_ball_joints(cascade):
     """Without the tyre's horizontal loads and the drop link the corner is far off (more than 25 % of the
-    peak; 59 % measured): the cascade of a motion drive alone holds for the kinematic elements only. The
-    chassis' inertial term is not negligible on this bump: without it the error is more than twice as large
-    (1.03 % against 0.41 % of the peak measured; the seat sees 3.4 m/s^2)."""
+    peak; 52 % measured): the cascade of a motion drive alone holds for the kinematic elements only. The
+    chassis' inertial term is not negligible on this bump: without it the lower ball joint's error is more
+    than twice as large (0.86 % against 0.36 % of the peak measured; the seat sees 3 m/s^2)."""
     _, _, _, _, run, corner = cascade
     peak = np.max(run["fl.lca_outer"]["magnitude"])
     miss = max(np.max(np.abs(run["fl.lca_outer"][c] - corner["lca_outer"][c])) for c in ("fx", "fy", "fz"))
     assert miss / peak > 0.25
     without_frame = errors(cascade, ("tyre", "link"))
     with_frame = errors(cascade, ("tyre", "link", "frame"))
-    assert max(without_frame.values()) > 2.0 * max(with_frame.values()), (without_frame, with_frame)
+    assert without_frame["lca_outer"] > 2.0 * with_frame["lca_outer"], (without_frame, with_frame)

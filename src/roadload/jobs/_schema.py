@@ -227,10 +227,10 @@ class SurfaceSource(_Strict):
     height_std: NonNegative = Field(0.008, description="Belgian block: standard deviation of the sett tops, m")
     gap_depth: NonNegative = Field(0.015, description="Belgian block: joint depth below the sett tops, m")
     events: list[RoadEventSpec] = Field(default_factory=list, description="events: [[source.events]] tables")
-    contact_length: NonNegative = Field(0.25, description="tyre enveloping: the profile averaged over this "
-                                                          "contact-patch length, m (roadload.road.envelope; 0.25: "
-                                                          "ASTM E1926's 250 mm), so the point-follower tyres ride "
-                                                          "over joints and faces; 0: none")
+    contact_length: NonNegative = Field(0.0, description="extra tyre enveloping: the profile first averaged over "
+                                                         "this length, m (roadload.road.envelope); 0 (default): "
+                                                         "none, the rolling tyre's own contact averaging (its "
+                                                         "triangular weights over R0 / 4 either side) only")
     file: str | None = Field(None, description="OpenCRG file, relative to the job file (road = \"crg\")")
 
     @model_validator(mode="after")

@@ -117,7 +117,13 @@ def test_against_the_rainflow_package(tmp_path, seed):
 @settings(max_examples=30, deadline=None)
 @given(st.lists(st.integers(min_value=1, max_value=900), min_size=1, max_size=6))
 def test_any_split_into_blocks_gives_the_whole_record_result(tmp_path_factory, sizes):
-    """Streaming equals batch: the evaluator fed in any blocks returns the one-block result exactly."""
+    """Streaming equals batch: the evaluator fed in any blocks returns the one-block result.
+
+    The cycles (the streaming counter's own guarantee), their count, the largest range and the matrices are
+    equal exactly; the damage sums are taken block by block (the evaluator keeps running sums, not every
+    cycle), so they differ from one sum over the whole table by the round-off of adding at most 2000 block
+    partial sums: below 1e-12 relative (a few hundred float64 epsilons).
+    """
     job = _job(tmp_path_factory.mktemp("split"), 'rainflow = ["tierod.axial", "wheel_center_z"]\n'
                                                  '[outputs.fatigue]\ntierod = "rod"',
                "[sn.rod]\nk = 5\nsd = 20\nnd = 1e6\nk2 = 9\n")
@@ -133,9 +139,46 @@ def test_any_split_into_blocks_gives_the_whole_record_result(tmp_path_factory, s
         split.feed("wheel_center_displacement", wheel[start:stop])
         start, k = stop, k + 1
     (a, tables_a), (b, tables_b) = whole.result(), split.result()
-    assert a == b
+    assert _with_sums_rounded(a) == _with_sums_rounded(b)
+    for key, entry in a["channels"].items():
+        for name in ("pseudo_damage", "damage", "life_repeats"):
+            if name in entry:
+                assert math.isclose(entry[name], b["channels"][key][name], rel_tol=1e-12), (key, name)
+        if "del" in entry:
+            assert math.isclose(entry["del"]["range"], b["channels"][key]["del"]["range"], rel_tol=1e-12), key
     for name, table in tables_a.items():
         assert table.equals(tables_b[name]), name
+
+
+def test_the_evaluator_holds_no_closed_cycle_between_blocks(tmp_path):
+    """Memory in a long run: after each block the counter holds its residue only, and the evaluator 20 bytes a
+    cycle (from, to, count) for the matrices, against the 56 of the counter's table: 10 h of a ball joint on
+    Belgian block (1.5 million cycles) costs 30 MB, not 84 MB. Checked on 200 blocks of a random walk against
+    one rainflow count of the whole walk (ASTM E1049 by the `rainflow` package: the same cycle total)."""
+    job = _job(tmp_path, 'rainflow = ["tierod.axial"]\n[outputs.fatigue]\ntierod = "rod"',
+               "[sn.rod]\nk = 5\nsd = 20\nnd = 1e6\n")
+    walk = np.cumsum(np.random.default_rng(7).normal(size=(200_000, 8)), axis=0)
+    evaluator = ChannelFatigue(job, CATALOGUE)
+    counter, tally = evaluator._counters["tierod.axial"], evaluator._tallies["tierod.axial"]
+    for block in np.array_split(walk, 200):
+        evaluator.feed("loads_tierod", block)
+        assert counter._state[6] == 0  # no closed cycle left in the counter
+    kept = sum(e.nbytes for e in tally._ends) + sum(c.nbytes for c in tally._counts)
+    closed = sum(len(c) for c in tally._counts)
+    assert kept == 20 * closed
+    block, _ = evaluator.result()
+    reference = sum(count for _, _, count, _, _ in rainflow_pkg.extract_cycles(walk[:, 7]))
+    assert block["channels"]["tierod.axial"]["cycles"] == reference
+
+
+def _with_sums_rounded(block: dict) -> dict:
+    """The summary block with its running sums left out (compared to a relative tolerance apart)."""
+    out = json.loads(json.dumps(block))
+    for entry in out["channels"].values():
+        for name in ("pseudo_damage", "damage", "life_repeats"):
+            entry.pop(name, None)
+        entry.get("del", {}).pop("range", None)
+    return out
 
 
 def test_names_resolve_qualified_bare_and_per_element(tmp_path):

@@ -10,7 +10,8 @@ closest one.
 :class:`ChannelFatigue` is fed the blocks to count, signal by signal (the in-memory chain feeds each
 history once, the streamed chain block after block; a caller that trusts only part of a record feeds only
 that part), with one :class:`roadload.fatigue.RainflowCounter` per channel, so both chains count exactly
-the same cycles. Per channel it gives the cycles, the largest range, the pseudo-damage on a unit S-N line of
+the same cycles; the cycles each block closes go into running sums (:mod:`roadload.jobs._tally`), so an
+hours-long record holds no cycle table. Per channel it gives the cycles, the largest range, the pseudo-damage on a unit S-N line of
 slope ``outputs.sn_slope`` and, when ``outputs.fatigue`` assigns a curve of the job's ``[sn]`` section, the
 Palmgren-Miner damage D = sum n_i / N_i (SuspensionFatigueOpt, eq. 2), the repeats of the block to
 reach the critical sum (eq. 3-4: Miner or relative Miner) and the damage-equivalent range
@@ -27,6 +28,7 @@ import numpy as np
 from roadload._io import did_you_mean
 from roadload.errors import InputError
 from roadload.jobs._schema import Job, MeasurementSource, MemberForcesSource, RoadSource
+from roadload.jobs._tally import ChannelTally
 
 #: mean-stress corrections by job-file name: (roadload.fatigue class, its parameter)
 MEAN_STRESS = {"goodman": ("Goodman", "ultimate"), "gerber": ("Gerber", "ultimate"),
@@ -358,6 +360,8 @@ class ChannelFatigue:
         self._units = {c.key: catalogue[c.signal][1][self._columns[c.key]] for c in self.counted}
         self._counters = {c.key: fatigue.RainflowCounter(expected_samples=expected_samples) for c in self.counted}
         self._curves = {name: sn_curve(job, name) for name in {c.curve for c in self.counted if c.curve}}
+        self._tallies = {c.key: ChannelTally(job.outputs.sn_slope, *(self._curves[c.curve][:2] if c.curve else ()))
+                         for c in self.counted}
 
     @property
     def signals(self) -> set[str]:
@@ -376,7 +380,9 @@ class ChannelFatigue:
         """
         for c in self.counted:
             if c.signal == signal:
-                self._counters[c.key].feed(block[:, self._columns[c.key]])
+                counter = self._counters[c.key]
+                counter.feed(block[:, self._columns[c.key]])
+                self._tallies[c.key].add(counter.take_closed())  # the counter keeps its residue only
 
     def result(self) -> tuple[dict, dict]:
         """The summary's ``rainflow`` block and the matrix tables of everything fed so far.
@@ -396,18 +402,16 @@ class ChannelFatigue:
         outputs = self.job.outputs
         channels, tables = {}, {}
         for c in self.counted:
-            cycles = self._counters[c.key].result()
-            entry = {"signal": c.signal, "channel": c.channel, "unit": self._units[c.key],
-                     "cycles": cycles.total_count,
-                     "largest_range": float(np.max(cycles.ranges)) if len(cycles) else 0.0,
-                     "pseudo_damage": fatigue.pseudo_damage(cycles, outputs.sn_slope)}
+            tail = self._counters[c.key].result()
+            tally = self._tallies[c.key].with_tail(tail)
+            entry = {"signal": c.signal, "channel": c.channel, "unit": self._units[c.key], "cycles": tally.cycles,
+                     "largest_range": tally.largest_range, "pseudo_damage": tally.pseudo}
             if c.curve is not None:
-                curve, correction, rule = self._curves[c.curve]
-                entry.update(sn=c.curve, damage=fatigue.damage(cycles, curve, mean_stress=correction),
-                             life_repeats=rule.blocks_to_failure(cycles, curve, mean_stress=correction),
-                             **{"del": {"n_eq": outputs.n_eq,
-                                        "range": fatigue.equivalent_load(cycles, curve.k, outputs.n_eq)}})
-            if len(cycles):
+                rule = self._curves[c.curve][2]
+                entry.update(sn=c.curve, damage=tally.damage, life_repeats=tally.repeats(rule.critical),
+                             **{"del": {"n_eq": outputs.n_eq, "range": tally.equivalent_range(outputs.n_eq)}})
+            if tally.cycles:
+                cycles = tally.table(tail)
                 names = {"range_mean": f"rainflow/{c.key}.range_mean", "from_to": f"rainflow/{c.key}.from_to"}
                 bins = outputs.matrix_bins
                 tables[names["range_mean"]] = matrix_table(fatigue.range_mean_matrix(cycles, bins, bins))

@@ -1,0 +1,335 @@
+"""Driving the full car over a road: ``simulate(vehicle, surface, duration, step, speed=, steer=)``.
+
+The run (the engine's generalized-alpha :class:`roadload.mbs.TimeLoop`, SuspensionLoadsMethod eq. 1):
+
+1. the system: the car's model, its rolling Magic Formula tyres on the road surface and the wheel
+   torques (:meth:`roadload.mbs.DynamicSystem.build`);
+2. the start: the static equilibrium on the road (the rolling tyres' vertical contact; the free
+   x, y, yaw and spins stay where the design puts them), every body moving forward at the profile's
+   first speed and each wheel spinning at that speed over its effective radius, projected onto the
+   constraints (``Phi_q v = nu``);
+3. the time loop in blocks of one controller period (``control_rate``, 100 Hz by default,
+   :mod:`roadload.car._control`): at each block's start the driver reads the chassis' forward speed
+   and yaw rate, the speed controller gives the wheel torques (held over the block) and the steering
+   the road-wheel angle, turned into rack travel by the front corners' steering ratio and ramped
+   linearly over the block (a rack step would be a velocity jump of the constrained rack);
+4. the outputs (:mod:`roadload.car._drive_output`): load histories of every joint, bushing and
+   element (``<corner>.<element>``, ``front_arb.bar``, ``rack_housing``, the tyres), chassis
+   accelerations at the named points, the wheel-centre motion of each corner relative to the chassis
+   (what :func:`roadload.suspension.simulate` takes), the tyres' forces and slips, the car's motion.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from roadload.car._control import SpeedController, SpeedProfile
+from roadload.car._drive_output import VehicleResult, vehicle_result
+from roadload.errors import InputError, SolverError
+
+#: outputs of the engine that are the steering's, not a corner's
+CAR_LEVEL = ("rack_housing", "steer")
+
+
+def steering_ratio(vehicle, delta: float = 0.002) -> float:
+    """Rack travel per radian of mean front road-wheel angle (m/rad), at the design position.
+
+    From the front corner's K&C curves (:func:`roadload.suspension.kinematics`): the toe of the left and
+    right wheels at rack travels of +-``delta``; a left wheel's toe-in is a right steer, a right wheel's a
+    left one, so the road-wheel angle (positive to the left) is ``(toe_right - toe_left) / 2``.
+
+    Parameters
+    ----------
+    vehicle : roadload.car.Vehicle
+        The built car.
+    delta : float
+        Rack travel of the central difference, m.
+
+    Returns
+    -------
+    float
+        m of rack travel (+y) per rad of road-wheel angle (+ left).
+    """
+    from roadload import suspension
+
+    susp = vehicle.spec.corners["front"]
+    rack = np.array([-delta, delta])
+    toe = {side: suspension.kinematics(susp, np.zeros(2), rack=rack, side=side)["toe"].to_numpy()
+           for side in ("left", "right")}
+    angle = 0.5 * (toe["right"] - toe["left"])
+    slope = (angle[1] - angle[0]) / (2.0 * delta)
+    if not np.isfinite(slope) or abs(slope) < 1e-6:
+        raise InputError(f"vehicle '{vehicle.spec.name}': the front corners do not steer with the rack")
+    return float(1.0 / slope)
+
+
+def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=None, steer=None,
+             control_rate: float = 100.0, frame: str = "chassis", outputs=None, rho_inf: float = 0.8,
+             tol: float = 1e-8, refresh: int = 1000, speed_gains: tuple[float, float] = (2.0, 1.0),
+             progress=None) -> VehicleResult:
+    """Drive the car over ``surface`` for ``duration`` seconds: load histories at every part.
+
+    Parameters
+    ----------
+    vehicle : roadload.car.Vehicle
+        The built car (:func:`roadload.car.build_vehicle`); its front wheels stand at x = 0 at the start,
+        the car drives towards +x.
+    surface : roadload.car.RoadGrid or roadload.mbs.RoadSurface
+        The road (:func:`roadload.car.belgian_block_surface` and the other surfaces); it must cover the
+        wheels' paths over the whole run.
+    duration : float
+        Simulated time, s.
+    step : float
+        Integration step, s (1 ms: 1 kHz).
+    speed : float, SpeedProfile or SpeedController
+        The target speed, m/s (a constant), a profile (a braking event) or a configured controller.
+    steer : StepSteer, SineSteer, ConstantRadius or None
+        The steering input (road-wheel angle); None drives straight with the rack held at 0.
+    control_rate : float
+        Rate of the driver's controllers, Hz (a block of ``1 / (control_rate step)`` steps each).
+    frame : {'chassis', 'global'}
+        Axes of the load histories: the chassis' (the frame of a corner on a fixed ground) or global.
+    outputs : sequence of str, optional
+        The engine outputs to report (default all).
+    rho_inf : float
+        Spectral radius of the integrator at infinite frequency.
+    tol : float
+        Newton tolerance on the force residual relative to the largest force.
+    refresh : int
+        Steps between rebuilds of the iteration matrix.
+    speed_gains : (float, float)
+        ``(kp, ki)`` of the speed controller made from ``speed`` (1/s, 1/s^2).
+    progress : callable, optional
+        ``progress(fraction)`` told after every block.
+
+    Returns
+    -------
+    VehicleResult
+        Loads, accelerations at the named points, wheel-centre motions, tyres and the car's motion.
+
+    Raises
+    ------
+    InputError
+        A bad duration, step, speed or frame, or a road that does not cover the run.
+    SolverError
+        The integration failed (time, element), or a tyre left the road surface.
+    """
+    from roadload import mbs
+    from roadload.mbs._dynamics import TimeLoop
+
+    duration = _positive(duration, "duration", "s")
+    step = _positive(step, "step", "s")
+    if frame not in ("chassis", "global"):
+        raise InputError(f"frame '{frame}' unknown; accepted: chassis, global")
+    if not vehicle.rolling_tyres or not vehicle.torques:
+        raise InputError(f"vehicle '{vehicle.spec.name}' has no rolling tyres or wheel torques: build it with "
+                         f"roadload.car.build_vehicle from a vehicle file with [tyres]")
+    road = surface.surface() if hasattr(surface, "surface") else surface
+    if not isinstance(road, mbs.RoadSurface):
+        raise InputError(f"surface must be a roadload.car.RoadGrid or roadload.mbs.RoadSurface; got "
+                         f"{type(surface).__name__}")
+    controller = _speed_controller(vehicle, speed, control_rate, speed_gains)
+    _check_coverage(vehicle, road, controller.profile, duration)
+    system = vehicle.dynamic_system(road)
+    cm = system.model
+    n_steps = int(round(duration / step))
+    per_block = max(1, int(round(1.0 / (control_rate * step))))
+    rack_gain = steering_ratio(vehicle) if steer is not None else 0.0
+    torque_sign = np.array([np.sign(np.asarray(t.axis, float)[1]) or 1.0 for t in system.torques])
+    torque_corner = [t.name.split(".")[0] for t in system.torques]
+    chassis = cm.index(vehicle.chassis)
+
+    v0 = controller.profile.speed(0.0)
+    statics = start_on_road(vehicle, road)
+    zeros = np.zeros((2, system.n_drivers))
+    loop, first, first_monitor = TimeLoop.start(
+        system, step, (zeros, zeros, zeros), None, np.zeros((2, len(system.torques))), frame="global",
+        outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh, state=statics.state,
+        equilibrate=False, velocity=_rolling_velocity(vehicle, cm, v0, statics.wheel_loads))
+    loads = np.empty((n_steps + 1, len(loop.names), 7))
+    monitor = np.empty((n_steps + 1, 4))
+    states = np.empty((n_steps + 1, cm.nb, 13))
+    accelerations = np.empty((n_steps + 1, 6 * cm.nb))
+    commands = np.zeros((n_steps + 1, 4))  # target speed, total torque, road-wheel angle, rack
+    loads[0], monitor[0] = first[0], first_monitor[0]
+    start, vel = loop.current_state()
+    states[0, :, 0:3], states[0, :, 3:7], states[0, :, 7:13] = start.r, start.p, vel
+    accelerations[0] = loop._state[4]
+    rack = 0.0
+    done = 0
+    while done < n_steps:
+        n = min(per_block, n_steps - done)
+        t = done * step
+        state, vel = loop.current_state()
+        forward, yaw_rate = _chassis_speed(state.p[chassis], vel[chassis])
+        total = controller.update(t, forward)
+        by_corner = controller.corner_torques(total)
+        torque = np.tile(torque_sign * np.array([by_corner[c] for c in torque_corner]), (n, 1))
+        angle = steer.update(t, forward, yaw_rate) if steer is not None else 0.0
+        target_rack = angle * rack_gain
+        fraction = np.arange(1, n + 1) / n
+        s = (rack + (target_rack - rack) * fraction)[:, None] * np.ones((1, system.n_drivers))
+        sd = np.full((n, system.n_drivers), (target_rack - rack) / (n * step))
+        rows = slice(done + 1, done + n + 1)
+        keep = (states[rows], accelerations[rows], np.empty((n, cm.m)))
+        try:
+            loop.advance((s, sd), None, torque, out=loads[rows], monitor=monitor[rows], keep=keep)
+        except SolverError as failure:  # a landing or a kerb face within the block: that block in finer steps
+            loop = _finer_block(loop, failure, (rack, s, sd), torque, (loads[rows], monitor[rows], keep), t,
+                                dict(frame="global", outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh))
+        commands[rows] = (controller.profile.speed(t), total, angle, 0.0)
+        commands[rows, 3] = s[:, 0]
+        rack = target_rack
+        done += n
+        if progress is not None:
+            progress(done / n_steps)
+    commands[0] = (v0, 0.0, 0.0, 0.0)
+    return vehicle_result(vehicle, system, loop.names, loads, monitor, states, accelerations, commands, step,
+                          frame, rack_gain)
+
+
+#: sub-steps per step of a block the time loop failed on
+FINER = 5
+
+
+def _finer_block(loop, failure, rack, torque, into, t: float, options: dict):
+    """The block the loop could not integrate, in ``FINER`` steps per step from its start; then a new loop
+    at the run's step from the block's end (the outputs at the run's steps are the fine loop's every
+    ``FINER``-th). The generalized-alpha history restarts twice (consistent accelerations from the state):
+    each restart sets off a numerical transient of a few steps (about 2e-3 of the corner's largest load,
+    tests/test_car_drive.py), where a landing wheel or a kerb face was anyway.
+
+    Parameters
+    ----------
+    loop : roadload.mbs.TimeLoop
+        The run's loop, at the block's start (a failed advance leaves it there).
+    failure : SolverError
+        What the loop reported.
+    rack : tuple
+        (rack at the block's start, rack per step (n, drivers), rack rate per step (n, drivers)), m, m/s.
+    torque : numpy.ndarray
+        Wheel torques per step, (n, torques), N m.
+    into : tuple
+        (loads, monitor, (states, accelerations, multipliers)) of the block's steps, filled here.
+    t : float
+        Time of the block's start, s.
+    options : dict
+        The loop's frame, outputs, rho_inf, tol and refresh.
+
+    Returns
+    -------
+    roadload.mbs.TimeLoop
+        A loop at the run's step, at the block's end.
+    """
+    from roadload.mbs._dynamics import TimeLoop
+
+    system, step = loop.system, loop.step
+    rack0, s, sd = rack
+    n = s.shape[0]
+    fine = step / FINER
+    state, vel = loop.current_state()
+    t_fine = np.arange(1, n * FINER + 1) / FINER
+    s_fine = np.column_stack([np.interp(t_fine, np.arange(n + 1), np.concatenate([[rack0], s[:, j]]))
+                              for j in range(s.shape[1])])
+    sd_fine = np.repeat(sd, FINER, axis=0)
+    torque_fine = np.repeat(torque, FINER, axis=0)
+    first = np.vstack([[np.full(s.shape[1], rack0)], s_fine[:1]])
+    try:
+        fine_loop, _, _ = TimeLoop.start(system, fine, (first, np.vstack([sd_fine[:1]] * 2), np.zeros_like(first)),
+                                         None, torque_fine[:2], t0=t, state=state, equilibrate=False, velocity=vel,
+                                         **options)
+        keep = (np.empty((n * FINER, system.model.nb, 13)), np.empty((n * FINER, 6 * system.model.nb)),
+                np.empty((n * FINER, system.model.m)))
+        out, monitor = fine_loop.advance((s_fine, sd_fine), None, torque_fine, keep=keep)
+    except SolverError as again:
+        raise SolverError(f"{failure}; and in steps of {fine:.3g} s: {again}") from None
+    loads, monitor_rows, (states, accelerations, multipliers) = into
+    every = slice(FINER - 1, None, FINER)
+    loads[:], monitor_rows[:] = out[every], monitor[every]
+    states[:], accelerations[:], multipliers[:] = keep[0][every], keep[1][every], keep[2][every]
+    end, end_vel = fine_loop.current_state()
+    restarted, _, _ = TimeLoop.start(system, step, (np.vstack([s[-1:]] * 2), np.vstack([sd[-1:]] * 2),
+                                                    np.zeros((2, s.shape[1]))), None, torque[:2] if n > 1
+                                     else np.vstack([torque] * 2), t0=t + n * step, state=end, equilibrate=False,
+                                     velocity=end_vel, **options)
+    return restarted
+
+
+def start_on_road(vehicle, road):
+    """The car at rest at the start: its static equilibrium on ``road`` on its rolling tyres' vertical
+    contact (the car's statics, :func:`roadload.car.static_solution` with ``tyres='rolling'``).
+
+    The statics hold the chassis' x, y, yaw and the wheels' spin by carcass springs and parking brakes
+    that carry a few N at most; the time loop starts from the state without them.
+
+    Parameters
+    ----------
+    vehicle : roadload.car.Vehicle
+        The built car.
+    road : roadload.mbs.RoadSurface
+        The road under it.
+
+    Returns
+    -------
+    roadload.car.VehicleStatics
+        The equilibrium configuration and its wheel loads.
+    """
+    from roadload import car
+
+    return car.static_solution(vehicle, road, tyres="rolling")
+
+
+def _positive(value: float, name: str, unit: str) -> float:
+    if not (np.isfinite(value) and value > 0):
+        raise InputError(f"{name} must be a positive number of {unit}; got {value}")
+    return float(value)
+
+
+def _speed_controller(vehicle, speed, control_rate: float, gains) -> SpeedController:
+    """The speed controller of ``speed``: a configured one as it is, else PI on the car's mass."""
+    if isinstance(speed, SpeedController):
+        return speed
+    if speed is None:
+        raise InputError("simulate needs speed=: a target speed (m/s), a SpeedProfile or a SpeedController")
+    profile = speed if isinstance(speed, SpeedProfile) else SpeedProfile.constant(_positive(speed, "speed", "m/s"))
+    radius = float(np.mean([t.radius for t in vehicle.rolling_tyres]))
+    return SpeedController(profile, vehicle.total_mass, radius, kp=gains[0], ki=gains[1], rate=control_rate)
+
+
+def _check_coverage(vehicle, road, profile: SpeedProfile, duration: float) -> None:
+    """The road must hold every wheel's path: from behind the rear wheels to the front ones' last x."""
+    t = np.linspace(0.0, duration, 200)
+    travelled = float(np.trapezoid([profile.speed(x) for x in t], t)) * 1.2 + 1.0  # 20 %: the controller's slack
+    xs = [float(c[0]) for c in vehicle.wheel_centers.values()]
+    ys = [float(c[1]) for c in vehicle.wheel_centers.values()]
+    radius = max(t.radius or 0.35 for t in vehicle.rolling_tyres)
+    lo_x, hi_x, lo_y, hi_y = road.extent
+    need = (min(xs) - radius, max(xs) + travelled + radius)
+    if need[0] < lo_x or need[1] > hi_x or min(ys) - 0.3 < lo_y or max(ys) + 0.3 > hi_y:
+        raise InputError(f"the road covers x {lo_x:.6g}..{hi_x:.6g} m, y {lo_y:.6g}..{hi_y:.6g} m; the run needs "
+                         f"x {need[0]:.6g}..{need[1]:.6g} m (the wheels from the start to {duration:g} s at the "
+                         f"profile's speed, 20 % spare) and y {min(ys) - 0.3:.6g}..{max(ys) + 0.3:.6g} m: lengthen "
+                         f"the road or give it a lead-in")
+
+
+def _rolling_velocity(vehicle, cm, v0: float, wheel_loads: dict) -> np.ndarray:
+    """Every body moving at v0 along +x, each wheel spinning forward at v0 over its effective rolling radius
+    at its static load (:func:`roadload.tyre.mf_effective_radius`): the free-rolling spin, no slip."""
+    from roadload.tyre import mf_effective_radius
+
+    vel = np.zeros((cm.nb, 6))
+    vel[:, 0] = v0
+    for tyre in vehicle.rolling_tyres:
+        b = cm.index(tyre.body)
+        axis = np.asarray(tyre.spin_axis, float)
+        axis = axis / np.linalg.norm(axis) * (1.0 if axis[1] >= 0 else -1.0)
+        radius = mf_effective_radius(tyre.coefficients, tyre.radius, wheel_loads[tyre.name.split(".")[0]])
+        vel[b, 3:6] = axis * v0 / radius
+    return vel
+
+def _chassis_speed(p: np.ndarray, vel: np.ndarray) -> tuple[float, float]:
+    """Forward speed (along the chassis' horizontal heading, m/s) and yaw rate (rad/s) of the chassis."""
+    e0, e1, e2, e3 = p
+    heading = np.array([2.0 * (e0 * e0 + e1 * e1) - 1.0, 2.0 * (e1 * e2 + e0 * e3)])
+    heading = heading / np.hypot(*heading)
+    return float(heading @ vel[0:2]), float(vel[5])

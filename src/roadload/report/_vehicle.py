@@ -107,6 +107,14 @@ def corner_loads_section(summary: dict, groups: dict[str, Signal]) -> Section | 
     return Section("corner_loads", "Most loaded parts per corner", [Grid(tuple(chart_list))])
 
 
+#: what the rolling tyres leave out, said where their forces are shown
+TYRE_LIMIT = ("The rolling tyres are steady-state Magic Formula tyres: their horizontal forces follow the slip at "
+              "once, with no relaxation length. A real tyre builds them up over a rolling distance of the order "
+              "of its radius (Pacejka2012), which filters slip that changes faster than about V / (2 pi R0): "
+              "4 Hz at 30 km/h. On rough roads the lateral and longitudinal tyre forces here, and the joint "
+              "loads they feed, are therefore upper estimates; the vertical forces are not affected.")
+
+
 def wheel_center_section(groups: dict[str, Signal]) -> Section | None:
     """The wheel-centre motion of every corner relative to the chassis, and each tyre's vertical force.
 
@@ -132,6 +140,7 @@ def wheel_center_section(groups: dict[str, Signal]) -> Section | None:
         static = np.array([float(np.median(f)) for f in loads])
         blocks.append(note("Median vertical tyre force per corner (" + ", ".join(
             f"{c} {f:.4g} N" for c, f in zip(tyres, static, strict=True)) + f"); sum {static.sum():.5g} N."))
+        blocks.append(note(TYRE_LIMIT))
     return Section("wheel_centers", "Wheel-centre motions and tyre forces", blocks)
 
 

@@ -158,3 +158,50 @@ def test_steady_turn_load_transfer_against_the_statics(saloon):
     track = float(saloon.wheel_centers["fl"][1] - saloon.wheel_centers["fr"][1])
     gyroscopic = 4.0 * saloon.spec.wheel_spin_inertia * abs(spin) * np.mean(m["yaw_rate"][last]) / track
     assert dynamic == pytest.approx(static["front"] + static["rear"] + gyroscopic, rel=0.02)
+
+
+#: channels of a load or a tyre signal that change sign in the mirror image y -> -y (a polar vector's y, an
+#: axial vector's x and z); the others (fx, fz, my, magnitude, axial, slips along x) keep theirs
+MIRRORED = {"fy", "mx", "mz", "wheel_center_y", "alpha", "gamma"}
+
+
+def _mirror_mismatch(left, right) -> float:
+    """Largest |left - mirror(right)| over the shared channels, as a fraction of the signal's own peak."""
+    worst = 0.0
+    for ch in left.names:
+        a, b = np.asarray(left[ch]), np.asarray(right[ch])
+        b = -b if ch in MIRRORED else b
+        scale = max(float(np.max(np.abs(a))), 1e-300)
+        if scale > 1e-9:
+            worst = max(worst, float(np.max(np.abs(a - b))) / scale)
+    return worst
+
+
+def test_a_symmetric_car_on_a_symmetric_road_loads_both_sides_alike(saloon):
+    """Mirror symmetry (the law a load history's sign convention must keep): the saloon, built left-right
+    symmetric (the right corners the mirror images of the left), driven straight over a bump laid across
+    both wheel paths, loads the left and right corners as mirror images at every instant: each element's
+    fx, fz, my, magnitude and axial force equal, its fy, mx, mz opposite (chassis axes); the tyres and the
+    wheel-centre motions likewise; the car neither rolls nor yaws. Tolerance 1e-6 of each channel's peak:
+    the only asymmetry is round-off and the Newton tolerance (1e-8) of the two sides' equations, solved as one
+    system, that a bump 20 mm high does not amplify by more than a few hundred."""
+    road = event_surface(30.0, 0.01, [RoadEvent("bump", 4.0, 0.6, 0.02, track="both")], 1.56, lead_in=5.0)
+    run = simulate(saloon, road, 1.0, 1e-3, speed=10.0)
+    worst = {}
+    for left, right in (("fl", "fr"), ("rl", "rr")):
+        loads_l, loads_r = run.corner(left), run.corner(right)
+        assert sorted(loads_l) == sorted(loads_r)
+        for name in loads_l:
+            worst[f"{left}.{name}"] = _mirror_mismatch(loads_l[name], loads_r[name])
+        worst[f"tyre_{left}"] = _mirror_mismatch(run.tyres[left], run.tyres[right])
+        worst[f"wheel_center_{left}"] = _mirror_mismatch(run.wheel_centers[left], run.wheel_centers[right])
+    for bar in ("front_arb", "rear_arb"):
+        side = "fl" if bar == "front_arb" else "rl"
+        other = "fr" if side == "fl" else "rr"
+        for part in ("link", "pivot"):
+            worst[f"{bar}.{side}_{part}"] = _mirror_mismatch(run.loads[f"{bar}.{side}_{part}"],
+                                                             run.loads[f"{bar}.{other}_{part}"])
+    assert max(worst.values()) < 1e-6, sorted(worst.items(), key=lambda kv: -kv[1])[:5]
+    # the bump pitches and heaves the car; it must not roll or yaw it
+    assert np.max(np.abs(run.motion["roll"])) < 1e-6 * np.max(np.abs(run.motion["pitch"]))
+    assert np.max(np.abs(run.motion["yaw"])) < 1e-6 * np.max(np.abs(run.motion["pitch"]))

@@ -167,3 +167,17 @@ def test_the_bundled_example_names_real_channels():
     counted = check_job(load_job(ROOT / "examples" / "full_vehicle_belgian_block.toml"))
     assert {c.key for c in counted} >= {"fl.lca_outer.magnitude", "front_arb.bar.my"}
     assert next(c for c in counted if c.key == "fl.lca_outer.magnitude").curve == "ball_joint"
+
+
+@pytest.mark.parametrize("rates", ["rate = 50.0", "rate = 250.0\ncontrol_rate = 100.0"])
+def test_a_rate_the_driver_cannot_run_at_is_refused(tmp_path, rates):
+    """The drive integrates in blocks of rate / control_rate steps (one driver update each): a rate below
+    control_rate, or not a whole multiple of it, would run the driver at another rate than the job says;
+    one FileFormatError naming both keys, before anything is built."""
+    from roadload.errors import FileFormatError
+    from roadload.jobs import load_job
+
+    path = job_file(tmp_path)
+    path.write_text(path.read_text().replace("duration = 1.0", f"duration = 1.0\n{rates}"))
+    with pytest.raises(FileFormatError, match=r"rate \(.* Hz\) must be a whole multiple of control_rate"):
+        load_job(path)

@@ -284,6 +284,17 @@ class VehicleModel(_Strict):
     newton_tol: Annotated[float, Field(ge=1e-13, le=1e-4)] = 1e-8
 
     @model_validator(mode="after")
+    def _control_rate_divides_rate(self):
+        # the drive integrates in blocks of rate / control_rate steps, one controller update each: a rate
+        # below the controller's or not a whole multiple of it would silently run the driver at another rate
+        blocks = self.rate / self.control_rate
+        if blocks < 1.0 - 1e-9 or abs(blocks - round(blocks)) > 1e-6 * blocks:
+            raise ValueError(f"rate ({self.rate:g} Hz) must be a whole multiple of control_rate "
+                             f"({self.control_rate:g} Hz): the driver acts once every rate / control_rate "
+                             f"integration steps (e.g. rate = 1000, control_rate = 100)")
+        return self
+
+    @model_validator(mode="after")
     def _braking_below_speed(self):
         if self.braking is not None and self.braking.final_speed_kmh >= self.speed_kmh:
             raise ValueError(f"braking.final_speed_kmh ({self.braking.final_speed_kmh}) must be below speed_kmh "

@@ -259,8 +259,9 @@ def start_on_road(vehicle, road):
     """The car at rest at the start: its static equilibrium on ``road`` on its rolling tyres' vertical
     contact (the car's statics, :func:`roadload.car.static_solution` with ``tyres='rolling'``).
 
-    The statics hold the chassis' x, y, yaw and the wheels' spin by carcass springs and parking brakes
-    that carry a few N at most; the time loop starts from the state without them.
+    At rest no tyre carries a horizontal force, so the statics hold the chassis' x, y and yaw and each
+    wheel's spin by drivers (``frozen_model`` of the statics) whose reactions are zero to round-off on a
+    level road; the time loop starts from that state without them.
 
     Parameters
     ----------

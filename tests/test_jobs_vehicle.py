@@ -181,3 +181,10 @@ def test_a_rate_the_driver_cannot_run_at_is_refused(tmp_path, rates):
     path.write_text(path.read_text().replace("duration = 1.0", f"duration = 1.0\n{rates}"))
     with pytest.raises(FileFormatError, match=r"rate \(.* Hz\) must be a whole multiple of control_rate"):
         load_job(path)
+
+
+def test_run_help_names_the_vehicle_kind(capsys):
+    """A user who reads `roadload run --help` learns the full car is a job kind and which source it takes."""
+    assert main(["run", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert '"vehicle"' in text and 'kind = "surface"' in text

@@ -33,6 +33,11 @@ def run(
 ) -> None:
     """Run a job: excitation -> conditioning -> model -> evaluation -> results folder with report.html.
 
+    [model] kind is one corner ("suspension", on a wheel-centre measurement or a road), "quarter_car",
+    "kinetostatic" (measured member forces), "wheel_loader", or "vehicle": the full multibody car of a
+    vehicle file driven over a [source] kind = "surface" road, loads at every joint of its four corners
+    (docs/job_file.md describes each).
+
     A schedule (corners, laps) runs every corner on every lap, sums the damage over the laps and
     writes one results folder: a subfolder per corner and lap, the totals in summary.json and
     damage.csv, and a report.html that compares the corners."""

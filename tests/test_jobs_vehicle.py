@@ -134,10 +134,25 @@ def test_seat_comfort_is_iso2631_of_the_seat_file(run):
     from roadload import comfort
     from roadload.signals._readers import read_parquet
 
+    """ISO 2631-1 covers the ride on the road's profile: from the time the front wheels leave the 2 m level
+    lead-in at 36 km/h (0.2 s) to the end (0.8 s of the 1 s run); the level road the car stands on would
+    dilute the r.m.s. by the ratio of the durations."""
     _, out, summary = run
-    seat = read_parquet(out / "acceleration_driver_seat.parquet")
+    seat = read_parquet(out / "acceleration_driver_seat.parquet").slice_time(start=2.0 / 10.0)
     again = comfort.evaluate(seat, axes={"x": "ax", "y": "ay", "z": "az"}).to_dict()
+    assert summary["comfort"]["from_s"] == pytest.approx(0.2, rel=1e-12)
+    assert summary["comfort"]["duration"] == pytest.approx(0.8, abs=2e-3)  # the samples' span: +- one step
     assert summary["comfort"]["vibration_total_value"] == pytest.approx(again["vibration_total_value"], rel=1e-12)
+
+
+def test_a_lead_in_longer_than_the_run_is_refused(tmp_path):
+    """2 m of lead-in at 36 km/h take 0.2 s: a 0.1 s run never reaches the profile (nothing to evaluate)."""
+    from roadload.jobs import check_job, load_job
+
+    path = job_file(tmp_path)
+    path.write_text(path.read_text().replace("duration = 1.0", "duration = 0.1"))
+    with pytest.raises(InputError, match=r"reach the road's profile .* only at 0.2 s, after the run's duration"):
+        check_job(load_job(path))
 
 
 def test_wheel_center_file_drives_the_corner(run):

@@ -16,7 +16,8 @@ event and a steering input when the job gives them). Into ``result.signals`` go,
 
 ``summary['vehicle']`` holds what the report shows beyond the per-channel figures: the car, the road,
 the peak of every element channel per corner, the constraint drift and the Newton iterations; ISO 2631-1
-at the seat goes to ``summary['comfort']``.
+at the seat, from the time the front wheels reach the road's profile (:func:`on_profile`: the level lead-in
+left out), goes to ``summary['comfort']`` (its ``from_s``).
 """
 
 from __future__ import annotations
@@ -73,6 +74,27 @@ def road_length_needed(job: Job) -> float:
     return job.model.speed_kmh * KMH * job.model.duration * 1.2 + 1.5  # and a tyre's radius or so
 
 
+def on_profile(job: Job) -> float:
+    """Time (s) the front wheels reach the road's profile: the end of the level lead-in the car stands on.
+
+    ISO 2631-1 at the seat is evaluated from then on, so a level lead-in does not dilute the r.m.s. of the
+    ride over the road the job names. A CRG road has no lead-in: 0.
+
+    Parameters
+    ----------
+    job : Job
+        A vehicle job.
+
+    Returns
+    -------
+    float
+        ``lead_in / speed``, s (0 on a CRG road).
+    """
+    if job.source.road == "crg":
+        return 0.0
+    return job.source.lead_in / (job.model.speed_kmh * KMH)
+
+
 def check_vehicle_job(job: Job) -> None:
     """What a vehicle job can be told before it runs: the road long enough for the run.
 
@@ -84,11 +106,17 @@ def check_vehicle_job(job: Job) -> None:
     Raises
     ------
     InputError
-        The road (``lead_in + length``) is shorter than the front wheels' travel.
+        The road (``lead_in + length``) is shorter than the front wheels' travel, or the lead-in so long
+        the front wheels do not reach the profile within the run.
     """
     source = job.source
     if source.road == "crg":
         return  # the CRG's extent is known when it is read; simulate names a short one
+    reach = on_profile(job)
+    if reach >= job.model.duration:
+        raise InputError(f"job file '{job.job_file}': the front wheels reach the road's profile ([source] lead_in "
+                         f"= {source.lead_in:g} m at {job.model.speed_kmh:g} km/h) only at {reach:.4g} s, after the "
+                         f"run's duration = {job.model.duration:g} s: give a shorter lead_in or a longer duration")
     have = source.lead_in + source.length
     need = road_length_needed(job)
     if have < need:
@@ -254,8 +282,10 @@ def run_vehicle(job: Job, result: RunResult, step: Progress) -> None:
     result.signals.update({f"tyre_{c}": sig for c, sig in run.tyres.items()})
     result.signals["vehicle_motion"] = run.motion
     if seat is not None:
-        metrics = comfort.evaluate(run.accelerations[seat], axes={"x": "ax", "y": "ay", "z": "az"})
-        result.summary["comfort"] = {**metrics.to_dict(), "point": seat}
+        start = on_profile(job)
+        ride = run.accelerations[seat].slice_time(start=start)
+        metrics = comfort.evaluate(ride, axes={"x": "ax", "y": "ay", "z": "az"})
+        result.summary["comfort"] = {**metrics.to_dict(), "point": seat, "from_s": start}
     lo_x, hi_x, lo_y, hi_y = surface.x0, surface.x_end, surface.y0, surface.y_end
     result.summary["road"] = {"kind": source.road, "length_m": source.length, "dx_m": source.dx,
                               "seed": source.seed, "lead_in_m": source.lead_in, "track_width_m": track_width(vehicle),

@@ -13,12 +13,13 @@
   (``equivalent_full_car``);
 * ``lateral_load_transfer(vehicle, lateral_acceleration)``: steady cornering, the load moved to the outer
   wheels per axle, against Milliken & Milliken's roll-stiffness hand calculation;
-* driving it (:func:`simulate_vehicle`, also reachable as ``car.simulate``; ``__all__`` lists it once, as
-  no public name may be exported by two packages and ``suspension.simulate`` exists): the car over a road
-  surface (:class:`RoadGrid`: ``iso8608_surface``, ``belgian_block_surface``, ``event_surface`` with
-  :class:`RoadEvent`, ``crg_surface``) under a speed controller (:class:`SpeedController` on a :class:`SpeedProfile`) and a steering input (:class:`StepSteer`,
-  :class:`SineSteer`, :class:`ConstantRadius`), into a :class:`VehicleResult`: load histories of every part,
-  chassis accelerations at the named points, wheel-centre motions, tyres.
+* driving it (:func:`simulate_vehicle`, also reachable as ``car.simulate``; ``__all__`` lists it once, as no
+  public name may be exported by two packages and ``suspension.simulate`` exists): the car over a road surface
+  (:class:`RoadGrid`: ``iso8608_surface``, ``belgian_block_surface``, ``event_surface`` with
+  :class:`RoadEvent`, ``crg_surface``) under a speed controller (:class:`SpeedController` on a
+  :class:`SpeedProfile`) and a steering input (:class:`StepSteer`, :class:`SineSteer`,
+  :class:`ConstantRadius`), into a :class:`VehicleResult`: load histories of every part, chassis accelerations
+  at the named points, wheel-centre motions, tyres.
 """
 
 from roadload.car._assembly import CORNERS, Vehicle, build_vehicle

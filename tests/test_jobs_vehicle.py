@@ -141,6 +141,8 @@ def test_seat_comfort_is_iso2631_of_the_seat_file(run):
     seat = read_parquet(out / "acceleration_driver_seat.parquet").slice_time(start=2.0 / 10.0)
     again = comfort.evaluate(seat, axes={"x": "ax", "y": "ay", "z": "az"}).to_dict()
     assert summary["comfort"]["from_s"] == pytest.approx(0.2, rel=1e-12)
+    # driven straight, the steering ratio is not computed: null, not a rack travel of 0 m per radian
+    assert summary["model"]["steering_ratio_m_rad"] is None
     assert summary["comfort"]["duration"] == pytest.approx(0.8, abs=2e-3)  # the samples' span: +- one step
     assert summary["comfort"]["vibration_total_value"] == pytest.approx(again["vibration_total_value"], rel=1e-12)
 

@@ -296,7 +296,9 @@ def run_vehicle(job: Job, result: RunResult, step: Progress) -> None:
     result.summary["model"] = {"kind": "vehicle", "file": model.file, "name": vehicle.spec.name,
                                "speed_kmh": model.speed_kmh, "duration_s": model.duration, "step_s": 1.0 / model.rate,
                                "control_rate_hz": model.control_rate, "frame": model.frame,
-                               "mass_kg": vehicle.total_mass, "steering_ratio_m_rad": run.steering_ratio,
+                               "mass_kg": vehicle.total_mass,
+                               # rack travel per road-wheel radian; None when driven straight (not computed)
+                               "steering_ratio_m_rad": run.steering_ratio if steer is not None else None,
                                "steer": model.steer.kind, "braking": None if model.braking is None
                                else model.braking.model_dump()}
     result.summary["vehicle"] = vehicle_summary(vehicle, run)

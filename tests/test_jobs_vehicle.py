@@ -205,3 +205,14 @@ def test_run_help_names_the_vehicle_kind(capsys):
     assert main(["run", "--help"]) == 0
     text = " ".join(capsys.readouterr().out.split())
     assert '"vehicle"' in text and 'kind = "surface"' in text
+
+
+def test_a_circle_without_its_radius_is_refused_as_the_job_is_read(tmp_path):
+    """steer kind = "radius" with no radius: one FileFormatError naming the key, before the car is built."""
+    from roadload.errors import FileFormatError
+    from roadload.jobs import load_job
+
+    path = job_file(tmp_path)
+    path.write_text(path.read_text().replace("duration = 1.0", 'duration = 1.0\nsteer = {kind = "radius"}'))
+    with pytest.raises(FileFormatError, match=r"model.steer.*needs radius"):
+        load_job(path)

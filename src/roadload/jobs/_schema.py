@@ -256,6 +256,12 @@ class SteerSpec(_Strict):
     start: NonNegative = Field(0.5, description="time the input begins, s")
     ramp: Positive = Field(0.2, description="step: ramp time; radius: fade-in time, s")
 
+    @model_validator(mode="after")
+    def _radius_given(self):
+        if self.kind == "radius" and self.radius == 0:
+            raise ValueError("kind = \"radius\" needs radius = the circle's radius (m, + left, - right)")
+        return self
+
 
 class BrakingSpec(_Strict):
     """A braking event: a constant deceleration from ``start`` to ``final_speed_kmh``."""

@@ -58,6 +58,11 @@ def track_width(vehicle) -> float:
     ----------
     vehicle : roadload.car.Vehicle
         The built car.
+
+    Returns
+    -------
+    float
+        Track width, m.
     """
     y = {c: float(vehicle.wheel_centers[c][1]) for c in vehicle.corners}
     return 0.5 * ((y["fl"] - y["fr"]) + (y["rl"] - y["rr"]))
@@ -70,6 +75,11 @@ def road_length_needed(job: Job) -> float:
     ----------
     job : Job
         A vehicle job.
+
+    Returns
+    -------
+    float
+        Length, m.
     """
     return job.model.speed_kmh * KMH * job.model.duration * 1.2 + 1.5  # and a tyre's radius or so
 
@@ -206,6 +216,16 @@ def seat_point(job: Job, points) -> str | None:
         A vehicle job.
     points : iterable of str
         The vehicle file's named points.
+
+    Returns
+    -------
+    str or None
+        The point's name; None when no point is named for a seat.
+
+    Raises
+    ------
+    InputError
+        ``model.seat`` names no point of the vehicle file.
     """
     points = list(points)
     if job.model.seat is not None:

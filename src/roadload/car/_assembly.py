@@ -130,6 +130,11 @@ class Vehicle:
         ----------
         corner : str
             One of ``fl fr rl rr``.
+
+        Returns
+        -------
+        str
+            ``'front'`` or ``'rear'``.
         """
         return CORNERS[corner][0]
 

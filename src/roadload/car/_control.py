@@ -81,6 +81,11 @@ class SpeedProfile:
         ----------
         speed : float
             m/s.
+
+        Returns
+        -------
+        SpeedProfile
+            The profile.
         """
         return cls(np.array([0.0]), np.array([float(speed)]))
 
@@ -98,6 +103,11 @@ class SpeedProfile:
             Time the braking begins, s.
         final_speed : float
             Speed the braking ends at, m/s (below ``speed``).
+
+        Returns
+        -------
+        SpeedProfile
+            The profile.
         """
         _positive(deceleration, "deceleration", "m/s^2")
         if not 0.0 <= final_speed < speed:
@@ -112,6 +122,11 @@ class SpeedProfile:
         ----------
         t : float
             Time, s.
+
+        Returns
+        -------
+        float
+            Target speed, m/s.
         """
         return float(np.interp(t, self.times, self.speeds))
 
@@ -122,6 +137,11 @@ class SpeedProfile:
         ----------
         t : float
             Time, s.
+
+        Returns
+        -------
+        float
+            Target acceleration, m/s^2.
         """
         k = int(np.searchsorted(self.times, t, side="right")) - 1
         if k < 0 or k >= self.times.size - 1:
@@ -271,6 +291,11 @@ class StepSteer:
             Forward speed, m/s (unused).
         yaw_rate : float
             Yaw rate, rad/s (unused).
+
+        Returns
+        -------
+        float
+            Road-wheel angle, rad (+ left).
         """
         return self.angle * min(max((t - self.start) / self.ramp, 0.0), 1.0)
 
@@ -310,6 +335,11 @@ class SineSteer:
             Forward speed, m/s (unused).
         yaw_rate : float
             Yaw rate, rad/s (unused).
+
+        Returns
+        -------
+        float
+            Road-wheel angle, rad (+ left).
         """
         phase = self.frequency * (t - self.start)
         if phase < 0 or (self.cycles is not None and phase > self.cycles):
@@ -365,6 +395,11 @@ class ConstantRadius:
             Forward speed, m/s.
         yaw_rate : float
             Yaw rate, rad/s.
+
+        Returns
+        -------
+        float
+            Road-wheel angle, rad (+ left).
         """
         fade = min(max((t - self.start) / self.ramp, 0.0), 1.0)
         if fade <= 0.0:

@@ -91,6 +91,11 @@ class VehicleResult(Mapping):
         ----------
         corner : str
             ``fl``, ``fr``, ``rl`` or ``rr``.
+
+        Returns
+        -------
+        dict of str to Signal
+            Element name (without the corner's prefix) -> its load history.
         """
         prefix = f"{corner}."
         return {name[len(prefix):]: sig for name, sig in self.loads.items() if name.startswith(prefix)}

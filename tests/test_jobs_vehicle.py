@@ -216,3 +216,13 @@ def test_a_circle_without_its_radius_is_refused_as_the_job_is_read(tmp_path):
     path.write_text(path.read_text().replace("duration = 1.0", 'duration = 1.0\nsteer = {kind = "radius"}'))
     with pytest.raises(FileFormatError, match=r"model.steer.*needs radius"):
         load_job(path)
+
+
+def test_a_missing_vehicle_file_names_the_job_key(tmp_path):
+    """A misspelt model.file: one InputError naming the job file, the key and the path looked for."""
+    from roadload.jobs import check_job, load_job
+
+    path = job_file(tmp_path)
+    path.write_text(path.read_text().replace("vehicle_saloon.toml", "vehicle_salon.toml"))
+    with pytest.raises(InputError, match=r"key 'model.file' = '.*vehicle_salon.toml': no such vehicle file"):
+        check_job(load_job(path))

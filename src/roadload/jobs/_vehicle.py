@@ -48,7 +48,11 @@ def load_car(job: Job):
     """
     from roadload import car
 
-    return car.build_vehicle(car.load_vehicle(job.resolve(job.model.file)))
+    path = job.resolve(job.model.file)
+    if not path.is_file():
+        raise InputError(f"job file '{job.job_file}': key 'model.file' = '{job.model.file}': no such vehicle file "
+                         f"({path}; relative paths are from the job file's folder)")
+    return car.build_vehicle(car.load_vehicle(path))
 
 
 def track_width(vehicle) -> float:

@@ -161,3 +161,14 @@ def test_kerb_strike(saloon, monkeypatch):
     assert np.max(run.tyres["rl"]["fz"]) > np.max(run.tyres["rr"]["fz"])
     # the left wheels end on the kerb: the chassis is rolled to the right, the left side up by about half
     assert np.mean(run.motion["roll"][-200:]) > 0.0
+
+
+def test_the_pothole_braking_example_names_real_channels():
+    """examples/full_vehicle_pothole_braking.toml (the pothole event above as a job): every channel and curve
+    it names is one the run gives (the example's own run is the user's: `roadload run
+    examples/full_vehicle_pothole_braking.toml`)."""
+    from roadload.jobs import check_job, load_job
+
+    counted = check_job(load_job(VEHICLE.parents[1] / "full_vehicle_pothole_braking.toml"))
+    assert {c.key for c in counted} >= {"fl.lca_outer.magnitude", "front_arb.bar.my"}
+    assert next(c for c in counted if c.key == "fl.lca_outer.magnitude").curve == "ball_joint"

@@ -140,8 +140,9 @@ def event_impulse_checks(run, states, masses, vehicle, struck: str, other: str, 
     change = momentum - momentum[0]
     # before the strike the two agree to the integrator's rounding
     assert np.max(np.abs(impulse[:before] - change[:before])) < 1e-2
-    # over the strikes within 3 % of the largest change: the tyre forces are the 1 ms samples, and the
-    # trapezoid over a spike of a few ms (integrated in 0.2 ms steps) misses part of its area
+    # over the strikes within 3 % of the largest change (1.4 % pothole, 2.0 % kerb measured): the tyre
+    # forces are the 1 ms samples, and the trapezoid over a strike's spike of a few ms misses part of its
+    # area (the kerb run at a 0.25 ms step keeps the same balance to 1e-4: discretisation, not a leak)
     assert np.max(np.abs(impulse - change)) <= 0.03 * np.max(np.abs(change))
 
 

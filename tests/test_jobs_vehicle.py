@@ -134,10 +134,27 @@ def test_seat_comfort_is_iso2631_of_the_seat_file(run):
     from roadload import comfort
     from roadload.signals._readers import read_parquet
 
+    """ISO 2631-1 covers the ride on the road's profile: from the time the front wheels leave the 2 m level
+    lead-in at 36 km/h (0.2 s) to the end (0.8 s of the 1 s run); the level road the car stands on would
+    dilute the r.m.s. by the ratio of the durations."""
     _, out, summary = run
-    seat = read_parquet(out / "acceleration_driver_seat.parquet")
+    seat = read_parquet(out / "acceleration_driver_seat.parquet").slice_time(start=2.0 / 10.0)
     again = comfort.evaluate(seat, axes={"x": "ax", "y": "ay", "z": "az"}).to_dict()
+    assert summary["comfort"]["from_s"] == pytest.approx(0.2, rel=1e-12)
+    # driven straight, the steering ratio is not computed: null, not a rack travel of 0 m per radian
+    assert summary["model"]["steering_ratio_m_rad"] is None
+    assert summary["comfort"]["duration"] == pytest.approx(0.8, abs=2e-3)  # the samples' span: +- one step
     assert summary["comfort"]["vibration_total_value"] == pytest.approx(again["vibration_total_value"], rel=1e-12)
+
+
+def test_a_lead_in_longer_than_the_run_is_refused(tmp_path):
+    """2 m of lead-in at 36 km/h take 0.2 s: a 0.1 s run never reaches the profile (nothing to evaluate)."""
+    from roadload.jobs import check_job, load_job
+
+    path = job_file(tmp_path)
+    path.write_text(path.read_text().replace("duration = 1.0", "duration = 0.1"))
+    with pytest.raises(InputError, match=r"reach the road's profile .* only at 0.2 s, after the run's duration"):
+        check_job(load_job(path))
 
 
 def test_wheel_center_file_drives_the_corner(run):
@@ -167,3 +184,45 @@ def test_the_bundled_example_names_real_channels():
     counted = check_job(load_job(ROOT / "examples" / "full_vehicle_belgian_block.toml"))
     assert {c.key for c in counted} >= {"fl.lca_outer.magnitude", "front_arb.bar.my"}
     assert next(c for c in counted if c.key == "fl.lca_outer.magnitude").curve == "ball_joint"
+
+
+@pytest.mark.parametrize("rates", ["rate = 50.0", "rate = 250.0\ncontrol_rate = 100.0"])
+def test_a_rate_the_driver_cannot_run_at_is_refused(tmp_path, rates):
+    """The drive integrates in blocks of rate / control_rate steps (one driver update each): a rate below
+    control_rate, or not a whole multiple of it, would run the driver at another rate than the job says;
+    one FileFormatError naming both keys, before anything is built."""
+    from roadload.errors import FileFormatError
+    from roadload.jobs import load_job
+
+    path = job_file(tmp_path)
+    path.write_text(path.read_text().replace("duration = 1.0", f"duration = 1.0\n{rates}"))
+    with pytest.raises(FileFormatError, match=r"rate \(.* Hz\) must be a whole multiple of control_rate"):
+        load_job(path)
+
+
+def test_run_help_names_the_vehicle_kind(capsys):
+    """A user who reads `roadload run --help` learns the full car is a job kind and which source it takes."""
+    assert main(["run", "--help"]) == 0
+    text = " ".join(capsys.readouterr().out.split())
+    assert '"vehicle"' in text and 'kind = "surface"' in text
+
+
+def test_a_circle_without_its_radius_is_refused_as_the_job_is_read(tmp_path):
+    """steer kind = "radius" with no radius: one FileFormatError naming the key, before the car is built."""
+    from roadload.errors import FileFormatError
+    from roadload.jobs import load_job
+
+    path = job_file(tmp_path)
+    path.write_text(path.read_text().replace("duration = 1.0", 'duration = 1.0\nsteer = {kind = "radius"}'))
+    with pytest.raises(FileFormatError, match=r"model.steer.*needs radius"):
+        load_job(path)
+
+
+def test_a_missing_vehicle_file_names_the_job_key(tmp_path):
+    """A misspelt model.file: one InputError naming the job file, the key and the path looked for."""
+    from roadload.jobs import check_job, load_job
+
+    path = job_file(tmp_path)
+    path.write_text(path.read_text().replace("vehicle_saloon.toml", "vehicle_salon.toml"))
+    with pytest.raises(InputError, match=r"key 'model.file' = '.*vehicle_salon.toml': no such vehicle file"):
+        check_job(load_job(path))

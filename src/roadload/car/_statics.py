@@ -38,10 +38,9 @@ import numpy as np
 
 from roadload import mbs
 from roadload.car._assembly import CORNERS, Vehicle
-from roadload.errors import InputError, SolverError
-from roadload.mbs import _integrator as integrator
+from roadload.errors import InputError
 from roadload.mbs import _kernels as kernels
-from roadload.mbs._dynamics import DynamicSystem, assemble, equilibrium
+from roadload.mbs._dynamics import DynamicSystem, equilibrium
 from roadload.mbs._rolling import RECORD, rolling_contact
 from roadload.mbs._rotation import quat_from_rotation_vector, quat_multiply, rotation_matrix
 from roadload.mbs._surface import surface_height
@@ -273,7 +272,9 @@ def static_solution(vehicle: Vehicle, surface=None, *, lateral_acceleration: flo
     drive = np.zeros(len(system.model.drivers))
     drive[0] = steer
     if tyres == "rolling":
-        state, lam = _settle(system, drive, None if surface is None else _on_surface(vehicle, system, surface))
+        # the car's holds fix its free directions, so the exact Newton step converges
+        start = None if surface is None else _on_surface(vehicle, system, surface)
+        state, lam = equilibrium(system, drive, state=start, exact_step=True)
     else:
         state, lam = equilibrium(system, drive)
     held = {}
@@ -303,46 +304,6 @@ def _on_surface(vehicle: Vehicle, system: DynamicSystem, surface) -> mbs.State:
     state.r[:] = state.r @ rot.T + np.array([0.0, 0.0, a])
     state.p[:] = np.array([quat_multiply(turn, q) for q in state.p])
     return state
-
-
-def _settle(system: DynamicSystem, drive: np.ndarray, start: mbs.State | None = None, tol: float = 1e-10,
-            max_iter: int = 60):
-    """Newton on the statics of a held car on rolling tyres, with the exact step.
-
-    The engine's :func:`roadload.mbs._dynamics.equilibrium` takes least-squares steps when a system has
-    rolling tyres, so that a free car's unstiffened directions stay put; the car here has none (its
-    holds fix them), and the exact step converges where the least-squares one stalls near 1e-10 of the
-    largest force (the rolling contact's forward-difference tangent)."""
-    cm, tabs = system.model, system.static_tabs
-    system.clear_surface_flag()
-    state = assemble(cm, cm.initial_state() if start is None else start, drive)
-    r, p = state.r, state.p
-    n = 6 * cm.nb
-    vel, inputs = np.zeros((cm.nb, 6)), np.zeros(system.n_inputs)
-    jac = kernels.constraint_jacobian(r, p, cm.pint, cm.pflt, cm.m)
-    lam = np.linalg.lstsq(jac.T, integrator.applied(r, p, vel, tabs, inputs, inputs), rcond=None)[0]
-    for _ in range(max_iter):
-        jac = kernels.constraint_jacobian(r, p, cm.pint, cm.pflt, cm.m)
-        q0 = integrator.applied(r, p, vel, tabs, inputs, inputs)
-        phi = kernels.constraint_values(r, p, cm.pint, cm.pflt, drive, cm.m)
-        res = np.concatenate([jac.T @ lam - q0, phi])
-        off = system.off_surface()
-        if off is not None:
-            raise SolverError(f"vehicle model '{cm.name}': no static equilibrium: {off}")
-        scale = max(1.0, np.max(np.abs(q0)), np.max(np.abs(jac.T @ lam)))
-        if np.max(np.abs(res[:n])) < tol * scale and np.max(np.abs(phi), initial=0.0) < 1e-11:
-            return mbs.State(r, p), lam
-        tangent = integrator._tangent(r, p, vel, lam, np.zeros((n, n)), jac, q0, cm.pint, cm.pflt, cm.m, tabs,
-                                      inputs, inputs, 0.0, 1.0)
-        try:
-            step = np.linalg.solve(tangent, -res)
-        except np.linalg.LinAlgError:
-            raise SolverError(f"vehicle model '{cm.name}': the static tangent is singular (a wheel off the "
-                              f"road?)") from None
-        r, p = kernels.apply_increment(r, p, step[:n])
-        lam = lam + step[n:]
-    raise SolverError(f"vehicle model '{cm.name}': no static equilibrium in {max_iter} iterations "
-                      f"(force residual {np.max(np.abs(res[:n])):.3g} N)")
 
 
 def static_equilibrium(vehicle: Vehicle, surface=None) -> mbs.State:

@@ -262,13 +262,15 @@ def _drive_arrays(n_steps, n_drivers, drive, what):
 
 
 def equilibrium(system: DynamicSystem, drive0, road0=None, state: State | None = None,
-                tol: float = 1e-10, max_iter: int = 60) -> tuple[State, np.ndarray]:
+                tol: float = 1e-10, max_iter: int = 60, *, exact_step: bool = False) -> tuple[State, np.ndarray]:
     """Static equilibrium (state, lambda) with every force of the time loop, drivers at drive0.
 
     Rolling tyres count with their vertical contact only (their slip forces need velocities) and
     wheel torques not at all; with rolling tyres the Newton step is the least-squares one, so the
     directions without stiffness (the wheels' spin, a free vehicle's x, y and yaw on a level road)
-    stay where ``state`` puts them."""
+    stay where ``state`` puts them. ``exact_step=True`` takes the exact step all the same: for a model
+    whose free directions are held by drivers (a car at rest), where it converges and the least-squares
+    step stalls near 1e-10 of the largest force (the rolling contact's forward-difference tangent)."""
     cm = system.model
     tabs = system.tabs if system.static_tabs is None else system.static_tabs
     nt = max(1, len(system.tyres))
@@ -300,7 +302,7 @@ def equilibrium(system: DynamicSystem, drive0, road0=None, state: State | None =
         s = integrator._tangent(r, p, vel, lam, np.zeros((n, n)), jac, q0, cm.pint, cm.pflt, cm.m, tabs,
                                 road_z, road_v, 0.0, 1.0)
         try:
-            if system.rolling_tyres:
+            if system.rolling_tyres and not exact_step:
                 # rcond: a direction whose stiffness is the round-off of the forward differences
                 # (force round-off 1e-16 F over the 1e-7 perturbation: measured 1e-14 of the largest
                 # singular value on a free car) is a free one, not one to move along; a weak physical

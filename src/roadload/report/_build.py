@@ -119,11 +119,7 @@ def build_report(folder: str | Path, progress: Progress | None = None, units: Se
         return _wheel_loader_report(folder, summary, summary_text, step)
     if summary["job"].get("model") == "vehicle":
         return _vehicle_report(folder, summary, si_groups, summary_text, step, display)
-    groups = {name: display.signal(sig) for name, sig in si_groups.items()}
-    si_unit_of = {n: u for sig in si_groups.values() for n, u in zip(sig.names, sig.units)}
-    summary = {**summary, "channels": display.statistics(summary.get("channels", {}))}
-    if summary.get("rainflow"):
-        summary["rainflow"] = display.rainflow(summary["rainflow"], si_unit_of)
+    groups, summary = _in_display_units(summary, si_groups, display)
     plots = summary["job"].get("plots", True)
     builders: list[tuple[str, Callable[[], Section | None]]] = [
         ("job and model", lambda: sections.job_section(summary))]
@@ -236,17 +232,23 @@ def _wheel_loader_report(folder: Path, summary: dict, summary_text: str, step: P
     return render_page(f"roadload results: {job.get('name', '')}", subtitle, page_sections, plotly_js)
 
 
+def _in_display_units(summary: dict, si_groups: dict[str, Signal], display: DisplayUnits) -> tuple[dict, dict]:
+    """The folder's signals and the summary's channel statistics and rainflow block in display units."""
+    groups = {name: display.signal(sig) for name, sig in si_groups.items()}
+    si_unit_of = {n: u for sig in si_groups.values() for n, u in zip(sig.names, sig.units)}
+    shown = {**summary, "channels": display.statistics(summary.get("channels", {}))}
+    if shown.get("rainflow"):
+        shown["rainflow"] = display.rainflow(shown["rainflow"], si_unit_of)
+    return groups, shown
+
+
 def _vehicle_report(folder: Path, summary: dict, si_groups: dict[str, Signal], summary_text: str, step: Progress,
                     display: DisplayUnits) -> str:
     """The page of a full-car job (:mod:`roadload.report._vehicle`): the drive, the loads of the four
     corners, the wheel-centre motions, the chassis accelerations, ISO 2631-1 at the seat, rainflow."""
     from roadload.report import _vehicle as vehicle
 
-    groups = {name: display.signal(sig) for name, sig in si_groups.items()}
-    si_unit_of = {n: u for sig in si_groups.values() for n, u in zip(sig.names, sig.units)}
-    shown = {**summary, "channels": display.statistics(summary.get("channels", {}))}
-    if shown.get("rainflow"):
-        shown["rainflow"] = display.rainflow(shown["rainflow"], si_unit_of)
+    groups, shown = _in_display_units(summary, si_groups, display)
     plots = summary["job"].get("plots", True)
     builders: list[tuple[str, Callable[[], Section | None]]] = [
         ("job and model", lambda: sections.job_section(summary)),

@@ -81,14 +81,14 @@ class RebuildCount:
 
     def __init__(self):
         self.loops = {}
-        self._advance = TimeLoop.advance
+        self._advance = TimeLoop._advance_rows  # every block's entry (the car's and TimeLoop.advance's)
         counter = self
 
         def advance(loop, *args, **kwargs):
             counter.loops[id(loop)] = loop
             return counter._advance(loop, *args, **kwargs)
 
-        TimeLoop.advance = advance
+        TimeLoop._advance_rows = advance
 
     def take(self) -> int:
         total = sum(int(loop._state[12][3]) for loop in self.loops.values())

@@ -120,7 +120,7 @@ def test_a_failed_block_is_redone_in_finer_steps(saloon, monkeypatch):
 
     road = event_surface(30.0, 0.01, [RoadEvent("bump", 4.0, 0.6, 0.02, track="left")], 1.56, lead_in=5.0)
     reference = simulate(saloon, road, 1.0, 1e-3, speed=10.0)
-    original = TimeLoop.advance
+    original = TimeLoop._advance_rows  # the blocks' entry (the car's and TimeLoop.advance's)
     armed = [True]
 
     def failing(self, *args, **kwargs):
@@ -129,7 +129,7 @@ def test_a_failed_block_is_redone_in_finer_steps(saloon, monkeypatch):
             raise SolverError("a block the loop cannot take")
         return original(self, *args, **kwargs)
 
-    monkeypatch.setattr(TimeLoop, "advance", failing)
+    monkeypatch.setattr(TimeLoop, "_advance_rows", failing)
     redone = simulate(saloon, road, 1.0, 1e-3, speed=10.0)
     assert not armed[0]
     largest = np.max(reference["fl.lca_outer"]["magnitude"])

@@ -128,6 +128,8 @@ class SpeedProfile:
         float
             Target speed, m/s.
         """
+        if self.times.size == 1:  # a constant: what interp gives beyond the ends, without its call
+            return float(self.speeds[0])
         return float(np.interp(t, self.times, self.speeds))
 
     def acceleration(self, t: float) -> float:
@@ -143,6 +145,8 @@ class SpeedProfile:
         float
             Target acceleration, m/s^2.
         """
+        if self.times.size == 1:
+            return 0.0
         k = int(np.searchsorted(self.times, t, side="right")) - 1
         if k < 0 or k >= self.times.size - 1:
             return 0.0
@@ -495,6 +499,13 @@ class LaneKeeper:
         """
         return np.interp(x, self.path_x, self.path_y)
 
+    def _lateral_at(self, x: float) -> float:
+        """:meth:`lateral` at one point (per update): a constant offset without interp's call (interp of one
+        knot gives its value everywhere)."""
+        if self.path_x.size == 1:
+            return float(self.path_y[0])
+        return float(np.interp(x, self.path_x, self.path_y))
+
     def preview(self, speed: float) -> float:
         """The preview distance at ``speed``, m.
 
@@ -538,10 +549,11 @@ class LaneKeeper:
             self.origin = np.array([x, y], dtype=float)
         px, py = x - self.origin[0], y - self.origin[1]
         distance = self.preview(speed)
-        gx = px + distance * np.cos(yaw)
-        gy = float(self.lateral(gx))
-        error = float(-(gx - px) * np.sin(yaw) + (gy - py) * np.cos(yaw))
-        lateral = float((self.lateral(px) - py) * np.cos(yaw))
+        cos, sin = np.cos(yaw), np.sin(yaw)
+        gx = px + distance * cos
+        gy = self._lateral_at(gx)
+        error = float(-(gx - px) * sin + (gy - py) * cos)
+        lateral = float((self._lateral_at(px) - py) * cos)
         slope = 0.0 if self._previous is None else (error - self._previous) * self.rate
         self._previous, self.error = error, error
         curvature = 2.0 * (error + self.kd * slope + self.ki * self.integral) / distance**2

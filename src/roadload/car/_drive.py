@@ -25,6 +25,9 @@ The run (the engine's generalized-alpha :class:`roadload.mbs.TimeLoop`, Suspensi
 
 from __future__ import annotations
 
+import functools
+import math
+
 import numpy as np
 
 from roadload.car._control import LaneKeeper, SpeedController, SpeedProfile
@@ -124,7 +127,7 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
         The integration failed (time, element).
     """
     from roadload import mbs
-    from roadload.mbs._timeloop import TimeLoop
+    from roadload.mbs._timeloop import TimeLoop, input_rows
 
     duration = _positive(duration, "duration", "s")
     step = _positive(step, "step", "s")
@@ -144,7 +147,7 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
     n_steps = int(round(duration / step))
     per_block = max(1, int(round(1.0 / (control_rate * step))))
     rack_gain = steering_ratio(vehicle) if steer is not None else 0.0
-    torque_sign = np.array([np.sign(np.asarray(t.axis, float)[1]) or 1.0 for t in system.torques])
+    torque_sign = [float(np.sign(np.asarray(t.axis, float)[1]) or 1.0) for t in system.torques]
     torque_corner = [t.name.split(".")[0] for t in system.torques]
     chassis = cm.index(vehicle.chassis)
 
@@ -159,46 +162,61 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
     monitor = np.empty((n_steps + 1, 4))
     states = np.empty((n_steps + 1, cm.nb, 13))
     accelerations = np.empty((n_steps + 1, 6 * cm.nb))
+    multipliers = np.empty((per_block, cm.m))  # the kernel's scratch: the run does not report them
     commands = np.zeros((n_steps + 1, 4))  # target speed, total torque, road-wheel angle, rack
     loads[0], monitor[0] = first[0], first_monitor[0]
     start, vel = loop.current_state()
     states[0, :, 0:3], states[0, :, 3:7], states[0, :, 7:13] = start.r, start.p, vel
     accelerations[0] = loop._state[4]
+    # the whole run's input rows (row j: step j + 1), written block by block; a block advances on their row
+    # slices (views), so the loop's checks and array building are done once here, not at every block
+    drive, drive_rate, road_z, road_v = input_rows(system, n_steps)
+    torques = road_z[:, system.n_inputs - len(system.torques):]
     rack = rack_rate = 0.0
+    driver = []  # each block's target speed, total torque and road-wheel angle, held over its steps
     axle = _rear_axle(vehicle, start.r[chassis], start.p[chassis]) if isinstance(steer, LaneKeeper) else None
     done = 0
     while done < n_steps:
         n = min(per_block, n_steps - done)
         t = done * step
-        state, vel = loop.current_state()
-        forward, yaw_rate = _chassis_speed(state.p[chassis], vel[chassis])
+        r, p, v = loop._carried()
+        forward, yaw_rate = _chassis_speed(p[chassis], v[6 * chassis:6 * chassis + 6])
         total = controller.update(t, forward)
         by_corner = controller.corner_torques(total)
-        torque = np.tile(torque_sign * np.array([by_corner[c] for c in torque_corner]), (n, 1))
+        rows = slice(done, done + n)
+        torques[rows] = [sign * by_corner[c] for sign, c in zip(torque_sign, torque_corner)]
         if axle is not None:  # the lane keeper: the rear axle's middle and the heading
-            angle = steer.update(t, forward, yaw_rate, *_axle_pose(state.r[chassis], state.p[chassis], axle))
+            angle = steer.update(t, forward, yaw_rate, *_axle_pose(r[chassis], p[chassis], axle))
         else:
             angle = steer.update(t, forward, yaw_rate) if steer is not None else 0.0
+        if not (math.isfinite(total) and math.isfinite(angle)):
+            raise InputError(f"the driver's output at t = {t:.6g} s is not finite: wheel torque {total} N m, "
+                             f"road-wheel angle {angle} rad")
         target_rack = angle * rack_gain
-        travel, travel_rate = _rack_block(rack, rack_rate, target_rack, n, step)
-        s = travel[:, None] * np.ones((1, system.n_drivers))
-        sd = travel_rate[:, None] * np.ones((1, system.n_drivers))
-        rows = slice(done + 1, done + n + 1)
-        keep = (states[rows], accelerations[rows], np.empty((n, cm.m)))
+        s, sd = drive[rows], drive_rate[rows]
+        if steer is not None:  # else the rack stays at 0 (the rows' zeros)
+            travel, travel_rate = _rack_block(rack, rack_rate, target_rack, n, step)
+            s.T[:] = travel  # every driver column (the rack)
+            sd.T[:] = travel_rate
+        out = slice(done + 1, done + n + 1)
+        keep = (states[out], accelerations[out], multipliers[:n])
         try:
-            loop.advance((s, sd), None, torque, out=loads[rows], monitor=monitor[rows], keep=keep)
+            loop._advance_rows(s, sd, road_z[rows], road_v[rows], loads[out], monitor[out], keep)
         except SolverError as failure:  # a landing or a kerb face within the block: that block in finer steps
             if system.off_surface() is not None:  # finer steps would leave the road the same way
                 raise InputError(f"{failure}: the road does not hold the car's path; lengthen or widen the road, "
                                  f"or drive a shorter duration") from None
-            loop = _finer_block(loop, failure, (rack, s, sd), torque, (loads[rows], monitor[rows], keep), t,
-                                dict(frame="global", outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh))
-        commands[rows] = (controller.profile.speed(t), total, angle, 0.0)
-        commands[rows, 3] = s[:, 0]
-        rack, rack_rate = target_rack, travel_rate[-1]
+            loop = _finer_block(loop, failure, (rack, s, sd), torques[rows], (loads[out], monitor[out], keep),
+                                t, dict(frame="global", outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh))
+        driver.append((controller.profile.speed(t), total, angle))
+        rack, rack_rate = target_rack, sd[-1, 0]
         done += n
         if progress is not None:
             progress(done / n_steps)
+    counts = np.full(len(driver), per_block)
+    counts[-1] = n_steps - per_block * (len(driver) - 1)
+    commands[1:, :3] = np.repeat(np.array(driver, dtype=float), counts, axis=0)
+    commands[1:, 3] = drive[:, 0]
     commands[0] = (v0, 0.0, 0.0, 0.0)
     return vehicle_result(vehicle, system, loop.names, loads, monitor, states, accelerations, commands, step,
                           frame, rack_gain)
@@ -224,17 +242,31 @@ def _rack_block(start: float, start_rate: float, target: float, n: int, step: fl
 
     Returns
     -------
-    tuple of numpy.ndarray
+    tuple of list of float
         Travel (m) and rate (m/s) at the steps 1..n of the block.
     """
     span = n * step
     slope = (target - start) / span
-    tau = np.arange(1, n + 1) / n
-    travel = ((2 * tau**3 - 3 * tau**2 + 1) * start + (tau**3 - 2 * tau**2 + tau) * span * start_rate
-              + (3 * tau**2 - 2 * tau**3) * target + (tau**3 - tau**2) * span * slope)
-    rate = ((6 * tau**2 - 6 * tau) * start / span + (3 * tau**2 - 4 * tau + 1) * start_rate
-            + (6 * tau - 6 * tau**2) * target / span + (3 * tau**2 - 2 * tau) * slope)
+    # Python floats over the cached basis: the same IEEE products and sums, in the same order, as numpy's
+    # arrays of the basis would give (bit for bit), without a dozen array operations of 10 elements a block
+    travel = [a * start + b * start_rate + c * target + d * slope for a, b, c, d in zip(*_hermite(n, step)[:4])]
+    rate = [a * start / span + b * start_rate + c * target / span + d * slope
+            for a, b, c, d in zip(*_hermite(n, step)[4:])]
     return travel, rate
+
+
+@functools.lru_cache(maxsize=8)
+def _hermite(n: int, step: float) -> tuple[tuple[float, ...], ...]:
+    """The cubic Hermite basis of :func:`_rack_block` at the steps 1..n of a block of ``n`` steps of ``step``
+    (s), tau = 1/n .. 1: the travel's h00, h10 span, h01, h11 span and the rate's 6 tau^2 - 6 tau,
+    3 tau^2 - 4 tau + 1, 6 tau - 6 tau^2, 3 tau^2 - 2 tau; each a tuple of n floats. The same for every block
+    of a run, so made once (by the numpy expressions each block evaluated before)."""
+    span = n * step
+    tau = np.arange(1, n + 1) / n
+    basis = ((2 * tau**3 - 3 * tau**2 + 1), (tau**3 - 2 * tau**2 + tau) * span, (3 * tau**2 - 2 * tau**3),
+             (tau**3 - tau**2) * span, (6 * tau**2 - 6 * tau), (3 * tau**2 - 4 * tau + 1), (6 * tau - 6 * tau**2),
+             (3 * tau**2 - 2 * tau))
+    return tuple(tuple(b.tolist()) for b in basis)
 
 
 #: sub-steps per step of a block the time loop failed on
@@ -363,9 +395,10 @@ def _rolling_velocity(vehicle, cm, v0: float, wheel_loads: dict) -> np.ndarray:
 
 def _chassis_speed(p: np.ndarray, vel: np.ndarray) -> tuple[float, float]:
     """Forward speed (along the chassis' horizontal heading, m/s) and yaw rate (rad/s) of the chassis."""
-    e0, e1, e2, e3 = p
-    heading = np.array([2.0 * (e0 * e0 + e1 * e1) - 1.0, 2.0 * (e1 * e2 + e0 * e3)])
-    heading = heading / np.hypot(*heading)
+    e0, e1, e2, e3 = p.tolist()  # Python floats: the same arithmetic as numpy's scalars, without their overhead
+    hx, hy = 2.0 * (e0 * e0 + e1 * e1) - 1.0, 2.0 * (e1 * e2 + e0 * e3)
+    norm = np.hypot(hx, hy)
+    heading = np.array([hx / norm, hy / norm])
     return float(heading @ vel[0:2]), float(vel[5])
 
 
@@ -382,7 +415,7 @@ def _rear_axle(vehicle, r: np.ndarray, p: np.ndarray) -> np.ndarray:
 
 def _axle_pose(r: np.ndarray, p: np.ndarray, axle: np.ndarray) -> tuple[float, float, float]:
     """The rear axle's middle (global x, y, m) and the chassis' heading (yaw about the vertical, rad)."""
-    e0, e1, e2, e3 = p
+    e0, e1, e2, e3 = p.tolist()
     yaw = float(np.arctan2(2.0 * (e1 * e2 + e0 * e3), 2.0 * (e0 * e0 + e1 * e1) - 1.0))
     c, s = np.cos(yaw), np.sin(yaw)
     return float(r[0] + c * axle[0] - s * axle[1]), float(r[1] + s * axle[0] + c * axle[1]), yaw

@@ -220,6 +220,11 @@ class TimeLoop:
         r, p, v = self._state[0], self._state[1], self._state[2]
         return State(r.copy(), p.copy()), v.reshape(-1, 6).copy()
 
+    def _carried(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The carried positions r (nb, 3), parameters p (nb, 4) and velocities (6 nb) at the last
+        integrated step: the loop's own arrays, not copies (read them before the next block)."""
+        return self._state[0], self._state[1], self._state[2]
+
     def advance(self, drive=None, road=None, torque=None, *, out: np.ndarray | None = None,
                 monitor: np.ndarray | None = None, keep=None) -> tuple[np.ndarray, np.ndarray]:
         """Integrate the next block of steps from the carried state.
@@ -263,6 +268,26 @@ class TimeLoop:
         monitor = np.zeros((n, 4)) if monitor is None else monitor
         if keep is None:
             keep = (np.zeros((0, cm.nb, 13)), np.zeros((0, 6 * cm.nb)), np.zeros((0, cm.m)))
+        self._advance_rows(s, sd, road_z, road_v, out, monitor, keep)
+        return out, monitor
+
+    def _advance_rows(self, s, sd, road_z, road_v, out, monitor, keep) -> None:
+        """:meth:`advance` on the kernel's own input rows, built and checked by the caller: the drivers'
+        values and rates (n, max(1, n_drivers)), the road and torque rows (n, ``system.n_inputs``: the
+        vertical tyres' z and z' (at least one column), then the wheel torques, their rates unused),
+        C-contiguous float64 and finite (:func:`input_rows` lays them out for a whole run, and row
+        slices of them are such views); ``out`` (n, items, 7), ``monitor`` (n, 4) and ``keep`` as for
+        :meth:`advance`. A caller that advances in many short blocks (the car's driver at 100 Hz)
+        skips the per-block checks and array building this way; the integration is the same.
+
+        Raises
+        ------
+        SolverError
+            As :meth:`advance`; the loop's state is then the one at the block's start.
+        """
+        system = self.system
+        cm = system.model
+        n = s.shape[0]
         h, am, af, beta, gamma, tol, max_iter, refresh, max_error = self._params
         system.clear_surface_flag()
         rflt = system.tabs[14]  # the tyres' transient slip: this loop's step and memory, for this block
@@ -281,7 +306,29 @@ class TimeLoop:
             self._memory = rflt[:, MEM_COL:MEM_COL + MEMORY].copy()
         else:
             raise SolverError(_failure(system, status, k, row, self.t0 + k * h, h))
-        return out, monitor
+
+
+def input_rows(system: DynamicSystem, n_steps: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Zeroed input rows of ``n_steps`` steps in the layout :meth:`TimeLoop._advance_rows` takes: the drivers'
+    values and rates (n_steps, max(1, n_drivers)), the road and torque rows z and z' (n_steps,
+    ``system.n_inputs``; the wheel torques are z's last ``len(system.torques)`` columns, N m). A row slice
+    of each is a block's input.
+
+    Parameters
+    ----------
+    system : DynamicSystem
+        The model the rows are for.
+    n_steps : int
+        Steps (rows).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        s (m or rad), s' (m/s or rad/s), z (m; torques N m), z' (m/s).
+    """
+    drivers = max(1, system.n_drivers)
+    return (np.zeros((n_steps, drivers)), np.zeros((n_steps, drivers)), np.zeros((n_steps, system.n_inputs)),
+            np.zeros((n_steps, system.n_inputs)))
 
 
 def _start_memory(system: DynamicSystem, state: State, vel: np.ndarray, given=None) -> np.ndarray:

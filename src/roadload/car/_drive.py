@@ -16,7 +16,10 @@ The run (the engine's generalized-alpha :class:`roadload.mbs.TimeLoop`, Suspensi
    previous block's end rate and ends at the block's mean slope (:func:`_rack_block`; a rack step would
    be a velocity jump of the constrained rack, and so would a linear ramp's change of slope at each update:
    an impulse in the steering's reactions that the integrator leaves as an oscillation at the step's
-   Nyquist frequency in the tie rods and ball joints, kilonewtons on pave under a lane keeper);
+   Nyquist frequency in the tie rods and ball joints, kilonewtons on pave under a lane keeper); the run's
+   input rows (rack, its rate, the torques) are laid out once and each block is written into its rows and
+   advanced on their slices (``TimeLoop._advance_rows``: the public ``advance`` less its per-block checks
+   and array building, ~0.3 ms a block of Python in 10-step blocks);
 4. the outputs (:mod:`roadload.car._drive_output`): load histories of every joint, bushing and
    element (``<corner>.<element>``, ``front_arb.bar``, ``rack_housing``, the tyres), chassis
    accelerations at the named points, the wheel-centre motion of each corner relative to the chassis

@@ -35,8 +35,8 @@ forces, including the geometric stiffness of ``Phi_q^T lambda``, body by body ov
 and joints touching each: :func:`_tangent`) every ``refresh`` steps, when the previous step needed
 more than 4 iterations, and at a step's 6th iteration and every one after it (near a wheel's
 landing a fresh matrix at every late iteration is what converges: rebuilding only when the
-contraction stalls let more of the Belgian block's steps fail); LU with partial pivoting in the
-reverse Cuthill-McKee order of the run's first matrix, its zeros skipped
+contraction stalls let more of the Belgian block's steps fail); LU with threshold partial pivoting
+in the minimum degree order of the run's first matrix, its zeros skipped
 (:mod:`roadload.mbs._sparse_lu`). ``counters[3]`` of the carried state counts the rebuilds. A fully driven model
 (as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre
 and the rack) takes the same residual through :mod:`roadload.mbs._driven` instead: Newton on
@@ -576,9 +576,9 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                 s = _tangent(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],
                              road_v[j], gp, bp)
                 if rebuilds == 0:  # the run's first matrix sets the fill-reducing order (carried from then on)
-                    perm = sparse_lu.rcm_order(s)
+                    perm = sparse_lu.min_degree_order(s, nb)
                 rebuilds += 1
-                lu, piv, ok = lu_factor(sparse_lu.permuted(s, perm))
+                lu, piv, ok = sparse_lu.factor(sparse_lu.permuted(s, perm))  # threshold partial pivoting
                 if not ok:
                     return SINGULAR, k, int(np.argmax(np.abs(res)))
                 factors = sparse_lu.compress(lu)

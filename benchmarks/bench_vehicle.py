@@ -13,8 +13,8 @@ Where the time goes: the matrix the Newton iteration factors has 6 nb + m rows (
 rows). It is rebuilt every 1000 steps, at the first iteration of a step after one that needed more than 4
 iterations, and at a step's 6th iteration and every one after it (roadload.mbs._integrator); a rebuild is
 the finite-difference tangent, body by body over the elements and joints touching each body (12
-perturbations of one body evaluate only its elements: roadload.mbs._incidence), then the LU with partial
-pivoting in the reverse Cuthill-McKee order of the run's first matrix, its zeros skipped
+perturbations of one body evaluate only its elements: roadload.mbs._incidence), then the LU with threshold
+partial pivoting in the minimum degree order of the run's first matrix, its zeros skipped
 (roadload.mbs._sparse_lu). Every iteration evaluates the forces (the tyres' Magic Formula among them), the
 constraint Jacobian and one solve with the factors. The script prints the sizes, the iterations per step,
 the rebuilds (counted by the loops themselves), the cost of one LU of either size in scipy, the CPU per

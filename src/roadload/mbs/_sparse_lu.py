@@ -10,18 +10,21 @@ The order now: minimum degree (Tinney & Walker 1967; Rose 1972; George & Liu 198
 of the minimum degree ordering algorithm", SIAM Review 31) on the pattern of S + S^T with each
 body's six coordinates taken as coupled to all six of every body they touch (:func:`min_degree_order`:
 an exact zero of one matrix, e.g. a damping term at rest, is not a zero of the next). Symbolically
-(every pivot on the diagonal) it would leave the car's factors 10 % full; but the constraint block
+(every pivot on the diagonal) it would leave the car's factors 10.8 % full; but the constraint block
 has a zero diagonal and the light bodies' rotations (inertia ~1e-3 kg m^2) are small against their
-joints' rows, and partial pivoting by rows then fills them to 28-30 %, no better than reverse
-Cuthill-McKee. Hence threshold partial pivoting (Duff, Erisman & Reid, "Direct Methods for Sparse
-Matrices", 1986, sec. 7.8; the rule of MA48 and UMFPACK) in :func:`factor`: the diagonal is the pivot
+joints' rows, and partial pivoting by rows then fills them to 27-30 %, no better than reverse
+Cuthill-McKee (or than scipy's SuperLU with COLAMD or MMD_AT_PLUS_A, 27-33 %). Hence threshold
+partial pivoting (Duff, Erisman & Reid, "Direct Methods for Sparse Matrices", 1986, sec. 7.8; the
+rule of MA48 and UMFPACK) in :func:`factor`: the diagonal is the pivot
 when |a_kk| >= tau max_i |a_ik| (tau = 0.01), else the row with the fewest non-zeros among those
 within tau of the column's largest. On the car's matrices (the Belgian block's and a level road's)
-the factors are 10.5-11 % full with an element growth max|U| / max|S| of at most 1.1 (partial
-pivoting: 1.3), solutions within 1.1e-13 of LAPACK's (numpy.linalg.solve) relative to the largest
-component. Each multiplier is at most 1 / tau; a factorisation whose growth exceeds
-:data:`MAX_GROWTH` is redone with partial pivoting (tau = 1), so a matrix unlike these is never
-solved less stably than before.
+the factors are 10.4-10.9 % full (about the symbolic figure, though 180 of the 202 pivots are off
+the diagonal: the sparsest qualifying row brings little fill) with an
+element growth max|U| / max|S| of at most 1.15 (partial pivoting: 1.3), solutions within 1.0e-13 of
+LAPACK's (numpy.linalg.solve) relative to the largest component, residuals below 1.3e-18 of
+max|S| max|x|. Each multiplier is at most 1 / tau; a factorisation whose growth exceeds
+:data:`MAX_GROWTH` is redone with partial pivoting (tau = 1), so a matrix unlike these loses at most
+two digits more to element growth than partial pivoting would.
 
 The factorisation and the solves skip the exact zeros (subtracting an exact zero changes nothing:
 with a given order and pivots, the dense algorithm's factors to the bit). The factors stay in dense

@@ -121,11 +121,24 @@ def body_pattern(a, nb):
 
 @njit(cache=True)
 def min_degree_order(a, nb):
-    """Minimum degree order (n,) of :func:`body_pattern` (``a``, ``nb``): the node of least degree in the
-    elimination graph is eliminated next (its neighbours become a clique), ties to the lowest index.
+    """Minimum degree order of :func:`body_pattern`: the node of least degree in the elimination graph
+    is eliminated next (its neighbours become a clique), ties to the lowest index.
 
     The exact degrees are recounted for the eliminated node's neighbours (the graph is a dense bool
-    matrix: ~1 ms for the car's 202 nodes, once per run)."""
+    matrix: ~1 ms for the car's 202 nodes, once per run).
+
+    Parameters
+    ----------
+    a : ndarray (n, n)
+        The iteration matrix (its pattern is used), the bodies' coordinates first.
+    nb : int
+        Number of bodies: rows and columns ``6 b .. 6 b + 5`` are body b's coordinates.
+
+    Returns
+    -------
+    ndarray (n,) of int64
+        The order: row and column i of ``permuted(a, order)`` are a's ``order[i]``.
+    """
     adj = body_pattern(a, nb)
     n = adj.shape[0]
     deg = np.zeros(n, dtype=np.int64)
@@ -163,11 +176,25 @@ def min_degree_order(a, nb):
 
 @njit(cache=True)
 def factor(a):
-    """LU of ``a`` with threshold partial pivoting by rows (see the module docstring) in place of a copy.
+    """LU of ``a`` with threshold partial pivoting by rows (see the module docstring), on a copy.
 
-    Returns (lu, piv, ok) as ``roadload.mbs._integrator.lu_factor``: unit L below the diagonal, U on
-    and above, ``a[piv] = L U``; ok=False when a column's largest candidate is below 1e-13 of max|a|.
-    A factorisation whose growth exceeds :data:`MAX_GROWTH` is redone with partial pivoting."""
+    A factorisation whose growth exceeds :data:`MAX_GROWTH` is redone with partial pivoting.
+
+    Parameters
+    ----------
+    a : ndarray (n, n)
+        The matrix (the iteration matrix in its fill-reducing order, :func:`permuted`).
+
+    Returns
+    -------
+    lu : ndarray (n, n)
+        Unit L below the diagonal, U on and above: ``a[piv] = L U`` (as
+        ``roadload.mbs._integrator.lu_factor``).
+    piv : ndarray (n,) of int64
+        The rows' order.
+    ok : bool
+        False when a column's largest candidate is below 1e-13 of max|a| (singular).
+    """
     lu, piv, ok, growth = _threshold_lu(a, TAU)
     if ok and growth > MAX_GROWTH:
         lu, piv, ok, growth = _threshold_lu(a, 1.0)

@@ -88,17 +88,17 @@ def _compare(system, r, p, vel, lam, road_z, road_v):
     return local
 
 
-def test_local_tangent_of_the_car_equals_the_whole_vector_one():
-    """The full car (18 bodies, 94 rows: corners, rack, anti-roll bars, four MF 6.1 rolling tyres on the
-    Belgian block, wheel torques) at a state of its run, velocities perturbed so that the tyres slip
-    (the slip forces' damping) and the multipliers of the run (the geometric stiffness)."""
+def _car_running(level: bool = False):
+    """The full car 0.2 s into a run on the Belgian block (or a level road): (system, state, velocities,
+    multipliers, the inputs row, the loop)."""
     from roadload import car
     from roadload.car._drive import _rolling_velocity, start_on_road
-    from roadload.car._roads import belgian_block_surface
+    from roadload.car._roads import belgian_block_surface, event_surface
     from roadload.mbs._timeloop import TimeLoop
 
     vehicle = car.build_vehicle(car.load_vehicle(ROOT / "examples" / "models" / "vehicle_saloon.toml"))
-    road = belgian_block_surface(12.0, 0.01, 1, 1.56, x0=0.5, lead_in=4.5).surface()
+    road = (event_surface(12.0, 0.01, [], 1.56, lead_in=4.5) if level
+            else belgian_block_surface(12.0, 0.01, 1, 1.56, x0=0.5, lead_in=4.5)).surface()
     system = vehicle.dynamic_system(road)
     statics = start_on_road(vehicle, road)
     zeros = np.zeros((2, system.n_drivers))
@@ -113,6 +113,14 @@ def test_local_tangent_of_the_car_equals_the_whole_vector_one():
     vel = vel + np.random.default_rng(1).normal(0.0, 0.05, vel.shape)
     inputs = np.zeros(system.n_inputs)
     inputs[max(1, len(system.tyres)):] = 30.0  # the wheel torques' column
+    return system, state, vel, lam, inputs, loop
+
+
+def test_local_tangent_of_the_car_equals_the_whole_vector_one():
+    """The full car (18 bodies, 94 rows: corners, rack, anti-roll bars, four MF 6.1 rolling tyres on the
+    Belgian block, wheel torques) at a state of its run, velocities perturbed so that the tyres slip
+    (the slip forces' damping) and the multipliers of the run (the geometric stiffness)."""
+    system, state, vel, lam, inputs, loop = _car_running()
     _compare(system, state.r, state.p, vel, lam, inputs, np.zeros(system.n_inputs))
     # and as the loop iterates: the tyres' transient slip over a 1 ms step from the run's memory (outside a
     # block the tables give the steady-state slips, which the comparison above saw)
@@ -169,3 +177,77 @@ def test_point_follower_tyre_columns_follow_their_road_input():
     lam = np.random.default_rng(4).normal(0.0, 1e3, system.model.m)
     _compare(system, state.r, state.p, vel, lam, np.array([0.01, 0.004, 0.02]), np.array([0.1, -0.2, 0.3]))
 
+
+
+def _turned(p, b, turn):
+    """Euler parameters with body b's row quat(turn) (x) p[b], the others as they are."""
+    out = p.copy()
+    fastpath.increment_body_into(np.zeros((p.shape[0], 3)), p, b, 0.0, 0.0, 0.0, turn[0], turn[1], turn[2],
+                                 np.zeros((p.shape[0], 3)), out)
+    return out
+
+
+def test_turned_tangent_is_the_derivative_along_the_step_increment():
+    """The time loop's iteration matrix is taken with respect to the step's increments: the iterate is
+    p = quat(delta pi) (x) p_n (a Lie-group update), so d(delta pi) turns a body by J_l(delta pi) d(delta pi)
+    (Bruls, Cardona & Arnold 2012). Second method: the forward difference through that update itself,
+    quat(delta pi + eps e_k) (x) p_n, of the constraints and of Phi_q^T lambda - Q, on the car rolling
+    on a level road (a smooth surface: on the pave a contact's reading point crosses the grid's cells,
+    where a difference along a direction 1.5 % apart is no longer the same number) with every body
+    turned by a random increment of 0.03 rad (a wheel's turn in a 1 ms step at 30 km/h).
+
+    Tolerance: the tangent perturbs the iterate by quat(eps J_l e_k), the reference by the update of
+    delta pi + eps e_k; the two rotations differ at second order, eps |delta pi| / 2 relative (1.5e-9
+    with eps = 1e-7), and both differences carry the round-off of the comparison above (50 x 2.2e-16
+    x scale / eps, scale the largest force or reaction). 1e-6 of each column's largest entry plus that
+    bound holds both with margin, against a 1.5 % (|delta pi| / 2) error of the rotation columns
+    without J_l, which the test also shows."""
+    system, state, vel, lam, inputs, _ = _car_running(level=True)
+    cm = system.model
+    nb, m = cm.nb, cm.m
+    n = 6 * nb
+    tabs, zero = system.tabs, np.zeros(system.n_inputs)
+    rng = np.random.default_rng(5)
+    turn = rng.normal(0.0, 1.0, (nb, 3))
+    turn *= 0.03 / np.linalg.norm(turn, axis=1)[:, None]
+    r = np.ascontiguousarray(state.r, dtype=float)
+    p_n = np.ascontiguousarray(state.p, dtype=float)
+    p = p_n.copy()
+    for b in range(nb):
+        p = _turned(p, b, turn[b])
+    vel = np.ascontiguousarray(vel, dtype=float)
+    t = np.zeros((12, 3))
+
+    def residual(p_at):
+        frames = kernels.body_frames(p_at)
+        jac, phi, q = np.zeros((m, n)), np.zeros(m), np.zeros(n)
+        fastpath.constraints_into(r, frames, cm.pint, cm.pflt, np.zeros(max(1, m)), phi, jac, t)
+        integrator.forces_into(r, frames, vel, tabs, inputs, zero, q, t)
+        return np.concatenate((jac.T @ lam - q, phi)), jac
+
+    base, jac = residual(p)
+    q0 = integrator.applied(r, p, vel, tabs, inputs, zero)
+    args = (r, p, vel, lam, np.zeros((n, n)), jac, q0, cm.pint, cm.pflt, m, tabs, inputs, zero, 0.0, 1.0)
+    turned = integrator._tangent_turned(*args, turn)
+    plain = integrator._tangent(*args)
+    eps = 1e-7
+    roundoff = 50 * 2.2e-16 * max(np.max(np.abs(q0)), np.max(np.abs(jac).T @ np.abs(lam))) / eps
+    worst = worst_plain = 0.0
+    for b in range(nb):
+        p_b = p.copy()
+        for k in range(3):
+            step = turn[b].copy()
+            step[k] += eps
+            p_b[b] = _turned(p_n, b, step)[b]
+            column = (residual(p_b)[0] - base) / eps
+            c = 6 * b + 3 + k
+            got = np.concatenate((turned[:n, c], turned[n:, c]))
+            size = 1e-6 * np.max(np.abs(column)) + roundoff
+            worst = max(worst, np.max(np.abs(got - column)) / size)
+            worst_plain = max(worst_plain, np.max(np.abs(np.concatenate((plain[:n, c], plain[n:, c])) - column))
+                              / size)
+    assert worst < 1.0
+    assert worst_plain > 100.0  # without J_l the columns are off by ~|delta pi| / 2: the check can fail
+    # the translation columns and the velocity part are those of the plain tangent
+    same = np.r_[np.concatenate([np.arange(6 * b, 6 * b + 3) for b in range(nb)]), np.arange(n, n + m)]
+    assert np.array_equal(turned[:, same], plain[:, same])

@@ -218,6 +218,21 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
     tyre (its wheel's 12 perturbations and the reference) where the whole vector took 216 (2 x 6 nb).
     Gravity and ``omega x J omega`` are per body: body b's own are evaluated with its elements. ``jac`` gives
     the constraint blocks; ``q0`` (the whole force vector) is not needed."""
+    return _tangent_turned(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, gp, bp,
+                           np.zeros((r.shape[0], 3)))
+
+
+@njit(cache=True)
+def _tangent_turned(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, gp, bp, turn):
+    """:func:`_tangent` with respect to the step's increments (delta r, delta pi) rather than to a global
+    perturbation at the iterate: the rotation columns of the stiffness and of the constraint block times the
+    left Jacobian of SO(3) at each body's rotation increment ``turn[b]`` (rad, the step's delta pi).
+
+    The iterate is ``p = quat(delta pi) (x) p_n`` (:func:`roadload.mbs._fastpath.increment_body_into`), so a
+    change d(delta pi) turns the body by ``J_l(delta pi) d(delta pi)`` at the iterate (Bruls, Cardona &
+    Arnold 2012, the tangent operator of the Lie group generalized-alpha). A wheel turns 0.03 rad a step at
+    30 km/h: without J_l the revolute joint's rows of the iteration matrix are 1.4 % off, and the first
+    correction leaves 1.4 % of the position residual however fresh the matrix is."""
     nb = r.shape[0]
     n = 6 * nb
     s = np.zeros((n + m, n + m))
@@ -234,6 +249,8 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
     jtl1 = np.zeros(n)
     no_drive = np.zeros(max(1, m))  # Phi_q does not depend on the driver values
     t = np.zeros((12, 3))
+    kcols = np.zeros((nb, n, 6))  # body b's position columns of beta' K (on the rows of the bodies near b)
+    jl = np.zeros((3, 3))
     for b in range(nb):
         sub = incidence.body_tables(tabs, lists, b)
         zb, vb = incidence.body_inputs(lists, b, road_z, road_v)
@@ -257,7 +274,8 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
             _body_forces_into(b, near, r1, frames1, vel, sub, zb, vb, q1)
             for k in range(near.shape[0]):
                 for i in range(6 * near[k], 6 * near[k] + 6):
-                    s[i, c] += bp * ((jtl1[i] - q1[i]) - (jtl0[i] - qref[i])) / eps_q
+                    kcols[b, i, e] = bp * ((jtl1[i] - q1[i]) - (jtl0[i] - qref[i])) / eps_q
+                    s[i, c] += kcols[b, i, e]
             for i in range(3):
                 r1[b, i] = r[b, i]
             for i in range(4):
@@ -271,7 +289,42 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
                     s[i, c] += gp * (-q1[i] + qref[i]) / eps_v
     s[:n, n:] = jac.T
     s[n:, :n] = jac
+    for b in range(nb):  # the rotation columns times J_l: += (the columns) (J_l - I), nothing when not turned
+        if turn[b, 0] == 0.0 and turn[b, 1] == 0.0 and turn[b, 2] == 0.0:
+            continue
+        _left_jacobian(turn[b, 0], turn[b, 1], turn[b, 2], jl)
+        for e in range(3):
+            jl[e, e] -= 1.0
+        near = incidence.neighbours(tabs, pint, lists, b, nb)
+        for k in range(near.shape[0]):
+            for i in range(6 * near[k], 6 * near[k] + 6):
+                for e in range(3):
+                    s[i, 6 * b + 3 + e] += (kcols[b, i, 3] * jl[0, e] + kcols[b, i, 4] * jl[1, e]
+                                            + kcols[b, i, 5] * jl[2, e])
+        for row in range(m):
+            for e in range(3):
+                s[n + row, 6 * b + 3 + e] += (jac[row, 6 * b + 3] * jl[0, e] + jac[row, 6 * b + 4] * jl[1, e]
+                                              + jac[row, 6 * b + 5] * jl[2, e])
     return s
+
+
+@njit(cache=True)
+def _left_jacobian(tx, ty, tz, out):
+    """out (3, 3) = J_l(t) = I + (1 - cos a) / a^2 [t x] + (a - sin a) / a^3 [t x]^2, a = |t|: the left Jacobian
+    of SO(3), exp((t + d)^) = exp((J_l d)^) exp(t^) to first order in d (series below a = 1e-4 rad)."""
+    a2 = tx * tx + ty * ty + tz * tz
+    if a2 < 1e-8:
+        c1 = 0.5 - a2 / 24.0
+        c2 = 1.0 / 6.0 - a2 / 120.0
+    else:
+        a = np.sqrt(a2)
+        c1 = (1.0 - np.cos(a)) / a2
+        c2 = (a - np.sin(a)) / (a2 * a)
+    k = ((0.0, -tz, ty), (tz, 0.0, -tx), (-ty, tx, 0.0))
+    for i in range(3):
+        for j in range(3):
+            k2 = k[i][0] * k[0][j] + k[i][1] * k[1][j] + k[i][2] * k[2][j]
+            out[i, j] = (1.0 if i == j else 0.0) + c1 * k[i][j] + c2 * k2
 
 
 @njit(cache=True)
@@ -573,8 +626,8 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                 break
             if not have_lu or it >= 6 or (it == 0 and (last_iters > 4 or k % refresh == 0)):
                 mm = mass_matrix(frames, masses, inertia)
-                s = _tangent(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],
-                             road_v[j], gp, bp)
+                s = _tangent_turned(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],
+                                    road_v[j], gp, bp, dq.reshape((nb, 6))[:, 3:])
                 if rebuilds == 0:  # the run's first matrix sets the fill-reducing order (carried from then on)
                     perm = sparse_lu.rcm_order(s)
                 rebuilds += 1

@@ -184,10 +184,13 @@ def test_a_symmetric_car_on_a_symmetric_road_loads_both_sides_alike(saloon):
     both wheel paths, loads the left and right corners as mirror images at every instant: each element's
     fx, fz, my, magnitude and axial force equal, its fy, mx, mz opposite (chassis axes); the tyres and the
     wheel-centre motions likewise; the car neither rolls nor yaws. Tolerance 1e-6 of each channel's peak:
-    the only asymmetry is round-off and the Newton tolerance (1e-8) of the two sides' equations, solved as one
-    system, that a bump 20 mm high does not amplify by more than a few hundred."""
+    the only asymmetry is round-off and the Newton tolerance of the two sides' equations, solved as one
+    system, that a bump 20 mm high does not amplify by more than a few hundred. The run takes the Newton
+    tolerance 1e-10 (the default 1e-8 lets most steps stop after one correction with a residual just under
+    it, not mirrored between the sides: 6.5e-6 of a channel's peak measured, the solver's freedom rather
+    than the model's symmetry, which is what this test checks)."""
     road = event_surface(30.0, 0.01, [RoadEvent("bump", 4.0, 0.6, 0.02, track="both")], 1.56, lead_in=5.0)
-    run = simulate(saloon, road, 1.0, 1e-3, speed=10.0)
+    run = simulate(saloon, road, 1.0, 1e-3, speed=10.0, tol=1e-10)
     worst = {}
     for left, right in (("fl", "fr"), ("rl", "rr")):
         loads_l, loads_r = run.corner(left), run.corner(right)

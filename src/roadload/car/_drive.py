@@ -103,7 +103,7 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
     tol : float
         Newton tolerance on the force residual relative to the largest force.
     refresh : int
-        Steps between rebuilds of the iteration matrix.
+        Age (steps) at which the iteration matrix is rebuilt (see :func:`roadload.mbs.simulate`).
     speed_gains : (float, float)
         ``(kp, ki)`` of the speed controller made from ``speed`` (1/s, 1/s^2).
     progress : callable, optional

@@ -32,12 +32,17 @@ parameters (``p <- quat(dpi) (x) p``), a second-order accurate Lie-group update.
 
 Newton: modified Newton with the iteration matrix rebuilt (finite-difference K and C of the
 forces, including the geometric stiffness of ``Phi_q^T lambda``, body by body over the elements
-and joints touching each: :func:`_tangent`) every ``refresh`` steps, when the previous step needed
-more than 4 iterations, and at a step's 6th iteration and every one after it (near a wheel's
-landing a fresh matrix at every late iteration is what converges: rebuilding only when the
-contraction stalls let more of the Belgian block's steps fail); LU with partial pivoting in the
+and joints touching each: :func:`_tangent`; its rotation columns taken with respect to the step's
+rotation increment, :func:`_tangent_turned`) when it is ``refresh`` steps old, when it is a quarter
+of that old and the previous step needed more than one correction (a matrix built during a run's
+start-up transient otherwise serves a level road for ``refresh`` steps at two corrections a step
+where a fresh one takes one), when the previous step needed more than 4 iterations, and at a
+step's 6th iteration and every one after it (near a wheel's landing a fresh matrix at every late
+iteration is what converges: rebuilding only when the contraction stalls let more of the Belgian
+block's steps fail); LU with partial pivoting in the
 reverse Cuthill-McKee order of the run's first matrix, its zeros skipped
-(:mod:`roadload.mbs._sparse_lu`). ``counters[3]`` of the carried state counts the rebuilds. A fully driven model
+(:mod:`roadload.mbs._sparse_lu`). ``counters[3]`` of the carried state counts the rebuilds, ``counters[4]``
+is the step of the last one. A fully driven model
 (as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre
 and the rack) takes the same residual through :mod:`roadload.mbs._driven` instead: Newton on
 the positions with a fresh LU of the square Phi_q, then the multipliers by one solve (the force
@@ -448,7 +453,7 @@ def new_state(r, p, vel, acc, a0, lam) -> tuple:
     lambda one and two steps back, the LU factors of the iteration matrix in its fill-reducing order
     (:mod:`roadload.mbs._sparse_lu`), its row pivots then that order (2 (6 nb + m)), and the
     counters (steps done, LU present, Newton iterations of the last step, rebuilds of the iteration
-    matrix so far)). Everything the loop
+    matrix so far, the step of the last rebuild)). Everything the loop
     reads from one step to the next is in it, so blocks in sequence give the one-block result
     bit for bit."""
     nb = r.shape[0]
@@ -458,7 +463,7 @@ def new_state(r, p, vel, acc, a0, lam) -> tuple:
     return (np.ascontiguousarray(r, dtype=float).copy(), np.ascontiguousarray(p, dtype=float).copy(),
             np.ascontiguousarray(vel, dtype=float).reshape(-1).copy(), np.asarray(a0, float).copy(),
             acc, lam, acc.copy(), lam.copy(), acc.copy(), lam.copy(), np.zeros((n + m, n + m)),
-            np.concatenate((np.arange(n + m), np.arange(n + m))), np.zeros(4, dtype=np.int64))
+            np.concatenate((np.arange(n + m), np.arange(n + m))), np.zeros(5, dtype=np.int64))
 
 
 @njit(cache=True)
@@ -533,6 +538,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     have_lu = counters[1] != 0
     last_iters = counters[2]
     rebuilds = counters[3]
+    built_at = counters[4]
     # a fully driven model (m = n) iterates on the positions with the factors of the square Phi_q,
     # then solves the multipliers once (roadload.mbs._driven); its factors use the leading block
     # of the LU array (the (n+m) iteration matrix is not used)
@@ -624,13 +630,16 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                 break
             if it == max_iter:
                 break
-            if not have_lu or it >= 6 or (it == 0 and (last_iters > 4 or k % refresh == 0)):
+            age = k - built_at
+            if not have_lu or it >= 6 or (it == 0 and (last_iters > 4 or age >= refresh
+                                                       or (last_iters > 1 and 4 * age >= refresh))):
                 mm = mass_matrix(frames, masses, inertia)
                 s = _tangent_turned(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],
                                     road_v[j], gp, bp, dq.reshape((nb, 6))[:, 3:])
                 if rebuilds == 0:  # the run's first matrix sets the fill-reducing order (carried from then on)
                     perm = sparse_lu.rcm_order(s)
                 rebuilds += 1
+                built_at = k
                 lu, piv, ok = lu_factor(sparse_lu.permuted(s, perm))
                 if not ok:
                     return SINGULAR, k, int(np.argmax(np.abs(res)))
@@ -692,6 +701,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     counters[1] = 1 if have_lu else 0
     counters[2] = last_iters
     counters[3] = rebuilds
+    counters[4] = built_at
     return OK, k0 + steps, -1
 
 

@@ -374,8 +374,9 @@ def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=
     tol : Newton tolerance on the force residual relative to the largest force (1e-8: ~1e-4 N on
         a corner's ~10 kN, far below any load of interest; the position residual is held below
         1e-10 m or rad regardless).
-    refresh : steps between rebuilds of the iteration matrix (also rebuilt after a step that
-        needed more than 4 iterations).
+    refresh : the iteration matrix's age (steps) at which it is rebuilt (also rebuilt at a quarter of
+        that age after a step that needed more than one correction, and after a step that needed
+        more than 4).
 
     Raises
     ------

@@ -103,7 +103,8 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
     tol : float
         Newton tolerance on the force residual relative to the largest force.
     refresh : int
-        Age (steps) at which the iteration matrix is rebuilt (see :func:`roadload.mbs.simulate`).
+        Age (steps) at which the iteration matrix is rebuilt (also at a quarter of it after a step that needed
+        more than one Newton correction).
     speed_gains : (float, float)
         ``(kp, ki)`` of the speed controller made from ``speed`` (1/s, 1/s^2).
     progress : callable, optional

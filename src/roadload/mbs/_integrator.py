@@ -32,12 +32,17 @@ parameters (``p <- quat(dpi) (x) p``), a second-order accurate Lie-group update.
 
 Newton: modified Newton with the iteration matrix rebuilt (finite-difference K and C of the
 forces, including the geometric stiffness of ``Phi_q^T lambda``, body by body over the elements
-and joints touching each: :func:`_tangent`) every ``refresh`` steps, when the previous step needed
-more than 4 iterations, and at a step's 6th iteration and every one after it (near a wheel's
-landing a fresh matrix at every late iteration is what converges: rebuilding only when the
-contraction stalls let more of the Belgian block's steps fail); LU with threshold partial pivoting
-in the minimum degree order of the run's first matrix, its zeros skipped
-(:mod:`roadload.mbs._sparse_lu`). ``counters[3]`` of the carried state counts the rebuilds. A fully driven model
+and joints touching each: :func:`_tangent`; its rotation columns taken with respect to the step's
+rotation increment, :func:`_tangent_turned`) when it is ``refresh`` steps old, when it is a quarter
+of that old and the previous step needed more than one correction (a matrix built during a run's
+start-up transient otherwise serves a level road for ``refresh`` steps at two corrections a step
+where a fresh one takes one), when the previous step needed more than 4 iterations, and at a
+step's 6th iteration and every one after it (near a wheel's landing a fresh matrix at every late
+iteration is what converges: rebuilding only when the contraction stalls let more of the Belgian
+block's steps fail); LU with threshold partial pivoting in the minimum degree order of the run's
+first matrix, its zeros skipped
+(:mod:`roadload.mbs._sparse_lu`). ``counters[3]`` of the carried state counts the rebuilds, ``counters[4]``
+is the step of the last one. A fully driven model
 (as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre
 and the rack) takes the same residual through :mod:`roadload.mbs._driven` instead: Newton on
 the positions with a fresh LU of the square Phi_q, then the multipliers by one solve (the force
@@ -218,6 +223,21 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
     tyre (its wheel's 12 perturbations and the reference) where the whole vector took 216 (2 x 6 nb).
     Gravity and ``omega x J omega`` are per body: body b's own are evaluated with its elements. ``jac`` gives
     the constraint blocks; ``q0`` (the whole force vector) is not needed."""
+    return _tangent_turned(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, gp, bp,
+                           np.zeros((r.shape[0], 3)))
+
+
+@njit(cache=True)
+def _tangent_turned(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, gp, bp, turn):
+    """:func:`_tangent` with respect to the step's increments (delta r, delta pi) rather than to a global
+    perturbation at the iterate: the rotation columns of the stiffness and of the constraint block times the
+    left Jacobian of SO(3) at each body's rotation increment ``turn[b]`` (rad, the step's delta pi).
+
+    The iterate is ``p = quat(delta pi) (x) p_n`` (:func:`roadload.mbs._fastpath.increment_body_into`), so a
+    change d(delta pi) turns the body by ``J_l(delta pi) d(delta pi)`` at the iterate (Bruls, Cardona &
+    Arnold 2012, the tangent operator of the Lie group generalized-alpha). A wheel turns 0.03 rad a step at
+    30 km/h: without J_l the revolute joint's rows of the iteration matrix are 1.4 % off, and the first
+    correction leaves 1.4 % of the position residual however fresh the matrix is."""
     nb = r.shape[0]
     n = 6 * nb
     s = np.zeros((n + m, n + m))
@@ -234,6 +254,8 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
     jtl1 = np.zeros(n)
     no_drive = np.zeros(max(1, m))  # Phi_q does not depend on the driver values
     t = np.zeros((12, 3))
+    kcols = np.zeros((nb, n, 6))  # body b's position columns of beta' K (on the rows of the bodies near b)
+    jl = np.zeros((3, 3))
     for b in range(nb):
         sub = incidence.body_tables(tabs, lists, b)
         zb, vb = incidence.body_inputs(lists, b, road_z, road_v)
@@ -257,7 +279,8 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
             _body_forces_into(b, near, r1, frames1, vel, sub, zb, vb, q1)
             for k in range(near.shape[0]):
                 for i in range(6 * near[k], 6 * near[k] + 6):
-                    s[i, c] += bp * ((jtl1[i] - q1[i]) - (jtl0[i] - qref[i])) / eps_q
+                    kcols[b, i, e] = bp * ((jtl1[i] - q1[i]) - (jtl0[i] - qref[i])) / eps_q
+                    s[i, c] += kcols[b, i, e]
             for i in range(3):
                 r1[b, i] = r[b, i]
             for i in range(4):
@@ -271,7 +294,42 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
                     s[i, c] += gp * (-q1[i] + qref[i]) / eps_v
     s[:n, n:] = jac.T
     s[n:, :n] = jac
+    for b in range(nb):  # the rotation columns times J_l: += (the columns) (J_l - I), nothing when not turned
+        if turn[b, 0] == 0.0 and turn[b, 1] == 0.0 and turn[b, 2] == 0.0:
+            continue
+        _left_jacobian(turn[b, 0], turn[b, 1], turn[b, 2], jl)
+        for e in range(3):
+            jl[e, e] -= 1.0
+        near = incidence.neighbours(tabs, pint, lists, b, nb)
+        for k in range(near.shape[0]):
+            for i in range(6 * near[k], 6 * near[k] + 6):
+                for e in range(3):
+                    s[i, 6 * b + 3 + e] += (kcols[b, i, 3] * jl[0, e] + kcols[b, i, 4] * jl[1, e]
+                                            + kcols[b, i, 5] * jl[2, e])
+        for row in range(m):
+            for e in range(3):
+                s[n + row, 6 * b + 3 + e] += (jac[row, 6 * b + 3] * jl[0, e] + jac[row, 6 * b + 4] * jl[1, e]
+                                              + jac[row, 6 * b + 5] * jl[2, e])
     return s
+
+
+@njit(cache=True)
+def _left_jacobian(tx, ty, tz, out):
+    """out (3, 3) = J_l(t) = I + (1 - cos a) / a^2 [t x] + (a - sin a) / a^3 [t x]^2, a = |t|: the left Jacobian
+    of SO(3), exp((t + d)^) = exp((J_l d)^) exp(t^) to first order in d (series below a = 1e-4 rad)."""
+    a2 = tx * tx + ty * ty + tz * tz
+    if a2 < 1e-8:
+        c1 = 0.5 - a2 / 24.0
+        c2 = 1.0 / 6.0 - a2 / 120.0
+    else:
+        a = np.sqrt(a2)
+        c1 = (1.0 - np.cos(a)) / a2
+        c2 = (a - np.sin(a)) / (a2 * a)
+    k = ((0.0, -tz, ty), (tz, 0.0, -tx), (-ty, tx, 0.0))
+    for i in range(3):
+        for j in range(3):
+            k2 = k[i][0] * k[0][j] + k[i][1] * k[1][j] + k[i][2] * k[2][j]
+            out[i, j] = (1.0 if i == j else 0.0) + c1 * k[i][j] + c2 * k2
 
 
 @njit(cache=True)
@@ -395,7 +453,7 @@ def new_state(r, p, vel, acc, a0, lam) -> tuple:
     lambda one and two steps back, the LU factors of the iteration matrix in its fill-reducing order
     (:mod:`roadload.mbs._sparse_lu`), its row pivots then that order (2 (6 nb + m)), and the
     counters (steps done, LU present, Newton iterations of the last step, rebuilds of the iteration
-    matrix so far)). Everything the loop
+    matrix so far, the step of the last rebuild)). Everything the loop
     reads from one step to the next is in it, so blocks in sequence give the one-block result
     bit for bit."""
     nb = r.shape[0]
@@ -405,7 +463,7 @@ def new_state(r, p, vel, acc, a0, lam) -> tuple:
     return (np.ascontiguousarray(r, dtype=float).copy(), np.ascontiguousarray(p, dtype=float).copy(),
             np.ascontiguousarray(vel, dtype=float).reshape(-1).copy(), np.asarray(a0, float).copy(),
             acc, lam, acc.copy(), lam.copy(), acc.copy(), lam.copy(), np.zeros((n + m, n + m)),
-            np.concatenate((np.arange(n + m), np.arange(n + m))), np.zeros(4, dtype=np.int64))
+            np.concatenate((np.arange(n + m), np.arange(n + m))), np.zeros(5, dtype=np.int64))
 
 
 @njit(cache=True)
@@ -480,6 +538,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     have_lu = counters[1] != 0
     last_iters = counters[2]
     rebuilds = counters[3]
+    built_at = counters[4]
     # a fully driven model (m = n) iterates on the positions with the factors of the square Phi_q,
     # then solves the multipliers once (roadload.mbs._driven); its factors use the leading block
     # of the LU array (the (n+m) iteration matrix is not used)
@@ -571,13 +630,16 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                 break
             if it == max_iter:
                 break
-            if not have_lu or it >= 6 or (it == 0 and (last_iters > 4 or k % refresh == 0)):
+            age = k - built_at
+            if not have_lu or it >= 6 or (it == 0 and (last_iters > 4 or age >= refresh
+                                                       or (last_iters > 1 and 4 * age >= refresh))):
                 mm = mass_matrix(frames, masses, inertia)
-                s = _tangent(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],
-                             road_v[j], gp, bp)
+                s = _tangent_turned(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],
+                                    road_v[j], gp, bp, dq.reshape((nb, 6))[:, 3:])
                 if rebuilds == 0:  # the run's first matrix sets the fill-reducing order (carried from then on)
                     perm = sparse_lu.min_degree_order(s, nb)
                 rebuilds += 1
+                built_at = k
                 lu, piv, ok = sparse_lu.factor(sparse_lu.permuted(s, perm))  # threshold partial pivoting
                 if not ok:
                     return SINGULAR, k, int(np.argmax(np.abs(res)))
@@ -639,6 +701,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     counters[1] = 1 if have_lu else 0
     counters[2] = last_iters
     counters[3] = rebuilds
+    counters[4] = built_at
     return OK, k0 + steps, -1
 
 

@@ -197,19 +197,18 @@ def car_matrices():
     from roadload.car._roads import belgian_block_surface
     from roadload.mbs._inertia import mass_matrix_from_frames
     from roadload.mbs._kernels import body_frames, constraint_jacobian
-    from roadload.mbs._timeloop import TimeLoop, _road_arrays
+    from roadload.mbs._timeloop import TimeLoop
 
     vehicle = car.build_vehicle(car.load_vehicle(ROOT / "examples" / "models" / "vehicle_saloon.toml"))
     pave = belgian_block_surface(14.0, 0.01, 1, 1.56, x0=2.0, lead_in=5.75)
     matrices, loops = [], []
-    advance = TimeLoop.advance
+    advance = TimeLoop._advance_rows  # car.simulate's blocks enter the loop here
 
-    def capture(loop, drive=None, road=None, torque=None, **kwargs):
-        out = advance(loop, drive, road, torque, **kwargs)
+    def capture(loop, s, sd, road_z, road_v, *args, **kwargs):
+        out = advance(loop, s, sd, road_z, road_v, *args, **kwargs)
         loops.append(loop)
         if len(loops) % 10 == 0:
             system, cm = loop.system, loop.system.model
-            road_z, road_v = _road_arrays(system, out[0].shape[0] - 1, road, torque)
             h, am, af, beta, gamma = loop._params[:5]
             r, p, v, lam = loop._state[0], loop._state[1], loop._state[2], loop._state[5]
             frames = body_frames(p)
@@ -220,11 +219,11 @@ def car_matrices():
                 road_z[-1], road_v[-1], h * gamma * (1 - af) / (1 - am), h * h * beta * (1 - af) / (1 - am)))
         return out
 
-    TimeLoop.advance = capture
+    TimeLoop._advance_rows = capture
     try:
         car.simulate(vehicle, pave, 1.0, 1e-3, speed=30.0 / 3.6)
     finally:
-        TimeLoop.advance = advance
+        TimeLoop._advance_rows = advance
     loop = loops[-1]
     return vehicle.dynamic_system().model.nb, matrices, loop._state[10].copy(), loop._state[11].copy()
 

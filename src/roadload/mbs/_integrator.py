@@ -48,6 +48,8 @@ stops the run with a status, the step, and the row with the largest residual.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
@@ -64,10 +66,10 @@ from roadload.mbs._rolling import (
     RECORD,
     add_rolling_tyre_forces,
     add_wheel_torques,
+    contact_records,
     contact_wrench,
-    rolling_contact,
+    store_relaxation,
     torque_vector,
-    update_relaxation,
 )
 from roadload.mbs._surface import OFF as OFF_SURFACE
 
@@ -99,14 +101,23 @@ def forces_into(r, frames, vel, tabs, road_z, road_v, q, t):
     """q = Q (6 nb): gravity, linear and curve elements, bushings, tyres, rolling tyres, wheel torques,
     minus omega x J omega. ``road_z`` is the step's input row: the vertical tyres' road heights, then
     the wheel torques' values (N m) at their columns; ``road_v`` the road rates."""
-    masses, inertia, gravity, fint, fflt = tabs[0], tabs[1], tabs[2], tabs[3], tabs[4]
-    fastpath.base_forces_into(r, frames, vel, masses, inertia, gravity, fint, fflt, q, t)
-    _element_forces_into(r, frames, vel, tabs, road_z, road_v, q)
+    forces_records_into(r, frames, vel, tabs, road_z, road_v, q, t, np.empty((0, RECORD)))
 
 
 @njit(cache=True)
-def _element_forces_into(r, frames, vel, tabs, road_z, road_v, q):
-    """q += the curve elements, bushings, vertical tyres, rolling tyres and wheel torques of ``tabs``."""
+def forces_records_into(r, frames, vel, tabs, road_z, road_v, q, t, records):
+    """:func:`forces_into`, keeping the rolling tyres' contact records (their rows of ``records``,
+    (n_rolling, RECORD); none when it has no rows): the time loop's residual, whose records at the
+    converged iteration are those of the accepted state (:func:`extract`, the relaxation memory)."""
+    masses, inertia, gravity, fint, fflt = tabs[0], tabs[1], tabs[2], tabs[3], tabs[4]
+    fastpath.base_forces_into(r, frames, vel, masses, inertia, gravity, fint, fflt, q, t)
+    _element_forces_into(r, frames, vel, tabs, road_z, road_v, q, records)
+
+
+@njit(cache=True)
+def _element_forces_into(r, frames, vel, tabs, road_z, road_v, q, records):
+    """q += the curve elements, bushings, vertical tyres, rolling tyres and wheel torques of ``tabs``
+    (the rolling tyres' contact records into ``records`` when it has rows)."""
     (masses, inertia, gravity, fint, fflt, cint, cflt, curves, bint, bflt, bcurves, tint, tflt,
      rint, rflt, rcoef, sinfo, sz, qint, qflt) = tabs
     if cint.shape[0] > 0:
@@ -116,23 +127,24 @@ def _element_forces_into(r, frames, vel, tabs, road_z, road_v, q):
     if tint.shape[0] > 0:
         add_tyre_forces(q, r, vel, frames, tint, tflt, road_z, road_v)
     if rint.shape[0] > 0:
-        add_rolling_tyre_forces(q, r, vel, frames, rint, rflt, rcoef, sinfo, sz)
+        add_rolling_tyre_forces(q, r, vel, frames, rint, rflt, rcoef, sinfo, sz, records)
     if qint.shape[0] > 0:
         add_wheel_torques(q, frames, qint, qflt, road_z)
 
 
 @njit(cache=True)
-def _body_forces_into(b, near, r, frames, vel, tabs, road_z, road_v, q):
+def _body_forces_into(b, near, r, frames, vel, tabs, road_z, road_v, q, records):
     """The part of :func:`forces_into` that moves with body b's coordinates, on the rows of the bodies
     ``near`` (the others are not written): body b's weight and gyroscopic term, and the elements of
-    ``tabs``, the tables of the elements touching b (:func:`roadload.mbs._incidence.body_tables`)."""
+    ``tabs``, the tables of the elements touching b (:func:`roadload.mbs._incidence.body_tables`); ``records``
+    a (0, RECORD) array (a perturbed state's contact records are not kept)."""
     masses, inertia, gravity, fint, fflt = tabs[0], tabs[1], tabs[2], tabs[3], tabs[4]
     for k in range(near.shape[0]):
         for i in range(6 * near[k], 6 * near[k] + 6):
             q[i] = 0.0
     fastpath.body_force_into(b, frames, vel, masses, inertia, gravity, q)
     fastpath.linear_forces_into(r, frames, vel, fint, fflt, q)
-    _element_forces_into(r, frames, vel, tabs, road_z, road_v, q)
+    _element_forces_into(r, frames, vel, tabs, road_z, road_v, q, records)
 
 
 @njit(cache=True)
@@ -234,6 +246,7 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
     jtl1 = np.zeros(n)
     no_drive = np.zeros(max(1, m))  # Phi_q does not depend on the driver values
     t = np.zeros((12, 3))
+    no_records = np.empty((0, RECORD))  # the perturbed states' contact records are not the accepted state's
     for b in range(nb):
         sub = incidence.body_tables(tabs, lists, b)
         zb, vb = incidence.body_inputs(lists, b, road_z, road_v)
@@ -243,7 +256,7 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
         phi_b = np.zeros(lam_b.shape[0])
         fastpath.constraints_into(r, frames0, pint_b, pflt_b, no_drive, phi_b, jac_b, t)
         _reactions_into(jac_b, lam_b, near, jtl0)
-        _body_forces_into(b, near, r, frames0, vel, sub, zb, vb, qref)
+        _body_forces_into(b, near, r, frames0, vel, sub, zb, vb, qref, no_records)
         for e in range(6):
             c = 6 * b + e
             dr = eps_q if e < 3 else 0.0
@@ -254,7 +267,7 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
             fastpath.frame_into(p1, b, frames1)
             fastpath.constraints_into(r1, frames1, pint_b, pflt_b, no_drive, phi_b, jac_b, t)
             _reactions_into(jac_b, lam_b, near, jtl1)
-            _body_forces_into(b, near, r1, frames1, vel, sub, zb, vb, q1)
+            _body_forces_into(b, near, r1, frames1, vel, sub, zb, vb, q1, no_records)
             for k in range(near.shape[0]):
                 for i in range(6 * near[k], 6 * near[k] + 6):
                     s[i, c] += bp * ((jtl1[i] - q1[i]) - (jtl0[i] - qref[i])) / eps_q
@@ -264,7 +277,7 @@ def _tangent(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, road_v, g
                 p1[b, i] = p[b, i]
             fastpath.frame_into(p1, b, frames1)
             vel1[b, e] = vel[b, e] + eps_v
-            _body_forces_into(b, near, r, frames0, vel1, sub, zb, vb, q1)
+            _body_forces_into(b, near, r, frames0, vel1, sub, zb, vb, q1, no_records)
             vel1[b, e] = vel[b, e]
             for k in range(near.shape[0]):
                 for i in range(6 * near[k], 6 * near[k] + 6):
@@ -308,14 +321,14 @@ def initial_accelerations(r, p, vel, pint, pflt, m, tabs, drive_acc, road_z, roa
 
 
 @njit(cache=True)
-def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, wr):
+def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, wr, records):
     """Wrench ``fx fy fz mx my mz`` and axial force of each output item, in its frame (out (k, 7)).
 
-    ``frames`` are the bodies' rotation matrices, ``t`` (12, 3) and ``wr`` (6,) work arrays."""
+    ``frames`` are the bodies' rotation matrices, ``t`` (12, 3) and ``wr`` (6,) work arrays, ``records``
+    the rolling tyres' contact records at this state (:func:`roadload.mbs._rolling.contact_records`: in
+    the time loop those its force evaluation at the accepted state kept)."""
     (masses, inertia, gravity, fint, fflt, cint, cflt, curves, bint, bflt, bcurves, tint, tflt,
      rint, rflt, rcoef, sinfo, sz, qint, qflt) = tabs
-    records = np.empty((rint.shape[0], RECORD))
-    done = np.zeros(rint.shape[0], dtype=np.bool_)
     for k in range(oint.shape[0]):
         kind, idx, b = oint[k, 0], oint[k, 1], oint[k, 2]
         for e in range(6):
@@ -356,9 +369,6 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
             wr[3:6] = tq
         else:  # a rolling tyre's loads at the contact on the wheel, or its slips (one contact a tyre)
             rec = records[idx]
-            if not done[idx]:
-                rolling_contact(idx, r, vel, frames, rint, rflt, rcoef, sinfo, sz, rec)
-                done[idx] = True
             if kind == SLIP:
                 for e in range(6):
                     out[k, e] = rec[16 + e]
@@ -419,7 +429,10 @@ def first_outputs(r, p, vel, lam, pint, pflt, tabs, drive0, drive_vel0, road_z0,
     t = np.zeros((12, 3))
     wr = np.zeros(6)
     fastpath.constraints_into(r, frames, pint, pflt, drive0, phi, jac, t)
-    extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z0, road_v0, out0, t, wr)
+    rint = tabs[13]
+    records = np.empty((rint.shape[0], RECORD))
+    contact_records(r, vel, frames, rint, tabs[14], tabs[15], tabs[16], tabs[17], records)
+    extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z0, road_v0, out0, t, wr, records)
     _monitor(phi, vel, jac, pint, m, drive_vel0, monitor0, 0)
 
 
@@ -502,6 +515,9 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     dq = np.zeros(n)
     t = np.zeros((12, 3))
     wr = np.zeros(6)
+    # the rolling tyres' contact records of the last residual evaluation: at the converged iteration those of
+    # the accepted state, which the outputs and the transient slip memory read (the tangent keeps none)
+    records = np.zeros((rint.shape[0], RECORD))
     for j in range(steps):
         k = k0 + 1 + j
         # predictor: extrapolate q'' and lambda through the last 1, 2 or 3 steps (constant,
@@ -523,7 +539,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
             fastpath.frames_into(p1, frames)
             v2 = v1.reshape((nb, 6))
             fastpath.constraints_into(r1, frames, pint, pflt, drive[j], phi, jac, t)
-            forces_into(r1, frames, v2, tabs, road_z[j], road_v[j], q0, t)
+            forces_records_into(r1, frames, v2, tabs, road_z[j], road_v[j], q0, t, records)
             fastpath.mass_action_into(frames, masses, inertia, qdd, mq)
             _reactions(jac, lam1, pint, jtl)  # Phi_q^T lambda
             fmax = 0.0
@@ -605,10 +621,9 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
         monitor[j, 3] = err
         _flush_tiny(a1)
         _flush_tiny(qdd)
-        _flush_tiny(v1)
+        moved = _flush_tiny(v1) + _flush_tiny(r1.reshape(-1))  # the accepted state is not the one evaluated
         _flush_tiny(lam1)
-        _flush_tiny(r1.reshape(-1))
-        _flush_tiny(p1.reshape(-1))
+        _flush_tiny(p1.reshape(-1))  # the frames, and so the outputs, are those of the p1 evaluated
         r, r1 = r1, r
         p, p1 = p1, p
         vflat, v1 = v1, vflat
@@ -616,10 +631,12 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
         acc_prev2, acc_prev, acc, qdd = acc_prev, acc, qdd, acc_prev2
         lam_prev2, lam_prev, lam, lam1 = lam_prev, lam, lam1, lam_prev2
         v2 = vflat.reshape((nb, 6))
-        extract(r, frames, v2, lam, jac, oint, oflt, tabs, road_z[j], road_v[j], out[j], t, wr)
+        if moved > 0:  # a flushed r or v: the records again at the accepted state
+            contact_records(r, v2, frames, rint, rflt, rcoef, sinfo, tabs[17], records)
+        extract(r, frames, v2, lam, jac, oint, oflt, tabs, road_z[j], road_v[j], out[j], t, wr, records)
         # the step is accepted: the rolling tyres' transient slip memory moves to it (after the outputs,
         # which took the same relaxed slips as the forces)
-        update_relaxation(r, v2, frames, rint, rflt, rcoef, sinfo, tabs[17])
+        store_relaxation(records, rflt)
         _monitor(phi, v2, jac, pint, m, drive_vel[j], monitor[j], it)
         _keep(j, r, p, v2, acc, lam, keep_q, keep_acc, keep_lam)
     st_r[:, :] = r
@@ -646,10 +663,14 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
 def _flush_tiny(x):
     """Set ``|x|`` < 1e-200 to 0: a decaying component (the rack of a corner without steering input,
     damped by rho_inf < 1) otherwise sinks into subnormal floats, whose arithmetic is ~100 times
-    slower; 1e-200 is far below any tolerance in m, rad, N or their rates."""
+    slower; 1e-200 is far below any tolerance in m, rad, N or their rates. Returns how many it changed."""
+    changed = 0
     for i in range(x.shape[0]):
         if abs(x[i]) < 1e-200:
+            if x[i] != 0.0 or math.copysign(1.0, x[i]) < 0.0:  # -0.0 becomes +0.0 too
+                changed += 1
             x[i] = 0.0
+    return changed
 
 
 @njit(cache=True)

@@ -473,21 +473,33 @@ def contact_wrench(res, wr):
 
 
 @njit(cache=True)
-def add_rolling_tyre_forces(q, r, vel, frames, rint, rflt, rcoef, sinfo, sz):
-    """Add the rolling tyres' contact forces (at P, on the wheel bodies) to q."""
+def add_rolling_tyre_forces(q, r, vel, frames, rint, rflt, rcoef, sinfo, sz, records):
+    """Add the rolling tyres' contact forces (at P, on the wheel bodies) to q; each tyre's contact record
+    (:func:`rolling_contact`) is kept in its row of ``records`` (n_rolling, :data:`RECORD`) when that has
+    rows, so the outputs and the memory update of an accepted step read it instead of recomputing it (a
+    (0, RECORD) array keeps none: the tangent's perturbed evaluations)."""
+    keep = records.shape[0] > 0
     res = np.empty(RECORD)
     wr = np.empty(6)
     for k in range(rint.shape[0]):
-        rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res)
-        contact_wrench(res, wr)
+        rec = records[k] if keep else res
+        rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, rec)
+        contact_wrench(rec, wr)
         b = rint[k, 0]
-        d0, d1, d2 = res[0] - r[b, 0], res[1] - r[b, 1], res[2] - r[b, 2]
+        d0, d1, d2 = rec[0] - r[b, 0], rec[1] - r[b, 1], rec[2] - r[b, 2]
         q[6 * b + 0] += wr[0]
         q[6 * b + 1] += wr[1]
         q[6 * b + 2] += wr[2]
         q[6 * b + 3] += d1 * wr[2] - d2 * wr[1] + wr[3]
         q[6 * b + 4] += d2 * wr[0] - d0 * wr[2] + wr[4]
         q[6 * b + 5] += d0 * wr[1] - d1 * wr[0] + wr[5]
+
+
+@njit(cache=True)
+def contact_records(r, vel, frames, rint, rflt, rcoef, sinfo, sz, records):
+    """records (n_rolling, :data:`RECORD`) = each rolling tyre's :func:`rolling_contact` at (r, vel)."""
+    for k in range(rint.shape[0]):
+        rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, records[k])
 
 
 @njit(cache=True)
@@ -523,9 +535,17 @@ def update_relaxation(r, vel, frames, rint, rflt, rcoef, sinfo, sz):
     (r, vel) in its row of rflt: the memory the next step's transient slip starts from."""
     if rint.shape[0] == 0:
         return
-    res = np.empty(RECORD)
-    for k in range(rint.shape[0]):
-        rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res)
+    records = np.empty((rint.shape[0], RECORD))
+    contact_records(r, vel, frames, rint, rflt, rcoef, sinfo, sz, records)
+    store_relaxation(records, rflt)
+
+
+@njit(cache=True)
+def store_relaxation(records, rflt):
+    """:func:`update_relaxation` from the tyres' contact records at the accepted state (the records of the
+    force evaluation there, taken with the memory rflt held then: a tyre's record reads its own row only)."""
+    for k in range(records.shape[0]):
+        res = records[k]
         if np.isfinite(res[22]) and np.isfinite(res[23]) and np.isfinite(res[24]) and np.isfinite(res[25]):
             for e in range(MEMORY):
                 rflt[k, MEM_COL + e] = res[22 + e]

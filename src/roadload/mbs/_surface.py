@@ -202,14 +202,27 @@ def surface_height(info, grid, x, y):
 
 
 @njit(cache=True)
-def _integrals(info, grid, j, x):
-    """(C, S) on node line j at x: C the height's integral along x from x0 (m^2), S the integral of
-    C (m^3), exact for the linear pieces (from their values at the nodes, ``grid[1]``, ``grid[2]``)."""
-    nx = int(info[NX])
-    dx = info[DX]
-    u = (x - info[X0]) / dx
-    i = min(max(int(u), 0), nx - 2)
-    f = u - i
+def _x_cell(info, x):
+    """(i, f): the cell along x holding x (clamped to the grid's cells) and x's fraction in it."""
+    u = (x - info[X0]) / info[DX]
+    i = min(max(int(u), 0), int(info[NX]) - 2)
+    return i, u - i
+
+
+@njit(cache=True)
+def _y_cell(info, y):
+    """(j, f): the cell across holding y (clamped to the grid's cells), i.e. its lower node line, and y's
+    fraction in it."""
+    w = (y - info[Y0]) / info[DY]
+    j = min(max(int(w), 0), int(info[NY]) - 2)
+    return j, w - j
+
+
+@njit(cache=True)
+def _cell_integrals(dx, grid, i, f, j):
+    """(C, S) on node line j at the fraction f of cell i along x (:func:`_x_cell`): C the height's integral
+    along x from x0 (m^2), S the integral of C (m^3), exact for the linear pieces (from their values at the
+    nodes, ``grid[1]``, ``grid[2]``); dx the node spacing, m."""
     z0, dz = grid[0, i, j], grid[0, i + 1, j] - grid[0, i, j]
     c0 = grid[1, i, j]
     c = c0 + dx * (z0 * f + 0.5 * dz * f * f)
@@ -218,24 +231,44 @@ def _integrals(info, grid, j, x):
 
 
 @njit(cache=True)
-def _averaged(info, grid, x, y, b):
-    """(height, dheight/dx) at (x, y) of the surface averaged along x with triangular weights over b
-    either side (the node lines' averages, linear in y between them)."""
-    ny = int(info[NY])
-    w = (y - info[Y0]) / info[DY]
-    j = min(max(int(w), 0), ny - 2)
-    fw = w - j
-    inv = 1.0 / (b * b)
-    hf = 0.0
-    sx = 0.0
-    for e in range(2):
-        ca, sa = _integrals(info, grid, j + e, x - b)
-        cm, sm = _integrals(info, grid, j + e, x)
-        cb, sb = _integrals(info, grid, j + e, x + b)
-        weight = fw if e == 1 else 1.0 - fw
-        hf += weight * (sb - 2.0 * sm + sa) * inv
-        sx += weight * (cb - 2.0 * cm + ca) * inv
-    return hf, sx
+def _cell_second_integral(dx, grid, i, f, j):
+    """S of :func:`_cell_integrals` alone (the same arithmetic)."""
+    z0, dz = grid[0, i, j], grid[0, i + 1, j] - grid[0, i, j]
+    c0 = grid[1, i, j]
+    return grid[2, i, j] + dx * (c0 * f + dx * (0.5 * z0 * f * f + dz * f * f * f / 6.0))
+
+
+@njit(cache=True)
+def _line_differences(dx, grid, cells, j):
+    """(S(x + b) - 2 S(x) + S(x - b), C(x + b) - 2 C(x) + C(x - b)) on node line j, ``cells`` the
+    (i, f) of x - b, x, x + b: b^2 times the line's triangular average and its x-slope."""
+    ca, sa = _cell_integrals(dx, grid, cells[0], cells[1], j)
+    cm, sm = _cell_integrals(dx, grid, cells[2], cells[3], j)
+    cb, sb = _cell_integrals(dx, grid, cells[4], cells[5], j)
+    return sb - 2.0 * sm + sa, cb - 2.0 * cm + ca
+
+
+@njit(cache=True)
+def _line_height(dx, grid, cells, j, j0, d0, d1):
+    """The first of :func:`_line_differences` on node line j; those of lines j0 and j0 + 1 are d0, d1."""
+    if j == j0:
+        return d0
+    if j == j0 + 1:
+        return d1
+    sa = _cell_second_integral(dx, grid, cells[0], cells[1], j)
+    sm = _cell_second_integral(dx, grid, cells[2], cells[3], j)
+    sb = _cell_second_integral(dx, grid, cells[4], cells[5], j)
+    return sb - 2.0 * sm + sa
+
+
+@njit(cache=True)
+def _across(v0, v1, fw, inv):
+    """The value at the fraction fw between two node lines, linear in y, from the lines' values times b^2
+    (``v0``, ``v1``) and ``inv`` = 1 / b^2."""
+    out = 0.0
+    out += (1.0 - fw) * v0 * inv
+    out += fw * v1 * inv
+    return out
 
 
 @njit(cache=True)
@@ -244,17 +277,42 @@ def contact_surface(info, grid, x, y, base):
     averaged along x with triangular weights over ``base`` (m, at least one node spacing) either
     side and its exact x-slope, and the y-slope as the central difference of that average over
     ``base`` (at least one node spacing) either side; NaN height when (x, y) is off the grid. Near
-    the grid's edges the windows shrink to fit."""
-    h, sx, sy = surface_height(info, grid, x, y)
-    if info[FLAT] != 0.0 or not np.isfinite(h):
-        return h, sx, sy
+    the grid's edges the windows shrink to fit.
+
+    The three averages (at y and at the ends of the y-difference) share the cells along x of their
+    window and the node lines they have in common (the two-track grid's wheel path line, read
+    once): the shared values are the same numbers each average would compute alone, so sharing them
+    changes no bit."""
+    if info[FLAT] != 0.0:
+        return 0.0, 0.0, 0.0
+    nx, ny = info[NX], info[NY]
+    u = (x - info[X0]) / info[DX]
+    w = (y - info[Y0]) / info[DY]
+    if not (u >= 0.0 and u <= nx - 1 and w >= 0.0 and w <= ny - 1):  # off the grid, as surface_height
+        return np.nan, 0.0, 0.0
     lo_x, hi_x = info[X0], info[X0] + (info[NX] - 1.0) * info[DX]
     b = min(max(base, info[DX]), x - lo_x, hi_x - x)
     if b < 1e-6 * info[DX]:
-        return h, sx, sy
-    hf, sx = _averaged(info, grid, x, y, b)
+        return surface_height(info, grid, x, y)
+    dx = info[DX]
+    ia, fa = _x_cell(info, x - b)
+    im, fm = _x_cell(info, x)
+    ib, fb = _x_cell(info, x + b)
+    cells = (ia, fa, im, fm, ib, fb)
+    inv = 1.0 / (b * b)
+    j, fw = _y_cell(info, y)
+    d0, e0 = _line_differences(dx, grid, cells, j)
+    d1, e1 = _line_differences(dx, grid, cells, j + 1)
+    hf = _across(d0, d1, fw, inv)
+    sx = _across(e0, e1, fw, inv)
     lo_y, hi_y = info[Y0], info[Y0] + (info[NY] - 1.0) * info[DY]
     by = max(base, info[DY])
     ya, yb = max(lo_y, y - by), min(hi_y, y + by)
-    sy = (_averaged(info, grid, x, yb, b)[0] - _averaged(info, grid, x, ya, b)[0]) / (yb - ya)
+    jb, fwb = _y_cell(info, yb)
+    hb = _across(_line_height(dx, grid, cells, jb, j, d0, d1), _line_height(dx, grid, cells, jb + 1, j, d0, d1),
+                 fwb, inv)
+    ja, fwa = _y_cell(info, ya)
+    ha = _across(_line_height(dx, grid, cells, ja, j, d0, d1), _line_height(dx, grid, cells, ja + 1, j, d0, d1),
+                 fwa, inv)
+    sy = (hb - ha) / (yb - ya)
     return hf, sx, sy

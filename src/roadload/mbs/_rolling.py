@@ -375,6 +375,8 @@ def rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res):
     n0 = n1 = n2 = ex0 = ex1 = ex2 = gx = gy = gz = 0.0
     for it in range(3):
         if it > 0:
+            if gx == px and gy == py:  # the point of the last pass (a level road's second): the same reading
+                break
             px, py = gx, gy
         h, sx, sy = contact_surface(sinfo, sz, px, py, SLOPE_BASE * radius)
         if not np.isfinite(h):

@@ -296,11 +296,12 @@ def contact_surface(info, grid, x, y, base):
         return surface_height(info, grid, x, y)
     dx = info[DX]
     ia, fa = _x_cell(info, x - b)
-    im, fm = _x_cell(info, x)
+    im = min(max(int(u), 0), int(nx) - 2)  # _x_cell(info, x) and _y_cell(info, y), from u and w
     ib, fb = _x_cell(info, x + b)
-    cells = (ia, fa, im, fm, ib, fb)
+    cells = (ia, fa, im, u - im, ib, fb)
     inv = 1.0 / (b * b)
-    j, fw = _y_cell(info, y)
+    j = min(max(int(w), 0), int(ny) - 2)
+    fw = w - j
     d0, e0 = _line_differences(dx, grid, cells, j)
     d1, e1 = _line_differences(dx, grid, cells, j + 1)
     hf = _across(d0, d1, fw, inv)

@@ -307,14 +307,15 @@ def mf_forces(c, fz, kappa, alpha, gamma):
         1.0 + (c[MF.QEZ4] + c[MF.QEZ5] * gz_star) * (2.0 / np.pi) * np.arctan(bt * ct * alpha_t))
     et = min(et, 1.0)
     br = c[MF.QBZ9] * c[MF.LKY] / lmuy + c[MF.QBZ10] * by * cy
+    cos_alpha_r = cos_alpha if c[MF.ALPHA_STAR] == 0.0 else np.cos(alpha)  # alpha is tan(alpha) under alpha*
     if is52:
         dr = (fz * r0 * ((c[MF.QDZ6] + c[MF.QDZ7] * dfz) * c[MF.LRES] + (c[MF.QDZ8] + c[MF.QDZ9] * dfz) * gz_star)
-              * lmuy * np.cos(alpha))
+              * lmuy * cos_alpha_r)
     else:
         dr = (fz * r0 * ((c[MF.QDZ6] + c[MF.QDZ7] * dfz) * c[MF.LRES]
                          + ((c[MF.QDZ8] + c[MF.QDZ9] * dfz) * (1.0 + c[MF.PPZ2] * dpi)
                             + (c[MF.QDZ10] + c[MF.QDZ11] * dfz) * abs(gz_star)) * gz_star * c[MF.LKZC])
-              * lmuy * np.cos(alpha))
+              * lmuy * cos_alpha_r)
     ratio_sq = (kxk / kya_e) ** 2 * kappa**2
     alpha_t_eq = np.arctan(np.sqrt(np.tan(alpha_t) ** 2 + ratio_sq)) * _sign(alpha_t)
     alpha_r_eq = np.arctan(np.sqrt(np.tan(alpha_r) ** 2 + ratio_sq)) * _sign(alpha_r)

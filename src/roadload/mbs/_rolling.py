@@ -442,16 +442,16 @@ def rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res):
                      / (sig_a + th_a * hh * den))
     speed = max(abs(vx), abs(vy), abs(spin * re))
     kappa, tan_alpha = kappa_r, tan_r
+    fade = 1.0
     if speed < vmin:  # low speed: back to the steady-state slips (a slip-velocity damper C_kappa / v_min)
-        blend = 0.5 * (1.0 - np.cos(np.pi * speed / vmin))
-        kappa = blend * kappa_r + (1.0 - blend) * kappa_ss
-        tan_alpha = blend * tan_r + (1.0 - blend) * tan_ss
+        fade = 0.5 * (1.0 - np.cos(np.pi * speed / vmin))  # the blend of the slips and the fade of the forces
+        kappa = fade * kappa_r + (1.0 - fade) * kappa_ss
+        tan_alpha = fade * tan_r + (1.0 - fade) * tan_ss
     alpha = np.arctan(tan_alpha)
     fx = fy = mz = 0.0
     if fz > 0.0 and rint[k, 1] != 0:
         fx, fy, mz = mf_forces(coef, fz, kappa, alpha, gamma)
         if speed < vmin:
-            fade = 0.5 * (1.0 - np.cos(np.pi * speed / vmin))
             fx, fy, mz = fade * fx, fade * fy, fade * mz
     res[0], res[1], res[2] = pcx, pcy, pcz
     res[3], res[4], res[5] = ex0, ex1, ex2

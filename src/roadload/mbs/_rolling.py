@@ -375,6 +375,8 @@ def rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res):
     n0 = n1 = n2 = ex0 = ex1 = ex2 = gx = gy = gz = 0.0
     for it in range(3):
         if it > 0:
+            if gx == px and gy == py:  # the point of the last pass (a level road's second): the same reading
+                break
             px, py = gx, gy
         h, sx, sy = contact_surface(sinfo, sz, px, py, SLOPE_BASE * radius)
         if not np.isfinite(h):
@@ -440,16 +442,16 @@ def rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res):
                      / (sig_a + th_a * hh * den))
     speed = max(abs(vx), abs(vy), abs(spin * re))
     kappa, tan_alpha = kappa_r, tan_r
+    fade = 1.0
     if speed < vmin:  # low speed: back to the steady-state slips (a slip-velocity damper C_kappa / v_min)
-        blend = 0.5 * (1.0 - np.cos(np.pi * speed / vmin))
-        kappa = blend * kappa_r + (1.0 - blend) * kappa_ss
-        tan_alpha = blend * tan_r + (1.0 - blend) * tan_ss
+        fade = 0.5 * (1.0 - np.cos(np.pi * speed / vmin))  # the blend of the slips and the fade of the forces
+        kappa = fade * kappa_r + (1.0 - fade) * kappa_ss
+        tan_alpha = fade * tan_r + (1.0 - fade) * tan_ss
     alpha = np.arctan(tan_alpha)
     fx = fy = mz = 0.0
     if fz > 0.0 and rint[k, 1] != 0:
         fx, fy, mz = mf_forces(coef, fz, kappa, alpha, gamma)
         if speed < vmin:
-            fade = 0.5 * (1.0 - np.cos(np.pi * speed / vmin))
             fx, fy, mz = fade * fx, fade * fy, fade * mz
     res[0], res[1], res[2] = pcx, pcy, pcz
     res[3], res[4], res[5] = ex0, ex1, ex2
@@ -473,21 +475,33 @@ def contact_wrench(res, wr):
 
 
 @njit(cache=True)
-def add_rolling_tyre_forces(q, r, vel, frames, rint, rflt, rcoef, sinfo, sz):
-    """Add the rolling tyres' contact forces (at P, on the wheel bodies) to q."""
+def add_rolling_tyre_forces(q, r, vel, frames, rint, rflt, rcoef, sinfo, sz, records):
+    """Add the rolling tyres' contact forces (at P, on the wheel bodies) to q; each tyre's contact record
+    (:func:`rolling_contact`) is kept in its row of ``records`` (n_rolling, :data:`RECORD`) when that has
+    rows, so the outputs and the memory update of an accepted step read it instead of recomputing it (a
+    (0, RECORD) array keeps none: the tangent's perturbed evaluations)."""
+    keep = records.shape[0] > 0
     res = np.empty(RECORD)
     wr = np.empty(6)
     for k in range(rint.shape[0]):
-        rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res)
-        contact_wrench(res, wr)
+        rec = records[k] if keep else res
+        rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, rec)
+        contact_wrench(rec, wr)
         b = rint[k, 0]
-        d0, d1, d2 = res[0] - r[b, 0], res[1] - r[b, 1], res[2] - r[b, 2]
+        d0, d1, d2 = rec[0] - r[b, 0], rec[1] - r[b, 1], rec[2] - r[b, 2]
         q[6 * b + 0] += wr[0]
         q[6 * b + 1] += wr[1]
         q[6 * b + 2] += wr[2]
         q[6 * b + 3] += d1 * wr[2] - d2 * wr[1] + wr[3]
         q[6 * b + 4] += d2 * wr[0] - d0 * wr[2] + wr[4]
         q[6 * b + 5] += d0 * wr[1] - d1 * wr[0] + wr[5]
+
+
+@njit(cache=True)
+def contact_records(r, vel, frames, rint, rflt, rcoef, sinfo, sz, records):
+    """records (n_rolling, :data:`RECORD`) = each rolling tyre's :func:`rolling_contact` at (r, vel)."""
+    for k in range(rint.shape[0]):
+        rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, records[k])
 
 
 @njit(cache=True)
@@ -523,9 +537,17 @@ def update_relaxation(r, vel, frames, rint, rflt, rcoef, sinfo, sz):
     (r, vel) in its row of rflt: the memory the next step's transient slip starts from."""
     if rint.shape[0] == 0:
         return
-    res = np.empty(RECORD)
-    for k in range(rint.shape[0]):
-        rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, res)
+    records = np.empty((rint.shape[0], RECORD))
+    contact_records(r, vel, frames, rint, rflt, rcoef, sinfo, sz, records)
+    store_relaxation(records, rflt)
+
+
+@njit(cache=True)
+def store_relaxation(records, rflt):
+    """:func:`update_relaxation` from the tyres' contact records at the accepted state (the records of the
+    force evaluation there, taken with the memory rflt held then: a tyre's record reads its own row only)."""
+    for k in range(records.shape[0]):
+        res = records[k]
         if np.isfinite(res[22]) and np.isfinite(res[23]) and np.isfinite(res[24]) and np.isfinite(res[25]):
             for e in range(MEMORY):
                 rflt[k, MEM_COL + e] = res[22 + e]

@@ -225,7 +225,8 @@ def car_matrices():
     finally:
         TimeLoop._advance_rows = advance
     loop = loops[-1]
-    return vehicle.dynamic_system().model.nb, matrices, loop._state[10].copy(), loop._state[11].copy()
+    compressed = tuple(a.copy() for a in loop._factors)
+    return vehicle.dynamic_system().model.nb, matrices, loop._state[10].copy(), loop._state[11].copy(), compressed
 
 
 def test_car_fill_solutions_and_growth(car_matrices):
@@ -237,7 +238,7 @@ def test_car_fill_solutions_and_growth(car_matrices):
     from scipy.sparse import csc_matrix
     from scipy.sparse.linalg import splu
 
-    nb, matrices, _, _ = car_matrices
+    nb, matrices, _, _, _ = car_matrices
     assert len(matrices) >= 8 and matrices[0].shape == (202, 202)
     perm = sparse_lu.min_degree_order(matrices[0], nb)
     old = sparse_lu.rcm_order(matrices[0])
@@ -258,12 +259,19 @@ def test_car_fill_solutions_and_growth(car_matrices):
 
 def test_the_loops_carried_factors_are_the_sparse_ones(car_matrices):
     """The run's own factors (the loop's state after 1 s): a permutation for the order, the rows' pivots a
-    permutation, and at most 12 % of the entries non-zero (measured 10.5-11 %; 27-30 % before)."""
-    _, matrices, lu, order = car_matrices
+    permutation, and at most 12 % of the entries non-zero (measured 10.5-11 %; 27-30 % before); the
+    compressed copy the loop carries from block to block (made in the block of the last rebuild, not at
+    every block's start) holds exactly the non-zeros of those factors, as a fresh compression of them does."""
+    _, matrices, lu, order, carried = car_matrices
     size = lu.shape[0]
     piv, perm = order[:size], order[size:]
     assert sorted(perm.tolist()) == list(range(size)) and sorted(piv.tolist()) == list(range(size))
     assert np.count_nonzero(lu) < 0.12 * size * size
+    fresh = sparse_lu.compress(lu)
+    nl, nu = fresh[0][size], fresh[3][size]
+    assert nl + nu + size > 0.05 * size * size
+    for got, want, used in zip(carried, fresh, (size + 1, nl, nl, size + 1, nu, nu, size)):
+        assert np.array_equal(got[:used], want)
 
 
 def test_corner_on_bushings_solutions():

@@ -496,7 +496,7 @@ def first_outputs(r, p, vel, lam, pint, pflt, tabs, drive0, drive_vel0, road_z0,
 
 @njit(cache=True, nogil=True)  # nogil: run by roadload._io.interruptible, a signal is not deferred to its end
 def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, st_lamp2, st_lu, st_piv,
-            counters, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
+            counters, st_factors, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
             h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt, out, monitor,
             keep_q, keep_acc, keep_lam, max_error):
     """Advance ``drive.shape[0]`` steps of size h from the carried state (:func:`new_state`).
@@ -542,20 +542,21 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     lam = st_lam.copy()
     acc_prev, lam_prev = st_accp.copy(), st_lamp.copy()
     acc_prev2, lam_prev2 = st_accp2.copy(), st_lamp2.copy()
-    lu = st_lu.copy()
+    # a fully driven model (m = n) iterates on the positions with the factors of the square Phi_q,
+    # then solves the multipliers once (roadload.mbs._driven); its factors use the leading block
+    # of the LU array (the (n+m) iteration matrix is not used), refactored in place: a copy
+    fully_driven = m == n
+    lu = st_lu.copy() if fully_driven else st_lu  # otherwise a rebuild makes new factors: read only
     size = n + m
     piv = st_piv[:size].copy()
     perm = st_piv[size:].copy()
-    factors = sparse_lu.compress(lu)  # the non-zeros of the carried factors, for the solves
+    factors = st_factors  # the carried factors' non-zeros, for the solves (replaced by a rebuild's)
+    rebuilt = False
     work_lu = np.zeros(size)
     have_lu = counters[1] != 0
     last_iters = counters[2]
     rebuilds = counters[3]
     built_at = counters[4]
-    # a fully driven model (m = n) iterates on the positions with the factors of the square Phi_q,
-    # then solves the multipliers once (roadload.mbs._driven); its factors use the leading block
-    # of the LU array (the (n+m) iteration matrix is not used)
-    fully_driven = m == n
     jlu, jpiv = lu[:n, :n], piv[:n]
     work = np.zeros(n)
     r1, p1 = r.copy(), p.copy()
@@ -660,6 +661,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                 if not ok:
                     return SINGULAR, k, int(np.argmax(np.abs(res)))
                 factors = sparse_lu.compress(lu)
+                rebuilt = True
                 have_lu = True
             for i in range(n + m):
                 res[i] = -res[i]
@@ -711,7 +713,10 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     st_lamp[:] = lam_prev
     st_accp2[:] = acc_prev2
     st_lamp2[:] = lam_prev2
-    st_lu[:, :] = lu
+    if rebuilt:
+        sparse_lu.copy_factors(factors, st_factors)
+    if rebuilt or fully_driven:
+        st_lu[:, :] = lu
     st_piv[:size] = piv
     st_piv[size:] = perm
     counters[0] = k0 + steps

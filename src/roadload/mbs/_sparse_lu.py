@@ -330,6 +330,40 @@ def compress(lu):
     return lstart, lcol, lval, ustart, ucol, uval, diag
 
 
+def empty_factors(n: int) -> tuple:
+    """Room for the compressed factors of an n x n matrix (:func:`compress`'s layout, no non-zeros yet):
+    the time loop carries its factors' compressed copy from block to block in it (:func:`copy_factors`).
+
+    Parameters
+    ----------
+    n : int
+        Rows of the matrix.
+
+    Returns
+    -------
+    tuple
+        (L start, L columns, L values, U start, U columns, U values, diagonal), the column and value
+        arrays of n (n - 1) / 2 entries each (a triangle's).
+    """
+    most = max(1, n * (n - 1) // 2)
+    return (np.zeros(n + 1, dtype=np.int64), np.zeros(most, dtype=np.int64), np.zeros(most),
+            np.zeros(n + 1, dtype=np.int64), np.zeros(most, dtype=np.int64), np.zeros(most), np.zeros(n))
+
+
+@njit(cache=True)
+def copy_factors(src, dst):
+    """dst = src, compressed factors (:func:`compress`) into the room of :func:`empty_factors`."""
+    n = src[6].shape[0]
+    nl, nu = src[0][n], src[3][n]
+    dst[0][:] = src[0]
+    dst[3][:] = src[3]
+    dst[6][:] = src[6]
+    dst[1][:nl] = src[1][:nl]
+    dst[2][:nl] = src[2][:nl]
+    dst[4][:nu] = src[4][:nu]
+    dst[5][:nu] = src[5][:nu]
+
+
 @njit(cache=True)
 def solve_into(factors, piv, perm, b, x, work):
     """x = S^-1 b from the compressed factors of P S P^T (rows pivoted by ``piv``), ``perm`` the

@@ -17,6 +17,7 @@ from roadload._io import interruptible
 from roadload.errors import InputError, ModelError, SolverError
 from roadload.mbs import _integrator as integrator
 from roadload.mbs import _kernels as kernels
+from roadload.mbs import _sparse_lu as sparse_lu
 from roadload.mbs._dynamics import (
     DynamicResult,
     DynamicSystem,
@@ -87,6 +88,11 @@ class TimeLoop:
         self.system, self.step, self.t0 = system, float(step), float(t0)
         self.names, self._oint, self._oflt = names, oint, oflt
         self._params, self._state = params, state
+        # the compressed copy of the state's LU factors, carried with them (a rebuild in a block replaces
+        # both): compressing 202 x 202 factors at every block's start cost more than the car's driver
+        self._factors = sparse_lu.empty_factors(state[10].shape[0])
+        if state[12][1]:
+            sparse_lu.copy_factors(sparse_lu.compress(state[10]), self._factors)
         self._memory = np.zeros((len(system.rolling_tyres), MEMORY)) if memory is None else memory
 
     @classmethod
@@ -297,9 +303,9 @@ class TimeLoop:
             # a signal stops the run within 50 ms (roadload._io._interrupt); a block of at most
             # DIRECT_STEPS steps (a driver's update interval) ends sooner than that and runs directly
             status, k, row = interruptible(
-                integrator.advance, *self._state, cm.pint, cm.pflt, cm.m, system.tabs, s, sd, road_z, road_v,
-                h, am, af, beta, gamma, tol, max_iter, refresh, self._oint, self._oflt, out, monitor, *keep,
-                max_error, direct=n <= DIRECT_STEPS)
+                integrator.advance, *self._state, self._factors, cm.pint, cm.pflt, cm.m, system.tabs, s, sd,
+                road_z, road_v, h, am, af, beta, gamma, tol, max_iter, refresh, self._oint, self._oflt, out, monitor,
+                *keep, max_error, direct=n <= DIRECT_STEPS)
         finally:
             rflt[:, STEP_COL] = 0.0  # outside a block the tables give the steady-state slips
         if status == integrator.OK:  # a failed block leaves the memory at the block's start

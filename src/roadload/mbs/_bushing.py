@@ -178,86 +178,73 @@ def rotation_vector(a):
     return angle * q[1:4] / vn
 
 
-@njit(cache=True, inline='always')
-def _mv(a, x):
-    """a x for a 3 x 3 matrix (a loop: numba's matmul calls BLAS, whose call costs more than the 9 products)."""
-    out = np.empty(3)
-    for i in range(3):
-        out[i] = a[i, 0] * x[0] + a[i, 1] * x[1] + a[i, 2] * x[2]
-    return out
-
-
-@njit(cache=True, inline='always')
-def _mtv(a, x):
-    """a^T x for a 3 x 3 matrix."""
-    out = np.empty(3)
-    for i in range(3):
-        out[i] = a[0, i] * x[0] + a[1, i] * x[1] + a[2, i] * x[2]
-    return out
-
-
-@njit(cache=True, inline='always')
-def _mm(a, b):
-    """a b for 3 x 3 matrices."""
-    out = np.empty((3, 3))
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = a[i, 0] * b[0, j] + a[i, 1] * b[1, j] + a[i, 2] * b[2, j]
-    return out
-
-
-@njit(cache=True, inline='always')
-def _mtm(a, b):
-    """a^T b for 3 x 3 matrices."""
-    out = np.empty((3, 3))
-    for i in range(3):
-        for j in range(3):
-            out[i, j] = a[0, i] * b[0, j] + a[1, i] * b[1, j] + a[2, i] * b[2, j]
-    return out
-
-
 @njit(cache=True)
 def bushing_wrench(k, r, vel, frames, bint, bflt, curves):
-    """Wrench on body b (global force, global moment) and the point P_b; the deflection (6,)."""
+    """Wrench on body b (global force, global moment) and the point P_b; the deflection (6,).
+
+    The 3 x 3 and 3-vector products and the cross products written out into one scratch array and one
+    result array (loops, not numba's matmul, which calls BLAS), rather than a small array each: those
+    allocations were most of a bushing's cost."""
     a, b = bint[k, 0], bint[k, 1]
     fr = bflt[k, 6:15].reshape((3, 3))
-    if a >= 0:
-        aa, ra, va, wa = frames[a], r[a], vel[a, 0:3], vel[a, 3:6]
-    else:
-        aa, ra, va, wa = np.eye(3), np.zeros(3), np.zeros(3), np.zeros(3)
-    if b >= 0:
-        ab, rb, vb, wb = frames[b], r[b], vel[b, 0:3], vel[b, 3:6]
-    else:
-        ab, rb, vb, wb = np.eye(3), np.zeros(3), np.zeros(3), np.zeros(3)
-    arm_a = _mv(aa, bflt[k, 0:3])
-    arm_b = _mv(ab, bflt[k, 3:6])
-    pa, pb = ra + arm_a, rb + arm_b
-    vpa = va + _cross(wa, arm_a)
-    vpb = vb + _cross(wb, arm_b)
-    rfa = _mm(aa, fr)
-    rfb = _mm(ab, fr)
-    d = pb - pa
-    x = np.empty(6)
-    xd = np.empty(6)
-    x[0:3] = _mtv(rfa, d)
-    x[3:6] = rotation_vector(_mtm(rfa, rfb))
-    xd[0:3] = _mtv(rfa, vpb - vpa - _cross(wa, d))
-    xd[3:6] = _mtv(rfa, wb - wa)
+    s = np.empty((12, 3))  # rows 0-2 A_a, 3-5 A_b, 6-8 A_a F, 9-11 A_b F
+    va = np.zeros(4 * 3)  # v_a, w_a, v_b, w_b (zero for the ground)
+    for i in range(3):
+        for j in range(3):
+            s[i, j] = frames[a, i, j] if a >= 0 else (1.0 if i == j else 0.0)
+            s[3 + i, j] = frames[b, i, j] if b >= 0 else (1.0 if i == j else 0.0)
+        if a >= 0:
+            va[i], va[3 + i] = vel[a, i], vel[a, 3 + i]
+        if b >= 0:
+            va[6 + i], va[9 + i] = vel[b, i], vel[b, 3 + i]
+    for i in range(3):
+        for j in range(3):
+            s[6 + i, j] = s[i, 0] * fr[0, j] + s[i, 1] * fr[1, j] + s[i, 2] * fr[2, j]
+            s[9 + i, j] = s[3 + i, 0] * fr[0, j] + s[3 + i, 1] * fr[1, j] + s[3 + i, 2] * fr[2, j]
+    out = np.empty(27)  # force, moment, P_b, deflection x (6), its rate (6), the wrench w (6)
+    pa = np.empty(9)  # P_a, the arm of a, the arm of b
+    for i in range(3):
+        pa[3 + i] = s[i, 0] * bflt[k, 0] + s[i, 1] * bflt[k, 1] + s[i, 2] * bflt[k, 2]
+        pa[6 + i] = s[3 + i, 0] * bflt[k, 3] + s[3 + i, 1] * bflt[k, 4] + s[3 + i, 2] * bflt[k, 5]
+        pa[i] = (r[a, i] if a >= 0 else 0.0) + pa[3 + i]
+        out[6 + i] = (r[b, i] if b >= 0 else 0.0) + pa[6 + i]
+    wa0, wa1, wa2 = va[3], va[4], va[5]
+    wb0, wb1, wb2 = va[9], va[10], va[11]
+    arm_a0, arm_a1, arm_a2 = pa[3], pa[4], pa[5]
+    arm_b0, arm_b1, arm_b2 = pa[6], pa[7], pa[8]
+    vpa0 = va[0] + (wa1 * arm_a2 - wa2 * arm_a1)
+    vpa1 = va[1] + (wa2 * arm_a0 - wa0 * arm_a2)
+    vpa2 = va[2] + (wa0 * arm_a1 - wa1 * arm_a0)
+    vpb0 = va[6] + (wb1 * arm_b2 - wb2 * arm_b1)
+    vpb1 = va[7] + (wb2 * arm_b0 - wb0 * arm_b2)
+    vpb2 = va[8] + (wb0 * arm_b1 - wb1 * arm_b0)
+    d0, d1, d2 = out[6] - pa[0], out[7] - pa[1], out[8] - pa[2]
+    u0 = vpb0 - vpa0 - (wa1 * d2 - wa2 * d1)
+    u1 = vpb1 - vpa1 - (wa2 * d0 - wa0 * d2)
+    u2 = vpb2 - vpa2 - (wa0 * d1 - wa1 * d0)
+    rel = np.empty((3, 3))
+    for i in range(3):
+        out[9 + i] = s[6, i] * d0 + s[7, i] * d1 + s[8, i] * d2
+        out[15 + i] = s[6, i] * u0 + s[7, i] * u1 + s[8, i] * u2
+        out[18 + i] = s[6, i] * (wb0 - wa0) + s[7, i] * (wb1 - wa1) + s[8, i] * (wb2 - wa2)
+        for j in range(3):
+            rel[i, j] = s[6, i] * s[9, j] + s[7, i] * s[10, j] + s[8, i] * s[11, j]
+    out[12:15] = rotation_vector(rel)
     kmat = bflt[k, 15:51].reshape((6, 6))
     cmat = bflt[k, 51:87].reshape((6, 6))
-    w = np.empty(6)
     for i in range(6):
         acc = 0.0
         for e in range(6):
-            acc += kmat[i, e] * x[e] + cmat[i, e] * xd[e]
-        w[i] = -acc
+            acc += kmat[i, e] * out[9 + e] + cmat[i, e] * out[15 + e]
+        out[21 + i] = -acc
     for i in range(6):
         n = bint[k, 8 + i]
         if n > 0:
-            w[i] -= table(curves, bint[k, 2 + i], n, x[i])
-    force = _mv(rfa, w[0:3])
-    moment = _mv(rfa, w[3:6])
-    return force, moment, pb, x
+            out[21 + i] -= table(curves, bint[k, 2 + i], n, out[9 + i])
+    for i in range(3):
+        out[i] = s[6 + i, 0] * out[21] + s[6 + i, 1] * out[22] + s[6 + i, 2] * out[23]
+        out[3 + i] = s[6 + i, 0] * out[24] + s[6 + i, 1] * out[25] + s[6 + i, 2] * out[26]
+    return out[0:3], out[3:6], out[6:9], out[9:15]
 
 
 @njit(cache=True)

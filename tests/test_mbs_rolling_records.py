@@ -48,15 +48,15 @@ def test_tyre_outputs_and_memory_are_the_accepted_state_contact(monkeypatch):
     vehicle = car.build_vehicle(car.load_vehicle(VEHICLE))
     surface = belgian_block_surface(12.0, 0.01, 1, 1.56, x0=2.0, lead_in=5.75)
     checked, rebuilt = [], []
-    advance = TimeLoop.advance
+    advance = TimeLoop._advance_rows  # car.simulate's blocks enter the loop here
 
-    def one_step_at_a_time(loop, drive=None, road=None, torque=None, *, out=None, monitor=None, keep=None):
+    def one_step_at_a_time(loop, s, sd, road_z, road_v, out, monitor, keep):
         slips = np.flatnonzero(loop._oint[:, 0] == SLIP)
-        for j in range(torque.shape[0]):
+        for j in range(s.shape[0]):
             memory = loop.tyre_memory()
             rebuilds = int(loop._state[12][3])
-            advance(loop, (drive[0][j:j + 1], drive[1][j:j + 1]), None, torque[j:j + 1], out=out[j:j + 1],
-                    monitor=monitor[j:j + 1], keep=tuple(k[j:j + 1] for k in keep))
+            advance(loop, s[j:j + 1], sd[j:j + 1], road_z[j:j + 1], road_v[j:j + 1], out[j:j + 1],
+                    monitor[j:j + 1], tuple(k[j:j + 1] for k in keep))
             rebuilt.append(int(loop._state[12][3]) > rebuilds)
             records = _fresh_records(loop, memory)
             for item in slips:
@@ -65,9 +65,8 @@ def test_tyre_outputs_and_memory_are_the_accepted_state_contact(monkeypatch):
                 assert out[j, item, 6] == rec[14], (j, item)
             assert np.array_equal(loop.tyre_memory(), records[:, 22:22 + MEMORY]), j
             checked.append(j)
-        return out, monitor
 
-    monkeypatch.setattr(TimeLoop, "advance", one_step_at_a_time)
+    monkeypatch.setattr(TimeLoop, "_advance_rows", one_step_at_a_time)
     run = car.simulate(vehicle, surface, 0.6, STEP, speed=SPEED)
     assert len(checked) == 600
     assert sum(rebuilt) > 0  # the tangent ran between residual evaluations within steps

@@ -11,8 +11,8 @@ of bench_dynamics.py is one corner; the same car in exudyn was not built (see be
 
 Where the time goes: the matrix the Newton iteration factors has 6 nb + m rows (nb bodies, m constraint
 rows). It is rebuilt when it is 1000 steps old, when it is 250 steps old and the last step needed more than
-one correction, at the first iteration of a step after one that needed more than 4 iterations, and at a
-step's 6th iteration and every one after it (roadload.mbs._integrator); a rebuild is
+one correction, at the first iteration of a step after one that needed more than 5 iterations, and at a
+step's 7th iteration and every one after it (roadload.mbs._integrator); a rebuild is
 the finite-difference tangent, body by body over the elements and joints touching each body (12
 perturbations of one body evaluate only its elements: roadload.mbs._incidence; the rotation columns taken
 with respect to the step's rotation increments), then the LU with threshold

@@ -36,10 +36,12 @@ and joints touching each: :func:`_tangent`; its rotation columns taken with resp
 rotation increment, :func:`_tangent_turned`) when it is ``refresh`` steps old, when it is a quarter
 of that old and the previous step needed more than one correction (a matrix built during a run's
 start-up transient otherwise serves a level road for ``refresh`` steps at two corrections a step
-where a fresh one takes one), when the previous step needed more than 4 iterations, and at a
-step's 6th iteration and every one after it (near a wheel's landing a fresh matrix at every late
+where a fresh one takes one), when the previous step needed more than 5 iterations, and at a
+step's 7th iteration and every one after it (near a wheel's landing a fresh matrix at every late
 iteration is what converges: rebuilding only when the contraction stalls let more of the Belgian
-block's steps fail); LU with threshold partial pivoting in the minimum degree order of the run's
+block's steps fail; 5 and 7 rather than 4 and 6 since an iteration costs ~25 us against ~0.85 ms a
+rebuild: the Belgian block 3.96 iterations a step and 58 rebuilds in 3000 steps against 3.26 and 183,
+14 % less time); LU with threshold partial pivoting in the minimum degree order of the run's
 first matrix, its zeros skipped
 (:mod:`roadload.mbs._sparse_lu`). ``counters[3]`` of the carried state counts the rebuilds, ``counters[4]``
 is the step of the last one. A fully driven model
@@ -648,7 +650,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
             if it == max_iter:
                 break
             age = k - built_at
-            if not have_lu or it >= 6 or (it == 0 and (last_iters > 4 or age >= refresh
+            if not have_lu or it >= 7 or (it == 0 and (last_iters > 5 or age >= refresh
                                                        or (last_iters > 1 and 4 * age >= refresh))):
                 mm = mass_matrix(frames, masses, inertia)
                 s = _tangent_turned(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],

@@ -429,7 +429,7 @@ def simulate(system: DynamicSystem, step: float, n_steps: int, drive=None, road=
         1e-10 m or rad regardless).
     refresh : the iteration matrix's age (steps) at which it is rebuilt (also rebuilt at a quarter of
         that age after a step that needed more than one correction, and after a step that needed
-        more than 4).
+        more than 5).
 
     Raises
     ------

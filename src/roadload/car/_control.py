@@ -46,6 +46,14 @@ def _share(value: float, name: str) -> float:
     return float(value)
 
 
+def _interp_at(x: float, xs: np.ndarray, ys: np.ndarray) -> float:
+    """``np.interp`` of a table at one point, a one-knot table (a constant: interp gives its value
+    everywhere) without interp's call (a driver reads its tables at every update)."""
+    if xs.size == 1:
+        return float(ys[0])
+    return float(np.interp(x, xs, ys))
+
+
 @dataclass(frozen=True)
 class SpeedProfile:
     """A target speed, piecewise linear in time, held beyond its ends.
@@ -128,9 +136,7 @@ class SpeedProfile:
         float
             Target speed, m/s.
         """
-        if self.times.size == 1:  # a constant: what interp gives beyond the ends, without its call
-            return float(self.speeds[0])
-        return float(np.interp(t, self.times, self.speeds))
+        return _interp_at(t, self.times, self.speeds)
 
     def acceleration(self, t: float) -> float:
         """Slope of the target at time ``t`` (s), m/s^2 (the feed-forward; 0 outside the knots).
@@ -502,9 +508,7 @@ class LaneKeeper:
     def _lateral_at(self, x: float) -> float:
         """:meth:`lateral` at one point (per update): a constant offset without interp's call (interp of one
         knot gives its value everywhere)."""
-        if self.path_x.size == 1:
-            return float(self.path_y[0])
-        return float(np.interp(x, self.path_x, self.path_y))
+        return _interp_at(x, self.path_x, self.path_y)
 
     def preview(self, speed: float) -> float:
         """The preview distance at ``speed``, m.

@@ -253,9 +253,9 @@ def _rack_block(start: float, start_rate: float, target: float, n: int, step: fl
     slope = (target - start) / span
     # Python floats over the cached basis: the same IEEE products and sums, in the same order, as numpy's
     # arrays of the basis would give (bit for bit), without a dozen array operations of 10 elements a block
-    travel = [a * start + b * start_rate + c * target + d * slope for a, b, c, d in zip(*_hermite(n, step)[:4])]
-    rate = [a * start / span + b * start_rate + c * target / span + d * slope
-            for a, b, c, d in zip(*_hermite(n, step)[4:])]
+    basis = _hermite(n, step)
+    travel = [a * start + b * start_rate + c * target + d * slope for a, b, c, d in zip(*basis[:4])]
+    rate = [a * start / span + b * start_rate + c * target / span + d * slope for a, b, c, d in zip(*basis[4:])]
     return travel, rate
 
 
@@ -397,10 +397,16 @@ def _rolling_velocity(vehicle, cm, v0: float, wheel_loads: dict) -> np.ndarray:
         vel[b, 3:6] = axis * v0 / radius
     return vel
 
+def _heading(p: np.ndarray) -> tuple[float, float]:
+    """The global x and y of the chassis' x axis (unnormalised) from its Euler parameters, in Python floats
+    (the same arithmetic as numpy's scalars, without their overhead)."""
+    e0, e1, e2, e3 = p.tolist()
+    return 2.0 * (e0 * e0 + e1 * e1) - 1.0, 2.0 * (e1 * e2 + e0 * e3)
+
+
 def _chassis_speed(p: np.ndarray, vel: np.ndarray) -> tuple[float, float]:
     """Forward speed (along the chassis' horizontal heading, m/s) and yaw rate (rad/s) of the chassis."""
-    e0, e1, e2, e3 = p.tolist()  # Python floats: the same arithmetic as numpy's scalars, without their overhead
-    hx, hy = 2.0 * (e0 * e0 + e1 * e1) - 1.0, 2.0 * (e1 * e2 + e0 * e3)
+    hx, hy = _heading(p)
     norm = np.hypot(hx, hy)
     heading = np.array([hx / norm, hy / norm])
     return float(heading @ vel[0:2]), float(vel[5])
@@ -419,7 +425,7 @@ def _rear_axle(vehicle, r: np.ndarray, p: np.ndarray) -> np.ndarray:
 
 def _axle_pose(r: np.ndarray, p: np.ndarray, axle: np.ndarray) -> tuple[float, float, float]:
     """The rear axle's middle (global x, y, m) and the chassis' heading (yaw about the vertical, rad)."""
-    e0, e1, e2, e3 = p.tolist()
-    yaw = float(np.arctan2(2.0 * (e1 * e2 + e0 * e3), 2.0 * (e0 * e0 + e1 * e1) - 1.0))
+    hx, hy = _heading(p)
+    yaw = float(np.arctan2(hy, hx))
     c, s = np.cos(yaw), np.sin(yaw)
     return float(r[0] + c * axle[0] - s * axle[1]), float(r[1] + s * axle[0] + c * axle[1]), yaw

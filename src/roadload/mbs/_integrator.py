@@ -268,9 +268,11 @@ def _tangent_turned(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, ro
     jtl1 = np.zeros(n)
     no_drive = np.zeros(max(1, m))  # Phi_q does not depend on the driver values
     t = np.zeros((12, 3))
-    kcols = np.zeros((nb, n, 6))  # body b's position columns of beta' K (on the rows of the bodies near b)
+    kcol = np.zeros((n, 6))  # body b's position columns of beta' K (on the rows of the bodies near b)
     jl = np.zeros((3, 3))
     no_records = np.empty((0, RECORD))  # the perturbed states' contact records are not the accepted state's
+    s[:n, n:] = jac.T
+    s[n:, :n] = jac
     for b in range(nb):
         sub = incidence.body_tables(tabs, lists, b)
         zb, vb = incidence.body_inputs(lists, b, road_z, road_v)
@@ -294,8 +296,8 @@ def _tangent_turned(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, ro
             _body_forces_into(b, near, r1, frames1, vel, sub, zb, vb, q1, no_records)
             for k in range(near.shape[0]):
                 for i in range(6 * near[k], 6 * near[k] + 6):
-                    kcols[b, i, e] = bp * ((jtl1[i] - q1[i]) - (jtl0[i] - qref[i])) / eps_q
-                    s[i, c] += kcols[b, i, e]
+                    kcol[i, e] = bp * ((jtl1[i] - q1[i]) - (jtl0[i] - qref[i])) / eps_q
+                    s[i, c] += kcol[i, e]
             for i in range(3):
                 r1[b, i] = r[b, i]
             for i in range(4):
@@ -307,20 +309,16 @@ def _tangent_turned(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, ro
             for k in range(near.shape[0]):
                 for i in range(6 * near[k], 6 * near[k] + 6):
                     s[i, c] += gp * (-q1[i] + qref[i]) / eps_v
-    s[:n, n:] = jac.T
-    s[n:, :n] = jac
-    for b in range(nb):  # the rotation columns times J_l: += (the columns) (J_l - I), nothing when not turned
+        # body b's rotation columns times J_l: += (the columns) (J_l - I), nothing when not turned
         if turn[b, 0] == 0.0 and turn[b, 1] == 0.0 and turn[b, 2] == 0.0:
             continue
         _left_jacobian(turn[b, 0], turn[b, 1], turn[b, 2], jl)
         for e in range(3):
             jl[e, e] -= 1.0
-        near = incidence.neighbours(tabs, pint, lists, b, nb)
         for k in range(near.shape[0]):
             for i in range(6 * near[k], 6 * near[k] + 6):
                 for e in range(3):
-                    s[i, 6 * b + 3 + e] += (kcols[b, i, 3] * jl[0, e] + kcols[b, i, 4] * jl[1, e]
-                                            + kcols[b, i, 5] * jl[2, e])
+                    s[i, 6 * b + 3 + e] += kcol[i, 3] * jl[0, e] + kcol[i, 4] * jl[1, e] + kcol[i, 5] * jl[2, e]
         for row in range(m):
             for e in range(3):
                 s[n + row, 6 * b + 3 + e] += (jac[row, 6 * b + 3] * jl[0, e] + jac[row, 6 * b + 4] * jl[1, e]

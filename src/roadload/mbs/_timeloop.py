@@ -223,7 +223,7 @@ class TimeLoop:
 
     def current_state(self) -> tuple[State, np.ndarray]:
         """(positions, velocities (nb, 6)) at the last integrated step (copies)."""
-        r, p, v = self._state[0], self._state[1], self._state[2]
+        r, p, v = self._carried()
         return State(r.copy(), p.copy()), v.reshape(-1, 6).copy()
 
     def _carried(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

@@ -251,3 +251,42 @@ def test_turned_tangent_is_the_derivative_along_the_step_increment():
     # the translation columns and the velocity part are those of the plain tangent
     same = np.r_[np.concatenate([np.arange(6 * b, 6 * b + 3) for b in range(nb)]), np.arange(n, n + m)]
     assert np.array_equal(turned[:, same], plain[:, same])
+
+
+def test_refreshed_matrix_at_the_tangent_state_is_the_tangent():
+    """The time loop's partial refresh (roadload.mbs._integrator._refreshed) keeps the last tangent's
+    stiffness and damping part and takes the mass matrix and the constraint blocks (Phi_q J_l, Phi_q^T)
+    at the current iterate. Second method: the full turned tangent at one state; given that tangent's own
+    stiffness part (S less M) and the same state, the refresh must give the same matrix.
+
+    Tolerance: the force block is (M + (S - M)), one rounding of each entry's larger term; the
+    constraint rows are Phi_q J_l in one product where the tangent adds Phi_q (J_l - I) to Phi_q, a
+    rounding of each of three terms. 8 ulp (8 x 2.2e-16) of each entry's magnitude, or of the largest
+    of its terms, holds both; a missing block or J_l, or a transposed block, is off by O(1) of the entry."""
+    system, state, vel, lam, inputs, _ = _car_running(level=True)
+    cm = system.model
+    nb, m = cm.nb, cm.m
+    n = 6 * nb
+    tabs, zero = system.tabs, np.zeros(system.n_inputs)
+    rng = np.random.default_rng(7)
+    turn = rng.normal(0.0, 0.01, (nb, 3))
+    r = np.ascontiguousarray(state.r, dtype=float)
+    p = np.ascontiguousarray(state.p, dtype=float)
+    vel = np.ascontiguousarray(vel, dtype=float)
+    frames = kernels.body_frames(p)
+    jac, phi = np.zeros((m, n)), np.zeros(m)
+    fastpath.constraints_into(r, frames, cm.pint, cm.pflt, np.zeros(max(1, m)), phi, jac, np.zeros((12, 3)))
+    mm = mass_matrix_from_frames(frames, tabs[0], tabs[1])
+    q0 = integrator.applied(r, p, vel, tabs, inputs, zero)
+    s = integrator._tangent_turned(r, p, vel, lam, mm, jac, q0, cm.pint, cm.pflt, m, tabs, inputs, zero,
+                                   2.6e-4, 2.6e-7, turn)
+    got = integrator._refreshed(s[:n, :n] - mm, mm, jac, turn, np.zeros((3, 3)))
+    jl = np.zeros((3, 3))
+    size = np.abs(s)
+    size[:n, :n] = np.maximum(size[:n, :n], np.abs(mm))
+    for b in range(nb):  # the constraint rows' terms: |Phi_q| |J_l| on the rotation columns
+        integrator._left_jacobian(*turn[b], jl)
+        c = slice(6 * b + 3, 6 * b + 6)
+        size[n:, c] = np.maximum(size[n:, c], np.abs(jac[:, c]) @ np.abs(jl))
+    assert np.all(np.abs(got - s) <= 8 * 2.2e-16 * size)
+    assert np.max(np.abs(s[n:, :n] - jac)) > 1e-6 * np.max(np.abs(jac))  # J_l is there: the rows are turned

@@ -91,6 +91,9 @@ CONTACT_FRAME = -2
 #: the corner's size, far above round-off) costs a second correction on a few steps only.
 DRIVEN_POSITION_TOL = 1e-12
 OK, SINGULAR, NO_CONVERGENCE, NOT_FINITE, STEP_TOO_LARGE = 0, 1, 2, 3, 4
+import os as _os
+_PQ = [int(x) for x in _os.environ.get("ROADLOAD_PARTIAL", "2,4,5,7").split(",")]
+PARTIAL_AFTER, PARTIAL_EVERY, FULL_AFTER, FULL_AT = _PQ[0], _PQ[1], _PQ[2], _PQ[3]
 
 
 def alpha_parameters(rho_inf: float) -> tuple[float, float, float, float]:
@@ -327,6 +330,33 @@ def _tangent_turned(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, ro
 
 
 @njit(cache=True)
+def _refreshed(stiff, mm, jac, turn, jl):
+    """The iteration matrix with the last tangent's stiffness and damping part ``stiff`` (n, n) and the
+    current mass matrix and constraint blocks: [[M + stiff, Phi_q^T], [Phi_q J_l, 0]] (J_l per body at its
+    rotation increment ``turn``, as in :func:`_tangent_turned`); ``jl`` (3, 3) scratch."""
+    n = stiff.shape[0]
+    m = jac.shape[0]
+    s = np.zeros((n + m, n + m))
+    for i in range(n):
+        for j in range(n):
+            s[i, j] = mm[i, j] + stiff[i, j]
+    for row in range(m):
+        for j in range(n):
+            s[j, n + row] = jac[row, j]
+            s[n + row, j] = jac[row, j]
+    for b in range(n // 6):
+        if turn[b, 0] == 0.0 and turn[b, 1] == 0.0 and turn[b, 2] == 0.0:
+            continue
+        _left_jacobian(turn[b, 0], turn[b, 1], turn[b, 2], jl)
+        for row in range(m):
+            c = 6 * b + 3
+            x0, x1, x2 = jac[row, c], jac[row, c + 1], jac[row, c + 2]
+            for e in range(3):
+                s[n + row, c + e] = x0 * jl[0, e] + x1 * jl[1, e] + x2 * jl[2, e]
+    return s
+
+
+@njit(cache=True)
 def _left_jacobian(tx, ty, tz, out):
     """out (3, 3) = J_l(t) = I + (1 - cos a) / a^2 [t x] + (a - sin a) / a^3 [t x]^2, a = |t|: the left Jacobian
     of SO(3), exp((t + d)^) = exp((J_l d)^) exp(t^) to first order in d (series below a = 1e-4 rad)."""
@@ -473,7 +503,7 @@ def new_state(r, p, vel, acc, a0, lam) -> tuple:
     return (np.ascontiguousarray(r, dtype=float).copy(), np.ascontiguousarray(p, dtype=float).copy(),
             np.ascontiguousarray(vel, dtype=float).reshape(-1).copy(), np.asarray(a0, float).copy(),
             acc, lam, acc.copy(), lam.copy(), acc.copy(), lam.copy(), np.zeros((n + m, n + m)),
-            np.concatenate((np.arange(n + m), np.arange(n + m))), np.zeros(5, dtype=np.int64))
+            np.concatenate((np.arange(n + m), np.arange(n + m))), np.zeros(7, dtype=np.int64), np.zeros((n, n)))
 
 
 @njit(cache=True)
@@ -496,7 +526,7 @@ def first_outputs(r, p, vel, lam, pint, pflt, tabs, drive0, drive_vel0, road_z0,
 
 @njit(cache=True, nogil=True)  # nogil: run by roadload._io.interruptible, a signal is not deferred to its end
 def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, st_lamp2, st_lu, st_piv,
-            counters, st_factors, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
+            counters, st_stiff, st_factors, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
             h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt, out, monitor,
             keep_q, keep_acc, keep_lam, max_error):
     """Advance ``drive.shape[0]`` steps of size h from the carried state (:func:`new_state`).
@@ -557,6 +587,10 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     last_iters = counters[2]
     rebuilds = counters[3]
     built_at = counters[4]
+    partials = counters[5]
+    refreshed_at = counters[6]
+    stiff = st_stiff  # the last tangent's K and C part (S less M): read only, a rebuild makes a new one
+    jl = np.zeros((3, 3))
     jlu, jpiv = lu[:n, :n], piv[:n]
     work = np.zeros(n)
     r1, p1 = r.copy(), p.copy()
@@ -648,7 +682,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
             if it == max_iter:
                 break
             age = k - built_at
-            if not have_lu or it >= 7 or (it == 0 and (last_iters > 5 or age >= refresh
+            if not have_lu or it >= FULL_AT or (it == 0 and (last_iters > FULL_AFTER or age >= refresh
                                                        or (last_iters > 1 and 4 * age >= refresh))):
                 mm = mass_matrix(frames, masses, inertia)
                 s = _tangent_turned(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],
@@ -657,12 +691,24 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                     perm = sparse_lu.min_degree_order(s, nb)
                 rebuilds += 1
                 built_at = k
+                refreshed_at = k
                 lu, piv, ok = sparse_lu.factor(sparse_lu.permuted(s, perm))  # threshold partial pivoting
                 if not ok:
                     return SINGULAR, k, int(np.argmax(np.abs(res)))
                 factors = sparse_lu.compress(lu)
+                stiff = s[:n, :n] - mm
                 rebuilt = True
                 have_lu = True
+            elif it == 0 and last_iters > PARTIAL_AFTER and k - refreshed_at >= PARTIAL_EVERY:
+                mm = mass_matrix(frames, masses, inertia)
+                s = _refreshed(stiff, mm, jac, dq.reshape((nb, 6))[:, 3:], jl)
+                partials += 1
+                refreshed_at = k
+                lu, piv, ok = sparse_lu.factor(sparse_lu.permuted(s, perm))
+                if not ok:
+                    return SINGULAR, k, int(np.argmax(np.abs(res)))
+                factors = sparse_lu.compress(lu)
+                rebuilt = True
             for i in range(n + m):
                 res[i] = -res[i]
             sparse_lu.solve_into(factors, piv, perm, res, x, work_lu)
@@ -717,6 +763,8 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
         sparse_lu.copy_factors(factors, st_factors)
     if rebuilt or fully_driven:
         st_lu[:, :] = lu
+    if rebuilds > counters[3]:  # a full rebuild in this block: its stiffness part is carried
+        st_stiff[:, :] = stiff
     st_piv[:size] = piv
     st_piv[size:] = perm
     counters[0] = k0 + steps
@@ -724,6 +772,8 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     counters[2] = last_iters
     counters[3] = rebuilds
     counters[4] = built_at
+    counters[5] = partials
+    counters[6] = refreshed_at
     return OK, k0 + steps, -1
 
 

@@ -215,7 +215,7 @@ class TimeLoop:
 
     @property
     def steps_done(self) -> int:
-        return int(self._state[-1][0])
+        return int(self._state[12][0])
 
     @property
     def time(self) -> float:

@@ -31,12 +31,31 @@ with a given order and pivots, the dense algorithm's factors to the bit). The fa
 storage (the time loop carries them from block to block); the solves read their non-zeros from a
 compressed copy (:func:`compress`), made once per factorisation. The time loop orders its first
 iteration matrix and keeps that order for the run (the pattern is the model's joints and elements).
+
+Refactorisation with the last pivots (the refactor of KLU: Davis & Palamadai Natarajan 2010,
+"Algorithm 907: KLU, a direct sparse solver for circuit simulation problems", ACM TOMS 37): a matrix
+of the same structure is factored again with the rows' order of the last :func:`factor` and no pivot
+search, straight into the compressed layout (:func:`refactor_into`). The structure is the model's, not
+one matrix's non-zeros (:func:`model_pattern`: the blocks the tangent writes, body b's columns on the
+rows of the bodies its elements and joints touch, and each constraint row on all six columns of its
+joint's bodies), so an exact zero of the factored matrix (a damper at rest, a bump stop out of contact,
+a Jacobian entry that happens to be 0.0) that is non-zero in the next loses no fill. The elimination
+is row by row (each row of L and U from the rows of U above it, in increasing column order): for a
+given entry the same subtractions in the same order as :func:`factor`'s column by column elimination,
+so with the factored matrix it gives :func:`compress`'s arrays to the bit. A fill pattern of that
+structure in those rows' order (:func:`symbolic_into`) is made once per :func:`factor`, into arrays
+allocated once per run (:func:`empty_symbolic`). Without a pivot search nothing keeps the pivots
+large, so each refactorisation is checked (:data:`GUARD_TAU`, :data:`MAX_GROWTH`): when it fails the
+caller factors afresh.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from numba import njit
+
+from roadload.mbs import _incidence as incidence
+from roadload.mbs._kernels import SPH
 
 
 @njit(cache=True)
@@ -384,3 +403,250 @@ def solve_into(factors, piv, perm, b, x, work):
         work[i] = s / diag[i]
     for i in range(n):
         x[perm[i]] = work[i]
+
+
+#: a refactorisation fails when a multiplier exceeds 1 / GUARD_TAU, i.e. when a pivot is below GUARD_TAU of its
+#: column's largest candidate (the rule :func:`factor` keeps with TAU, allowed ten times worse)
+GUARD_TAU = 0.1 * TAU
+
+
+@njit(cache=True)
+def model_pattern(tabs, pint, nb, m):
+    """Every entry the iteration matrix of the model can hold, by rows: (start (n + 1,), columns).
+
+    Body b's six columns on the six rows of each body its force elements and joints act on
+    (:func:`roadload.mbs._incidence.neighbours`, the rows the tangent writes; b's own rows hold its mass
+    block), and each constraint row on the six columns of the bodies of its joint primitive and in their
+    six rows (Phi_q and Phi_q^T); the constraint block's m x m is empty.
+
+    Parameters
+    ----------
+    tabs : tuple
+        The force tables of the time loop (``roadload.mbs._integrator``).
+    pint : ndarray (joint primitives, 5) of int64
+        The joint primitives ``[kind, body_i, body_j, row, driver]`` (ground -1).
+    nb : int
+        Number of bodies.
+    m : int
+        Number of constraint rows.
+
+    Returns
+    -------
+    start : ndarray (6 nb + m + 1,) of int64
+        Row i's columns are ``columns[start[i]:start[i + 1]]``.
+    columns : ndarray of int64
+        Ascending within a row.
+    """
+    n = 6 * nb
+    size = n + m
+    pat = np.zeros((size, size), dtype=np.bool_)
+    lists = incidence.incidence(tabs, pint, nb)
+    for b in range(nb):
+        near = incidence.neighbours(tabs, pint, lists, b, nb)
+        for k in range(near.shape[0]):
+            for i in range(6 * near[k], 6 * near[k] + 6):
+                for c in range(6 * b, 6 * b + 6):
+                    pat[i, c] = True
+    for k in range(pint.shape[0]):
+        row0 = n + pint[k, 3]
+        rows = 3 if pint[k, 0] == SPH else 1
+        for side in range(1, 3):
+            body = pint[k, side]
+            if body < 0:
+                continue
+            for row in range(row0, row0 + rows):
+                for c in range(6 * body, 6 * body + 6):
+                    pat[row, c] = True
+                    pat[c, row] = True
+    return pattern_rows(pat)
+
+
+@njit(cache=True)
+def pattern_rows(pat):
+    """(start (n + 1,), columns) of the True entries of a bool (n, n) pattern, by rows."""
+    n = pat.shape[0]
+    start = np.zeros(n + 1, dtype=np.int64)
+    for i in range(n):
+        c = 0
+        for j in range(n):
+            if pat[i, j]:
+                c += 1
+        start[i + 1] = start[i] + c
+    cols = np.empty(start[n], dtype=np.int64)
+    k = 0
+    for i in range(n):
+        for j in range(n):
+            if pat[i, j]:
+                cols[k] = j
+                k += 1
+    return start, cols
+
+
+def empty_symbolic(pattern: tuple) -> tuple:
+    """Room for the fill pattern of :func:`symbolic_into`, allocated once per run, with the structure in it.
+
+    Parameters
+    ----------
+    pattern : tuple
+        (start, columns) of the matrix's structure (:func:`model_pattern`), original numbering.
+
+    Returns
+    -------
+    tuple
+        (start, columns, their positions in the order, L start, L positions, U start, U positions, the
+        rows' order (the original row of each position), the order, the diagonal's reciprocals, a row
+        buffer, a mark per position); the L and U position arrays of n (n - 1) / 2 entries each.
+    """
+    start, cols = (np.ascontiguousarray(a, dtype=np.int64).copy() for a in pattern)
+    n = start.shape[0] - 1
+    most = max(1, n * (n - 1) // 2)
+    return (start, cols, np.zeros(cols.shape[0], dtype=np.int64), np.zeros(n + 1, dtype=np.int64),
+            np.zeros(most, dtype=np.int64), np.zeros(n + 1, dtype=np.int64), np.zeros(most, dtype=np.int64),
+            np.full(n, -1, dtype=np.int64), np.full(n, -1, dtype=np.int64), np.zeros(n), np.zeros(n),
+            np.full(n, -1, dtype=np.int64))
+
+
+@njit(cache=True)
+def symbolic_into(perm, piv, sym):
+    """The fill of the structure in ``sym`` (:func:`empty_symbolic`) in the symmetric order ``perm`` with the
+    rows in the order ``piv`` (:func:`factor`'s), into ``sym``: where L and U can be non-zero.
+
+    Row i of the pivoted matrix is the structure's row ``perm[piv[i]]``; its L and U positions are its own
+    and those of every row of U it is eliminated with (row j for each j < i in its L, ascending), the
+    classic row-merge of symbolic LU (George & Liu 1981). A dense mark per position, O(n^2 + fill).
+
+    Parameters
+    ----------
+    perm : ndarray (n,) of int64
+        The symmetric order (:func:`min_degree_order`).
+    piv : ndarray (n,) of int64
+        The rows' order of the last :func:`factor` of ``permuted(s, perm)``.
+    sym : tuple
+        The room of :func:`empty_symbolic` (written).
+
+    Returns
+    -------
+    bool
+        False when a pivot falls outside the structure (the structure is not the factored matrix's).
+    """
+    start, cols, pos, lstart, lpos, ustart, upos, rows, order, _, _, mark = sym
+    n = start.shape[0] - 1
+    for i in range(n):
+        order[i] = perm[i]
+        mark[perm[i]] = i  # the inverse order, for a moment
+    for k in range(start[n]):
+        pos[k] = mark[cols[k]]
+    for i in range(n):
+        rows[i] = perm[piv[i]]
+        mark[i] = -1
+    nl = nu = 0
+    for i in range(n):
+        r = rows[i]
+        for k in range(start[r], start[r + 1]):
+            mark[pos[k]] = i
+        for j in range(i):  # ascending: a row of U marks only positions right of its own
+            if mark[j] == i:
+                lpos[nl] = j
+                nl += 1
+                for k in range(ustart[j], ustart[j + 1]):
+                    mark[upos[k]] = i
+        if mark[i] != i:
+            rows[0] = -1  # no refactorisation on this: refactor_into refuses it
+            return False
+        for j in range(i + 1, n):
+            if mark[j] == i:
+                upos[nu] = j
+                nu += 1
+        lstart[i + 1], ustart[i + 1] = nl, nu
+    return True
+
+
+@njit(cache=True)
+def refactor_into(s, perm, piv, sym, factors):
+    """The compressed LU (:func:`compress`'s layout) of ``permuted(s, perm)`` with the rows' order ``piv``,
+    no pivot search, read from ``s`` through ``perm`` (no permuted copy), into the room ``factors``
+    (:func:`empty_factors`).
+
+    Row by row: row i's entries of the structure scattered into a buffer cleared on its fill, eliminated with
+    the rows of U above it in increasing column order (multiplier = entry times the pivot's reciprocal,
+    skipped when zero; the stored non-zeros of that U row), then gathered, exact zeros skipped. For one
+    entry these are :func:`factor`'s operations in its order: with the matrix it factored, the same bits.
+
+    The guard (ok False, ``factors`` then unusable, the caller factors afresh): a multiplier above
+    1 / :data:`GUARD_TAU` (the pivot below GUARD_TAU of its column's largest candidate: the candidates of
+    column j are l_ij u_jj), an element growth (the largest |U| and candidate over max|s|) above
+    :data:`MAX_GROWTH`, a pivot below 1e-13 of max|s| (as :func:`factor`'s singular test), a non-finite
+    value, or ``perm`` / ``piv`` not those of :func:`symbolic_into`.
+
+    Parameters
+    ----------
+    s : ndarray (n, n)
+        The iteration matrix in the original numbering, its non-zeros within the structure of ``sym``.
+    perm : ndarray (n,) of int64
+        The symmetric order.
+    piv : ndarray (n,) of int64
+        The rows' order (of the last :func:`factor`, given to :func:`symbolic_into`).
+    sym : tuple
+        The fill of :func:`symbolic_into` (its buffers are written).
+    factors : tuple
+        The room of :func:`empty_factors` (written).
+
+    Returns
+    -------
+    bool
+        True when the factors passed the guard.
+    """
+    start, cols, pos, lstart, lpos, ustart, upos, rows, order, inv, w, _ = sym
+    lst, lcol, lval, ust, ucol, uval, diag = factors
+    n = start.shape[0] - 1
+    for i in range(n):
+        if order[i] != perm[i] or rows[i] != perm[piv[i]]:
+            return False
+    limit = 1.0 / GUARD_TAU
+    scale = 0.0
+    top = 0.0
+    small = np.inf
+    total = 0.0  # a NaN would pass the comparisons unseen; the sum carries it
+    nl = nu = 0
+    lst[0] = ust[0] = 0
+    for i in range(n):
+        for k in range(lstart[i], lstart[i + 1]):
+            w[lpos[k]] = 0.0
+        w[i] = 0.0
+        for k in range(ustart[i], ustart[i + 1]):
+            w[upos[k]] = 0.0
+        r = rows[i]
+        for k in range(start[r], start[r + 1]):
+            v = s[r, cols[k]]
+            w[pos[k]] = v
+            scale = max(scale, abs(v))
+        for k in range(lstart[i], lstart[i + 1]):
+            j = lpos[k]
+            cand = w[j]
+            f = cand * inv[j]
+            if f == 0.0:
+                continue
+            if not abs(f) <= limit:
+                return False
+            top = max(top, abs(cand))
+            total += f
+            lcol[nl], lval[nl] = j, f
+            nl += 1
+            for e in range(ust[j], ust[j + 1]):
+                w[ucol[e]] -= f * uval[e]
+        d = w[i]
+        diag[i] = d
+        inv[i] = 1.0 / d
+        small = min(small, abs(d))
+        top = max(top, abs(d))
+        total += d
+        for k in range(ustart[i], ustart[i + 1]):
+            c = upos[k]
+            v = w[c]
+            if v != 0.0:
+                ucol[nu], uval[nu] = c, v
+                nu += 1
+                top = max(top, abs(v))
+                total += v
+        lst[i + 1], ust[i + 1] = nl, nu
+    return scale > 0.0 and np.isfinite(total) and small >= 1e-13 * scale and top <= MAX_GROWTH * scale

@@ -226,7 +226,10 @@ def car_matrices():
         TimeLoop._advance_rows = advance
     loop = loops[-1]
     compressed = tuple(a.copy() for a in loop._factors)
-    return vehicle.dynamic_system().model.nb, matrices, loop._state[10].copy(), loop._state[11].copy(), compressed
+    cm = loop.system.model
+    structure = sparse_lu.model_pattern(loop.system.tabs, cm.pint, cm.nb, cm.m)
+    return (vehicle.dynamic_system().model.nb, matrices, loop._state[10].copy(), loop._state[11].copy(), compressed,
+            structure)
 
 
 def test_car_fill_solutions_and_growth(car_matrices):
@@ -238,7 +241,7 @@ def test_car_fill_solutions_and_growth(car_matrices):
     from scipy.sparse import csc_matrix
     from scipy.sparse.linalg import splu
 
-    nb, matrices, _, _, _ = car_matrices
+    nb, matrices = car_matrices[:2]
     assert len(matrices) >= 8 and matrices[0].shape == (202, 202)
     perm = sparse_lu.min_degree_order(matrices[0], nb)
     old = sparse_lu.rcm_order(matrices[0])
@@ -262,7 +265,7 @@ def test_the_loops_carried_factors_are_the_sparse_ones(car_matrices):
     permutation, and at most 12 % of the entries non-zero (measured 10.5-11 %; 27-30 % before); the
     compressed copy the loop carries from block to block (made in the block of the last rebuild, not at
     every block's start) holds exactly the non-zeros of those factors, as a fresh compression of them does."""
-    _, matrices, lu, order, carried = car_matrices
+    _, matrices, lu, order, carried = car_matrices[:5]
     size = lu.shape[0]
     piv, perm = order[:size], order[size:]
     assert sorted(perm.tolist()) == list(range(size)) and sorted(piv.tolist()) == list(range(size))
@@ -306,3 +309,218 @@ def test_corner_on_bushings_solutions():
     b = np.random.default_rng(4).standard_normal(s.shape[0])
     ref = np.linalg.solve(s, b)
     assert np.max(np.abs(solve(s, perm, lu, piv, b) - ref)) < 1e-12 * np.max(np.abs(ref))
+
+
+def used(factors, n):
+    """The filled parts of compressed factors (:func:`sparse_lu.compress`'s layout)."""
+    nl, nu = factors[0][n], factors[3][n]
+    return [a[:u] for a, u in zip(factors, (n + 1, nl, nl, n + 1, nu, nu, n))]
+
+
+def refactored(s, perm, piv, structure):
+    """(ok, compressed factors) of ``permuted(s, perm)`` by refactor_into with the rows' order piv."""
+    sym = sparse_lu.empty_symbolic(structure)
+    assert sparse_lu.symbolic_into(perm, piv, sym)
+    out = sparse_lu.empty_factors(s.shape[0])
+    return sparse_lu.refactor_into(s, perm, piv, sym, out), out
+
+
+def dense_of(factors, n):
+    """The compressed factors back in one dense array (unit L below the diagonal, U on and above)."""
+    lstart, lcol, lval, ustart, ucol, uval, diag = factors
+    lu = np.zeros((n, n))
+    for i in range(n):
+        lu[i, lcol[lstart[i]:lstart[i + 1]]] = lval[lstart[i]:lstart[i + 1]]
+        lu[i, ucol[ustart[i]:ustart[i + 1]]] = uval[ustart[i]:ustart[i + 1]]
+        lu[i, i] = diag[i]
+    return lu
+
+
+def relative_error(factors, piv, perm, s, b):
+    x, work = np.zeros_like(b), np.zeros_like(b)
+    sparse_lu.solve_into(factors, piv, perm, b, x, work)
+    ref = np.linalg.solve(s, b)
+    return np.max(np.abs(x - ref)) / np.max(np.abs(ref))
+
+
+def test_refactor_of_the_factored_matrix_is_compress_of_factor_to_the_bit():
+    """Row-by-row elimination subtracts, for each entry, factor's products in factor's order (the column
+    of elimination ascending; zero multipliers and zeros of the pivot row skipped in both): with the pivots
+    factor chose and the matrix it factored, compress(factor)'s arrays exactly, on random saddle points
+    whose structure is their own pattern."""
+    for seed in range(3):
+        s = saddle_point(seed, bodies=8, rows=14)
+        perm = sparse_lu.min_degree_order(s, 8)
+        lu, piv, ok = sparse_lu.factor(sparse_lu.permuted(s, perm))
+        assert ok
+        got_ok, got = refactored(s, perm, piv, sparse_lu.pattern_rows(s != 0.0))
+        assert got_ok
+        n = s.shape[0]
+        for a, b in zip(used(got, n), sparse_lu.compress(lu)):
+            assert np.array_equal(a, b)
+
+
+def test_refactor_guard_on_small_matrices():
+    """The guard, on [[a_00, 1], [1, a_11]] with the diagonal as pivot (factor's choice for [[2, 1], [1, 3]]):
+    with a_11 = 100 the multiplier 1 / a_00 is accepted up to 1 / GUARD_TAU = 1000 (a_00 = 1.25e-3: u_11 =
+    -700, growth 7; solution as LAPACK's within 1e-12, a bound of cond growth eps, measured 1e-15) and refused
+    above it (8e-4: growth 11.5, the multiplier alone
+    refuses it), a vanishing pivot is refused, and so is an element growth above MAX_GROWTH with an accepted
+    multiplier (a_00 = 2e-3, a_11 = 1: u_11 = 1 - 500, growth 499; a_00 = 0.02: growth 49, accepted); pivots
+    other than those of symbolic_into are refused."""
+    a = np.array([[2.0, 1.0], [1.0, 3.0]])
+    perm = np.arange(2)
+    _, piv, ok = sparse_lu.factor(a)
+    assert ok and piv.tolist() == [0, 1]
+    full = sparse_lu.pattern_rows(np.ones((2, 2), dtype=bool))
+    sym = sparse_lu.empty_symbolic(full)
+    assert sparse_lu.symbolic_into(perm, piv, sym)
+    out = sparse_lu.empty_factors(2)
+    b = np.array([1.0, -2.0])
+    for a00, a11, accepted in ((1.25e-3, 100.0, True), (8e-4, 100.0, False), (0.0, 100.0, False),
+                               (2e-3, 1.0, False), (0.02, 1.0, True)):
+        s = np.array([[a00, 1.0], [1.0, a11]])
+        assert sparse_lu.refactor_into(s, perm, piv, sym, out) is accepted
+        if accepted:
+            assert relative_error(out, piv, perm, s, b) < 1e-12  # cond <= 1.2e4 times growth <= 49 times eps
+    assert not sparse_lu.refactor_into(a, perm, np.array([1, 0]), sym, out)
+    # a pivot outside the structure: no fill pattern (and no refactorisation on it)
+    hollow = sparse_lu.pattern_rows(np.array([[False, True], [True, True]]))
+    sym = sparse_lu.empty_symbolic(hollow)
+    assert not sparse_lu.symbolic_into(perm, piv, sym)
+    assert not sparse_lu.refactor_into(np.array([[0.0, 1.0], [1.0, 1.0]]), perm, piv, sym, out)
+
+
+def test_the_models_structure_holds_the_car_matrices(car_matrices):
+    """Every non-zero of the car's iteration matrices by the loop's own tangent (10 states over 1 s of the
+    pave) lies in model_pattern's structure, which the model's tables give without a matrix (measured: 11.9 %
+    of the entries against the matrices' 7.2-7.4 %)."""
+    matrices, structure = car_matrices[1], car_matrices[5]
+    start, cols = structure
+    size = matrices[0].shape[0]
+    pattern = np.zeros((size, size), dtype=bool)
+    for i in range(size):
+        pattern[i, cols[start[i]:start[i + 1]]] = True
+    assert np.array_equal(pattern, pattern.T)
+    for s in matrices:
+        assert not np.any((s != 0.0) & ~pattern)
+    assert pattern.mean() < 0.13
+
+
+def perturbed(s, nb, rng, size):
+    """s with its exact zeros in the constraint rows' structure (Phi_q and Phi_q^T, on all six columns of the
+    bodies of each row) and in the bodies' 6 x 6 mass blocks made non-zero: up to ``size`` times the largest
+    entry of the constraint row or of the block; returns the matrix and the number of entries changed."""
+    out = s.copy()
+    n = 6 * nb
+    changed = 0
+    for row in range(n, s.shape[0]):
+        big = np.max(np.abs(s[row, :n]))
+        for b in range(nb):
+            block = slice(6 * b, 6 * b + 6)
+            if np.any(s[row, block] != 0.0):
+                zeros = np.flatnonzero(s[row, block] == 0.0) + 6 * b
+                values = size * big * rng.uniform(-1.0, 1.0, zeros.size)
+                out[row, zeros] = values
+                out[zeros, row] = values
+                changed += zeros.size
+    for b in range(nb):
+        block = out[6 * b:6 * b + 6, 6 * b:6 * b + 6]
+        zeros = block == 0.0
+        block[zeros] = size * np.max(np.abs(block)) * rng.uniform(-1.0, 1.0, np.count_nonzero(zeros))
+        changed += np.count_nonzero(zeros)
+    return out, changed
+
+
+def guard_by_textbook(a):
+    """The guard's verdict from a textbook LU without pivoting of ``a`` (rows already in the pivots' order,
+    every entry updated): a pivot below 1e-13 max|a|, a multiplier above 1 / GUARD_TAU, or a growth
+    max(|U|, |l_ij u_jj|) / max|a| above MAX_GROWTH refuse it."""
+    lu = a.copy()
+    n = lu.shape[0]
+    scale = np.max(np.abs(a))
+    top = 0.0
+    for col in range(n):
+        if abs(lu[col, col]) < 1e-13 * scale:
+            return False
+        top = max(top, np.max(np.abs(lu[col, col:])), np.max(np.abs(lu[col:, col])))
+        lu[col + 1:, col] /= lu[col, col]
+        if np.max(np.abs(lu[col + 1:, col]), initial=0.0) > 1.0 / sparse_lu.GUARD_TAU:
+            return False
+        lu[col + 1:, col + 1:] -= np.outer(lu[col + 1:, col], lu[col, col + 1:])
+    return top <= sparse_lu.MAX_GROWTH * scale
+
+
+def test_car_refactor_with_the_first_pivots(car_matrices):
+    """The car: each matrix factored (factor, then compress) and refactored with those pivots gives
+    compress's arrays to the bit. Then every matrix of the run refactored with the pivots of the run's first
+    matrix, and each with its exact zeros of the constraint and mass blocks made non-zero (1e-3 of the row's
+    or block's largest entry: a body turned by a milliradian; and half of it, which changes the joints
+    beyond any motion, cond up to 3e7): the guard's verdict is that of a textbook LU with these pivots
+    (:func:`guard_by_textbook`), all but the strong perturbations pass it (measured: 4 of those 10 pass), and
+    each accepted one solves within 1e-12 of LAPACK (numpy.linalg.solve) relative to max|x| and within
+    three times the error of a fresh factor of the same matrix.
+
+    Why 1e-12: the matrices' condition numbers are 7e5 (up to 3e7 perturbed), so two backward-stable
+    solutions may differ by up to cond eps ~ 1e-10 in the worst case; measured: 8e-15 to 1.6e-13 for
+    refactor_into, its error at most 1.08 times factor's. The run's own later matrices already have 41-152
+    non-zeros of their factors where the first matrix's factors have none, the perturbed ones 1000-1130: a
+    refactorisation on the factored matrix's own non-zeros would have dropped them."""
+    nb, matrices = car_matrices[:2]
+    structure = car_matrices[5]
+    size = matrices[0].shape[0]
+    perm = sparse_lu.min_degree_order(matrices[0], nb)
+    rng = np.random.default_rng(11)
+    for s in matrices:
+        lu, piv, ok = sparse_lu.factor(sparse_lu.permuted(s, perm))
+        assert ok
+        got_ok, got = refactored(s, perm, piv, structure)
+        assert got_ok
+        for a, b in zip(used(got, size), sparse_lu.compress(lu)):
+            assert np.array_equal(a, b)
+    first_lu, piv, _ = sparse_lu.factor(sparse_lu.permuted(matrices[0], perm))
+    sym = sparse_lu.empty_symbolic(structure)
+    assert sparse_lu.symbolic_into(perm, piv, sym)
+    out = sparse_lu.empty_factors(size)
+    accepted = run_fill = 0
+    for s in matrices:
+        for strength in (0.0, 1e-3, 0.5):
+            a, count = perturbed(s, nb, rng, strength) if strength > 0.0 else (s, 0)
+            assert strength == 0.0 or count > 400
+            ok = sparse_lu.refactor_into(a, perm, piv, sym, out)
+            assert ok == guard_by_textbook(sparse_lu.permuted(a, perm)[piv])
+            if strength < 0.5:
+                assert ok
+            if not ok:
+                continue
+            accepted += strength == 0.5
+            fresh_lu, fresh_piv, _ = sparse_lu.factor(sparse_lu.permuted(a, perm))
+            for _ in range(2):
+                b = rng.standard_normal(size)
+                err = relative_error(out, piv, perm, a, b)
+                assert err < 1e-12
+                assert err < 3.0 * max(relative_error(sparse_lu.compress(fresh_lu), fresh_piv, perm, a, b), 1e-15)
+            new_fill = np.count_nonzero((dense_of(out, size) != 0.0) & (first_lu == 0.0))
+            if strength > 0.0:
+                assert new_fill > 100
+            else:
+                run_fill += new_fill
+    assert accepted > 0 and run_fill > 0
+
+
+def test_car_refactor_guard_fires_on_a_vanishing_pivot(car_matrices):
+    """The car's first matrix with the entry of its first pivot set to zero, then to 1e-6 of itself (the
+    multipliers of that column then exceed 1 / GUARD_TAU): refused, as the untouched matrix is not."""
+    nb, matrices = car_matrices[:2]
+    structure = car_matrices[5]
+    s = matrices[0]
+    perm = sparse_lu.min_degree_order(s, nb)
+    _, piv, _ = sparse_lu.factor(sparse_lu.permuted(s, perm))
+    sym = sparse_lu.empty_symbolic(structure)
+    assert sparse_lu.symbolic_into(perm, piv, sym)
+    out = sparse_lu.empty_factors(s.shape[0])
+    assert sparse_lu.refactor_into(s, perm, piv, sym, out)
+    for shrink in (0.0, 1e-6):
+        a = s.copy()
+        a[perm[piv[0]], perm[0]] *= shrink
+        assert not sparse_lu.refactor_into(a, perm, piv, sym, out)

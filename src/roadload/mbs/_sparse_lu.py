@@ -635,6 +635,8 @@ def refactor_into(s, perm, piv, sym, factors):
             for e in range(ust[j], ust[j + 1]):
                 w[ucol[e]] -= f * uval[e]
         d = w[i]
+        if not abs(d) > 0.0:  # a zero (or NaN) pivot: refused before its reciprocal
+            return False
         diag[i] = d
         inv[i] = 1.0 / d
         small = min(small, abs(d))

@@ -567,10 +567,11 @@ def refactor_into(s, perm, piv, sym, factors):
     no pivot search, read from ``s`` through ``perm`` (no permuted copy), into the room ``factors``
     (:func:`empty_factors`).
 
-    Row by row: row i's entries of the structure scattered into a buffer cleared on its fill, eliminated with
-    the rows of U above it in increasing column order (multiplier = entry times the pivot's reciprocal,
-    skipped when zero; the stored non-zeros of that U row), then gathered, exact zeros skipped. For one
-    entry these are :func:`factor`'s operations in its order: with the matrix it factored, the same bits.
+    Row by row: row i's entries of the structure scattered into a zero buffer, eliminated with the rows of U
+    above it in increasing column order (multiplier = entry times the pivot's reciprocal, skipped when zero;
+    the stored non-zeros of that U row), then gathered on row i's fill, exact zeros skipped, each entry
+    cleared as it is read back. For one entry these are :func:`factor`'s operations in its order: with the
+    matrix it factored, the same bits.
 
     The guard (ok False, ``factors`` then unusable, the caller factors afresh): a multiplier above
     1 / :data:`GUARD_TAU` (the pivot below GUARD_TAU of its column's largest candidate: the candidates of
@@ -609,12 +610,8 @@ def refactor_into(s, perm, piv, sym, factors):
     total = 0.0  # a NaN would pass the comparisons unseen; the sum carries it
     nl = nu = 0
     lst[0] = ust[0] = 0
+    w[:] = 0.0  # each row's entries are cleared as they are read: zero again at the next row
     for i in range(n):
-        for k in range(lstart[i], lstart[i + 1]):
-            w[lpos[k]] = 0.0
-        w[i] = 0.0
-        for k in range(ustart[i], ustart[i + 1]):
-            w[upos[k]] = 0.0
         r = rows[i]
         for k in range(start[r], start[r + 1]):
             v = s[r, cols[k]]
@@ -623,6 +620,7 @@ def refactor_into(s, perm, piv, sym, factors):
         for k in range(lstart[i], lstart[i + 1]):
             j = lpos[k]
             cand = w[j]
+            w[j] = 0.0
             f = cand * inv[j]
             if f == 0.0:
                 continue
@@ -635,6 +633,7 @@ def refactor_into(s, perm, piv, sym, factors):
             for e in range(ust[j], ust[j + 1]):
                 w[ucol[e]] -= f * uval[e]
         d = w[i]
+        w[i] = 0.0
         if not abs(d) > 0.0:  # a zero (or NaN) pivot: refused before its reciprocal
             return False
         diag[i] = d
@@ -645,6 +644,7 @@ def refactor_into(s, perm, piv, sym, factors):
         for k in range(ustart[i], ustart[i + 1]):
             c = upos[k]
             v = w[c]
+            w[c] = 0.0
             if v != 0.0:
                 ucol[nu], uval[nu] = c, v
                 nu += 1

@@ -32,21 +32,28 @@ storage (the time loop carries them from block to block); the solves read their 
 compressed copy (:func:`compress`), made once per factorisation. The time loop orders its first
 iteration matrix and keeps that order for the run (the pattern is the model's joints and elements).
 
-Refactorisation with the last pivots (the refactor of KLU: Davis & Palamadai Natarajan 2010,
-"Algorithm 907: KLU, a direct sparse solver for circuit simulation problems", ACM TOMS 37): a matrix
-of the same structure is factored again with the rows' order of the last :func:`factor` and no pivot
+Refactorisation with the last pivots (the refactorisation of KLU, DavisNatarajan2010): a matrix of
+the same structure is factored again with the rows' order of the last :func:`factor` and no pivot
 search, straight into the compressed layout (:func:`refactor_into`). The structure is the model's, not
 one matrix's non-zeros (:func:`model_pattern`: the blocks the tangent writes, body b's columns on the
 rows of the bodies its elements and joints touch, and each constraint row on all six columns of its
-joint's bodies), so an exact zero of the factored matrix (a damper at rest, a bump stop out of contact,
-a Jacobian entry that happens to be 0.0) that is non-zero in the next loses no fill. The elimination
-is row by row (each row of L and U from the rows of U above it, in increasing column order): for a
-given entry the same subtractions in the same order as :func:`factor`'s column by column elimination,
-so with the factored matrix it gives :func:`compress`'s arrays to the bit. A fill pattern of that
-structure in those rows' order (:func:`symbolic_into`) is made once per :func:`factor`, into arrays
-allocated once per run (:func:`empty_symbolic`). Without a pivot search nothing keeps the pivots
-large, so each refactorisation is checked (:data:`GUARD_TAU`, :data:`MAX_GROWTH`): when it fails the
-caller factors afresh.
+joint's bodies: 11.9 % of the car's entries against its matrices' 7.2-7.4 %), so an exact zero of the
+factored matrix (a damper at rest, a bump stop out of contact, a Jacobian entry that happens to be 0.0)
+that is non-zero in the next loses no fill (the car's matrices 0.2-1 s into a run onto the pave already
+have 41-152 non-zeros in their factors where those of the matrix at 0.1 s have none). The elimination is row by row
+(each row of L and U from the rows of U above it, in increasing column order): for a given entry the
+same subtractions in the same order as :func:`factor`'s column by column elimination, so with the
+factored matrix it gives :func:`compress`'s arrays to the bit. The fill of that structure in those
+rows' order (:func:`symbolic_into`: 15.1 % on the car, of which the numeric factors fill 10.5 %) is
+made once per :func:`factor`, into arrays allocated once per run (:func:`empty_symbolic`). Without a
+pivot search nothing keeps the pivots large, so each refactorisation is checked: a multiplier above
+1 / :data:`GUARD_TAU` = 1000 (a pivot below 0.1 % of its column's largest candidate: factor's own
+rule, allowed ten times worse), an element growth above :data:`MAX_GROWTH` (the largest |U| and
+candidate against max|S|: the rule factor keeps), or a pivot below 1e-13 of max|S| refuses it, and
+the caller factors afresh; an accepted refactorisation then loses at most the two digits to growth
+that factor allows itself. On the car, with the pivots of the matrix at 0.1 s, the matrices of the next
+0.9 s are accepted and solve as a fresh factor does (within 1.08 times its error against LAPACK's);
+refactor_into costs a sixth of permuted + factor + compress (``benchmarks/bench_sparse_lu.py``).
 """
 
 from __future__ import annotations

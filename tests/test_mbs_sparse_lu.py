@@ -280,7 +280,8 @@ def test_the_loops_carried_factors_are_the_sparse_ones(car_matrices):
 def test_corner_on_bushings_solutions():
     """The example double wishbone on its bushings (the loop's general path: 4 bodies, 14 constraint rows),
     at its static state with the time loop's weights: solutions within 1e-12 of LAPACK's and the fill
-    at most RCM's with partial pivoting."""
+    at most RCM's with partial pivoting; the model's structure holds it and refactor_into with factor's
+    pivots gives compress(factor)'s arrays."""
     from roadload import suspension
     from roadload.mbs._dynamics import equilibrium
     from roadload.mbs._inertia import mass_matrix_from_frames
@@ -309,6 +310,17 @@ def test_corner_on_bushings_solutions():
     b = np.random.default_rng(4).standard_normal(s.shape[0])
     ref = np.linalg.solve(s, b)
     assert np.max(np.abs(solve(s, perm, lu, piv, b) - ref)) < 1e-12 * np.max(np.abs(ref))
+    # the model's structure (bushings, not the car's joints) holds the matrix, and the refactorisation with
+    # factor's pivots is compress(factor) to the bit
+    start, cols = sparse_lu.model_pattern(system.tabs, cm.pint, cm.nb, cm.m)
+    held = np.zeros(s.shape, dtype=bool)
+    for i in range(s.shape[0]):
+        held[i, cols[start[i]:start[i + 1]]] = True
+    assert not np.any((s != 0.0) & ~held)
+    ok, got = refactored(s, perm, piv, (start, cols))
+    assert ok
+    for a, c in zip(used(got, s.shape[0]), sparse_lu.compress(lu)):
+        assert np.array_equal(a, c)
 
 
 def used(factors, n):

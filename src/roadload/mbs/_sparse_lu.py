@@ -48,10 +48,12 @@ rows' order (:func:`symbolic_into`: 15.1 % on the car, of which the numeric fact
 made once per :func:`factor`, into arrays allocated once per run (:func:`empty_symbolic`). Without a
 pivot search nothing keeps the pivots large, so each refactorisation is checked: a multiplier above
 1 / :data:`GUARD_TAU` = 1000 (a pivot below 0.1 % of its column's largest candidate: factor's own
-rule, allowed ten times worse), an element growth above :data:`MAX_GROWTH` (the largest |U| and
-candidate against max|S|: the rule factor keeps), or a pivot below 1e-13 of max|S| refuses it, and
-the caller factors afresh; an accepted refactorisation then loses at most the two digits to growth
-that factor allows itself. On the car, with the pivots of the matrix at 0.1 s, the matrices of the next
+rule, allowed ten times worse), an element growth above :data:`MAX_GROWTH` (factor's bound, taken
+on the final entries, the largest |U| and column candidate against max|S|, rather than on every
+intermediate one), or a pivot below 1e-13 of max|S| refuses it, and the caller factors afresh; an
+accepted refactorisation then loses about the two digits to growth that factor allows itself. The
+matrix is read on the structure only: an entry outside it is not seen (the tests hold the car's and
+a corner's matrices to it). On the car, with the pivots of the matrix at 0.1 s, the matrices of the next
 0.9 s are accepted and solve as a fresh factor does (within 1.08 times its error against LAPACK's);
 refactor_into costs a sixth of permuted + factor + compress (``benchmarks/bench_sparse_lu.py``).
 """

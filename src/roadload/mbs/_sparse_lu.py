@@ -55,7 +55,7 @@ accepted refactorisation then loses about the two digits to growth that factor a
 matrix is read on the structure only: an entry outside it is not seen (the tests hold the car's and
 a corner's matrices to it). On the car, with the pivots of the matrix at 0.1 s, the matrices of the next
 0.9 s are accepted and solve as a fresh factor does (within 1.08 times its error against LAPACK's);
-refactor_into costs a sixth of permuted + factor + compress (``benchmarks/bench_sparse_lu.py``).
+refactor_into costs a sixth to a seventh of permuted + factor + compress (``benchmarks/bench_sparse_lu.py``).
 """
 
 from __future__ import annotations

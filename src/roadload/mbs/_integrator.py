@@ -526,7 +526,7 @@ def first_outputs(r, p, vel, lam, pint, pflt, tabs, drive0, drive_vel0, road_z0,
 
 @njit(cache=True, nogil=True)  # nogil: run by roadload._io.interruptible, a signal is not deferred to its end
 def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, st_lamp2, st_lu, st_piv,
-            counters, st_stiff, st_factors, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
+            counters, st_stiff, st_factors, room, sym, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
             h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt, out, monitor,
             keep_q, keep_acc, keep_lam, max_error):
     """Advance ``drive.shape[0]`` steps of size h from the carried state (:func:`new_state`).
@@ -590,6 +590,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     partials = counters[5]
     refreshed_at = counters[6]
     stiff = st_stiff  # the last tangent's K and C part (S less M): read only, a rebuild makes a new one
+    factored = False  # a dense factorisation in this block (its LU is carried in st_lu)
     jl = np.zeros((3, 3))
     jlu, jpiv = lu[:n, :n], piv[:n]
     work = np.zeros(n)
@@ -699,15 +700,25 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                 stiff = s[:n, :n] - mm
                 rebuilt = True
                 have_lu = True
+                factored = True
             elif it == 0 and last_iters > PARTIAL_AFTER and k - refreshed_at >= PARTIAL_EVERY:
+                # the current mass matrix and constraint blocks on the last tangent's stiffness part, in the
+                # last factorisation's pivots (the fill of the model's structure for them once per pivots)
                 mm = mass_matrix(frames, masses, inertia)
                 s = _refreshed(stiff, mm, jac, dq.reshape((nb, 6))[:, 3:], jl)
                 partials += 1
                 refreshed_at = k
-                lu, piv, ok = sparse_lu.factor(sparse_lu.permuted(s, perm))
-                if not ok:
-                    return SINGULAR, k, int(np.argmax(np.abs(res)))
-                factors = sparse_lu.compress(lu)
+                ok = sparse_lu.refactor_into(s, perm, piv, sym, room)
+                if not ok and sparse_lu.symbolic_into(perm, piv, sym):
+                    ok = sparse_lu.refactor_into(s, perm, piv, sym, room)
+                if ok:
+                    factors = room
+                else:  # the guard: pivots of their own
+                    lu, piv, ok = sparse_lu.factor(sparse_lu.permuted(s, perm))
+                    if not ok:
+                        return SINGULAR, k, int(np.argmax(np.abs(res)))
+                    factors = sparse_lu.compress(lu)
+                    factored = True
                 rebuilt = True
             for i in range(n + m):
                 res[i] = -res[i]
@@ -761,7 +772,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     st_lamp2[:] = lam_prev2
     if rebuilt:
         sparse_lu.copy_factors(factors, st_factors)
-    if rebuilt or fully_driven:
+    if factored or fully_driven:
         st_lu[:, :] = lu
     if rebuilds > counters[3]:  # a full rebuild in this block: its stiffness part is carried
         st_stiff[:, :] = stiff

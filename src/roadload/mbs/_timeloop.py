@@ -93,6 +93,11 @@ class TimeLoop:
         self._factors = sparse_lu.empty_factors(state[10].shape[0])
         if state[12][1]:
             sparse_lu.copy_factors(sparse_lu.compress(state[10]), self._factors)
+        # a partial refresh's factors (roadload.mbs._integrator._refreshed) are computed into this room, in the
+        # pivots of the last factorisation and the fill of the model's structure for them (the symbolic room)
+        self._room = sparse_lu.empty_factors(state[10].shape[0])
+        cm = system.model
+        self._symbolic = sparse_lu.empty_symbolic(sparse_lu.model_pattern(system.tabs, cm.pint, cm.nb, cm.m))
         self._memory = np.zeros((len(system.rolling_tyres), MEMORY)) if memory is None else memory
 
     @classmethod
@@ -303,7 +308,7 @@ class TimeLoop:
             # a signal stops the run within 50 ms (roadload._io._interrupt); a block of at most
             # DIRECT_STEPS steps (a driver's update interval) ends sooner than that and runs directly
             status, k, row = interruptible(
-                integrator.advance, *self._state, self._factors, cm.pint, cm.pflt, cm.m, system.tabs, s, sd,
+                integrator.advance, *self._state, self._factors, self._room, self._symbolic, cm.pint, cm.pflt, cm.m, system.tabs, s, sd,
                 road_z, road_v, h, am, af, beta, gamma, tol, max_iter, refresh, self._oint, self._oflt, out, monitor,
                 *keep, max_error, direct=n <= DIRECT_STEPS)
         finally:

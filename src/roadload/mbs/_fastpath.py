@@ -12,7 +12,7 @@ import numpy as np
 from numba import njit
 
 from roadload.mbs._forces import BUMP_STOP, DAMPER, SPRING
-from roadload.mbs._kernels import DIST, DOT1, DOT2, SPH
+from roadload.mbs._kernels import ANGLE, DIST, DOT1, DOT2, SPH
 
 
 @njit(cache=True)
@@ -94,48 +94,65 @@ def _put3(jac, row, col, x, y, z):
     jac[row, col], jac[row, col + 1], jac[row, col + 2] = x, y, z
 
 
+@njit(cache=True, inline='always')
+def _eye3(jac, row, col, sign):
+    """jac[row:row+3, col:col+3] = sign * I (the derivative of r by delta r), its zeros written too."""
+    _put3(jac, row, col, sign, 0.0, 0.0)
+    _put3(jac, row + 1, col, 0.0, sign, 0.0)
+    _put3(jac, row + 2, col, 0.0, 0.0, sign)
+
+
 @njit(cache=True)
 def constraints_into(r, frames, pint, pflt, drive, phi, jac, t):
     """Phi (m,) and Phi_q (m, 6 nb) of :mod:`roadload.mbs._kernels`, in one pass.
 
-    The vectors are scalars in registers, not rows of a work array (stores into an array that
-    may alias ``jac`` force reloads); ``t`` is kept in the signature for the callers.
-    a_i, a_j: the joint points' arms; u, v: the body-fixed axes; d = r_j + a_j - r_i - a_i.
+    Each primitive's rows are written whole on the 6 columns of each of its (at most two) bodies,
+    zeros included, and nowhere else: the rest of ``jac`` must hold zeros on entry (an array from
+    ``np.zeros``, or one this function filled before from the same ``pint``), and stays as it is.
+    Zeroing the whole (m, 6 nb) matrix at every call was a third of the car's cost here (its 94 x 108
+    entries against the ~1000 the rows touch). The vectors are scalars in registers, not rows of a work
+    array (stores into an array that may alias ``jac`` force reloads); ``t`` is kept in the signature
+    for the callers. a_i, a_j: the joint points' arms; u, v: the body-fixed axes;
+    d = r_j + a_j - r_i - a_i.
     """
-    for row in range(jac.shape[0]):
-        for c in range(jac.shape[1]):
-            jac[row, c] = 0.0
     for k in range(pint.shape[0]):
         kind, i, j, row, dv = pint[k, 0], pint[k, 1], pint[k, 2], pint[k, 3], pint[k, 4]
-        aix, aiy, aiz = _mv3(frames, i, pflt, k, 0)
-        ajx, ajy, ajz = _mv3(frames, j, pflt, k, 3)
-        ux, uy, uz = _mv3(frames, i, pflt, k, 6)
-        vx, vy, vz = _mv3(frames, j, pflt, k, 9)
-        rix, riy, riz = (r[i, 0], r[i, 1], r[i, 2]) if i >= 0 else (0.0, 0.0, 0.0)
-        rjx, rjy, rjz = (r[j, 0], r[j, 1], r[j, 2]) if j >= 0 else (0.0, 0.0, 0.0)
-        dx = rjx + ajx - rix - aix
-        dy = rjy + ajy - riy - aiy
-        dz = rjz + ajz - riz - aiz
         c = pflt[k, 15]
         s = drive[dv] if dv >= 0 else 0.0
         ci, cj = 6 * i, 6 * j
+        if kind == DOT1 or kind == ANGLE:  # only the axes: no arms, no d
+            ux, uy, uz = _mv3(frames, i, pflt, k, 6)
+            vx, vy, vz = _mv3(frames, j, pflt, k, 9)
+            aix = aiy = aiz = ajx = ajy = ajz = dx = dy = dz = 0.0
+        else:
+            aix, aiy, aiz = _mv3(frames, i, pflt, k, 0)
+            ajx, ajy, ajz = _mv3(frames, j, pflt, k, 3)
+            rix, riy, riz = (r[i, 0], r[i, 1], r[i, 2]) if i >= 0 else (0.0, 0.0, 0.0)
+            rjx, rjy, rjz = (r[j, 0], r[j, 1], r[j, 2]) if j >= 0 else (0.0, 0.0, 0.0)
+            dx = rjx + ajx - rix - aix
+            dy = rjy + ajy - riy - aiy
+            dz = rjz + ajz - riz - aiz
+            if kind == DOT2:
+                ux, uy, uz = _mv3(frames, i, pflt, k, 6)
+            else:
+                ux = uy = uz = 0.0
+            vx = vy = vz = 0.0
         if kind == SPH:
             phi[row], phi[row + 1], phi[row + 2] = -dx, -dy, -dz
-            for e in range(3):
-                if i >= 0:
-                    jac[row + e, ci + e] = 1.0
-                if j >= 0:
-                    jac[row + e, cj + e] = -1.0
             if i >= 0:
+                _eye3(jac, row, ci, 1.0)
                 _skew3(jac, row, ci + 3, aix, aiy, aiz, 1.0)
             if j >= 0:
+                _eye3(jac, row, cj, -1.0)
                 _skew3(jac, row, cj + 3, ajx, ajy, ajz, -1.0)
         elif kind == DOT1:
             phi[row] = ux * vx + uy * vy + uz * vz - c
             wx, wy, wz = _cross3(ux, uy, uz, vx, vy, vz)
             if i >= 0:
+                _put3(jac, row, ci, 0.0, 0.0, 0.0)
                 _put3(jac, row, ci + 3, wx, wy, wz)
             if j >= 0:
+                _put3(jac, row, cj, 0.0, 0.0, 0.0)
                 _put3(jac, row, cj + 3, -wx, -wy, -wz)
         elif kind == DOT2:
             phi[row] = ux * dx + uy * dy + uz * dz - c - s
@@ -170,8 +187,10 @@ def constraints_into(r, frames, pint, pflt, drive, phi, jac, t):
             zx, zy, zz = _cross3(ux, uy, uz, vx, vy, vz)  # u x v
             px, py, pz = (cc * wx - sv * zx) / rho, (cc * wy - sv * zy) / rho, (cc * wz - sv * zz) / rho
             if i >= 0:
+                _put3(jac, row, ci, 0.0, 0.0, 0.0)
                 _put3(jac, row, ci + 3, px, py, pz)
             if j >= 0:
+                _put3(jac, row, cj, 0.0, 0.0, 0.0)
                 _put3(jac, row, cj + 3, -px, -py, -pz)
 
 

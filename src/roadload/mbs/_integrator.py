@@ -68,7 +68,7 @@ from roadload.mbs import _sparse_lu as sparse_lu
 from roadload.mbs._bushing import add_bushing_forces, bushing_wrench
 from roadload.mbs._force_curves import add_curve_forces, add_tyre_forces, curve_state, tyre_force
 from roadload.mbs._inertia import mass_matrix_from_frames as mass_matrix
-from roadload.mbs._kernels import SPH, body_frames
+from roadload.mbs._kernels import ANGLE, DOT1, SPH, body_frames
 from roadload.mbs._rolling import (
     RECORD,
     add_rolling_tyre_forces,
@@ -745,7 +745,12 @@ def _flush_tiny(x):
 def _monitor(phi, vel, jac, pint, m, drive_vel, row, iters):
     """row = (max ``|Phi|``, max ``|Phi_q v - nu|``, iterations) without allocating; ``Phi_q v`` row by
     row over the columns of the (at most two) bodies of the row's joint primitive, a driver's row
-    against its prescribed rate."""
+    against its prescribed rate.
+
+    Each row's products are added in column order, without the entries
+    :func:`roadload.mbs._fastpath.constraints_into` writes as zeros (a sphere's identity and
+    skew-symmetric blocks, the translation columns of an orientation row): such a product, +-0 for a
+    finite v, leaves a sum started at +0 unchanged to the bit, so the result is the whole row's."""
     v = vel.reshape(-1)
     pmax = 0.0
     vmax = 0.0
@@ -754,17 +759,39 @@ def _monitor(phi, vel, jac, pint, m, drive_vel, row, iters):
     for k in range(pint.shape[0]):
         kind, bi, bj, row0, dv = pint[k, 0], pint[k, 1], pint[k, 2], pint[k, 3], pint[k, 4]
         lo, hi = min(bi, bj), max(bi, bj)
-        for i in range(row0, row0 + (3 if kind == SPH else 1)):
-            acc = 0.0
-            if lo >= 0:
-                for c in range(6 * lo, 6 * lo + 6):
-                    acc += jac[i, c] * v[c]
-            if hi >= 0 and hi != lo:
-                for c in range(6 * hi, 6 * hi + 6):
-                    acc += jac[i, c] * v[c]
-            if dv >= 0:
-                acc -= drive_vel[dv]
-            vmax = max(vmax, abs(acc))
+        if hi == lo:
+            hi = -1
+        if kind == SPH:
+            for e in range(3):
+                i = row0 + e
+                acc = 0.0
+                for side in range(2):
+                    b = lo if side == 0 else hi
+                    if b < 0:
+                        continue
+                    c0 = 6 * b
+                    acc += jac[i, c0 + e] * v[c0 + e]
+                    if e != 0:
+                        acc += jac[i, c0 + 3] * v[c0 + 3]
+                    if e != 1:
+                        acc += jac[i, c0 + 4] * v[c0 + 4]
+                    if e != 2:
+                        acc += jac[i, c0 + 5] * v[c0 + 5]
+                if dv >= 0:
+                    acc -= drive_vel[dv]
+                vmax = max(vmax, abs(acc))
+            continue
+        first = 3 if kind == DOT1 or kind == ANGLE else 0  # the orientation rows have zero translation columns
+        acc = 0.0
+        for side in range(2):
+            b = lo if side == 0 else hi
+            if b < 0:
+                continue
+            for c in range(6 * b + first, 6 * b + 6):
+                acc += jac[row0, c] * v[c]
+        if dv >= 0:
+            acc -= drive_vel[dv]
+        vmax = max(vmax, abs(acc))
     row[0] = pmax
     row[1] = vmax
     row[2] = iters
@@ -772,19 +799,36 @@ def _monitor(phi, vel, jac, pint, m, drive_vel, row, iters):
 
 @njit(cache=True)
 def _reactions(jac, lam, pint, out):
-    """out = Phi_q^T lambda over the columns of each row's (at most two) bodies, rows in order."""
+    """out = Phi_q^T lambda over the columns of each row's (at most two) bodies, rows in order.
+
+    Each column's sum takes its rows in order, in a register across a primitive's rows, and without
+    the entries :func:`roadload.mbs._fastpath.constraints_into` writes as zeros (as in :func:`_monitor`):
+    the sums of the whole columns, to the bit, for finite multipliers."""
     for i in range(out.shape[0]):
         out[i] = 0.0
     for k in range(pint.shape[0]):
         kind, bi, bj, row0 = pint[k, 0], pint[k, 1], pint[k, 2], pint[k, 3]
-        for row in range(row0, row0 + (3 if kind == SPH else 1)):
-            lr = lam[row]
-            if bi >= 0:
-                for c in range(6 * bi, 6 * bi + 6):
-                    out[c] += jac[row, c] * lr
-            if bj >= 0 and bj != bi:
-                for c in range(6 * bj, 6 * bj + 6):
-                    out[c] += jac[row, c] * lr
+        for side in range(2):
+            b = bi if side == 0 else bj
+            if b < 0 or (side == 1 and bj == bi):
+                continue
+            c0 = 6 * b
+            if kind == SPH:
+                l0, l1, l2 = lam[row0], lam[row0 + 1], lam[row0 + 2]
+                out[c0] += jac[row0, c0] * l0
+                out[c0 + 1] += jac[row0 + 1, c0 + 1] * l1
+                out[c0 + 2] += jac[row0 + 2, c0 + 2] * l2
+                out[c0 + 3] = out[c0 + 3] + jac[row0 + 1, c0 + 3] * l1 + jac[row0 + 2, c0 + 3] * l2
+                out[c0 + 4] = out[c0 + 4] + jac[row0, c0 + 4] * l0 + jac[row0 + 2, c0 + 4] * l2
+                out[c0 + 5] = out[c0 + 5] + jac[row0, c0 + 5] * l0 + jac[row0 + 1, c0 + 5] * l1
+            elif kind == DOT1 or kind == ANGLE:
+                lr = lam[row0]
+                for c in range(c0 + 3, c0 + 6):
+                    out[c] += jac[row0, c] * lr
+            else:
+                lr = lam[row0]
+                for c in range(c0, c0 + 6):
+                    out[c] += jac[row0, c] * lr
 
 
 @njit(cache=True)

@@ -35,7 +35,7 @@ from numba import njit
 from roadload.errors import ModelError
 from roadload.mbs._force_curves import check_table, table
 from roadload.mbs._joints import axis_frame
-from roadload.mbs._kernels import _cross, body_frames
+from roadload.mbs._kernels import body_frames
 
 DIRECTIONS = ("x", "y", "z", "rx", "ry", "rz")  # f, g, h translations; rotations about them
 
@@ -140,102 +140,127 @@ def flatten_bushings(bushings, mapper, index) -> tuple[np.ndarray, np.ndarray, n
             np.array(curves if curves else [0.0], float))
 
 
+#: the length of :func:`bushing_wrench_into`'s result and work array; where its work parts start in it
+BUSHING_WORK, VA, PA, ROT = 55, 27, 39, 48
+
+
 @njit(cache=True)
 def rotation_vector(a):
     """Rotation vector (axis x angle, ``|angle|`` <= pi) of a rotation matrix, via its quaternion."""
-    tr = a[0, 0] + a[1, 1] + a[2, 2]
-    q = np.empty(4)
+    out = np.empty(7)
+    rotation_vector_into(a, 0, out, 0)
+    return out[4:7].copy()
+
+
+@njit(cache=True, inline='always')
+def rotation_vector_into(a, row, w, k):
+    """w[k + 4:k + 7] = :func:`rotation_vector` of the matrix a[row:row + 3, 0:3], w[k:k + 4] its quaternion
+    (work); no allocation."""
+    tr = a[row, 0] + a[row + 1, 1] + a[row + 2, 2]
     if tr > 0.0:
         s = 2.0 * np.sqrt(1.0 + tr)
-        q[0] = 0.25 * s
-        q[1] = (a[2, 1] - a[1, 2]) / s
-        q[2] = (a[0, 2] - a[2, 0]) / s
-        q[3] = (a[1, 0] - a[0, 1]) / s
-    elif a[0, 0] > a[1, 1] and a[0, 0] > a[2, 2]:
-        s = 2.0 * np.sqrt(1.0 + a[0, 0] - a[1, 1] - a[2, 2])
-        q[0] = (a[2, 1] - a[1, 2]) / s
-        q[1] = 0.25 * s
-        q[2] = (a[0, 1] + a[1, 0]) / s
-        q[3] = (a[0, 2] + a[2, 0]) / s
-    elif a[1, 1] > a[2, 2]:
-        s = 2.0 * np.sqrt(1.0 + a[1, 1] - a[0, 0] - a[2, 2])
-        q[0] = (a[0, 2] - a[2, 0]) / s
-        q[1] = (a[0, 1] + a[1, 0]) / s
-        q[2] = 0.25 * s
-        q[3] = (a[1, 2] + a[2, 1]) / s
+        q0 = 0.25 * s
+        q1 = (a[row + 2, 1] - a[row + 1, 2]) / s
+        q2 = (a[row, 2] - a[row + 2, 0]) / s
+        q3 = (a[row + 1, 0] - a[row, 1]) / s
+    elif a[row, 0] > a[row + 1, 1] and a[row, 0] > a[row + 2, 2]:
+        s = 2.0 * np.sqrt(1.0 + a[row, 0] - a[row + 1, 1] - a[row + 2, 2])
+        q0 = (a[row + 2, 1] - a[row + 1, 2]) / s
+        q1 = 0.25 * s
+        q2 = (a[row, 1] + a[row + 1, 0]) / s
+        q3 = (a[row, 2] + a[row + 2, 0]) / s
+    elif a[row + 1, 1] > a[row + 2, 2]:
+        s = 2.0 * np.sqrt(1.0 + a[row + 1, 1] - a[row, 0] - a[row + 2, 2])
+        q0 = (a[row, 2] - a[row + 2, 0]) / s
+        q1 = (a[row, 1] + a[row + 1, 0]) / s
+        q2 = 0.25 * s
+        q3 = (a[row + 1, 2] + a[row + 2, 1]) / s
     else:
-        s = 2.0 * np.sqrt(1.0 + a[2, 2] - a[0, 0] - a[1, 1])
-        q[0] = (a[1, 0] - a[0, 1]) / s
-        q[1] = (a[0, 2] + a[2, 0]) / s
-        q[2] = (a[1, 2] + a[2, 1]) / s
-        q[3] = 0.25 * s
-    if q[0] < 0.0:
-        q = -q
-    vn = np.sqrt(q[1] ** 2 + q[2] ** 2 + q[3] ** 2)
+        s = 2.0 * np.sqrt(1.0 + a[row + 2, 2] - a[row, 0] - a[row + 1, 1])
+        q0 = (a[row + 1, 0] - a[row, 1]) / s
+        q1 = (a[row, 2] + a[row + 2, 0]) / s
+        q2 = (a[row + 1, 2] + a[row + 2, 1]) / s
+        q3 = 0.25 * s
+    if q0 < 0.0:
+        q0, q1, q2, q3 = -q0, -q1, -q2, -q3
+    w[k], w[k + 1], w[k + 2], w[k + 3] = q0, q1, q2, q3
+    vn = np.sqrt(w[k + 1] ** 2 + w[k + 2] ** 2 + w[k + 3] ** 2)
     if vn < 1e-12:
-        return 2.0 * q[1:4]
-    angle = 2.0 * np.arctan2(vn, q[0])
-    return angle * q[1:4] / vn
+        for e in range(3):
+            w[k + 4 + e] = 2.0 * w[k + 1 + e]
+        return
+    angle = 2.0 * np.arctan2(vn, q0)
+    for e in range(3):
+        w[k + 4 + e] = angle * w[k + 1 + e] / vn
 
 
 @njit(cache=True)
 def bushing_wrench(k, r, vel, frames, bint, bflt, curves):
-    """Wrench on body b (global force, global moment) and the point P_b; the deflection (6,).
+    """Wrench on body b (global force, global moment) and the point P_b; the deflection (6,)
+    (:func:`bushing_wrench_into` into arrays of its own)."""
+    s = np.empty((15, 3))
+    out = np.empty(BUSHING_WORK)
+    bushing_wrench_into(k, r, vel, frames, bint, bflt, curves, s, out)
+    return out[0:3].copy(), out[3:6].copy(), out[6:9].copy(), out[9:15].copy()
 
-    The 3 x 3 and 3-vector products and the cross products written out into one scratch array and one
-    result array (loops, not numba's matmul, which calls BLAS), rather than a small array each: those
-    allocations were most of a bushing's cost."""
+
+@njit(cache=True)
+def bushing_wrench_into(k, r, vel, frames, bint, bflt, curves, s, out):
+    """Bushing k's wrench on body b: ``out[0:3]`` the global force, ``out[3:6]`` the global moment, ``out[6:9]``
+    the point P_b, ``out[9:15]`` the deflection (then its rate and the local wrench); ``s`` (15, 3) and the
+    rest of ``out`` (:data:`BUSHING_WORK`,) are work (the frames and their products with the bushing's
+    axes, the relative rotation; the velocities, points and arms, the quaternion).
+
+    The 3 x 3 and 3-vector products and the cross products written out into the caller's two arrays
+    (loops, not numba's matmul, which calls BLAS): a small array each, or one set a call, were most of
+    a bushing's cost."""
     a, b = bint[k, 0], bint[k, 1]
-    fr = bflt[k, 6:15].reshape((3, 3))
-    s = np.empty((12, 3))  # rows 0-2 A_a, 3-5 A_b, 6-8 A_a F, 9-11 A_b F
-    va = np.zeros(4 * 3)  # v_a, w_a, v_b, w_b (zero for the ground)
+    for i in range(VA, VA + 12):  # v_a, w_a, v_b, w_b (zero for the ground)
+        out[i] = 0.0
     for i in range(3):
         for j in range(3):
             s[i, j] = frames[a, i, j] if a >= 0 else (1.0 if i == j else 0.0)
             s[3 + i, j] = frames[b, i, j] if b >= 0 else (1.0 if i == j else 0.0)
         if a >= 0:
-            va[i], va[3 + i] = vel[a, i], vel[a, 3 + i]
+            out[VA + i], out[VA + 3 + i] = vel[a, i], vel[a, 3 + i]
         if b >= 0:
-            va[6 + i], va[9 + i] = vel[b, i], vel[b, 3 + i]
+            out[VA + 6 + i], out[VA + 9 + i] = vel[b, i], vel[b, 3 + i]
     for i in range(3):
         for j in range(3):
-            s[6 + i, j] = s[i, 0] * fr[0, j] + s[i, 1] * fr[1, j] + s[i, 2] * fr[2, j]
-            s[9 + i, j] = s[3 + i, 0] * fr[0, j] + s[3 + i, 1] * fr[1, j] + s[3 + i, 2] * fr[2, j]
-    out = np.empty(27)  # force, moment, P_b, deflection x (6), its rate (6), the wrench w (6)
-    pa = np.empty(9)  # P_a, the arm of a, the arm of b
+            s[6 + i, j] = s[i, 0] * bflt[k, 6 + j] + s[i, 1] * bflt[k, 9 + j] + s[i, 2] * bflt[k, 12 + j]
+            s[9 + i, j] = s[3 + i, 0] * bflt[k, 6 + j] + s[3 + i, 1] * bflt[k, 9 + j] + s[3 + i, 2] * bflt[k, 12 + j]
     for i in range(3):
-        pa[3 + i] = s[i, 0] * bflt[k, 0] + s[i, 1] * bflt[k, 1] + s[i, 2] * bflt[k, 2]
-        pa[6 + i] = s[3 + i, 0] * bflt[k, 3] + s[3 + i, 1] * bflt[k, 4] + s[3 + i, 2] * bflt[k, 5]
-        pa[i] = (r[a, i] if a >= 0 else 0.0) + pa[3 + i]
-        out[6 + i] = (r[b, i] if b >= 0 else 0.0) + pa[6 + i]
-    wa0, wa1, wa2 = va[3], va[4], va[5]
-    wb0, wb1, wb2 = va[9], va[10], va[11]
-    arm_a0, arm_a1, arm_a2 = pa[3], pa[4], pa[5]
-    arm_b0, arm_b1, arm_b2 = pa[6], pa[7], pa[8]
-    vpa0 = va[0] + (wa1 * arm_a2 - wa2 * arm_a1)
-    vpa1 = va[1] + (wa2 * arm_a0 - wa0 * arm_a2)
-    vpa2 = va[2] + (wa0 * arm_a1 - wa1 * arm_a0)
-    vpb0 = va[6] + (wb1 * arm_b2 - wb2 * arm_b1)
-    vpb1 = va[7] + (wb2 * arm_b0 - wb0 * arm_b2)
-    vpb2 = va[8] + (wb0 * arm_b1 - wb1 * arm_b0)
-    d0, d1, d2 = out[6] - pa[0], out[7] - pa[1], out[8] - pa[2]
+        out[PA + 3 + i] = s[i, 0] * bflt[k, 0] + s[i, 1] * bflt[k, 1] + s[i, 2] * bflt[k, 2]
+        out[PA + 6 + i] = s[3 + i, 0] * bflt[k, 3] + s[3 + i, 1] * bflt[k, 4] + s[3 + i, 2] * bflt[k, 5]
+        out[PA + i] = (r[a, i] if a >= 0 else 0.0) + out[PA + 3 + i]
+        out[6 + i] = (r[b, i] if b >= 0 else 0.0) + out[PA + 6 + i]
+    wa0, wa1, wa2 = out[VA + 3], out[VA + 4], out[VA + 5]
+    wb0, wb1, wb2 = out[VA + 9], out[VA + 10], out[VA + 11]
+    arm_a0, arm_a1, arm_a2 = out[PA + 3], out[PA + 4], out[PA + 5]
+    arm_b0, arm_b1, arm_b2 = out[PA + 6], out[PA + 7], out[PA + 8]
+    vpa0 = out[VA + 0] + (wa1 * arm_a2 - wa2 * arm_a1)
+    vpa1 = out[VA + 1] + (wa2 * arm_a0 - wa0 * arm_a2)
+    vpa2 = out[VA + 2] + (wa0 * arm_a1 - wa1 * arm_a0)
+    vpb0 = out[VA + 6] + (wb1 * arm_b2 - wb2 * arm_b1)
+    vpb1 = out[VA + 7] + (wb2 * arm_b0 - wb0 * arm_b2)
+    vpb2 = out[VA + 8] + (wb0 * arm_b1 - wb1 * arm_b0)
+    d0, d1, d2 = out[6] - out[PA + 0], out[7] - out[PA + 1], out[8] - out[PA + 2]
     u0 = vpb0 - vpa0 - (wa1 * d2 - wa2 * d1)
     u1 = vpb1 - vpa1 - (wa2 * d0 - wa0 * d2)
     u2 = vpb2 - vpa2 - (wa0 * d1 - wa1 * d0)
-    rel = np.empty((3, 3))
     for i in range(3):
         out[9 + i] = s[6, i] * d0 + s[7, i] * d1 + s[8, i] * d2
         out[15 + i] = s[6, i] * u0 + s[7, i] * u1 + s[8, i] * u2
         out[18 + i] = s[6, i] * (wb0 - wa0) + s[7, i] * (wb1 - wa1) + s[8, i] * (wb2 - wa2)
         for j in range(3):
-            rel[i, j] = s[6, i] * s[9, j] + s[7, i] * s[10, j] + s[8, i] * s[11, j]
-    out[12:15] = rotation_vector(rel)
-    kmat = bflt[k, 15:51].reshape((6, 6))
-    cmat = bflt[k, 51:87].reshape((6, 6))
+            s[12 + i, j] = s[6, i] * s[9, j] + s[7, i] * s[10, j] + s[8, i] * s[11, j]
+    rotation_vector_into(s, 12, out, ROT)
+    for i in range(3):
+        out[12 + i] = out[ROT + 4 + i]
     for i in range(6):
         acc = 0.0
         for e in range(6):
-            acc += kmat[i, e] * out[9 + e] + cmat[i, e] * out[15 + e]
+            acc += bflt[k, 15 + 6 * i + e] * out[9 + e] + bflt[k, 51 + 6 * i + e] * out[15 + e]
         out[21 + i] = -acc
     for i in range(6):
         n = bint[k, 8 + i]
@@ -244,7 +269,6 @@ def bushing_wrench(k, r, vel, frames, bint, bflt, curves):
     for i in range(3):
         out[i] = s[6 + i, 0] * out[21] + s[6 + i, 1] * out[22] + s[6 + i, 2] * out[23]
         out[3 + i] = s[6 + i, 0] * out[24] + s[6 + i, 1] * out[25] + s[6 + i, 2] * out[26]
-    return out[0:3], out[3:6], out[6:9], out[9:15]
 
 
 @njit(cache=True)
@@ -262,15 +286,32 @@ def bushing_wrenches(r, p, vel, bint, bflt, curves):
 @njit(cache=True)
 def add_bushing_forces(q, r, vel, frames, bint, bflt, curves):
     """Add every bushing's generalised forces to q (the reaction on a at the same point P_b)."""
+    s = np.empty((15, 3))
+    w = np.empty(BUSHING_WORK)
     for k in range(bint.shape[0]):
         a, b = bint[k, 0], bint[k, 1]
-        force, moment, pb, _ = bushing_wrench(k, r, vel, frames, bint, bflt, curves)
+        bushing_wrench_into(k, r, vel, frames, bint, bflt, curves, s, w)
         if b >= 0:
-            q[6 * b:6 * b + 3] += force
-            q[6 * b + 3:6 * b + 6] += moment + _cross(pb - r[b], force)
+            _add_wrench(q, r, b, w, 1.0)
         if a >= 0:
-            q[6 * a:6 * a + 3] -= force
-            q[6 * a + 3:6 * a + 6] -= moment + _cross(pb - r[a], force)
+            _add_wrench(q, r, a, w, -1.0)
+
+
+@njit(cache=True, inline='always')
+def _add_wrench(q, r, c, w, sign):
+    """q_c += sign (F, M + (P_b - r_c) x F) of a bushing wrench w (:func:`bushing_wrench_into`): the
+    operations of ``moment + _cross(pb - r[c], force)`` on scalars, sign +-1 adding or subtracting."""
+    f0, f1, f2 = w[0], w[1], w[2]
+    x0, x1, x2 = w[6] - r[c, 0], w[7] - r[c, 1], w[8] - r[c, 2]
+    m0 = w[3] + (x1 * f2 - x2 * f1)
+    m1 = w[4] + (x2 * f0 - x0 * f2)
+    m2 = w[5] + (x0 * f1 - x1 * f0)
+    if sign > 0.0:
+        q[6 * c], q[6 * c + 1], q[6 * c + 2] = q[6 * c] + f0, q[6 * c + 1] + f1, q[6 * c + 2] + f2
+        q[6 * c + 3], q[6 * c + 4], q[6 * c + 5] = q[6 * c + 3] + m0, q[6 * c + 4] + m1, q[6 * c + 5] + m2
+    else:
+        q[6 * c], q[6 * c + 1], q[6 * c + 2] = q[6 * c] - f0, q[6 * c + 1] - f1, q[6 * c + 2] - f2
+        q[6 * c + 3], q[6 * c + 4], q[6 * c + 5] = q[6 * c + 3] - m0, q[6 * c + 4] - m1, q[6 * c + 5] - m2
 
 
 def torsion_spring(name: str, body_a: str, body_b: str, point, axis, rate: float,

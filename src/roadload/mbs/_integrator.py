@@ -65,7 +65,7 @@ from roadload.mbs import _fastpath as fastpath
 from roadload.mbs import _incidence as incidence
 from roadload.mbs import _kernels as kernels
 from roadload.mbs import _sparse_lu as sparse_lu
-from roadload.mbs._bushing import add_bushing_forces, bushing_wrench
+from roadload.mbs._bushing import BUSHING_WORK, add_bushing_forces, bushing_wrench_into
 from roadload.mbs._force_curves import add_curve_forces, add_tyre_forces, curve_state, tyre_force
 from roadload.mbs._inertia import mass_matrix_from_frames as mass_matrix
 from roadload.mbs._kernels import ANGLE, DOT1, SPH, body_frames
@@ -387,6 +387,8 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
     the time loop those its force evaluation at the accepted state kept)."""
     (masses, inertia, gravity, fint, fflt, cint, cflt, curves, bint, bflt, bcurves, tint, tflt,
      rint, rflt, rcoef, sinfo, sz, qint, qflt) = tabs
+    bs = np.empty((15, 3))  # the bushings' work arrays
+    bw = np.empty(BUSHING_WORK)
     for k in range(oint.shape[0]):
         kind, idx, b = oint[k, 0], oint[k, 1], oint[k, 2]
         for e in range(6):
@@ -416,9 +418,9 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
             length, _, axial, pa, pb = curve_state(idx, r, vel, frames, cint, cflt, curves)
             wr[0:3] = axial * (pb - pa) / length
         elif kind == BUSHING:
-            force, moment, _, _ = bushing_wrench(idx, r, vel, frames, bint, bflt, bcurves)
-            wr[0:3] = force
-            wr[3:6] = moment
+            bushing_wrench_into(idx, r, vel, frames, bint, bflt, bcurves, bs, bw)
+            for e in range(6):
+                wr[e] = bw[e]
         elif kind == TYRE:
             axial, _ = tyre_force(idx, r, vel, frames, tint, tflt, road_z, road_v)
             wr[2] = axial

@@ -76,7 +76,7 @@ from roadload.mbs._rolling import (
     contact_records,
     contact_wrench,
     store_relaxation,
-    torque_vector,
+    torque_vector_into,
 )
 from roadload.mbs._surface import OFF as OFF_SURFACE
 
@@ -400,7 +400,7 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
             for i in range(nrows):
                 for e in range(6):
                     wr[e] -= jac[row0 + i, 6 * b + e] * lam[row0 + i]
-            fastpath._mv(frames, b, oflt[k], 0, t, 0)  # arm from the centre of mass to the point
+            fastpath._mv_row(frames, b, oflt, k, 0, t, 0)  # arm from the centre of mass to the point
             fx, fy, fz = wr[0], wr[1], wr[2]
             ax, ay, az = t[0, 0], t[0, 1], t[0, 2]
             wr[3] -= ay * fz - az * fy
@@ -425,8 +425,7 @@ def extract(r, frames, vel, lam, jac, oint, oflt, tabs, road_z, road_v, out, t, 
             axial, _ = tyre_force(idx, r, vel, frames, tint, tflt, road_z, road_v)
             wr[2] = axial
         elif kind == TORQUE:
-            axial, tq = torque_vector(idx, frames, qint, qflt, road_z)
-            wr[3:6] = tq
+            axial = torque_vector_into(idx, frames, qint, qflt, road_z, wr, 3)
         else:  # a rolling tyre's loads at the contact on the wheel, or its slips (one contact a tyre)
             rec = records[idx]
             if kind == SLIP:

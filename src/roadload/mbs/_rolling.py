@@ -504,26 +504,28 @@ def contact_records(r, vel, frames, rint, rflt, rcoef, sinfo, sz, records):
         rolling_contact(k, r, vel, frames, rint, rflt, rcoef, sinfo, sz, records[k])
 
 
-@njit(cache=True)
-def torque_vector(k, frames, qint, qflt, inputs):
-    """(tau, T (3,)): the value of torque k from the per-step input row and its global vector."""
+@njit(cache=True, inline='always')
+def torque_vector_into(k, frames, qint, qflt, inputs, out, o):
+    """out[o:o + 3] = T, the global vector of torque k, its value tau (N m) from the per-step input row
+    ``inputs`` at its column times its axis (global, or in its body a's axes); returns tau (no allocation)."""
     a, col = qint[k, 0], qint[k, 2]
     tau = inputs[col]
-    t = np.empty(3)
     for e in range(3):
         if a >= 0:
-            t[e] = tau * (frames[a, e, 0] * qflt[k, 0] + frames[a, e, 1] * qflt[k, 1] + frames[a, e, 2] * qflt[k, 2])
+            out[o + e] = tau * (frames[a, e, 0] * qflt[k, 0] + frames[a, e, 1] * qflt[k, 1]
+                                + frames[a, e, 2] * qflt[k, 2])
         else:
-            t[e] = tau * qflt[k, e]
-    return tau, t
+            out[o + e] = tau * qflt[k, e]
+    return tau
 
 
 @njit(cache=True)
 def add_wheel_torques(q, frames, qint, qflt, inputs):
     """Add the wheel torques (values in ``inputs`` at their columns) to q: +T on b, -T on a."""
+    t = np.empty(3)
     for k in range(qint.shape[0]):
         a, b = qint[k, 0], qint[k, 1]
-        _, t = torque_vector(k, frames, qint, qflt, inputs)
+        torque_vector_into(k, frames, qint, qflt, inputs, t, 0)
         for e in range(3):
             if b >= 0:
                 q[6 * b + 3 + e] += t[e]

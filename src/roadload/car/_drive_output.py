@@ -24,6 +24,7 @@ from collections.abc import Iterator, Mapping
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from roadload.errors import InputError
 from roadload.signals import Signal
@@ -166,6 +167,12 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
                    frame: str, rack_gain: float) -> VehicleResult:
     """The signals of a finished run (module docstring).
 
+    The histories are written by compiled kernels over the flat arrays (:func:`_load_histories`, ``GROUP``
+    outputs a call, each step's row read once for them; :func:`_point_accelerations`;
+    :func:`_relative_motion`) into scratch reused from signal to signal (each Signal copies its data),
+    with the products and sums of the per-output numpy rotations (einsum, cross, norm) in their order:
+    the same bits (tests/test_car_output.py checks them against that numpy on a short drive).
+
     Parameters
     ----------
     vehicle : roadload.car.Vehicle
@@ -198,57 +205,115 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
     """
     cm = system.model
     rate = 1.0 / step
+    n = loads.shape[0]
     c = cm.index(vehicle.chassis)
     rot = rotations(states[:, c, 3:7])  # (n, 3, 3), chassis axes -> global
     rolling = {t.name for t in system.rolling_tyres}
     slips = {f"{t.name}.slip" for t in system.rolling_tyres}
     axial = _axial_names(system)
+    histories = [(i, name) for i, name in enumerate(names) if name not in slips]
+    items = np.array([i for i, _ in histories], dtype=np.int64)
+    turn = np.array([frame == "chassis" and name not in rolling for _, name in histories])
     out_loads, tyres = {}, {}
-    for i, name in enumerate(names):
-        if name in slips:
-            continue
-        data = loads[:, i, :].copy()
-        if frame == "chassis" and name not in rolling:
-            data[:, 0:3] = np.einsum("kji,kj->ki", rot, data[:, 0:3])
-            data[:, 3:6] = np.einsum("kji,kj->ki", rot, data[:, 3:6])
-        k = 8 if name in axial else 7
-        sig = np.empty((data.shape[0], k))
-        sig[:, 0:6] = data[:, 0:6]
-        sig[:, 6] = np.linalg.norm(data[:, 0:3], axis=1)
-        if k == 8:
-            sig[:, 7] = data[:, 6]
-        out_loads[name] = Signal(sig, rate, LOAD_NAMES[:k], LOAD_UNITS[:k])
+    scratch = np.empty((GROUP, n, len(LOAD_NAMES)))  # a group's histories, copied by their Signals
+    for start in range(0, len(histories), GROUP):
+        group = slice(start, start + GROUP)
+        _load_histories(loads, items[group], turn[group], rot, scratch)
+        for g, (_, name) in enumerate(histories[group]):
+            k = 8 if name in axial else 7
+            out_loads[name] = Signal(scratch[g, :, :k], rate, LOAD_NAMES[:k], LOAD_UNITS[:k])
+    scratch = np.empty(n * len(TYRE))  # one history's rows at a time (the widest: a tyre), copied by its Signal
+
+    def rows(k: int) -> np.ndarray:
+        return scratch[:n * k].reshape(n, k)
+
     for tyre in system.rolling_tyres:
         corner = tyre.name.split(".")[0]
-        force = loads[:, names.index(tyre.name), 0:6]
-        slip = loads[:, names.index(f"{tyre.name}.slip"), 0:6]
-        tyres[corner] = Signal(np.column_stack([force, slip]), rate, TYRE, TYRE_UNITS)
+        data = rows(len(TYRE))
+        data[:, 0:6] = loads[:, names.index(tyre.name), 0:6]
+        data[:, 6:12] = loads[:, names.index(f"{tyre.name}.slip"), 0:6]
+        tyres[corner] = Signal(data, rate, TYRE, TYRE_UNITS)
     acc_c = accelerations[:, 6 * c:6 * c + 3]
-    alpha_c = accelerations[:, 6 * c + 3:6 * c + 6]
-    omega_c = states[:, c, 10:13]
-    r_c = states[:, c, 0:3]
     r_c0 = cm.r0[c]
     points = {}
     for point, (body, where) in vehicle.points.items():
         if body != vehicle.chassis:
             continue
+        # rho stays numpy's: its contiguous 3-term sum is taken in the order of numpy's SIMD loop, not 0, 1, 2
         rho = np.einsum("kij,j->ki", rot, np.asarray(where, float) - r_c0)
-        a = acc_c + np.cross(alpha_c, rho) + np.cross(omega_c, np.cross(omega_c, rho))
-        points[point] = Signal(np.einsum("kji,kj->ki", rot, a), rate, ("ax", "ay", "az"), ("m/s^2",) * 3)
+        _point_accelerations(accelerations, states, c, rho, rot, rows(3))
+        points[point] = Signal(rows(3), rate, ("ax", "ay", "az"), ("m/s^2",) * 3)
     wheels = {}
     for corner in vehicle.corners:
         w = cm.index(vehicle.wheels[corner])
-        design = cm.r0[w] - r_c0
-        rel = np.einsum("kji,kj->ki", rot, states[:, w, 0:3] - r_c) - design
-        columns, channel_names = [rel], list(WHEEL_CENTER)
-        if vehicle.axle(corner) == "front" and vehicle.steer_driver:
-            columns.append(commands[:, 3:4])
-            channel_names.append("rack")
-        wheels[corner] = Signal(np.column_stack(columns), rate, tuple(channel_names), ("m",) * len(channel_names))
+        steered = vehicle.axle(corner) == "front" and bool(vehicle.steer_driver)
+        channel_names = WHEEL_CENTER + (("rack",) if steered else ())
+        data = rows(len(channel_names))
+        _relative_motion(rot, states, w, c, cm.r0[w] - r_c0, data)
+        if steered:
+            data[:, 3] = commands[:, 3]
+        wheels[corner] = Signal(data, rate, channel_names, ("m",) * len(channel_names))
     motion = _motion(rot, states[:, c], acc_c, commands, rate)
     monitor_sig = Signal(monitor, rate, ("position_residual", "velocity_residual", "newton_iterations",
                                          "error_estimate"), ("m", "m/s", "1", "m"))
     return VehicleResult(out_loads, points, wheels, tyres, motion, monitor_sig, frame, rack_gain)
+
+
+#: engine outputs whose histories one kernel call writes (the row-major loads read a row's items together)
+GROUP = 16
+
+
+@njit(cache=True)
+def _load_histories(loads, items, turn, rot, out):
+    """Items ``items`` of ``loads`` (n, items, 7) as histories ``out[g]`` (n, 8): force and moment in chassis
+    axes ``A^T f`` where ``turn`` (``rot`` (n, 3, 3): A per step), else as they are; the force's magnitude;
+    the axial value. Summed as numpy's einsum ``kji,kj->ki`` (from a zeroed output: a -0 product gives +0)
+    and norm do, so the same bits."""
+    for k in range(loads.shape[0]):
+        for g in range(items.shape[0]):
+            item = items[g]
+            for part in (0, 3):
+                f0, f1, f2 = loads[k, item, part], loads[k, item, part + 1], loads[k, item, part + 2]
+                if turn[g]:
+                    for i in range(3):
+                        out[g, k, part + i] = 0.0 + rot[k, 0, i] * f0 + rot[k, 1, i] * f1 + rot[k, 2, i] * f2
+                else:
+                    out[g, k, part], out[g, k, part + 1], out[g, k, part + 2] = f0, f1, f2
+            x0, x1, x2 = out[g, k, 0], out[g, k, 1], out[g, k, 2]
+            out[g, k, 6] = np.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
+            out[g, k, 7] = loads[k, item, 6]
+
+
+@njit(cache=True)
+def _point_accelerations(accelerations, states, c, rho, rot, out):
+    """A chassis point's kinematic acceleration ``a_c + alpha x rho + omega x (omega x rho)`` in chassis
+    axes per step into ``out`` (n, 3): ``rho`` (n, 3) the point from the chassis' origin (global, m),
+    ``a_c``, ``alpha`` and ``omega`` the chassis' (body ``c``), ``rot`` (n, 3, 3) its A. numpy's cross
+    products and einsum ``kji,kj->ki`` in their order."""
+    for k in range(rot.shape[0]):
+        r0, r1, r2 = rho[k, 0], rho[k, 1], rho[k, 2]
+        al0, al1, al2 = accelerations[k, 6 * c + 3], accelerations[k, 6 * c + 4], accelerations[k, 6 * c + 5]
+        om0, om1, om2 = states[k, c, 10], states[k, c, 11], states[k, c, 12]
+        u0 = om1 * r2 - om2 * r1
+        u1 = om2 * r0 - om0 * r2
+        u2 = om0 * r1 - om1 * r0
+        a0 = accelerations[k, 6 * c] + (al1 * r2 - al2 * r1) + (om1 * u2 - om2 * u1)
+        a1 = accelerations[k, 6 * c + 1] + (al2 * r0 - al0 * r2) + (om2 * u0 - om0 * u2)
+        a2 = accelerations[k, 6 * c + 2] + (al0 * r1 - al1 * r0) + (om0 * u1 - om1 * u0)
+        for i in range(3):
+            out[k, i] = 0.0 + rot[k, 0, i] * a0 + rot[k, 1, i] * a1 + rot[k, 2, i] * a2
+
+
+@njit(cache=True)
+def _relative_motion(rot, states, w, c, design, out):
+    """Body ``w``'s position relative to the chassis (body ``c``) in chassis axes, less ``design`` (m), per
+    step into ``out[:, 0:3]``: ``A^T (r_w - r_c) - design``, numpy's einsum order."""
+    for k in range(rot.shape[0]):
+        d0 = states[k, w, 0] - states[k, c, 0]
+        d1 = states[k, w, 1] - states[k, c, 1]
+        d2 = states[k, w, 2] - states[k, c, 2]
+        for i in range(3):
+            out[k, i] = (0.0 + rot[k, 0, i] * d0 + rot[k, 1, i] * d1 + rot[k, 2, i] * d2) - design[i]
 
 
 def _motion(rot: np.ndarray, chassis: np.ndarray, acc: np.ndarray, commands: np.ndarray, rate: float) -> Signal:

@@ -125,7 +125,8 @@ def planned_path(vehicle, profile, duration: float, steer=None) -> PlannedPath:
     elif steer is not None:
         until, turn = min(float(duration), max(float(steer.start), 0.0)), "straight until the steering begins"
     t = np.linspace(0.0, until, SAMPLES)
-    v = (1.0 if turn == "circle" else SPARE) * np.array([profile.speed(x) for x in t])
+    # profile.speed at every sample at once: the same np.interp of its table (was 2001 calls, 5 ms a run)
+    v = (1.0 if turn == "circle" else SPARE) * np.interp(t, profile.times, profile.speeds)
     rate = np.zeros_like(t)
     if turn == "circle":
         fade = np.clip((t - steer.start) / steer.ramp, 0.0, 1.0)

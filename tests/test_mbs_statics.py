@@ -138,3 +138,19 @@ def test_reactions_from_a_state_and_multipliers_equal_the_solution_ones():
         np.testing.assert_array_equal(again[name], wrench)
     with pytest.raises(InputError, match="multipliers"):
         mbs.reactions(cm, solution.state)
+
+
+def test_reactions_of_some_joints_are_those_of_the_full_report():
+    """``only=`` reports the named joints and drivers, each the full report's wrench bit for bit (the same
+    computation, the others skipped); a name the model does not have is an input error naming it."""
+    m, _ = fourbar()
+    m.add_driver("crank", "ground", "crank", (0, 0, 0), Z, kind="angle")
+    cm = m.compile()
+    solution = mbs.solve_statics(cm, drive=[0.4])
+    full = mbs.reactions(cm, solution, frame="child")
+    some = mbs.reactions(cm, solution, frame="child", only=("crank", cm.joints[0].name))
+    assert set(some) == {"crank", cm.joints[0].name}
+    for name, wrench in some.items():
+        np.testing.assert_array_equal(wrench, full[name])
+    with pytest.raises(InputError, match="no joint or driver spoke"):
+        mbs.reactions(cm, solution, only=("spoke",))

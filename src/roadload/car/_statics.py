@@ -327,7 +327,7 @@ def static_solution(vehicle: Vehicle, surface=None, *, lateral_acceleration: flo
         state, lam = equilibrium(system, drive)
     held = {}
     if not lateral_acceleration:
-        wrenches = mbs.reactions(system.model, state, multipliers=lam)
+        wrenches = mbs.reactions(system.model, state, multipliers=lam, only=("hold_x", "hold_y", "hold_yaw"))
         held = {"x": float(wrenches["hold_x"][0]), "y": float(wrenches["hold_y"][1]),
                 "yaw": float(wrenches["hold_yaw"][5])}
     masses = system.model.masses

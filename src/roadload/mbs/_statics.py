@@ -16,6 +16,7 @@ and expressed in the frame asked for.
 
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass
 
 import numpy as np
@@ -177,7 +178,8 @@ def _assemble_min_norm(cm, state, drive, tol=1e-10):
 
 
 def reactions(model: Model | CompiledModel, solution: StaticSolution | State, frame: str = "global",
-              on: str = "child", multipliers: np.ndarray | None = None) -> dict[str, np.ndarray]:
+              on: str = "child", multipliers: np.ndarray | None = None,
+              only: Collection[str] | None = None) -> dict[str, np.ndarray]:
     """Reaction of every joint and driver: ``[fx fy fz mx my mz]`` (N, N m) at the joint point.
 
     Parameters
@@ -191,6 +193,8 @@ def reactions(model: Model | CompiledModel, solution: StaticSolution | State, fr
     on : ``child`` (default; the force ON the child FROM the parent) or ``parent``.
     multipliers : override the solution's multipliers; required when ``solution`` is a bare
         :class:`State` (e.g. a step of a dynamic solution).
+    only : collection of str, optional
+        The joints and drivers to report (default every one); each is computed as in the full report.
     """
     cm = model.compile() if isinstance(model, Model) else model
     if frame not in FRAMES:
@@ -211,6 +215,11 @@ def reactions(model: Model | CompiledModel, solution: StaticSolution | State, fr
     items = [(j, cm.joint_rows[j.name], j.point_child if j.kind == "distance" else j.point)
              for j in cm.joints]
     items += [(d, slice(cm.driver_rows[d.name], cm.driver_rows[d.name] + 1), d.point) for d in cm.drivers]
+    if only is not None:
+        unknown = set(only) - {element.name for element, _, _ in items}
+        if unknown:
+            raise InputError(f"model '{cm.name}' has no joint or driver {', '.join(sorted(unknown))}")
+        items = [item for item in items if item[0].name in only]
     for element, rows, design_point in items:
         body = element.child if on == "child" else element.parent
         other = element.parent if on == "child" else element.child

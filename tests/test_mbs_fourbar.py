@@ -101,6 +101,19 @@ def test_all_revolute_fourbar_names_three_redundant_equations():
         assert f"{joint} equation '{eq}'" in str(err.value)
 
 
+def test_the_design_mobility_report_follows_a_changed_model():
+    """The design position's report is taken once per compiled model; a joint added afterwards compiles a new
+    model, whose report counts it (the hand count: a second pin at O4 repeats its five equations)."""
+    m, _ = fourbar()
+    before = mbs.degrees_of_freedom(m)
+    assert mbs.degrees_of_freedom(m) is before and before.redundant == () and before.dof == 1
+    m.add_joint("O4_again", "revolute", "ground", "rocker", np.array([D, 0.0, 0.0]), axis=Z)
+    after = mbs.degrees_of_freedom(m)
+    assert after is not before
+    assert after.joint_equations == before.joint_equations + 5 and len(after.redundant) == 5
+    assert {name for name, _ in after.redundant} <= {"O4", "O4_again"}
+
+
 def test_under_and_over_driven_are_model_errors():
     m, _ = fourbar()
     with pytest.raises(ModelError, match="under-driven: 1 degree"):

@@ -103,7 +103,11 @@ def degrees_of_freedom(model: Model | CompiledModel, state: State | None = None)
         The two counts and the redundant equations, named ``(joint, equation)``.
     """
     cm = model.compile() if isinstance(model, Model) else model
-    state = cm.initial_state() if state is None else state
+    return cm._design_dof if state is None else _dof_report(cm, state)
+
+
+def _dof_report(cm: CompiledModel, state: State) -> DofReport:
+    """:func:`degrees_of_freedom` of a compiled model at ``state``."""
     jac = kernels.constraint_jacobian(state.r, state.p, cm.pint, cm.pflt, cm.m)
     keep = _independent_rows(jac)
     nj = cm.n_joint_rows

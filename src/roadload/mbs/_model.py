@@ -20,6 +20,7 @@ so body-frame vectors are design-position global vectors relative to the centre 
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from functools import cached_property
 
 import numpy as np
 
@@ -388,6 +389,15 @@ class CompiledModel:
         except ValueError:
             raise ModelError(f"model '{self.name}' has no body '{body}'; bodies: "
                              f"{', '.join(self.body_names)}") from None
+
+    @cached_property
+    def _design_dof(self):
+        """The mobility report at the design position (:func:`roadload.mbs.degrees_of_freedom`), taken once:
+        a compiled model's tables do not change (a changed model compiles to a new one), and a run's start
+        checks it again for every run (a Gram-Schmidt over the Jacobian's rows in Python, 5 ms on a car)."""
+        from roadload.mbs._kinematics import _dof_report  # that module imports this one
+
+        return _dof_report(self, self.initial_state())
 
     def initial_state(self) -> State:
         return State(self.r0.copy(), self.p0.copy())

@@ -196,3 +196,25 @@ def test_spring_preload_of_a_force_curve_spring_is_refused(monkeypatch):
                         lambda *args, **kwargs: replace(original(*args, **kwargs), force_curves={"spring": {}}))
     with pytest.raises(FileFormatError, match="corners.front.spring_preload"):
         car.vehicle_from_dict(read_toml(VEHICLE, "vehicle file"), where="saloon", base=VEHICLE.parent)
+
+
+def test_the_held_model_is_made_once_and_again_after_a_change():
+    """The statics' held model (the car's model plus its seven holds) is kept on the vehicle: a second solution
+    takes the same compiled model and gives the same equilibrium bit for bit as a freshly built car (an
+    independent build of the same file); a body added to the car's model afterwards is in the next one."""
+    from roadload.car._statics import held_model
+
+    mine = car.build_vehicle(car.load_vehicle(VEHICLE))
+    first = car.static_solution(mine)
+    held = held_model(mine)
+    again = car.static_solution(mine)
+    assert held_model(mine) is held
+    fresh = car.static_solution(car.build_vehicle(car.load_vehicle(VEHICLE)))
+    for state in (again.state, fresh.state):
+        np.testing.assert_array_equal(state.r, first.state.r)
+        np.testing.assert_array_equal(state.p, first.state.p)
+    assert [d.name for d in held.drivers][-7:] == ["hold_x", "hold_y", "hold_yaw"] + [
+        f"hold_{c}_spin" for c in mine.corners]
+    mine.model.add_body("ballast", 10.0, (-1.0, 0.0, 0.5), inertia=(0.1, 0.1, 0.1))
+    changed = held_model(mine)
+    assert changed is not held and "ballast" in changed.body_names and "ballast" not in held.body_names

@@ -122,6 +122,9 @@ class Vehicle:
     points: dict[str, tuple[str, np.ndarray]] = field(default_factory=dict)
     rolling_tyres: tuple = ()
     torques: tuple = ()
+    #: the statics' held model, compiled, with the compiled car model it was made from
+    #: (:func:`roadload.car._statics.held_model`); not a field of the car's description
+    _held: tuple | None = field(default=None, init=False, repr=False, compare=False)
 
     def axle(self, corner: str) -> str:
         """``'front'`` or ``'rear'``: the axle of a corner.

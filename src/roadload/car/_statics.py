@@ -243,6 +243,27 @@ def frozen_model(vehicle: Vehicle) -> mbs.Model:
     return model
 
 
+def held_model(vehicle: Vehicle) -> mbs.CompiledModel:
+    """:func:`frozen_model` of the car, compiled: made once and kept on ``vehicle`` with the compiled model
+    it was made from, and made again when the car's model has changed since (a changed
+    :class:`roadload.mbs.Model` compiles to a new one); every run's statics used to rebuild it (3 ms).
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The built car.
+
+    Returns
+    -------
+    roadload.mbs.CompiledModel
+        The compiled model with the seven holding drivers.
+    """
+    source = vehicle.model.compile()
+    if vehicle._held is None or vehicle._held[0] is not source:
+        object.__setattr__(vehicle, "_held", (source, frozen_model(vehicle).compile()))
+    return vehicle._held[1]
+
+
 def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, tyres: str = "vertical",
                   surface=None, rest: mbs.State | None = None) -> DynamicSystem:
     """The system the statics solve (module docstring): at rest the car with its holding drivers, in a
@@ -278,7 +299,7 @@ def static_system(vehicle: Vehicle, lateral_acceleration: float = 0.0, tyres: st
                      gravity=np.array([0.0, -float(lateral_acceleration), -GRAVITY]))
         bushings = holding_bushings(vehicle, rolling=True, rest=rest)
     else:
-        cm, bushings = frozen_model(vehicle).compile(), []
+        cm, bushings = held_model(vehicle), []
     contact = ({"tyres": vehicle.vertical_tyres} if tyres == "vertical"
                else {"rolling_tyres": vehicle.rolling_tyres, "surface": surface})
     return DynamicSystem.build(cm, curve_elements=vehicle.curve_elements, bushings=bushings, **contact)

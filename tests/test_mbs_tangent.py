@@ -26,6 +26,7 @@ from roadload.mbs import _fastpath as fastpath
 from roadload.mbs import _integrator as integrator
 from roadload.mbs import _kernels as kernels
 from roadload.mbs._inertia import mass_matrix_from_frames
+from roadload.mbs._timeloop import TimeLoop
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -290,3 +291,46 @@ def test_refreshed_matrix_at_the_tangent_state_is_the_tangent():
         size[n:, c] = np.maximum(size[n:, c], np.abs(jac[:, c]) @ np.abs(jl))
     assert np.all(np.abs(got - s) <= 8 * 2.2e-16 * size)
     assert np.max(np.abs(s[n:, :n] - jac)) > 1e-6 * np.max(np.abs(jac))  # J_l is there: the rows are turned
+
+
+def test_partial_refresh_in_the_loop_lands_where_a_fresh_matrix_does():
+    """The time loop refreshes the iteration matrix partly (the mass matrix and the constraint blocks at the
+    iterate, the stiffness part of the last tangent, refactored in the last pivots: roadload.mbs._sparse_lu
+    .refactor_into). The matrix only steers the Newton iteration: the accepted state must satisfy the same
+    residual test. Second method: the same drive with a fresh tangent at every step (refresh = 1) and the
+    tolerance 100 times tighter (1e-10), the Belgian block at 30 km/h for 1 s.
+
+    Tolerance: both runs stop at a residual test, the default at a force residual of 1e-8 of the largest force,
+    so they differ by what that leaves. The loop without the partial refresh (a full tangent only, the code
+    before it) is 2.9e-5 of an item's peak from this reference; with it, 1.0e-5 (peaks of at least 10 N,
+    10 N m, per item's forces and moments). The bound 1e-4 is 3.5 times the full-tangent loop's own distance; a
+    wrong solve would leave a residual that fails the acceptance test (the run stops) or loads off by O(1)."""
+    from roadload import car
+    from roadload.car._roads import belgian_block_surface
+
+    vehicle = car.build_vehicle(car.load_vehicle(ROOT / "examples" / "models" / "vehicle_saloon.toml"))
+    road = belgian_block_surface(18.0, 0.01, 1, 1.56, x0=2.0, lead_in=5.75)
+    loops = []
+    advance = TimeLoop._advance_rows
+
+    def counted(loop, *args, **kwargs):
+        loops.append(loop)
+        return advance(loop, *args, **kwargs)
+
+    TimeLoop._advance_rows = counted
+    try:
+        run = car.simulate(vehicle, road, 1.0, 1e-3, speed=30.0 / 3.6)
+        partials = int(loops[-1]._state[12][5])
+        reference = car.simulate(vehicle, road, 1.0, 1e-3, speed=30.0 / 3.6, tol=1e-10, refresh=1)
+    finally:
+        TimeLoop._advance_rows = advance
+    assert partials > 20  # the partial refresh ran (78 times in this run)
+    worst = 0.0
+    for name in reference.loads:
+        if name == "steer":
+            continue
+        got, want = run.loads[name].data[:, :6], reference.loads[name].data[:, :6]
+        for cols in (slice(0, 3), slice(3, 6)):
+            peak = max(np.max(np.abs(want[:, cols])), 10.0)
+            worst = max(worst, np.max(np.abs(got[:, cols] - want[:, cols])) / peak)
+    assert worst < 1e-4

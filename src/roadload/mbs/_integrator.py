@@ -43,9 +43,20 @@ block's steps fail; 5 and 7 rather than 4 and 6 since an iteration costs ~25 us 
 rebuild: the Belgian block 3.96 iterations a step and 58 rebuilds in 3000 steps against 3.26 and 183,
 14 % less time); LU with threshold partial pivoting in the minimum degree order of the run's
 first matrix, its zeros skipped
-(:mod:`roadload.mbs._sparse_lu`). ``counters[3]`` of the carried state counts the rebuilds, ``counters[4]``
-is the step of the last one. A fully driven model
-(as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre
+(:mod:`roadload.mbs._sparse_lu`). Between rebuilds the matrix is refreshed in part (:func:`_refreshed`):
+the mass matrix and the constraint blocks (Phi_q J_l, Phi_q^T) at the iterate on the last tangent's
+stiffness and damping part, factored again in the last factorisation's pivots
+(:func:`roadload.mbs._sparse_lu.refactor_into`, ~1/7 of a fresh LU; a fresh one when its guard
+refuses), at a step's first iteration when the last step needed more than one correction and the last
+refresh is :data:`PARTIAL_EVERY` steps old, and at a step's :data:`PARTIAL_AT`-th iteration. On the
+Belgian block a stale matrix's iterations come mostly from its constraint blocks (the suspension's
+joints turn with the travel): with a current Phi_q and mass matrix on a 120-step-old stiffness part,
+2.7 corrections a step against 4.2 for the stale matrix and 1.9 for a fresh tangent (a replay of 60
+steps); in the loop 3.25 corrections a step and 13 rebuilds with 242 refreshes in 3000 steps, against
+3.96 and 58, ~30 % less time. ``counters[3]`` of the carried state counts the rebuilds, ``counters[4]``
+is the step of the last one, ``counters[5]`` counts the partial refreshes and ``counters[6]`` is the
+step of the last refresh of either kind; the state's last array is the last tangent's stiffness part.
+A fully driven model (as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre
 and the rack) takes the same residual through :mod:`roadload.mbs._driven` instead: Newton on
 the positions with a fresh LU of the square Phi_q, then the multipliers by one solve (the force
 rows are linear in them), 1.0 corrections a step where the stale iteration matrix took 3. A step that does not
@@ -91,9 +102,11 @@ CONTACT_FRAME = -2
 #: the corner's size, far above round-off) costs a second correction on a few steps only.
 DRIVEN_POSITION_TOL = 1e-12
 OK, SINGULAR, NO_CONVERGENCE, NOT_FINITE, STEP_TOO_LARGE = 0, 1, 2, 3, 4
-import os as _os
-_PQ = [int(x) for x in _os.environ.get("ROADLOAD_PARTIAL", "2,4,5,7").split(",")]
-PARTIAL_AFTER, PARTIAL_EVERY, FULL_AFTER, FULL_AT = _PQ[0], _PQ[1], _PQ[2], _PQ[3]
+#: the iteration matrix's partial refresh (:func:`_refreshed`): at a step's first iteration when the last step
+#: needed more than one correction and the last refresh (partial or full) is this many steps old, and at a
+#: step's 4th iteration (:data:`PARTIAL_AT`) when this step has not refreshed it yet
+PARTIAL_EVERY = 16
+PARTIAL_AT = 4
 
 
 def alpha_parameters(rho_inf: float) -> tuple[float, float, float, float]:
@@ -491,12 +504,15 @@ def new_state(r, p, vel, acc, a0, lam) -> tuple:
     """The carried state of the time loop at step 0 (see :func:`advance`): a tuple of arrays.
 
     (r (nb, 3), p (nb, 4), v (6 nb), a (6 nb) pseudo-acceleration, q'' (6 nb), lambda (m), q'' and
-    lambda one and two steps back, the LU factors of the iteration matrix in its fill-reducing order
-    (:mod:`roadload.mbs._sparse_lu`), its row pivots then that order (2 (6 nb + m)), and the
+    lambda one and two steps back, the LU factors of the last dense factorisation of the iteration matrix
+    in its fill-reducing order (:mod:`roadload.mbs._sparse_lu`; a partial refresh's factors, made in that
+    factorisation's pivots, live only in the compressed copy the time loop carries beside the state), its
+    row pivots then that order (2 (6 nb + m)), and the
     counters (steps done, LU present, Newton iterations of the last step, rebuilds of the iteration
-    matrix so far, the step of the last rebuild)). Everything the loop
-    reads from one step to the next is in it, so blocks in sequence give the one-block result
-    bit for bit."""
+    matrix so far, the step of the last rebuild, partial refreshes so far, the step of the last refresh),
+    and the last tangent's stiffness and damping part (6 nb, 6 nb), S less M). Everything the loop
+    reads from one step to the next is in it or in that compressed copy, so blocks in sequence give the
+    one-block result bit for bit."""
     nb = r.shape[0]
     n, m = 6 * nb, lam.shape[0]
     acc = np.ascontiguousarray(acc, dtype=float).copy()
@@ -541,6 +557,11 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     memory (the deflections in their rows of ``rflt``, ``roadload.mbs._rolling``) moves with every
     accepted step, failure or not: the caller (:class:`roadload.mbs.TimeLoop`) writes it before the
     block and keeps it only from a block that succeeded.
+
+    ``st_factors`` are the current factors' compressed copy (read by the solves, replaced at the block's end
+    when the matrix changed in it), ``room`` the room a partial refresh factors into and ``sym`` the fill of
+    the model's structure in the last pivots (:func:`roadload.mbs._sparse_lu.symbolic_into`, redone when
+    the pivots changed): both scratch, carried by the caller.
 
     ``a`` is the pseudo-acceleration, started at q''(t0 + (alpha_m - alpha_f) h) (Arnold & Bruels
     2007, sec. 4: avoids the O(h) start-up error of the multipliers). The predictor
@@ -684,7 +705,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
             if it == max_iter:
                 break
             age = k - built_at
-            if not have_lu or it >= FULL_AT or (it == 0 and (last_iters > FULL_AFTER or age >= refresh
+            if not have_lu or it >= 7 or (it == 0 and (last_iters > 5 or age >= refresh
                                                        or (last_iters > 1 and 4 * age >= refresh))):
                 mm = mass_matrix(frames, masses, inertia)
                 s = _tangent_turned(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],
@@ -702,7 +723,8 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                 rebuilt = True
                 have_lu = True
                 factored = True
-            elif it == 0 and last_iters > PARTIAL_AFTER and k - refreshed_at >= PARTIAL_EVERY:
+            elif ((it == 0 and last_iters > 1 and k - refreshed_at >= PARTIAL_EVERY)
+                  or (it == PARTIAL_AT and refreshed_at != k)):
                 # the current mass matrix and constraint blocks on the last tangent's stiffness part, in the
                 # last factorisation's pivots (the fill of the model's structure for them once per pivots)
                 mm = mass_matrix(frames, masses, inertia)

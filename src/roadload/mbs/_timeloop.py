@@ -308,9 +308,9 @@ class TimeLoop:
             # a signal stops the run within 50 ms (roadload._io._interrupt); a block of at most
             # DIRECT_STEPS steps (a driver's update interval) ends sooner than that and runs directly
             status, k, row = interruptible(
-                integrator.advance, *self._state, self._factors, self._room, self._symbolic, cm.pint, cm.pflt, cm.m, system.tabs, s, sd,
-                road_z, road_v, h, am, af, beta, gamma, tol, max_iter, refresh, self._oint, self._oflt, out, monitor,
-                *keep, max_error, direct=n <= DIRECT_STEPS)
+                integrator.advance, *self._state, self._factors, self._room, self._symbolic, cm.pint, cm.pflt,
+                cm.m, system.tabs, s, sd, road_z, road_v, h, am, af, beta, gamma, tol, max_iter, refresh,
+                self._oint, self._oflt, out, monitor, *keep, max_error, direct=n <= DIRECT_STEPS)
         finally:
             rflt[:, STEP_COL] = 0.0  # outside a block the tables give the steady-state slips
         if status == integrator.OK:  # a failed block leaves the memory at the block's start

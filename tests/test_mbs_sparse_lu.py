@@ -201,12 +201,17 @@ def car_matrices():
 
     vehicle = car.build_vehicle(car.load_vehicle(ROOT / "examples" / "models" / "vehicle_saloon.toml"))
     pave = belgian_block_surface(14.0, 0.01, 1, 1.56, x0=2.0, lead_in=5.75)
-    matrices, loops = [], []
+    matrices, loops, rebuilt = [], [], []
     advance = TimeLoop._advance_rows  # car.simulate's blocks enter the loop here
 
     def capture(loop, s, sd, road_z, road_v, *args, **kwargs):
         out = advance(loop, s, sd, road_z, road_v, *args, **kwargs)
         loops.append(loop)
+        counters = loop._state[12]
+        if counters[6] == counters[4] and (not rebuilt or rebuilt[-1][0] != counters[4]):
+            # the last change of the matrix was a rebuild (not a partial refresh): the dense LU and the
+            # carried compressed copy are the same factors
+            rebuilt.append((int(counters[4]), loop._state[10].copy(), tuple(a.copy() for a in loop._factors)))
         if len(loops) % 10 == 0:
             system, cm = loop.system, loop.system.model
             h, am, af, beta, gamma = loop._params[:5]
@@ -225,7 +230,7 @@ def car_matrices():
     finally:
         TimeLoop._advance_rows = advance
     loop = loops[-1]
-    compressed = tuple(a.copy() for a in loop._factors)
+    compressed = rebuilt[-1][1:]  # the LU of the run's last rebuild and the compressed copy carried after it
     cm = loop.system.model
     structure = sparse_lu.model_pattern(loop.system.tabs, cm.pint, cm.nb, cm.m)
     return (vehicle.dynamic_system().model.nb, matrices, loop._state[10].copy(), loop._state[11].copy(), compressed,
@@ -264,8 +269,11 @@ def test_the_loops_carried_factors_are_the_sparse_ones(car_matrices):
     """The run's own factors (the loop's state after 1 s): a permutation for the order, the rows' pivots a
     permutation, and at most 12 % of the entries non-zero (measured 10.5-11 %; 27-30 % before); the
     compressed copy the loop carries from block to block (made in the block of the last rebuild, not at
-    every block's start) holds exactly the non-zeros of those factors, as a fresh compression of them does."""
-    _, matrices, lu, order, carried = car_matrices[:5]
+    every block's start) holds exactly the non-zeros of those factors, as a fresh compression of them does, at
+    the end of the run's last block whose last change of the matrix was a rebuild (a partial refresh's
+    factors, in the same pivots, exist only in the compressed copy)."""
+    _, matrices, lu, order, (rebuilt_lu, carried) = car_matrices[:5]
+    lu = rebuilt_lu
     size = lu.shape[0]
     piv, perm = order[:size], order[size:]
     assert sorted(perm.tolist()) == list(range(size)) and sorted(piv.tolist()) == list(range(size))

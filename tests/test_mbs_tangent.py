@@ -26,6 +26,7 @@ from roadload.mbs import _fastpath as fastpath
 from roadload.mbs import _integrator as integrator
 from roadload.mbs import _kernels as kernels
 from roadload.mbs._inertia import mass_matrix_from_frames
+from roadload.mbs._timeloop import TimeLoop
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -251,3 +252,85 @@ def test_turned_tangent_is_the_derivative_along_the_step_increment():
     # the translation columns and the velocity part are those of the plain tangent
     same = np.r_[np.concatenate([np.arange(6 * b, 6 * b + 3) for b in range(nb)]), np.arange(n, n + m)]
     assert np.array_equal(turned[:, same], plain[:, same])
+
+
+def test_refreshed_matrix_at_the_tangent_state_is_the_tangent():
+    """The time loop's partial refresh (roadload.mbs._integrator._refreshed) keeps the last tangent's
+    stiffness and damping part and takes the mass matrix and the constraint blocks (Phi_q J_l, Phi_q^T)
+    at the current iterate. Second method: the full turned tangent at one state; given that tangent's own
+    stiffness part (S less M) and the same state, the refresh must give the same matrix.
+
+    Tolerance: the force block is (M + (S - M)), one rounding of each entry's larger term; the
+    constraint rows are Phi_q J_l in one product where the tangent adds Phi_q (J_l - I) to Phi_q, a
+    rounding of each of three terms. 8 ulp (8 x 2.2e-16) of each entry's magnitude, or of the largest
+    of its terms, holds both; a missing block or J_l, or a transposed block, is off by O(1) of the entry."""
+    system, state, vel, lam, inputs, _ = _car_running(level=True)
+    cm = system.model
+    nb, m = cm.nb, cm.m
+    n = 6 * nb
+    tabs, zero = system.tabs, np.zeros(system.n_inputs)
+    rng = np.random.default_rng(7)
+    turn = rng.normal(0.0, 0.01, (nb, 3))
+    r = np.ascontiguousarray(state.r, dtype=float)
+    p = np.ascontiguousarray(state.p, dtype=float)
+    vel = np.ascontiguousarray(vel, dtype=float)
+    frames = kernels.body_frames(p)
+    jac, phi = np.zeros((m, n)), np.zeros(m)
+    fastpath.constraints_into(r, frames, cm.pint, cm.pflt, np.zeros(max(1, m)), phi, jac, np.zeros((12, 3)))
+    mm = mass_matrix_from_frames(frames, tabs[0], tabs[1])
+    q0 = integrator.applied(r, p, vel, tabs, inputs, zero)
+    s = integrator._tangent_turned(r, p, vel, lam, mm, jac, q0, cm.pint, cm.pflt, m, tabs, inputs, zero,
+                                   2.6e-4, 2.6e-7, turn)
+    got = integrator._refreshed(s[:n, :n] - mm, mm, jac, turn, np.zeros((3, 3)))
+    jl = np.zeros((3, 3))
+    size = np.abs(s)
+    size[:n, :n] = np.maximum(size[:n, :n], np.abs(mm))
+    for b in range(nb):  # the constraint rows' terms: |Phi_q| |J_l| on the rotation columns
+        integrator._left_jacobian(*turn[b], jl)
+        c = slice(6 * b + 3, 6 * b + 6)
+        size[n:, c] = np.maximum(size[n:, c], np.abs(jac[:, c]) @ np.abs(jl))
+    assert np.all(np.abs(got - s) <= 8 * 2.2e-16 * size)
+    assert np.max(np.abs(s[n:, :n] - jac)) > 1e-6 * np.max(np.abs(jac))  # J_l is there: the rows are turned
+
+
+def test_partial_refresh_in_the_loop_lands_where_a_fresh_matrix_does():
+    """The time loop refreshes the iteration matrix partly (the mass matrix and the constraint blocks at the
+    iterate, the stiffness part of the last tangent, refactored in the last pivots: roadload.mbs._sparse_lu
+    .refactor_into). The matrix only steers the Newton iteration: the accepted state must satisfy the same
+    residual test. Second method: the same drive with a fresh tangent at every step (refresh = 1) and the
+    tolerance 100 times tighter (1e-10), the Belgian block at 30 km/h for 1 s.
+
+    Tolerance: both runs stop at a residual test, the default at a force residual of 1e-8 of the largest force,
+    so they differ by what that leaves. The loop without the partial refresh (a full tangent only, the code
+    before it) is 2.9e-5 of an item's peak from this reference; with it, 1.0e-5 (peaks of at least 10 N,
+    10 N m, per item's forces and moments). The bound 1e-4 is 3.5 times the full-tangent loop's own distance; a
+    wrong solve would leave a residual that fails the acceptance test (the run stops) or loads off by O(1)."""
+    from roadload import car
+    from roadload.car._roads import belgian_block_surface
+
+    vehicle = car.build_vehicle(car.load_vehicle(ROOT / "examples" / "models" / "vehicle_saloon.toml"))
+    road = belgian_block_surface(18.0, 0.01, 1, 1.56, x0=2.0, lead_in=5.75)
+    loops = []
+    advance = TimeLoop._advance_rows
+
+    def counted(loop, *args, **kwargs):
+        loops.append(loop)
+        return advance(loop, *args, **kwargs)
+
+    TimeLoop._advance_rows = counted
+    try:
+        run = car.simulate(vehicle, road, 1.0, 1e-3, speed=30.0 / 3.6)
+        partials = int(loops[-1]._state[12][5])
+        reference = car.simulate(vehicle, road, 1.0, 1e-3, speed=30.0 / 3.6, tol=1e-10, refresh=1)
+    finally:
+        TimeLoop._advance_rows = advance
+    assert partials > 20  # the partial refresh ran (78 times in this run)
+    worst = 0.0
+    for name in reference.loads:
+        if name == "steer":
+            continue
+        got, want = run.loads[name].data[:, :6], reference.loads[name].data[:, :6]
+        for cols in (slice(0, 3), slice(3, 6)):
+            peak = max(np.max(np.abs(want[:, cols])), 10.0)
+            worst = max(worst, np.max(np.abs(got[:, cols] - want[:, cols])) / peak)
+    assert worst < 1e-4

@@ -43,9 +43,20 @@ block's steps fail; 5 and 7 rather than 4 and 6 since an iteration costs ~25 us 
 rebuild: the Belgian block 3.96 iterations a step and 58 rebuilds in 3000 steps against 3.26 and 183,
 14 % less time); LU with threshold partial pivoting in the minimum degree order of the run's
 first matrix, its zeros skipped
-(:mod:`roadload.mbs._sparse_lu`). ``counters[3]`` of the carried state counts the rebuilds, ``counters[4]``
-is the step of the last one. A fully driven model
-(as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre
+(:mod:`roadload.mbs._sparse_lu`). Between rebuilds the matrix is refreshed in part (:func:`_refreshed`):
+the mass matrix and the constraint blocks (Phi_q J_l, Phi_q^T) at the iterate on the last tangent's
+stiffness and damping part, factored again in the last factorisation's pivots
+(:func:`roadload.mbs._sparse_lu.refactor_into`, ~1/7 of a fresh LU; a fresh one when its guard
+refuses), at a step's first iteration when the last step needed more than one correction and the last
+refresh is :data:`PARTIAL_EVERY` steps old, and at a step's :data:`PARTIAL_AT`-th iteration. On the
+Belgian block a stale matrix's iterations come mostly from its constraint blocks (the suspension's
+joints turn with the travel): with a current Phi_q and mass matrix on a 120-step-old stiffness part,
+2.7 corrections a step against 4.2 for the stale matrix and 1.9 for a fresh tangent (a replay of 60
+steps); in the loop 3.25 corrections a step and 13 rebuilds with 242 refreshes in 3000 steps, against
+3.96 and 58, ~30 % less time. ``counters[3]`` of the carried state counts the rebuilds, ``counters[4]``
+is the step of the last one, ``counters[5]`` counts the partial refreshes and ``counters[6]`` is the
+step of the last refresh of either kind; the state's last array is the last tangent's stiffness part.
+A fully driven model (as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre
 and the rack) takes the same residual through :mod:`roadload.mbs._driven` instead: Newton on
 the positions with a fresh LU of the square Phi_q, then the multipliers by one solve (the force
 rows are linear in them), 1.0 corrections a step where the stale iteration matrix took 3. A step that does not
@@ -91,6 +102,11 @@ CONTACT_FRAME = -2
 #: the corner's size, far above round-off) costs a second correction on a few steps only.
 DRIVEN_POSITION_TOL = 1e-12
 OK, SINGULAR, NO_CONVERGENCE, NOT_FINITE, STEP_TOO_LARGE = 0, 1, 2, 3, 4
+#: the iteration matrix's partial refresh (:func:`_refreshed`): at a step's first iteration when the last step
+#: needed more than one correction and the last refresh (partial or full) is this many steps old, and at a
+#: step's 4th iteration (:data:`PARTIAL_AT`) when this step has not refreshed it yet
+PARTIAL_EVERY = 16
+PARTIAL_AT = 4
 
 
 def alpha_parameters(rho_inf: float) -> tuple[float, float, float, float]:
@@ -327,6 +343,33 @@ def _tangent_turned(r, p, vel, lam, mm, jac, q0, pint, pflt, m, tabs, road_z, ro
 
 
 @njit(cache=True)
+def _refreshed(stiff, mm, jac, turn, jl):
+    """The iteration matrix with the last tangent's stiffness and damping part ``stiff`` (n, n) and the
+    current mass matrix and constraint blocks: [[M + stiff, Phi_q^T], [Phi_q J_l, 0]] (J_l per body at its
+    rotation increment ``turn``, as in :func:`_tangent_turned`); ``jl`` (3, 3) scratch."""
+    n = stiff.shape[0]
+    m = jac.shape[0]
+    s = np.zeros((n + m, n + m))
+    for i in range(n):
+        for j in range(n):
+            s[i, j] = mm[i, j] + stiff[i, j]
+    for row in range(m):
+        for j in range(n):
+            s[j, n + row] = jac[row, j]
+            s[n + row, j] = jac[row, j]
+    for b in range(n // 6):
+        if turn[b, 0] == 0.0 and turn[b, 1] == 0.0 and turn[b, 2] == 0.0:
+            continue
+        _left_jacobian(turn[b, 0], turn[b, 1], turn[b, 2], jl)
+        for row in range(m):
+            c = 6 * b + 3
+            x0, x1, x2 = jac[row, c], jac[row, c + 1], jac[row, c + 2]
+            for e in range(3):
+                s[n + row, c + e] = x0 * jl[0, e] + x1 * jl[1, e] + x2 * jl[2, e]
+    return s
+
+
+@njit(cache=True)
 def _left_jacobian(tx, ty, tz, out):
     """out (3, 3) = J_l(t) = I + (1 - cos a) / a^2 [t x] + (a - sin a) / a^3 [t x]^2, a = |t|: the left Jacobian
     of SO(3), exp((t + d)^) = exp((J_l d)^) exp(t^) to first order in d (series below a = 1e-4 rad)."""
@@ -461,12 +504,15 @@ def new_state(r, p, vel, acc, a0, lam) -> tuple:
     """The carried state of the time loop at step 0 (see :func:`advance`): a tuple of arrays.
 
     (r (nb, 3), p (nb, 4), v (6 nb), a (6 nb) pseudo-acceleration, q'' (6 nb), lambda (m), q'' and
-    lambda one and two steps back, the LU factors of the iteration matrix in its fill-reducing order
-    (:mod:`roadload.mbs._sparse_lu`), its row pivots then that order (2 (6 nb + m)), and the
+    lambda one and two steps back, the LU factors of the last dense factorisation of the iteration matrix
+    in its fill-reducing order (:mod:`roadload.mbs._sparse_lu`; a partial refresh's factors, made in that
+    factorisation's pivots, live only in the compressed copy the time loop carries beside the state), its
+    row pivots then that order (2 (6 nb + m)), and the
     counters (steps done, LU present, Newton iterations of the last step, rebuilds of the iteration
-    matrix so far, the step of the last rebuild)). Everything the loop
-    reads from one step to the next is in it, so blocks in sequence give the one-block result
-    bit for bit."""
+    matrix so far, the step of the last rebuild, partial refreshes so far, the step of the last refresh),
+    and the last tangent's stiffness and damping part (6 nb, 6 nb), S less M). Everything the loop
+    reads from one step to the next is in it or in that compressed copy, so blocks in sequence give the
+    one-block result bit for bit."""
     nb = r.shape[0]
     n, m = 6 * nb, lam.shape[0]
     acc = np.ascontiguousarray(acc, dtype=float).copy()
@@ -474,7 +520,7 @@ def new_state(r, p, vel, acc, a0, lam) -> tuple:
     return (np.ascontiguousarray(r, dtype=float).copy(), np.ascontiguousarray(p, dtype=float).copy(),
             np.ascontiguousarray(vel, dtype=float).reshape(-1).copy(), np.asarray(a0, float).copy(),
             acc, lam, acc.copy(), lam.copy(), acc.copy(), lam.copy(), np.zeros((n + m, n + m)),
-            np.concatenate((np.arange(n + m), np.arange(n + m))), np.zeros(5, dtype=np.int64))
+            np.concatenate((np.arange(n + m), np.arange(n + m))), np.zeros(7, dtype=np.int64), np.zeros((n, n)))
 
 
 @njit(cache=True)
@@ -497,7 +543,7 @@ def first_outputs(r, p, vel, lam, pint, pflt, tabs, drive0, drive_vel0, road_z0,
 
 @njit(cache=True, nogil=True)  # nogil: run by roadload._io.interruptible, a signal is not deferred to its end
 def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, st_lamp2, st_lu, st_piv,
-            counters, st_factors, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
+            counters, st_stiff, st_factors, room, sym, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
             h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt, out, monitor,
             keep_q, keep_acc, keep_lam, max_error):
     """Advance ``drive.shape[0]`` steps of size h from the carried state (:func:`new_state`).
@@ -511,6 +557,11 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     memory (the deflections in their rows of ``rflt``, ``roadload.mbs._rolling``) moves with every
     accepted step, failure or not: the caller (:class:`roadload.mbs.TimeLoop`) writes it before the
     block and keeps it only from a block that succeeded.
+
+    ``st_factors`` are the current factors' compressed copy (read by the solves, replaced at the block's end
+    when the matrix changed in it), ``room`` the room a partial refresh factors into and ``sym`` the fill of
+    the model's structure in the last pivots (:func:`roadload.mbs._sparse_lu.symbolic_into`, redone when
+    the pivots changed): both scratch, carried by the caller.
 
     ``a`` is the pseudo-acceleration, started at q''(t0 + (alpha_m - alpha_f) h) (Arnold & Bruels
     2007, sec. 4: avoids the O(h) start-up error of the multipliers). The predictor
@@ -558,6 +609,11 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     last_iters = counters[2]
     rebuilds = counters[3]
     built_at = counters[4]
+    partials = counters[5]
+    refreshed_at = counters[6]
+    stiff = st_stiff  # the last tangent's K and C part (S less M): read only, a rebuild makes a new one
+    factored = False  # a dense factorisation in this block (its LU is carried in st_lu)
+    jl = np.zeros((3, 3))
     jlu, jpiv = lu[:n, :n], piv[:n]
     work = np.zeros(n)
     r1, p1 = r.copy(), p.copy()
@@ -658,12 +714,35 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                     perm = sparse_lu.min_degree_order(s, nb)
                 rebuilds += 1
                 built_at = k
+                refreshed_at = k
                 lu, piv, ok = sparse_lu.factor(sparse_lu.permuted(s, perm))  # threshold partial pivoting
                 if not ok:
                     return SINGULAR, k, int(np.argmax(np.abs(res)))
                 factors = sparse_lu.compress(lu)
+                stiff = s[:n, :n] - mm
                 rebuilt = True
                 have_lu = True
+                factored = True
+            elif ((it == 0 and last_iters > 1 and k - refreshed_at >= PARTIAL_EVERY)
+                  or (it == PARTIAL_AT and refreshed_at != k)):
+                # the current mass matrix and constraint blocks on the last tangent's stiffness part, in the
+                # last factorisation's pivots (the fill of the model's structure for them once per pivots)
+                mm = mass_matrix(frames, masses, inertia)
+                s = _refreshed(stiff, mm, jac, dq.reshape((nb, 6))[:, 3:], jl)
+                partials += 1
+                refreshed_at = k
+                ok = sparse_lu.refactor_into(s, perm, piv, sym, room)
+                if not ok and sparse_lu.symbolic_into(perm, piv, sym):
+                    ok = sparse_lu.refactor_into(s, perm, piv, sym, room)
+                if ok:
+                    factors = room
+                else:  # the guard: pivots of their own
+                    lu, piv, ok = sparse_lu.factor(sparse_lu.permuted(s, perm))
+                    if not ok:
+                        return SINGULAR, k, int(np.argmax(np.abs(res)))
+                    factors = sparse_lu.compress(lu)
+                    factored = True
+                rebuilt = True
             for i in range(n + m):
                 res[i] = -res[i]
             sparse_lu.solve_into(factors, piv, perm, res, x, work_lu)
@@ -716,8 +795,10 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     st_lamp2[:] = lam_prev2
     if rebuilt:
         sparse_lu.copy_factors(factors, st_factors)
-    if rebuilt or fully_driven:
+    if factored or fully_driven:
         st_lu[:, :] = lu
+    if rebuilds > counters[3]:  # a full rebuild in this block: its stiffness part is carried
+        st_stiff[:, :] = stiff
     st_piv[:size] = piv
     st_piv[size:] = perm
     counters[0] = k0 + steps
@@ -725,6 +806,8 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     counters[2] = last_iters
     counters[3] = rebuilds
     counters[4] = built_at
+    counters[5] = partials
+    counters[6] = refreshed_at
     return OK, k0 + steps, -1
 
 

@@ -264,6 +264,13 @@ GROUP = 16
 
 
 @njit(cache=True)
+def _in_chassis_axes(rot, k, i, x0, x1, x2):
+    """Component i of ``A^T x`` at step k (``rot`` (n, 3, 3): A per step), summed as numpy's einsum
+    ``kji,kj->ki`` does: from a zeroed output (a -0 product gives +0), the terms in order."""
+    return 0.0 + rot[k, 0, i] * x0 + rot[k, 1, i] * x1 + rot[k, 2, i] * x2
+
+
+@njit(cache=True)
 def _load_histories(loads, items, turn, rot, out):
     """Items ``items`` of ``loads`` (n, items, 7) as histories ``out[g]`` (n, 8): force and moment in chassis
     axes ``A^T f`` where ``turn`` (``rot`` (n, 3, 3): A per step), else as they are; the force's magnitude;
@@ -276,7 +283,7 @@ def _load_histories(loads, items, turn, rot, out):
                 f0, f1, f2 = loads[k, item, part], loads[k, item, part + 1], loads[k, item, part + 2]
                 if turn[g]:
                     for i in range(3):
-                        out[g, k, part + i] = 0.0 + rot[k, 0, i] * f0 + rot[k, 1, i] * f1 + rot[k, 2, i] * f2
+                        out[g, k, part + i] = _in_chassis_axes(rot, k, i, f0, f1, f2)
                 else:
                     out[g, k, part], out[g, k, part + 1], out[g, k, part + 2] = f0, f1, f2
             x0, x1, x2 = out[g, k, 0], out[g, k, 1], out[g, k, 2]
@@ -301,7 +308,7 @@ def _point_accelerations(accelerations, states, c, rho, rot, out):
         a1 = accelerations[k, 6 * c + 1] + (al2 * r0 - al0 * r2) + (om2 * u0 - om0 * u2)
         a2 = accelerations[k, 6 * c + 2] + (al0 * r1 - al1 * r0) + (om0 * u1 - om1 * u0)
         for i in range(3):
-            out[k, i] = 0.0 + rot[k, 0, i] * a0 + rot[k, 1, i] * a1 + rot[k, 2, i] * a2
+            out[k, i] = _in_chassis_axes(rot, k, i, a0, a1, a2)
 
 
 @njit(cache=True)
@@ -313,7 +320,7 @@ def _relative_motion(rot, states, w, c, design, out):
         d1 = states[k, w, 1] - states[k, c, 1]
         d2 = states[k, w, 2] - states[k, c, 2]
         for i in range(3):
-            out[k, i] = (0.0 + rot[k, 0, i] * d0 + rot[k, 1, i] * d1 + rot[k, 2, i] * d2) - design[i]
+            out[k, i] = _in_chassis_axes(rot, k, i, d0, d1, d2) - design[i]
 
 
 def _motion(rot: np.ndarray, chassis: np.ndarray, acc: np.ndarray, commands: np.ndarray, rate: float) -> Signal:

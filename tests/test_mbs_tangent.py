@@ -188,6 +188,14 @@ def _turned(p, b, turn):
     return out
 
 
+def _rolling_arrays():
+    """The car rolling on a level road (:func:`_car_running`) as the kernels take it: (system, compiled model,
+    r, p, velocities, multipliers, the inputs row), the arrays contiguous float64."""
+    system, state, vel, lam, inputs, _ = _car_running(level=True)
+    r, p, vel = (np.ascontiguousarray(a, dtype=float) for a in (state.r, state.p, vel))
+    return system, system.model, r, p, vel, lam, inputs
+
+
 def test_turned_tangent_is_the_derivative_along_the_step_increment():
     """The time loop's iteration matrix is taken with respect to the step's increments: the iterate is
     p = quat(delta pi) (x) p_n (a Lie-group update), so d(delta pi) turns a body by J_l(delta pi) d(delta pi)
@@ -203,20 +211,16 @@ def test_turned_tangent_is_the_derivative_along_the_step_increment():
     x scale / eps, scale the largest force or reaction). 1e-6 of each column's largest entry plus that
     bound holds both with margin, against a 1.5 % (|delta pi| / 2) error of the rotation columns
     without J_l, which the test also shows."""
-    system, state, vel, lam, inputs, _ = _car_running(level=True)
-    cm = system.model
+    system, cm, r, p_n, vel, lam, inputs = _rolling_arrays()
     nb, m = cm.nb, cm.m
     n = 6 * nb
     tabs, zero = system.tabs, np.zeros(system.n_inputs)
     rng = np.random.default_rng(5)
     turn = rng.normal(0.0, 1.0, (nb, 3))
     turn *= 0.03 / np.linalg.norm(turn, axis=1)[:, None]
-    r = np.ascontiguousarray(state.r, dtype=float)
-    p_n = np.ascontiguousarray(state.p, dtype=float)
     p = p_n.copy()
     for b in range(nb):
         p = _turned(p, b, turn[b])
-    vel = np.ascontiguousarray(vel, dtype=float)
     t = np.zeros((12, 3))
 
     def residual(p_at):
@@ -264,16 +268,12 @@ def test_refreshed_matrix_at_the_tangent_state_is_the_tangent():
     constraint rows are Phi_q J_l in one product where the tangent adds Phi_q (J_l - I) to Phi_q, a
     rounding of each of three terms. 8 ulp (8 x 2.2e-16) of each entry's magnitude, or of the largest
     of its terms, holds both; a missing block or J_l, or a transposed block, is off by O(1) of the entry."""
-    system, state, vel, lam, inputs, _ = _car_running(level=True)
-    cm = system.model
+    system, cm, r, p, vel, lam, inputs = _rolling_arrays()
     nb, m = cm.nb, cm.m
     n = 6 * nb
     tabs, zero = system.tabs, np.zeros(system.n_inputs)
     rng = np.random.default_rng(7)
     turn = rng.normal(0.0, 0.01, (nb, 3))
-    r = np.ascontiguousarray(state.r, dtype=float)
-    p = np.ascontiguousarray(state.p, dtype=float)
-    vel = np.ascontiguousarray(vel, dtype=float)
     frames = kernels.body_frames(p)
     jac, phi = np.zeros((m, n)), np.zeros(m)
     fastpath.constraints_into(r, frames, cm.pint, cm.pflt, np.zeros(max(1, m)), phi, jac, np.zeros((12, 3)))

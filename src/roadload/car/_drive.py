@@ -52,6 +52,15 @@ CAR_LEVEL = ("rack_housing", "steer")
 #: predictor (3, -3, 1) carries an alternating error into the next step 7 times over (with a linear one, 3 times:
 #: 1e-3 at 1e-6, for 18 % more corrections at 1e-8 on that drive).
 NEWTON_TOL = 1e-8
+#: the car's predicted Newton test: a step also ends on one more correction, not evaluated, once the force
+#: residual that correction would leave, predicted from the iteration's contraction (roadload.mbs._integrator), is
+#: below this many times the tolerance. It saves the evaluation that would only confirm the test: on the Belgian
+#: block at 30 km/h 3.38 evaluations a step against 4.25 (10 % less time); the Newton error becomes 2.0e-3 of the
+#: step's own error at most (6.4e-4 without; the bound is 1e-2: tests/test_mbs_tangent.py), and 3.9e-5 of a peak
+#: where it was 1.0e-5. On a smooth road the steps end on the evaluated test after one correction, as before (a
+#: 20 mm bump at 10 m/s: the tie rod 3.8e-6 of its peak from a tight run after the bump, 3.9e-6 without).
+#: 1 (the predicted residual below the tolerance itself) saved half as much: 3.53 evaluations a step.
+NEWTON_PREDICTED = 10.0
 #: the car's rebuild age (steps): the iteration matrix is rebuilt when it is this old, and at a quarter of it after
 #: a step of more than one correction (besides the rebuilds after a step of more than 5 iterations and from a
 #: step's 7th). Between rebuilds the partial refresh keeps its mass matrix and constraint blocks current, and the
@@ -95,7 +104,8 @@ def steering_ratio(vehicle, delta: float = 0.002) -> float:
 
 def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=None, steer=None,
              control_rate: float = 100.0, frame: str = "chassis", outputs=None, rho_inf: float = 0.8,
-             tol: float = NEWTON_TOL, refresh: int = REFRESH_AGE, speed_gains: tuple[float, float] = (2.0, 1.0),
+             tol: float = NEWTON_TOL, predicted: float = NEWTON_PREDICTED, refresh: int = REFRESH_AGE,
+             speed_gains: tuple[float, float] = (2.0, 1.0),
              progress=None) -> VehicleResult:
     """Drive the car over ``surface`` for ``duration`` seconds: load histories at every part.
 
@@ -127,8 +137,12 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
         Spectral radius of the integrator at infinite frequency.
     tol : float
         Newton tolerance on the force residual relative to the largest force (1e-8: the Newton error is
-        6e-4 of the 1 kHz step's own error on the Belgian block; looser leaves the multipliers' loads
-        alternating at the step rate on smooth stretches).
+        2e-3 of the 1 kHz step's own error on the Belgian block with the default ``predicted``, 6e-4 without;
+        looser leaves the multipliers' loads alternating at the step rate on smooth stretches).
+    predicted : float
+        A step also ends on one more correction, not evaluated, when the force residual it would leave, predicted
+        from the iteration's contraction, is below this many times ``tol`` (10: one evaluation in five saved on
+        the Belgian block; 0 evaluates every step's last correction).
     refresh : int
         Age (steps) at which the iteration matrix is rebuilt (also at a quarter of it after a step that needed
         more than one Newton correction); 4000: between rebuilds its mass matrix and constraint blocks are
@@ -182,7 +196,8 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
     zeros = np.zeros((2, system.n_drivers))
     loop, first, first_monitor = TimeLoop.start(
         system, step, (zeros, zeros, zeros), None, np.zeros((2, len(system.torques))), frame="global",
-        outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh, state=statics.state,
+        outputs=outputs, rho_inf=rho_inf, tol=tol, predicted=predicted, refresh=refresh,
+        state=statics.state,
         equilibrate=False, velocity=_rolling_velocity(vehicle, cm, v0, statics.wheel_loads))
     loads = np.empty((n_steps + 1, len(loop.names), 7))
     monitor = np.empty((n_steps + 1, 4))
@@ -233,7 +248,8 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
                 raise InputError(f"{failure}: the road does not hold the car's path; lengthen or widen the road, "
                                  f"or drive a shorter duration") from None
             loop = _finer_block(loop, failure, (rack, s, sd), torques[rows], (loads[out], monitor[out], keep),
-                                t, dict(frame="global", outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh))
+                                t, dict(frame="global", outputs=outputs, rho_inf=rho_inf, tol=tol,
+                                                        predicted=predicted, refresh=refresh))
         driver.append((controller.profile.speed(t), total, angle))
         rack, rack_rate = target_rack, sd[-1, 0]
         done += n

@@ -61,6 +61,15 @@ step of the last refresh of either kind; the state's last array is the last tang
 A step is accepted after at least one correction: a predictor that already meets the residual test is still
 corrected once (the car on a level road at its tolerance of 1e-8: the 2 steps in 1000 accepted on the predictor
 alone left a tie rod's load 1e-4 of its peak (0.024 N) from a tight run, corrected once 1e-5).
+With ``predicted`` > 0 a step also ends on a correction it does not evaluate: once the position test is met and
+the force residual f_k predicted after the next correction, theta f_k with the contraction theta = f_k / f_(k-1)
+of the last two iterations, is below ``predicted`` times the tolerance (``predicted tol`` of the largest force),
+that correction is made and the step accepted at its state (the contact records, read by the outputs and the
+tyres' slip memory, stay those of the last evaluation, one correction before). It saves the evaluation that would
+only confirm the test: on the car's Belgian block at ``predicted`` = 10 (``tol`` 1e-8) 3.38 evaluations a step
+against 4.25, 10 % less time; the residual the unchecked correction leaves (evaluated in a trial build) was
+0.3 ``tol`` in the median, above ``tol`` on a quarter of the steps so ended, 74 ``tol`` at most. Zero (the
+default) keeps every step to the evaluated test.
 A fully driven model (as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre
 and the rack) takes the same residual through :mod:`roadload.mbs._driven` instead: Newton on
 the positions with a fresh LU of the square Phi_q, then the multipliers by one solve (the force
@@ -621,7 +630,7 @@ def first_outputs(r, p, vel, lam, pint, pflt, tabs, drive0, drive_vel0, road_z0,
 @njit(cache=True, nogil=True)  # nogil: run by roadload._io.interruptible, a signal is not deferred to its end
 def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, st_lamp2, st_lu, st_piv,
             counters, st_stiff, st_factors, room, sym, refreshed, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
-            h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt, out, monitor,
+            h, am, af, beta, gamma, tol, predicted, max_iter, refresh, oint, oflt, out, monitor,
             keep_q, keep_acc, keep_lam, max_error):
     """Advance ``drive.shape[0]`` steps of size h from the carried state (:func:`new_state`).
 
@@ -723,8 +732,10 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
         for i in range(m):
             lam1[i] = c0 * lam[i] + c1 * lam_prev[i] + c2 * lam_prev2[i]
         converged = False
+        unchecked = False  # the step's last correction taken without evaluating its state (module docstring)
         it = 0
         scale = 1.0
+        last_f = 0.0  # the last iteration's force residual
         for it in range(max_iter + 1):
             for i in range(n):
                 a1[i] = ((1.0 - af) * qdd[i] + af * acc[i] - am * a[i]) / (1.0 - am)
@@ -733,6 +744,8 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
             fastpath.increment_into(r, p, dq, r1, p1)
             fastpath.frames_into(p1, frames)
             v2 = v1.reshape((nb, 6))
+            if unchecked:
+                break
             fastpath.constraints_into(r1, frames, pint, pflt, drive[j], phi, jac, t)
             forces_records_into(r1, frames, v2, tabs, road_z[j], road_v[j], q0, t, records)
             fastpath.mass_action_into(frames, masses, inertia, qdd, mq)
@@ -777,14 +790,22 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
                 for i in range(n):
                     qdd[i] += x[i]
                 continue
-            if fmax < tol * scale and pmax < 1e-10 and it > 0:  # at least one correction (module docstring)
-                converged = True
-                break
+            if pmax < 1e-10 and it > 0:  # at least one correction (module docstring)
+                if fmax < tol * scale:
+                    converged = True
+                    break
+                if fmax * fmax < predicted * tol * scale * last_f and it < max_iter:
+                    # theta f < predicted tol scale with theta = f / f_last, the contraction: the residual the next
+                    # correction leaves, predicted; that correction ends the step, unchecked
+                    converged = unchecked = True
+            last_f = fmax
             if it == max_iter:
                 break
             age = k - built_at
-            if not have_lu or it >= 7 or (it == 0 and (last_iters > 5 or age >= refresh
-                                                       or (last_iters > 1 and 4 * age >= refresh))):
+            if unchecked:
+                pass  # the correction in the current factors
+            elif not have_lu or it >= 7 or (it == 0 and (last_iters > 5 or age >= refresh
+                                                         or (last_iters > 1 and 4 * age >= refresh))):
                 mm = mass_matrix(frames, masses, inertia)
                 s = _tangent_turned(r1, p1, v2, lam1, mm, jac, q0, pint, pflt, m, tabs, road_z[j],
                                     road_v[j], gp, bp, dq.reshape((nb, 6))[:, 3:])

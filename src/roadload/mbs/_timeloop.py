@@ -107,7 +107,8 @@ class TimeLoop:
     def start(cls, system: DynamicSystem, step: float, drive=None, road=None, torque=None, *, t0: float = 0.0,
               frame: str = "global", outputs=None, rho_inf: float = 0.8, tol: float = 1e-8, max_iter: int = 25,
               refresh: int = 1000, state: State | None = None, equilibrate: bool = True, velocity=None,
-              max_error: float = 0.0, tyre_memory=None) -> tuple[TimeLoop, np.ndarray, np.ndarray]:
+              max_error: float = 0.0, tyre_memory=None,
+              predicted: float = 0.0) -> tuple[TimeLoop, np.ndarray, np.ndarray]:
         """The consistent start at t0 and the outputs of step 0.
 
         The rolling tyres' transient slip memory starts at the steady state of the starting motion (a
@@ -131,6 +132,10 @@ class TimeLoop:
             The rolling tyres' deflections and their rates (u, du/dt, v, dv/dt), m and m/s, shape
             ``(n_rolling_tyres, 4)``, to start from (:meth:`tyre_memory`); default the steady state
             of the starting motion.
+        predicted : float
+            A step also ends on one more correction, not evaluated, when the force residual it would leave,
+            predicted from the Newton iteration's contraction, is below this many times ``tol``
+            (:mod:`roadload.mbs._integrator`); 0 (the default) evaluates every step's last correction.
 
         Returns
         -------
@@ -166,15 +171,15 @@ class TimeLoop:
         rflt[:, MEM_COL:MEM_COL + MEMORY] = memory
         try:
             loop, out, monitor = cls._start_from(system, step, t0, state, vel, (s, sd, sdd), (road_z, road_v),
-                                                 (names, oint, oflt), rho_inf, tol, max_iter, refresh, max_error,
-                                                 memory)
+                                                 (names, oint, oflt), rho_inf, tol, predicted, max_iter,
+                                                 refresh, max_error, memory)
         finally:
             rflt[:, STEP_COL] = 0.0
         return loop, out, monitor
 
     @classmethod
-    def _start_from(cls, system, step, t0, state, vel, drive, road, table, rho_inf, tol, max_iter, refresh,
-                    max_error, memory):
+    def _start_from(cls, system, step, t0, state, vel, drive, road, table, rho_inf, tol, predicted, max_iter,
+                    refresh, max_error, memory):
         """The consistent accelerations, step 0's outputs and the loop, from the assembled ``state`` and
         consistent ``vel`` (:meth:`start`)."""
         cm = system.model
@@ -204,7 +209,8 @@ class TimeLoop:
         monitor = np.zeros((1, 4))
         integrator.first_outputs(state.r, state.p, vel, lam, cm.pint, cm.pflt, system.tabs, s[0], sd[0],
                                  road_z[0], road_v[0], oint, oflt, out[0], monitor[0])
-        params = (float(step), am, af, beta, gamma, float(tol), int(max_iter), int(refresh), float(max_error))
+        params = (float(step), am, af, beta, gamma, float(tol), float(predicted), int(max_iter), int(refresh),
+                  float(max_error))
         loop = cls(system, step, t0, names, oint, oflt, params,
                    integrator.new_state(state.r, state.p, vel, acc, a0, lam), memory)
         return loop, out, monitor
@@ -338,7 +344,7 @@ class TimeLoop:
         system = self.system
         cm = system.model
         n = s.shape[0]
-        h, am, af, beta, gamma, tol, max_iter, refresh, max_error = self._params
+        h, am, af, beta, gamma, tol, predicted, max_iter, refresh, max_error = self._params
         system.clear_surface_flag()
         rflt = system.tabs[14]  # the tyres' transient slip: this loop's step and memory, for this block
         rflt[:, STEP_COL] = h
@@ -348,8 +354,9 @@ class TimeLoop:
             # DIRECT_STEPS steps (a driver's update interval) ends sooner than that and runs directly
             status, k, row = interruptible(
                 integrator.advance, *self._state, self._factors, self._room, self._symbolic, self._refreshed,
-                cm.pint, cm.pflt, cm.m, system.tabs, s, sd, road_z, road_v, h, am, af, beta, gamma, tol, max_iter,
-                refresh, self._oint, self._oflt, out, monitor, *keep, max_error, direct=n <= DIRECT_STEPS)
+                cm.pint, cm.pflt, cm.m, system.tabs, s, sd, road_z, road_v, h, am, af, beta, gamma, tol,
+                predicted, max_iter, refresh, self._oint, self._oflt, out, monitor, *keep, max_error,
+                direct=n <= DIRECT_STEPS)
         finally:
             rflt[:, STEP_COL] = 0.0  # outside a block the tables give the steady-state slips
         if status == integrator.OK:  # a failed block leaves the memory at the block's start

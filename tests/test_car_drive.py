@@ -188,11 +188,9 @@ def test_a_symmetric_car_on_a_symmetric_road_loads_both_sides_alike(saloon):
     system, that a bump 20 mm high does not amplify by more than a few hundred. The run takes the Newton
     tolerance 1e-10 (the default 1e-8 lets most steps stop after one correction with a residual just under
     it, not mirrored between the sides: 6.5e-6 of a channel's peak measured, the solver's freedom rather
-    than the model's symmetry, which is what this test checks), and evaluates every step's last correction
-    (predicted = 0: the default's unchecked last correction, on a residual predicted from the contraction, left
-    1.1e-3 of the peak of a channel whose peak is small, the same freedom)."""
+    than the model's symmetry, which is what this test checks)."""
     road = event_surface(30.0, 0.01, [RoadEvent("bump", 4.0, 0.6, 0.02, track="both")], 1.56, lead_in=5.0)
-    run = simulate(saloon, road, 1.0, 1e-3, speed=10.0, tol=1e-10, predicted=0.0)
+    run = simulate(saloon, road, 1.0, 1e-3, speed=10.0, tol=1e-10)
     worst = {}
     for left, right in (("fl", "fr"), ("rl", "rr")):
         loads_l, loads_r = run.corner(left), run.corner(right)

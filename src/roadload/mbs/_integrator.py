@@ -64,8 +64,9 @@ alone left a tie rod's load 1e-4 of its peak (0.024 N) from a tight run, correct
 With ``predicted`` > 0 a step also ends on a correction it does not evaluate: once the position test is met and
 the force residual f_k predicted after the next correction, theta f_k with the contraction theta = f_k / f_(k-1)
 of the last two iterations, is below ``predicted`` times the tolerance (``predicted tol`` of the largest force),
-that correction is made and the step accepted at its state (the contact records, read by the outputs and the
-tyres' slip memory, stay those of the last evaluation, one correction before). It saves the evaluation that would
+that correction is made and the step accepted at its state (with Phi and Phi_q there, for the joints' loads
+and the monitor; the contact records, read by the outputs and the tyres' slip memory, stay those of the last
+evaluation, one correction before: 5 us a step more would make them again). It saves the evaluation that would
 only confirm the test: on the car's Belgian block at ``predicted`` = 10 (``tol`` 1e-8) 3.38 evaluations a step
 against 4.25, 10 % less time; the residual the unchecked correction leaves (evaluated in a trial build) was
 0.3 ``tol`` in the median, above ``tol`` on a quarter of the steps so ended, 74 ``tol`` at most. Zero (the
@@ -744,7 +745,8 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
             fastpath.increment_into(r, p, dq, r1, p1)
             fastpath.frames_into(p1, frames)
             v2 = v1.reshape((nb, 6))
-            if unchecked:
+            if unchecked:  # the joints' loads (Phi_q^T lambda) and the monitor at the accepted state
+                fastpath.constraints_into(r1, frames, pint, pflt, drive[j], phi, jac, t)
                 break
             fastpath.constraints_into(r1, frames, pint, pflt, drive[j], phi, jac, t)
             forces_records_into(r1, frames, v2, tabs, road_z[j], road_v[j], q0, t, records)

@@ -64,9 +64,8 @@ alone left a tie rod's load 1e-4 of its peak (0.024 N) from a tight run, correct
 With ``predicted`` > 0 a step also ends on a correction it does not evaluate: once the position test is met and
 the force residual f_k predicted after the next correction, theta f_k with the contraction theta = f_k / f_(k-1)
 of the last two iterations, is below ``predicted`` times the tolerance (``predicted tol`` of the largest force),
-that correction is made and the step accepted at its state (with Phi and Phi_q there, for the joints' loads
-and the monitor; the contact records, read by the outputs and the tyres' slip memory, stay those of the last
-evaluation, one correction before: 5 us a step more would make them again). It saves the evaluation that would
+that correction is made and the step accepted at its state, with Phi, Phi_q (the joints' loads, the monitor)
+and the tyres' contact records (their outputs and slip memory) made again there. It saves the evaluation that would
 only confirm the test: on the car's Belgian block at ``predicted`` = 10 (``tol`` 1e-8) 3.38 evaluations a step
 against 4.25, 10 % less time; the residual the unchecked correction leaves (evaluated in a trial build) was
 0.3 ``tol`` in the median, above ``tol`` on a quarter of the steps so ended, 74 ``tol`` at most. Zero (the
@@ -868,7 +867,8 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
         monitor[j, 3] = err
         _flush_tiny(a1)
         _flush_tiny(qdd)
-        moved = _flush_tiny(v1) + _flush_tiny(r1.reshape(-1))  # the accepted state is not the one evaluated
+        # a flushed r or v, or an unchecked last correction: the accepted state is not the one evaluated
+        moved = _flush_tiny(v1) + _flush_tiny(r1.reshape(-1)) + (1 if unchecked else 0)
         _flush_tiny(lam1)
         _flush_tiny(p1.reshape(-1))  # the frames, and so the outputs, are those of the p1 evaluated
         r, r1 = r1, r
@@ -878,7 +878,7 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
         acc_prev2, acc_prev, acc, qdd = acc_prev, acc, qdd, acc_prev2
         lam_prev2, lam_prev, lam, lam1 = lam_prev, lam, lam1, lam_prev2
         v2 = vflat.reshape((nb, 6))
-        if moved > 0:  # a flushed r or v: the records again at the accepted state
+        if moved > 0:  # the records again at the accepted state
             contact_records(r, v2, frames, rint, rflt, rcoef, sinfo, tabs[17], records)
         extract(r, frames, v2, lam, jac, oint, oflt, tabs, road_z[j], road_v[j], out[j], t, wr, records)
         # the step is accepted: the rolling tyres' transient slip memory moves to it (after the outputs,

@@ -15,7 +15,7 @@ at random (not necessarily assembled) configurations:
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from roadload import mbs
@@ -79,6 +79,7 @@ def test_jacobian_matches_finite_differences(kind, seed):
 @pytest.mark.parametrize("kind", KINDS)
 @settings(max_examples=25, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
+@example(seed=659)  # near a singular angle of driver_angle: the case the extrapolations below are for
 def test_gamma_matches_second_difference(kind, seed):
     """gamma = -d2Phi/dt2 along a constant-velocity motion (v' = 0), and Phi_q v = dPhi/dt."""
     rng = np.random.default_rng(seed)
@@ -97,12 +98,16 @@ def test_gamma_matches_second_difference(kind, seed):
     def second_difference(h):
         return (phi_at(h) - 2 * phi_at(0.0) + phi_at(-h)) / h**2
 
+    def first_difference(h):
+        return (phi_at(h) - phi_at(-h)) / (2 * h)
+
     h = 1e-4
     # Richardson extrapolation cancels the h^2 truncation term, which near a singular angle
-    # (atan2 of a short projection) reached 4e-4 of gamma at h = 1e-4 (hypothesis, seed 659);
-    # what remains is O(h^4) and the round-off of about eps |Phi| / h^2.
+    # (atan2 of a short projection) reached 4e-4 of gamma at h = 1e-4 (hypothesis, seed 659), and
+    # 1.3e-4 of the largest gamma in the first difference at the same seed; what remains is O(h^4) and
+    # the round-off of about eps |Phi| / h^2 (eps |Phi| / h in the first difference).
     second = (4.0 * second_difference(h / 2) - second_difference(h)) / 3.0
-    first = (phi_at(h) - phi_at(-h)) / (2 * h)
+    first = (4.0 * first_difference(h / 2) - first_difference(h)) / 3.0
     scale = max(1.0, np.max(np.abs(gamma)))
     np.testing.assert_allclose(-gamma, second, atol=1e-5 * scale, rtol=0)
     np.testing.assert_allclose(jac @ vel.reshape(-1), first, atol=1e-6 * scale, rtol=0)

@@ -23,6 +23,7 @@ from roadload.car import _drive
 from roadload.car._control import LaneKeeper
 from roadload.car._drive_output import LOAD_NAMES, TYRE, WHEEL_CENTER, rotations
 from roadload.car._roads import belgian_block_surface
+from roadload.signals import Signal
 
 VEHICLE = Path(__file__).resolve().parents[1] / "examples" / "models" / "vehicle_saloon.toml"
 SPEED = 30.0 / 3.6
@@ -104,3 +105,23 @@ def test_assembly_against_per_output_numpy(saloon, frame):
     assert run["fl.spring"].names == LOAD_NAMES and run["fl.lca_outer"].names == LOAD_NAMES[:7]
     assert run.tyres["fl"].names == TYRE
     assert run.wheel_centers["fl"].names == WHEEL_CENTER + ("rack",) and run.wheel_centers["rl"].names == WHEEL_CENTER
+
+
+def test_histories_are_what_the_checked_constructor_makes(saloon):
+    """The run's Signals are made without the constructor's checks (Signal._trusted); the public constructor,
+    checks and all, of the same arguments makes the same object: equal data (bit for bit, float64, C order,
+    owned, read-only), the same tuples of names and units, rate and t0 as floats."""
+    run, _ = drive(saloon, "chassis")
+    signals = [sig for group in ("loads", "accelerations", "wheel_centers", "tyres")
+               for sig in getattr(run, group).values()] + [run.motion, run.monitor]
+    assert len(signals) > 60
+    for sig in signals:
+        checked = Signal(sig.data, sig.rate, sig.names, sig.units, sig.t0)
+        assert vars(sig).keys() == vars(checked).keys()
+        assert np.array_equal(sig.data, checked.data) and sig.data.dtype == checked.data.dtype == np.float64
+        for flag in ("c_contiguous", "owndata", "writeable"):
+            assert getattr(sig.data.flags, flag) == getattr(checked.data.flags, flag), (sig.names, flag)
+        assert (sig.names, sig.units) == (checked.names, checked.units)
+        assert all(type(x) is tuple for x in (sig.names, sig.units, checked.names, checked.units))
+        assert type(sig.rate) is type(checked.rate) is float and sig.rate == checked.rate
+        assert type(sig.t0) is type(checked.t0) is float and sig.t0 == checked.t0

@@ -171,7 +171,9 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
     outputs a call, each step's row read once for them; :func:`_point_accelerations`;
     :func:`_relative_motion`) into scratch reused from signal to signal (each Signal copies its data),
     with the products and sums of the per-output numpy rotations (einsum, cross, norm) in their order:
-    the same bits (tests/test_car_output.py checks them against that numpy on a short drive).
+    the same bits (tests/test_car_output.py checks them against that numpy on a short drive). The Signals
+    are made without the constructor's checks (``Signal._trusted``): the time loop stops at a non-finite
+    value, and the names, units and rate are this module's.
 
     Parameters
     ----------
@@ -221,7 +223,7 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
         _load_histories(loads, items[group], turn[group], rot, scratch)
         for g, (_, name) in enumerate(histories[group]):
             k = 8 if name in axial else 7
-            out_loads[name] = Signal(scratch[g, :, :k], rate, LOAD_NAMES[:k], LOAD_UNITS[:k])
+            out_loads[name] = Signal._trusted(scratch[g, :, :k], rate, LOAD_NAMES[:k], LOAD_UNITS[:k])
     scratch = np.empty(n * len(TYRE))  # one history's rows at a time (the widest: a tyre), copied by its Signal
 
     def rows(k: int) -> np.ndarray:
@@ -232,7 +234,7 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
         data = rows(len(TYRE))
         data[:, 0:6] = loads[:, names.index(tyre.name), 0:6]
         data[:, 6:12] = loads[:, names.index(f"{tyre.name}.slip"), 0:6]
-        tyres[corner] = Signal(data, rate, TYRE, TYRE_UNITS)
+        tyres[corner] = Signal._trusted(data, rate, TYRE, TYRE_UNITS)
     acc_c = accelerations[:, 6 * c:6 * c + 3]
     r_c0 = cm.r0[c]
     points = {}
@@ -242,7 +244,7 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
         # rho stays numpy's: its contiguous 3-term sum is taken in the order of numpy's SIMD loop, not 0, 1, 2
         rho = np.einsum("kij,j->ki", rot, np.asarray(where, float) - r_c0)
         _point_accelerations(accelerations, states, c, rho, rot, rows(3))
-        points[point] = Signal(rows(3), rate, ("ax", "ay", "az"), ("m/s^2",) * 3)
+        points[point] = Signal._trusted(rows(3), rate, ("ax", "ay", "az"), ("m/s^2",) * 3)
     wheels = {}
     for corner in vehicle.corners:
         w = cm.index(vehicle.wheels[corner])
@@ -252,9 +254,9 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
         _relative_motion(rot, states, w, c, cm.r0[w] - r_c0, data)
         if steered:
             data[:, 3] = commands[:, 3]
-        wheels[corner] = Signal(data, rate, channel_names, ("m",) * len(channel_names))
+        wheels[corner] = Signal._trusted(data, rate, channel_names, ("m",) * len(channel_names))
     motion = _motion(rot, states[:, c], acc_c, commands, rate)
-    monitor_sig = Signal(monitor, rate, ("position_residual", "velocity_residual", "newton_iterations",
+    monitor_sig = Signal._trusted(monitor, rate, ("position_residual", "velocity_residual", "newton_iterations",
                                          "error_estimate"), ("m", "m/s", "1", "m"))
     return VehicleResult(out_loads, points, wheels, tyres, motion, monitor_sig, frame, rack_gain)
 
@@ -334,4 +336,4 @@ def _motion(rot: np.ndarray, chassis: np.ndarray, acc: np.ndarray, commands: np.
     ax = np.einsum("ki,ki->k", heading, acc[:, 0:2])
     ay = np.einsum("ki,ki->k", lateral, acc[:, 0:2])
     data = np.column_stack([chassis[:, 0:3], roll, pitch, yaw, speed, chassis[:, 12], ax, ay, commands])
-    return Signal(data, rate, tuple(n for n, _ in MOTION), tuple(u for _, u in MOTION))
+    return Signal._trusted(data, rate, tuple(n for n, _ in MOTION), tuple(u for _, u in MOTION))

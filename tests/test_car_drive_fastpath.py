@@ -4,7 +4,8 @@ rows built once in roadload.car._drive.simulate) against the loop's public, chec
 References: TimeLoop.advance, which builds and checks a block's drive, road and torque rows itself from
 (s, s') and the wheel torques (an independent construction of the kernel's input layout: the vertical
 tyres' road columns, then the torques; their rates zero); and the per-block numpy expressions the driver's
-helpers replaced (the rack's cubic Hermite evaluated on arrays, interp of a one-knot table). Bit for bit
+helpers replaced (the rack's cubic Hermite evaluated on arrays, interp of a one-knot table, the chassis'
+forward speed as numpy's dot of the unit heading and the velocity). Bit for bit
 (np.array_equal): the same IEEE operations in the same order must give the same numbers.
 """
 
@@ -17,7 +18,7 @@ import pytest
 
 from roadload import car
 from roadload.car._control import LaneKeeper, SpeedProfile
-from roadload.car._drive import _rack_block
+from roadload.car._drive import _chassis_speed, _heading, _rack_block
 from roadload.car._roads import belgian_block_surface
 from roadload.mbs._timeloop import TimeLoop
 
@@ -99,3 +100,22 @@ def test_one_knot_tables_are_interp():
         assert profile.speed(t) == float(np.interp(t, profile.times, profile.speeds))
         assert profile.acceleration(t) == 0.0
         assert keeper._lateral_at(t) == float(keeper.lateral(t))
+
+
+def test_the_forward_speed_is_the_array_expression():
+    """The chassis' forward speed and yaw rate (Python floats) against numpy's dot of the unit heading and the
+    horizontal velocity as each block computed it before, bit for bit and in the sign of a zero, on random
+    attitudes and velocities of four magnitudes (zero among them) and on a level chassis at rest."""
+    rng = np.random.default_rng(7)
+    attitudes = rng.standard_normal((20000, 4))
+    attitudes /= np.linalg.norm(attitudes, axis=1)[:, None]
+    velocities = rng.standard_normal((20000, 6)) * rng.choice([0.0, 1e-3, 1.0, 30.0], size=(20000, 1))
+    velocities[::7, 0], velocities[::11, 1], velocities[::13, :2] = 0.0, -0.0, -0.0
+    attitudes[0], velocities[0] = (1.0, 0.0, 0.0, 0.0), -0.0
+    for p, vel in zip(attitudes, velocities):
+        hx, hy = _heading(p)
+        norm = np.hypot(hx, hy)
+        want = (float(np.array([hx / norm, hy / norm]) @ vel[0:2]), float(vel[5]))
+        got = _chassis_speed(p, vel)
+        assert got == want and np.copysign(1.0, got[0]) == np.copysign(1.0, want[0]), (p, vel)
+        assert all(type(x) is float for x in got)

@@ -427,11 +427,14 @@ def _heading(p: np.ndarray) -> tuple[float, float]:
 
 
 def _chassis_speed(p: np.ndarray, vel: np.ndarray) -> tuple[float, float]:
-    """Forward speed (along the chassis' horizontal heading, m/s) and yaw rate (rad/s) of the chassis."""
+    """Forward speed (along the chassis' horizontal heading, m/s) and yaw rate (rad/s) of the chassis, in
+    Python floats: the heading's dot product with the velocity summed as numpy's dot of the two 2-vectors
+    (from 0.0, in order; the same bits, without building the arrays at every block); the norm numpy's hypot
+    (libm's: Python's math.hypot rounds otherwise)."""
     hx, hy = _heading(p)
-    norm = np.hypot(hx, hy)
-    heading = np.array([hx / norm, hy / norm])
-    return float(heading @ vel[0:2]), float(vel[5])
+    norm = float(np.hypot(hx, hy))
+    vx, vy, _, _, _, yaw_rate = vel.tolist()
+    return 0.0 + hx / norm * vx + hy / norm * vy, yaw_rate
 
 
 def _rear_axle(vehicle, r: np.ndarray, p: np.ndarray) -> np.ndarray:

@@ -102,6 +102,13 @@ class TimeLoop:
             sparse_lu.check_held(state[13], self._symbolic)
         self._refreshed = integrator.empty_refreshed(6 * cm.nb, cm.m)  # the partially refreshed matrix, in place
         self._memory = np.zeros((len(system.rolling_tyres), MEMORY)) if memory is None else memory
+        # the kernel's arguments but a block's rows, in its order, made once: a driver's 10-step block spent
+        # ~5 us building them (the loop's arrays and tuples are changed in place, never replaced)
+        h, am, af, beta, gamma, tol, max_iter, refresh, max_error = params
+        self._head = (*state, self._factors, self._room, self._symbolic, self._refreshed, cm.pint, cm.pflt, cm.m,
+                      system.tabs)
+        self._middle = (h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt)
+        self._tail = (max_error,)
 
     @classmethod
     def start(cls, system: DynamicSystem, step: float, drive=None, road=None, torque=None, *, t0: float = 0.0,
@@ -336,20 +343,20 @@ class TimeLoop:
             As :meth:`advance`; the loop's state is then the one at the block's start.
         """
         system = self.system
-        cm = system.model
-        n = s.shape[0]
-        h, am, af, beta, gamma, tol, max_iter, refresh, max_error = self._params
+        h = self._params[0]
         system.clear_surface_flag()
         rflt = system.tabs[14]  # the tyres' transient slip: this loop's step and memory, for this block
         rflt[:, STEP_COL] = h
         rflt[:, MEM_COL:MEM_COL + MEMORY] = self._memory
+        args = (*self._head, s, sd, road_z, road_v, *self._middle, out, monitor, *keep, *self._tail)
         try:
             # a signal stops the run within 50 ms (roadload._io._interrupt); a block of at most
-            # DIRECT_STEPS steps (a driver's update interval) ends sooner than that and runs directly
-            status, k, row = interruptible(
-                integrator.advance, *self._state, self._factors, self._room, self._symbolic, self._refreshed,
-                cm.pint, cm.pflt, cm.m, system.tabs, s, sd, road_z, road_v, h, am, af, beta, gamma, tol, max_iter,
-                refresh, self._oint, self._oflt, out, monitor, *keep, max_error, direct=n <= DIRECT_STEPS)
+            # DIRECT_STEPS steps (a driver's update interval) ends sooner than that and runs directly (as
+            # interruptible(..., direct=True) would, without its call)
+            if s.shape[0] <= DIRECT_STEPS:
+                status, k, row = integrator.advance(*args)
+            else:
+                status, k, row = interruptible(integrator.advance, *args)
         finally:
             rflt[:, STEP_COL] = 0.0  # outside a block the tables give the steady-state slips
         if status == integrator.OK:  # a failed block leaves the memory at the block's start

@@ -404,6 +404,38 @@ def empty_refreshed(n: int, m: int) -> tuple:
             np.zeros(nb, dtype=np.bool_))
 
 
+def empty_scratch(nb: int, m: int, n_records: int) -> tuple[np.ndarray, np.ndarray]:
+    """The work room of :func:`advance` (its working copies of the state, its work vectors and matrices,
+    carved by :func:`_carve` in advance's order), carried by the time loop from block to block: a 10-step
+    block of the full car spent ~8 us allocating them, a tenth of its time outside the steps. Each block
+    finds them as the last one left them, as a one-block run's step finds them after the step before.
+
+    Parameters
+    ----------
+    nb : int
+        Bodies.
+    m : int
+        Constraint rows.
+    n_records : int
+        Rolling tyres (rows of the contact records).
+
+    Returns
+    -------
+    tuple of numpy.ndarray
+        The float64 room and the int64 room (the row pivots and the fill-reducing order), zero.
+    """
+    n = 6 * nb
+    size = n + m
+    floats = 2 * 3 * nb + 2 * 4 * nb + 9 * nb + 13 * n + 5 * m + m * n + 3 * size + 36 + 6 + n_records * RECORD
+    return np.zeros(floats), np.zeros(2 * size, dtype=np.int64)
+
+
+@njit(cache=True)
+def _carve(room, start, size):
+    """The ``size`` entries of ``room`` from ``start`` (a view) and the start of the next ones."""
+    return room[start:start + size], start + size
+
+
 @njit(cache=True)
 def _refreshed_into(stiff, mm, jac, turn, pint, stamp, room):
     """:func:`_refreshed` in the carried ``room`` (:func:`empty_refreshed`), whose matrix holds the last
@@ -622,7 +654,7 @@ def first_outputs(r, p, vel, lam, pint, pflt, tabs, drive0, drive_vel0, road_z0,
 def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, st_lamp2, st_lu, st_piv,
             counters, st_stiff, st_factors, room, sym, refreshed, pint, pflt, m, tabs, drive, drive_vel, road_z, road_v,
             h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt, out, monitor,
-            keep_q, keep_acc, keep_lam, max_error):
+            keep_q, keep_acc, keep_lam, max_error, scratch, scratch_i):
     """Advance ``drive.shape[0]`` steps of size h from the carried state (:func:`new_state`).
 
     Row j of ``drive``, ``drive_vel``, ``road_z``, ``road_v`` are the values at step
@@ -640,7 +672,8 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     the model's structure in the last pivots (:func:`roadload.mbs._sparse_lu.symbolic_into`, redone when
     the pivots changed): both scratch, carried by the caller, as is ``refreshed``, the room of the partially
     refreshed matrix (:func:`empty_refreshed`, :func:`_refreshed_into`: written in part while the stiffness
-    part is the same).
+    part is the same). ``scratch`` and ``scratch_i`` are the block's work room (:func:`empty_scratch`), carried
+    by the caller too: the working copies of the state and the work arrays are views of it.
 
     ``a`` is the pseudo-acceleration, started at q''(t0 + (alpha_m - alpha_f) h) (Arnold & Bruels
     2007, sec. 4: avoids the O(h) start-up error of the multipliers). The predictor
@@ -665,25 +698,74 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     steps = drive.shape[0]
     gp = h * gamma * (1.0 - af) / (1.0 - am)
     bp = h * h * beta * (1.0 - af) / (1.0 - am)
-    # working copies of the state (swapped by reference step by step, written back at the end)
-    r, p = st_r.copy(), st_p.copy()
-    vflat = st_v.copy()
-    a = st_a.copy()
-    acc = st_acc.copy()
-    lam = st_lam.copy()
-    acc_prev, lam_prev = st_accp.copy(), st_lamp.copy()
-    acc_prev2, lam_prev2 = st_accp2.copy(), st_lamp2.copy()
+    # working copies of the state (swapped by reference step by step, written back at the end) and the work
+    # arrays below: views of the carried room (empty_scratch), as the last block left them
+    size = n + m
+    o = 0
+    r, o = _carve(scratch, o, 3 * nb)
+    r = r.reshape((nb, 3))
+    p, o = _carve(scratch, o, 4 * nb)
+    p = p.reshape((nb, 4))
+    r1, o = _carve(scratch, o, 3 * nb)
+    r1 = r1.reshape((nb, 3))
+    p1, o = _carve(scratch, o, 4 * nb)
+    p1 = p1.reshape((nb, 4))
+    frames, o = _carve(scratch, o, 9 * nb)
+    frames = frames.reshape((nb, 3, 3))
+    vflat, o = _carve(scratch, o, n)
+    a, o = _carve(scratch, o, n)
+    acc, o = _carve(scratch, o, n)
+    acc_prev, o = _carve(scratch, o, n)
+    acc_prev2, o = _carve(scratch, o, n)
+    lam, o = _carve(scratch, o, m)
+    lam_prev, o = _carve(scratch, o, m)
+    lam_prev2, o = _carve(scratch, o, m)
+    work, o = _carve(scratch, o, n)
+    q0, o = _carve(scratch, o, n)
+    mq, o = _carve(scratch, o, n)
+    jtl, o = _carve(scratch, o, n)
+    qdd, o = _carve(scratch, o, n)
+    a1, o = _carve(scratch, o, n)
+    v1, o = _carve(scratch, o, n)
+    dq, o = _carve(scratch, o, n)
+    phi, o = _carve(scratch, o, m)
+    lam1, o = _carve(scratch, o, m)
+    jac, o = _carve(scratch, o, m * n)  # zero where the constraints' rows do not write (constraints_into)
+    jac = jac.reshape((m, n))
+    res, o = _carve(scratch, o, size)
+    x, o = _carve(scratch, o, size)
+    work_lu, o = _carve(scratch, o, size)
+    t, o = _carve(scratch, o, 36)
+    t = t.reshape((12, 3))
+    wr, o = _carve(scratch, o, 6)
+    # the rolling tyres' contact records of the last residual evaluation: at the converged iteration those of
+    # the accepted state, which the outputs and the transient slip memory read (the tangent keeps none)
+    records, o = _carve(scratch, o, rint.shape[0] * RECORD)
+    records = records.reshape((rint.shape[0], RECORD))
+    if o != scratch.shape[0] or scratch_i.shape[0] != 2 * size:
+        raise ValueError("advance: the work room is not empty_scratch's for this model")
+    r[:, :] = st_r
+    p[:, :] = st_p
+    r1[:, :] = st_r
+    p1[:, :] = st_p
+    fastpath.frames_into(p, frames)
+    vflat[:] = st_v
+    a[:] = st_a
+    acc[:] = st_acc
+    lam[:] = st_lam
+    acc_prev[:], lam_prev[:] = st_accp, st_lamp
+    acc_prev2[:], lam_prev2[:] = st_accp2, st_lamp2
     # a fully driven model (m = n) iterates on the positions with the factors of the square Phi_q,
     # then solves the multipliers once (roadload.mbs._driven); its factors use the leading block
     # of the LU array (the (n+m) iteration matrix is not used), refactored in place: a copy
     fully_driven = m == n
     lu = st_lu.copy() if fully_driven else st_lu  # otherwise a rebuild makes new factors: read only
-    size = n + m
-    piv = st_piv[:size].copy()
-    perm = st_piv[size:].copy()
+    piv, _ = _carve(scratch_i, 0, size)
+    perm, _ = _carve(scratch_i, size, size)
+    piv[:] = st_piv[:size]
+    perm[:] = st_piv[size:]
     factors = st_factors  # the carried factors' non-zeros, for the solves (replaced by a rebuild's)
     rebuilt = False
-    work_lu = np.zeros(size)
     have_lu = counters[1] != 0
     last_iters = counters[2]
     rebuilds = counters[3]
@@ -693,26 +775,6 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
     stiff = st_stiff  # the last tangent's K and C part (S less M): read only, a rebuild makes a new one
     factored = False  # a dense factorisation in this block (its LU is carried in st_lu)
     jlu, jpiv = lu[:n, :n], piv[:n]
-    work = np.zeros(n)
-    r1, p1 = r.copy(), p.copy()
-    frames = body_frames(p)
-    jac = np.zeros((m, n))
-    phi = np.zeros(m)
-    q0 = np.zeros(n)
-    mq = np.zeros(n)
-    jtl = np.zeros(n)
-    res = np.zeros(n + m)
-    x = np.zeros(n + m)
-    qdd = np.zeros(n)
-    lam1 = np.zeros(m)
-    a1 = np.zeros(n)
-    v1 = np.zeros(n)
-    dq = np.zeros(n)
-    t = np.zeros((12, 3))
-    wr = np.zeros(6)
-    # the rolling tyres' contact records of the last residual evaluation: at the converged iteration those of
-    # the accepted state, which the outputs and the transient slip memory read (the tangent keeps none)
-    records = np.zeros((rint.shape[0], RECORD))
     for j in range(steps):
         k = k0 + 1 + j
         # predictor: extrapolate q'' and lambda through the last 1, 2 or 3 steps (constant,

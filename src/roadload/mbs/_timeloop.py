@@ -108,7 +108,8 @@ class TimeLoop:
         self._head = (*state, self._factors, self._room, self._symbolic, self._refreshed, cm.pint, cm.pflt, cm.m,
                       system.tabs)
         self._middle = (h, am, af, beta, gamma, tol, max_iter, refresh, oint, oflt)
-        self._tail = (max_error,)
+        # the kernel's work room, carried from block to block (integrator.empty_scratch)
+        self._tail = (max_error, *integrator.empty_scratch(cm.nb, cm.m, system.tabs[13].shape[0]))
 
     @classmethod
     def start(cls, system: DynamicSystem, step: float, drive=None, road=None, torque=None, *, t0: float = 0.0,

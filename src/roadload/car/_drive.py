@@ -201,16 +201,24 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
     rack = rack_rate = 0.0
     driver = []  # each block's target speed, total torque and road-wheel angle, held over its steps
     axle = _rear_axle(vehicle, start.r[chassis], start.p[chassis]) if isinstance(steer, LaneKeeper) else None
-    done = 0
-    while done < n_steps:
-        n = min(per_block, n_steps - done)
+    # each block's first step, steps and row views of the input rows and the outputs, made before the run: made
+    # between two blocks they cost ~3 times as much (the kernel's block has left the caches cold). Lists of views
+    # (which the garbage collector does not track: a list of 300 blocks' tuples set off a full collection)
+    starts = range(0, n_steps, per_block)
+    lengths = [min(per_block, n_steps - done) for done in starts]
+    block_inputs = [[rows[done:done + n] for done, n in zip(starts, lengths)]
+                    for rows in (torques, drive, drive_rate, road_z, road_v)]
+    block_outputs = [[rows[done + 1:done + n + 1] for done, n in zip(starts, lengths)]
+                     for rows in (loads, monitor, states, accelerations)]
+    for done, n, torque, s, sd, z, z_rate, block_loads, block_monitor, block_states, block_acc in zip(
+            starts, lengths, *block_inputs, *block_outputs):
+        keep = (block_states, block_acc, multipliers[:n])
         t = done * step
         r, p, v = loop._carried()
         forward, yaw_rate = _chassis_speed(p[chassis], v[6 * chassis:6 * chassis + 6])
         total = controller.update(t, forward)
         by_corner = controller.corner_torques(total)
-        rows = slice(done, done + n)
-        torques[rows] = [sign * by_corner[c] for sign, c in zip(torque_sign, torque_corner)]
+        torque[:] = [sign * by_corner[c] for sign, c in zip(torque_sign, torque_corner)]
         if axle is not None:  # the lane keeper: the rear axle's middle and the heading
             angle = steer.update(t, forward, yaw_rate, *_axle_pose(r[chassis], p[chassis], axle))
         else:
@@ -219,26 +227,22 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
             raise InputError(f"the driver's output at t = {t:.6g} s is not finite: wheel torque {total} N m, "
                              f"road-wheel angle {angle} rad")
         target_rack = angle * rack_gain
-        s, sd = drive[rows], drive_rate[rows]
         if steer is not None:  # else the rack stays at 0 (the rows' zeros)
             travel, travel_rate = _rack_block(rack, rack_rate, target_rack, n, step)
             s.T[:] = travel  # every driver column (the rack)
             sd.T[:] = travel_rate
-        out = slice(done + 1, done + n + 1)
-        keep = (states[out], accelerations[out], multipliers[:n])
         try:
-            loop._advance_rows(s, sd, road_z[rows], road_v[rows], loads[out], monitor[out], keep)
+            loop._advance_rows(s, sd, z, z_rate, block_loads, block_monitor, keep)
         except SolverError as failure:  # a landing or a kerb face within the block: that block in finer steps
             if system.off_surface() is not None:  # finer steps would leave the road the same way
                 raise InputError(f"{failure}: the road does not hold the car's path; lengthen or widen the road, "
                                  f"or drive a shorter duration") from None
-            loop = _finer_block(loop, failure, (rack, s, sd), torques[rows], (loads[out], monitor[out], keep),
-                                t, dict(frame="global", outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh))
+            loop = _finer_block(loop, failure, (rack, s, sd), torque, (block_loads, block_monitor, keep), t,
+                                dict(frame="global", outputs=outputs, rho_inf=rho_inf, tol=tol, refresh=refresh))
         driver.append((controller.profile.speed(t), total, angle))
         rack, rack_rate = target_rack, sd[-1, 0]
-        done += n
         if progress is not None:
-            progress(done / n_steps)
+            progress((done + n) / n_steps)
     counts = np.full(len(driver), per_block)
     counts[-1] = n_steps - per_block * (len(driver) - 1)
     commands[1:, :3] = np.repeat(np.array(driver, dtype=float), counts, axis=0)

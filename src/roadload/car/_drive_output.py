@@ -169,10 +169,11 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
 
     The histories are written by compiled kernels over the flat arrays (:func:`_load_histories`, ``GROUP``
     outputs a call, each step's row read once for them; :func:`_point_accelerations`;
-    :func:`_relative_motion`) into each history's own array, which its Signal takes over (no copy), with the products and sums of the per-output numpy rotations (einsum, cross, norm) in their order:
-    the same bits (tests/test_car_output.py checks them against that numpy on a short drive). The Signals
-    are made without the constructor's checks (``Signal._trusted``): the time loop stops at a non-finite
-    value, and the names, units and rate are this module's.
+    :func:`_relative_motion`) into each history's own array, which its Signal takes over (no copy), with the
+    products and sums of the per-output numpy rotations (einsum, cross, norm) in their order: the same bits
+    (tests/test_car_output.py checks them against that numpy on a short drive). The Signals are made without
+    the constructor's checks (``Signal._trusted``): the time loop stops at a non-finite value, and the names,
+    units and rate are this module's.
 
     Parameters
     ----------

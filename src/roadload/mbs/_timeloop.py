@@ -12,6 +12,7 @@ run that returns a :class:`DynamicResult`. The equations, the outputs and their 
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from roadload._io import interruptible
 from roadload.errors import InputError, ModelError, SolverError
@@ -101,7 +102,8 @@ class TimeLoop:
         if state[12][1]:  # a carried tangent's stiffness part, which a partial refresh reuses, held to the structure
             sparse_lu.check_held(state[13], self._symbolic)
         self._refreshed = integrator.empty_refreshed(6 * cm.nb, cm.m)  # the partially refreshed matrix, in place
-        self._memory = np.zeros((len(system.rolling_tyres), MEMORY)) if memory is None else memory
+        # the loop's own memory, updated in place by every block that succeeds
+        self._memory = np.zeros((len(system.rolling_tyres), MEMORY)) if memory is None else np.array(memory, float)
         # the kernel's arguments but a block's rows, in its order, made once: a driver's 10-step block spent
         # ~5 us building them (the loop's arrays and tuples are changed in place, never replaced)
         h, am, af, beta, gamma, tol, max_iter, refresh, max_error = params
@@ -347,9 +349,9 @@ class TimeLoop:
         h = self._params[0]
         system.clear_surface_flag()
         rflt = system.tabs[14]  # the tyres' transient slip: this loop's step and memory, for this block
-        rflt[:, STEP_COL] = h
-        rflt[:, MEM_COL:MEM_COL + MEMORY] = self._memory
+        _open_block(rflt, h, self._memory)
         args = (*self._head, s, sd, road_z, road_v, *self._middle, out, monitor, *keep, *self._tail)
+        status = -1
         try:
             # a signal stops the run within 50 ms (roadload._io._interrupt); a block of at most
             # DIRECT_STEPS steps (a driver's update interval) ends sooner than that and runs directly (as
@@ -359,11 +361,33 @@ class TimeLoop:
             else:
                 status, k, row = interruptible(integrator.advance, *args)
         finally:
-            rflt[:, STEP_COL] = 0.0  # outside a block the tables give the steady-state slips
-        if status == integrator.OK:  # a failed block leaves the memory at the block's start
-            self._memory = rflt[:, MEM_COL:MEM_COL + MEMORY].copy()
-        else:
+            # outside a block the tables give the steady-state slips; a failed block leaves the memory at the
+            # block's start
+            _close_block(rflt, self._memory, status == integrator.OK)
+        if status != integrator.OK:
             raise SolverError(_failure(system, status, k, row, self.t0 + k * h, h))
+
+
+@njit(cache=True)
+def _open_block(rflt, step, memory):
+    """The rolling tyres' tables ``rflt`` (roadload.mbs._rolling's layout) for a block of this loop: its step (s)
+    and its transient slip memory (n_rolling_tyres, 4) in their columns (a few numpy slice assignments cost more
+    than the driver's other work between two blocks)."""
+    for k in range(rflt.shape[0]):
+        rflt[k, STEP_COL] = step
+        for c in range(MEMORY):
+            rflt[k, MEM_COL + c] = memory[k, c]
+
+
+@njit(cache=True)
+def _close_block(rflt, memory, keep):
+    """After a block: the tables' step back to 0 (the steady-state slips) and, when ``keep`` (the block
+    succeeded), the memory the block moved to copied into ``memory`` (the loop's own array) in place."""
+    for k in range(rflt.shape[0]):
+        rflt[k, STEP_COL] = 0.0
+        if keep:
+            for c in range(MEMORY):
+                memory[k, c] = rflt[k, MEM_COL + c]
 
 
 def input_rows(system: DynamicSystem, n_steps: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:

@@ -169,7 +169,7 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
 
     The histories are written by compiled kernels over the flat arrays (:func:`_load_histories`, ``GROUP``
     outputs a call, each step's row read once for them; :func:`_point_accelerations`;
-    :func:`_relative_motion`) into each history's own array, which its Signal takes over (no copy), with the
+    :func:`_relative_motion`) into scratch reused from signal to signal (each Signal copies its data), with the
     products and sums of the per-output numpy rotations (einsum, cross, norm) in their order: the same bits
     (tests/test_car_output.py checks them against that numpy on a short drive). The Signals are made without
     the constructor's checks (``Signal._trusted``): the time loop stops at a non-finite value, and the names,
@@ -217,25 +217,24 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
     items = np.array([i for i, _ in histories], dtype=np.int64)
     turn = np.array([frame == "chassis" and name not in rolling for _, name in histories])
     out_loads, tyres = {}, {}
-    spare = np.empty((0, len(LOAD_NAMES)))  # pads a short group: one compiled kernel for every group
+    scratch = np.empty((GROUP, n, len(LOAD_NAMES)))  # a group's histories, copied by their Signals
     for start in range(0, len(histories), GROUP):
-        group = histories[start:start + GROUP]
-        widths = [8 if name in axial else 7 for _, name in group]
-        data = [np.empty((n, k)) for k in widths]  # each history's own array, which its Signal takes over
-        _load_histories(loads, items[start:start + GROUP], turn[start:start + GROUP], rot,
-                        tuple(data) + (spare,) * (GROUP - len(data)))
-        for (_, name), history, k in zip(group, data, widths):
-            out_loads[name] = Signal._trusted(history, rate, LOAD_NAMES[:k], LOAD_UNITS[:k], copy=False)
+        group = slice(start, start + GROUP)
+        _load_histories(loads, items[group], turn[group], rot, scratch)
+        for g, (_, name) in enumerate(histories[group]):
+            k = 8 if name in axial else 7
+            out_loads[name] = Signal._trusted(scratch[g, :, :k], rate, LOAD_NAMES[:k], LOAD_UNITS[:k])
+    scratch = np.empty(n * len(TYRE))  # one history's rows at a time (the widest: a tyre), copied by its Signal
 
     def rows(k: int) -> np.ndarray:
-        return np.empty((n, k))  # a history's own array, which its Signal takes over
+        return scratch[:n * k].reshape(n, k)
 
     for tyre in system.rolling_tyres:
         corner = tyre.name.split(".")[0]
         data = rows(len(TYRE))
         data[:, 0:6] = loads[:, names.index(tyre.name), 0:6]
         data[:, 6:12] = loads[:, names.index(f"{tyre.name}.slip"), 0:6]
-        tyres[corner] = Signal._trusted(data, rate, TYRE, TYRE_UNITS, copy=False)
+        tyres[corner] = Signal._trusted(data, rate, TYRE, TYRE_UNITS)
     acc_c = accelerations[:, 6 * c:6 * c + 3]
     r_c0 = cm.r0[c]
     points = {}
@@ -244,9 +243,8 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
             continue
         # rho stays numpy's: its contiguous 3-term sum is taken in the order of numpy's SIMD loop, not 0, 1, 2
         rho = np.einsum("kij,j->ki", rot, np.asarray(where, float) - r_c0)
-        data = rows(3)
-        _point_accelerations(accelerations, states, c, rho, rot, data)
-        points[point] = Signal._trusted(data, rate, ("ax", "ay", "az"), ("m/s^2",) * 3, copy=False)
+        _point_accelerations(accelerations, states, c, rho, rot, rows(3))
+        points[point] = Signal._trusted(rows(3), rate, ("ax", "ay", "az"), ("m/s^2",) * 3)
     wheels = {}
     for corner in vehicle.corners:
         w = cm.index(vehicle.wheels[corner])
@@ -256,10 +254,10 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
         _relative_motion(rot, states, w, c, cm.r0[w] - r_c0, data)
         if steered:
             data[:, 3] = commands[:, 3]
-        wheels[corner] = Signal._trusted(data, rate, channel_names, ("m",) * len(channel_names), copy=False)
+        wheels[corner] = Signal._trusted(data, rate, channel_names, ("m",) * len(channel_names))
     motion = _motion(rot, states[:, c], acc_c, commands, rate)
     monitor_sig = Signal._trusted(monitor, rate, ("position_residual", "velocity_residual", "newton_iterations",
-                                         "error_estimate"), ("m", "m/s", "1", "m"))
+                                                  "error_estimate"), ("m", "m/s", "1", "m"))
     return VehicleResult(out_loads, points, wheels, tyres, motion, monitor_sig, frame, rack_gain)
 
 
@@ -275,27 +273,24 @@ def _in_chassis_axes(rot, k, i, x0, x1, x2):
 
 
 @njit(cache=True)
-def _load_histories(loads, items, turn, rot, outs):
-    """Items ``items`` of ``loads`` (n, items, 7) as histories ``outs[g]`` (n, 7 or 8; a tuple of ``GROUP``
-    arrays, those past ``items`` unused): force and moment in chassis axes ``A^T f`` where ``turn`` (``rot``
-    (n, 3, 3): A per step), else as they are; the force's magnitude; the axial value where the history has
-    its column. Summed as numpy's einsum ``kji,kj->ki`` (from a zeroed output: a -0 product gives +0) and
-    norm do, so the same bits."""
+def _load_histories(loads, items, turn, rot, out):
+    """Items ``items`` of ``loads`` (n, items, 7) as histories ``out[g]`` (n, 8): force and moment in chassis
+    axes ``A^T f`` where ``turn`` (``rot`` (n, 3, 3): A per step), else as they are; the force's magnitude;
+    the axial value. Summed as numpy's einsum ``kji,kj->ki`` (from a zeroed output: a -0 product gives +0)
+    and norm do, so the same bits."""
     for k in range(loads.shape[0]):
         for g in range(items.shape[0]):
-            out = outs[g]
             item = items[g]
             for part in (0, 3):
                 f0, f1, f2 = loads[k, item, part], loads[k, item, part + 1], loads[k, item, part + 2]
                 if turn[g]:
                     for i in range(3):
-                        out[k, part + i] = _in_chassis_axes(rot, k, i, f0, f1, f2)
+                        out[g, k, part + i] = _in_chassis_axes(rot, k, i, f0, f1, f2)
                 else:
-                    out[k, part], out[k, part + 1], out[k, part + 2] = f0, f1, f2
-            x0, x1, x2 = out[k, 0], out[k, 1], out[k, 2]
-            out[k, 6] = np.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
-            if out.shape[1] > 7:
-                out[k, 7] = loads[k, item, 6]
+                    out[g, k, part], out[g, k, part + 1], out[g, k, part + 2] = f0, f1, f2
+            x0, x1, x2 = out[g, k, 0], out[g, k, 1], out[g, k, 2]
+            out[g, k, 6] = np.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
+            out[g, k, 7] = loads[k, item, 6]
 
 
 @njit(cache=True)
@@ -341,4 +336,4 @@ def _motion(rot: np.ndarray, chassis: np.ndarray, acc: np.ndarray, commands: np.
     ax = np.einsum("ki,ki->k", heading, acc[:, 0:2])
     ay = np.einsum("ki,ki->k", lateral, acc[:, 0:2])
     data = np.column_stack([chassis[:, 0:3], roll, pitch, yaw, speed, chassis[:, 12], ax, ay, commands])
-    return Signal._trusted(data, rate, tuple(n for n, _ in MOTION), tuple(u for _, u in MOTION), copy=False)
+    return Signal._trusted(data, rate, tuple(n for n, _ in MOTION), tuple(u for _, u in MOTION))

@@ -69,17 +69,14 @@ class Signal:
     # ------------------------------------------------------------------ construction
     @classmethod
     def _trusted(cls, data: np.ndarray, rate: float, names: tuple[str, ...], units: tuple[str, ...],
-                 t0: float = 0.0, *, copy: bool = True) -> Signal:
+                 t0: float = 0.0) -> Signal:
         """The Signal the constructor makes of ``data``, without its checks: for histories roadload made
         itself (a time loop's outputs, which it stops at a non-finite value), with their rate, unique names
         and known units. ``data`` (n, k) is copied into a read-only float64 array as the constructor does
-        (the caller may reuse it), or with ``copy=False`` taken over and made read-only (a fresh float64
-        C-ordered array of its own, which the caller no longer writes); ``names`` and ``units`` are tuples of
-        k strings, ``rate`` > 0 (Hz). A drive of the full car builds ~70 histories this way, where the checks
-        and copies took ~4 ms a run."""
+        (the caller may reuse it); ``names`` and ``units`` are tuples of k strings, ``rate`` > 0 (Hz).
+        A drive of the full car builds ~70 histories this way, where the checks took ~4 ms a run."""
         sig = object.__new__(cls)
-        if copy:
-            data = np.array(data, dtype=float, copy=True)
+        data = np.array(data, dtype=float, copy=True)
         data.setflags(write=False)
         object.__setattr__(sig, "data", data)
         object.__setattr__(sig, "rate", float(rate))

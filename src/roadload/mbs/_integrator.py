@@ -406,9 +406,10 @@ def empty_refreshed(n: int, m: int) -> tuple:
 
 def empty_scratch(nb: int, m: int, n_records: int) -> tuple[np.ndarray, np.ndarray]:
     """The work room of :func:`advance` (its working copies of the state, its work vectors and matrices,
-    carved by :func:`_carve` in advance's order), carried by the time loop from block to block: a 10-step
-    block of the full car spent ~8 us allocating them, a tenth of its time outside the steps. Each block
-    finds them as the last one left them, as a one-block run's step finds them after the step before.
+    carved by :func:`_carve` in advance's order), carried by the time loop from block to block: allocating
+    them at every block made a call of the full car's kernel with no step 18.4 us instead of 14.6 (300 a 3 s
+    run). Each block finds them as the last one left them, as a one-block run's step finds them after the
+    step before.
 
     Parameters
     ----------

@@ -21,7 +21,10 @@ partial pivoting in the minimum degree order of the run's first matrix, its zero
 at the iterate on the last tangent's stiffness part, factored again in the last pivots) at a step's first
 iteration when the last refresh is 16 steps old and the last step needed more than one correction, and at a
 step's 4th iteration. Every iteration evaluates the forces (the tyres' Magic Formula among them), the
-constraint Jacobian and one solve with the factors. The script prints the sizes, the iterations per step,
+constraint Jacobian and one solve with the factors; a step ends on the evaluated residual test, or on one more
+correction not evaluated (the Jacobian and the tyres' contact made again at its state) once the residual it
+leaves, predicted from the iteration's contraction, is below 10 times the tolerance (car/_drive.NEWTON_PREDICTED);
+the iterations per step count the corrections, that one included. The script prints the sizes, the iterations per step,
 the rebuilds and partial refreshes (counted by the loops themselves), the cost of one LU of either size in
 scipy, the CPU per step on either road and per extra correction on the pave, and a cProfile split of one car
 run.

@@ -54,12 +54,15 @@ CAR_LEVEL = ("rack_housing", "steer")
 NEWTON_TOL = 1e-8
 #: the car's predicted Newton test: a step also ends on one more correction, not evaluated, once the force
 #: residual that correction would leave, predicted from the iteration's contraction (roadload.mbs._integrator), is
-#: below this many times the tolerance. It saves the evaluation that would only confirm the test: on the Belgian
-#: block at 30 km/h 3.38 evaluations a step against 4.25 (10 % less time); the Newton error becomes 2.0e-3 of the
+#: below this many times the tolerance. It saves most of the evaluation that would only confirm the test: on the
+#: Belgian block at 30 km/h 3.38 evaluations a step against 4.25 (5-7 % less time: the Jacobian and the tyres'
+#: contact are made again at the accepted state, for its outputs); the Newton error becomes 2.0e-3 of the
 #: step's own error at most (6.4e-4 without; the bound is 1e-2: tests/test_mbs_tangent.py), and 3.9e-5 of a peak
 #: where it was 1.0e-5. On a smooth road the steps end on the evaluated test after one correction, as before (a
 #: 20 mm bump at 10 m/s: the tie rod 3.8e-6 of its peak from a tight run after the bump, 3.9e-6 without).
-#: 1 (the predicted residual below the tolerance itself) saved half as much: 3.53 evaluations a step.
+#: 1 (the predicted residual below the tolerance itself) saved half as much: 3.53 evaluations a step; 100 and
+#: 1000 no more than 10 (2.86 against 2.87 corrections a step over 1 s), with the Newton error 2.7e-3 and 4.6e-3
+#: of the step's.
 NEWTON_PREDICTED = 10.0
 #: the car's rebuild age (steps): the iteration matrix is rebuilt when it is this old, and at a quarter of it after
 #: a step of more than one correction (besides the rebuilds after a step of more than 5 iterations and from a
@@ -142,7 +145,7 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
     predicted : float
         A step also ends on one more correction, not evaluated, when the force residual it would leave, predicted
         from the iteration's contraction, is below this many times ``tol`` (10: one evaluation in five saved on
-        the Belgian block; 0 evaluates every step's last correction).
+        the Belgian block, 5-7 % of the time; 0 evaluates every step's last correction).
     refresh : int
         Age (steps) at which the iteration matrix is rebuilt (also at a quarter of it after a step that needed
         more than one Newton correction); 4000: between rebuilds its mass matrix and constraint blocks are

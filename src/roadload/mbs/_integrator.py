@@ -65,9 +65,10 @@ With ``predicted`` > 0 a step also ends on a correction it does not evaluate: on
 the force residual f_k predicted after the next correction, theta f_k with the contraction theta = f_k / f_(k-1)
 of the last two iterations, is below ``predicted`` times the tolerance (``predicted tol`` of the largest force),
 that correction is made and the step accepted at its state, with Phi, Phi_q (the joints' loads, the monitor)
-and the tyres' contact records (their outputs and slip memory) made again there. It saves the evaluation that would
-only confirm the test: on the car's Belgian block at ``predicted`` = 10 (``tol`` 1e-8) 3.38 evaluations a step
-against 4.25, 10 % less time; the residual the unchecked correction leaves (evaluated in a trial build) was
+and the tyres' contact records (their outputs and slip memory) made again there (~9 us of an evaluation's ~13 on
+the car: the outputs must be the accepted state's). It saves the rest of the evaluation that would only confirm
+the test: on the car's Belgian block at ``predicted`` = 10 (``tol`` 1e-8) 3.38 evaluations a step against 4.25
+(in a trial build), 5-7 % less time; the residual the unchecked correction leaves (evaluated in that build) was
 0.3 ``tol`` in the median, above ``tol`` on a quarter of the steps so ended, 74 ``tol`` at most. Zero (the
 default) keeps every step to the evaluated test.
 A fully driven model (as many constraint rows as coordinates: a corner with rigid pivots driven at the wheel centre

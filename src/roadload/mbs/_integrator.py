@@ -808,10 +808,9 @@ def advance(st_r, st_p, st_v, st_a, st_acc, st_lam, st_accp, st_lamp, st_accp2, 
             fastpath.increment_into(r, p, dq, r1, p1)
             fastpath.frames_into(p1, frames)
             v2 = v1.reshape((nb, 6))
-            if unchecked:  # the joints' loads (Phi_q^T lambda) and the monitor at the accepted state
-                fastpath.constraints_into(r1, frames, pint, pflt, drive[j], phi, jac, t)
-                break
             fastpath.constraints_into(r1, frames, pint, pflt, drive[j], phi, jac, t)
+            if unchecked:  # the accepted state: its Phi and Phi_q for the joints' loads and the monitor
+                break
             forces_records_into(r1, frames, v2, tabs, road_z[j], road_v[j], q0, t, records)
             fastpath.mass_action_into(frames, masses, inertia, qdd, mq)
             _reactions(jac, lam1, pint, jtl)  # Phi_q^T lambda

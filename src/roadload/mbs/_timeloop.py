@@ -144,8 +144,8 @@ class TimeLoop:
             of the starting motion.
         predicted : float
             A step also ends on one more correction, not evaluated, when the force residual it would leave,
-            predicted from the Newton iteration's contraction, is below this many times ``tol``
-            (:mod:`roadload.mbs._integrator`); 0 (the default) evaluates every step's last correction.
+            predicted from the Newton iteration's contraction over its last two iterations, is below this many
+            times ``tol``; 0 (the default) evaluates every step's last correction.
 
         Returns
         -------

@@ -197,11 +197,11 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
     v0 = controller.profile.speed(0.0)
     statics = start_on_road(vehicle, road)
     zeros = np.zeros((2, system.n_drivers))
+    # the time loop's options, the run's and a block's redone in finer steps alike
+    options = dict(frame="global", outputs=outputs, rho_inf=rho_inf, tol=tol, predicted=predicted, refresh=refresh)
     loop, first, first_monitor = TimeLoop.start(
-        system, step, (zeros, zeros, zeros), None, np.zeros((2, len(system.torques))), frame="global",
-        outputs=outputs, rho_inf=rho_inf, tol=tol, predicted=predicted, refresh=refresh,
-        state=statics.state,
-        equilibrate=False, velocity=_rolling_velocity(vehicle, cm, v0, statics.wheel_loads))
+        system, step, (zeros, zeros, zeros), None, np.zeros((2, len(system.torques))), state=statics.state,
+        equilibrate=False, velocity=_rolling_velocity(vehicle, cm, v0, statics.wheel_loads), **options)
     loads = np.empty((n_steps + 1, len(loop.names), 7))
     monitor = np.empty((n_steps + 1, 4))
     states = np.empty((n_steps + 1, cm.nb, 13))
@@ -255,9 +255,7 @@ def simulate(vehicle, surface, duration: float, step: float = 1e-3, *, speed=Non
             if system.off_surface() is not None:  # finer steps would leave the road the same way
                 raise InputError(f"{failure}: the road does not hold the car's path; lengthen or widen the road, "
                                  f"or drive a shorter duration") from None
-            loop = _finer_block(loop, failure, (rack, s, sd), torque, (block_loads, block_monitor, keep), t,
-                                dict(frame="global", outputs=outputs, rho_inf=rho_inf, tol=tol, predicted=predicted,
-                                     refresh=refresh))
+            loop = _finer_block(loop, failure, (rack, s, sd), torque, (block_loads, block_monitor, keep), t, options)
         driver.append((controller.profile.speed(t), total, angle))
         rack, rack_rate = target_rack, sd[-1, 0]
         if progress is not None:
@@ -344,7 +342,7 @@ def _finer_block(loop, failure, rack, torque, into, t: float, options: dict):
     t : float
         Time of the block's start, s.
     options : dict
-        The loop's frame, outputs, rho_inf, tol and refresh.
+        The loop's frame, outputs, rho_inf, tol, predicted and refresh (TimeLoop.start's keywords).
 
     Returns
     -------

@@ -37,14 +37,29 @@ def mass_matrix(p, masses, inertias):
 
 @njit(cache=True)
 def mass_matrix_from_frames(frames, masses, inertias):
-    """:func:`mass_matrix` for body rotation matrices already at hand (the integrator's loop)."""
+    """:func:`mass_matrix` for body rotation matrices already at hand (the integrator's loop).
+
+    ``A J' A^T`` is summed term by term (:func:`_global_inertia_into`): numba's ``@`` on 3 x 3 arrays calls
+    BLAS, two calls a body, 9.2 us for the car's 18 bodies against 0.5 us (the result differs by round-off,
+    2e-16 of the largest entry)."""
     nb = masses.shape[0]
     out = np.zeros((6 * nb, 6 * nb))
     for b in range(nb):
         for e in range(3):
             out[6 * b + e, 6 * b + e] = masses[b]
-        out[6 * b + 3:6 * b + 6, 6 * b + 3:6 * b + 6] = frames[b] @ inertias[b] @ frames[b].T
+        _global_inertia_into(frames[b], inertias[b], out, 6 * b + 3)
     return out
+
+
+@njit(cache=True)
+def _global_inertia_into(a, j, out, at):
+    """``out[at:at + 3, at:at + 3] = A J A^T`` (3 x 3 each), as (A J) A^T."""
+    for i in range(3):
+        aj0 = a[i, 0] * j[0, 0] + a[i, 1] * j[1, 0] + a[i, 2] * j[2, 0]
+        aj1 = a[i, 0] * j[0, 1] + a[i, 1] * j[1, 1] + a[i, 2] * j[2, 1]
+        aj2 = a[i, 0] * j[0, 2] + a[i, 1] * j[1, 2] + a[i, 2] * j[2, 2]
+        for k in range(3):
+            out[at + i, at + k] = aj0 * a[k, 0] + aj1 * a[k, 1] + aj2 * a[k, 2]
 
 
 @njit(cache=True)

@@ -25,6 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 
 from roadload.errors import InputError, ModelError, SolverError
 from roadload.mbs import _integrator as integrator
@@ -42,6 +43,9 @@ from roadload.mbs._surface import OFF, OFF_TYRE, OFF_X, OFF_Y, RoadSurface, flat
 
 FRAMES = ("global", "body", "joint")
 CHANNELS = ("fx", "fy", "fz", "mx", "my", "mz", "axial")
+#: :func:`consistent_velocity` takes the least-squares solution when a pivot of the LU is below this fraction of
+#: the largest: far below a well-posed model's (3e-6 on the car), far above a singular matrix's (~1e-16)
+RANK_PIVOT = 1e-12
 
 
 @dataclass(frozen=True)
@@ -336,7 +340,12 @@ def assemble(cm: CompiledModel, state: State, drive0, tol: float = 1e-12) -> Sta
 
 
 def consistent_velocity(system: DynamicSystem, state: State, drive_vel, guess=None) -> np.ndarray:
-    """Velocities (nb, 6) nearest ``guess`` (default 0) in the kinetic-energy norm with Phi_q v = nu."""
+    """Velocities (nb, 6) nearest ``guess`` (default 0) in the kinetic-energy norm with Phi_q v = nu.
+
+    The saddle-point system [[M, Phi_q^T], [Phi_q, 0]] is solved by LU with partial pivoting; when a pivot is
+    below :data:`RANK_PIVOT` of the largest (redundant constraints: the matrix is singular) by the
+    least-squares solution instead (SVD, minimum norm). On the car (202 rows, pivots down to 3e-6 of the
+    largest) the LU takes 0.5 ms against the SVD's 4.3 ms, the velocities within 1e-12 of their largest."""
     cm = system.model
     n = 6 * cm.nb
     frames = kernels.body_frames(state.p)
@@ -345,7 +354,13 @@ def consistent_velocity(system: DynamicSystem, state: State, drive_vel, guess=No
     nu = kernels.driver_rates(cm.pint, np.atleast_1d(np.asarray(drive_vel, float)), cm.m)
     s = np.block([[mm + 1e-12 * np.eye(n), jac.T], [jac, np.zeros((cm.m, cm.m))]])
     v0 = np.zeros(n) if guess is None else np.asarray(guess, float).reshape(n)
-    x = np.linalg.lstsq(s, np.concatenate([mm @ v0, nu]), rcond=None)[0]
+    rhs = np.concatenate([mm @ v0, nu])
+    lu, piv = scipy.linalg.lu_factor(s, check_finite=False)
+    pivots = np.abs(np.diag(lu))
+    if np.all(np.isfinite(lu)) and pivots.min() >= RANK_PIVOT * pivots.max():
+        x = scipy.linalg.lu_solve((lu, piv), rhs, check_finite=False)
+    else:
+        x = np.linalg.lstsq(s, rhs, rcond=None)[0]
     return x[:n].reshape(cm.nb, 6)
 
 

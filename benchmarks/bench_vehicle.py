@@ -29,7 +29,11 @@ the rebuilds and partial refreshes (counted by the loops themselves), the cost o
 scipy, the CPU per step on either road and per extra correction on the pave, and a cProfile split of one car
 run.
 
-Run: OPENBLAS_NUM_THREADS=1 PYTHONPATH=src python benchmarks/bench_vehicle.py [--seconds 3]
+Each timing is the best of ``--repeat`` runs (default 3) with their median beside it, the car's and the
+corners' alike: the best is the machine's cost (the rule of Python's timeit), the spread is other processes'
+load on the shared cores (the same code's single runs spread 0.29-0.54 s over a day).
+
+Run: OPENBLAS_NUM_THREADS=1 PYTHONPATH=src python benchmarks/bench_vehicle.py [--seconds 3] [--repeat 3]
 (one BLAS thread: on the shared 2 cores scipy's threaded LU of a 202-row matrix took 30 ms against 0.5 ms)
 """
 
@@ -72,16 +76,16 @@ def roads(vehicle, seconds: float):
 
 
 def corners(vehicle, run):
-    """The four corners on the car's wheel-centre motions, one after the other; (wall, CPU) of each."""
-    times = {}
+    """The four corners on the car's wheel-centre motions, one after the other; (wall, CPU) of the four."""
+    wall = cpu = 0.0
     for corner in vehicle.corners:
         axle, side = vehicle.axle(corner), "left" if corner.endswith("l") else "right"
         model = replace(vehicle.spec.corners[axle], bushings={})
         channels = ["wheel_center_z"] + (["rack"] if axle == "front" else [])
         drive = run.wheel_centers[corner].select(channels)
-        _, wall, cpu = timed(suspension.simulate, model, drive, side=side)
-        times[corner] = (wall, cpu)
-    return times
+        _, w, c = timed(suspension.simulate, model, drive, side=side)
+        wall, cpu = wall + w, cpu + c
+    return wall, cpu
 
 
 class RebuildCount:
@@ -117,27 +121,42 @@ def lu_seconds(n: int, repeats: int = 200) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--seconds", type=float, default=3.0, help="simulated time per run, s")
-    seconds = parser.parse_args().seconds
+    parser.add_argument("--repeat", type=int, default=3, help="runs of the car and of the corners per road")
+    args = parser.parse_args()
+    seconds, repeat = args.seconds, max(1, args.repeat)
     vehicle = car.build_vehicle(car.load_vehicle(VEHICLE))
     surfaces = roads(vehicle, seconds)
     car.simulate(vehicle, surfaces["level road"], 0.05, STEP, speed=SPEED)  # compile
     print(f"roadload full car vs four corners, {seconds:g} s at 1 kHz, {SPEED * 3.6:g} km/h; load average "
           f"{os.getloadavg()[0]:.1f} on {os.cpu_count()} cores")
-    print(f"{'road':15s} {'car wall':>9s} {'car CPU':>8s} {'RTF wall':>9s} {'RTF CPU':>8s} {'corners wall':>13s} "
-          f"{'corners CPU':>12s} {'car / corners (CPU)':>20s} {'iter/step':>9s} {'rebuilds':>9s} {'refreshes':>9s}")
+    print(f"each figure the best of {repeat} runs (the median in brackets), the car's runs and then the corners'; "
+          f"the same run gives the same iterations")
+    print(f"{'road':15s} {'car wall':>13s} {'car CPU':>13s} {'RTF wall':>13s} {'RTF CPU':>13s} {'corners CPU':>13s} "
+          f"{'car / corners (CPU)':>20s} {'iter/step':>9s} {'rebuilds':>9s} {'refreshes':>9s}")
     runs, figures = {}, {}
     count = RebuildCount()
     for name, surface in surfaces.items():
-        count.take()
-        run, wall, cpu = timed(car.simulate, vehicle, surface, seconds, STEP, speed=SPEED)
-        rebuilds, refreshes = count.take()
+        walls, cpus = [], []
+        for _ in range(repeat):
+            count.take()
+            run, wall, cpu = timed(car.simulate, vehicle, surface, seconds, STEP, speed=SPEED)
+            rebuilds, refreshes = count.take()
+            walls.append(wall)
+            cpus.append(cpu)
         runs[name] = run
-        four = corners(vehicle, run)
-        c_wall, c_cpu = sum(w for w, _ in four.values()), sum(c for _, c in four.values())
+        c_cpus = [corners(vehicle, run)[1] for _ in range(repeat)]
+        wall, cpu, c_cpu = min(walls), min(cpus), min(c_cpus)
+        mid = {key: float(np.median(v)) for key, v in (("wall", walls), ("cpu", cpus), ("corners", c_cpus))}
         iterations = run.monitor["newton_iterations"]
         figures[name] = (cpu, iterations[1:].mean())
-        print(f"{name:15s} {wall:9.2f} {cpu:8.2f} {seconds / wall:9.2f} {seconds / cpu:8.2f} {c_wall:13.2f} "
-              f"{c_cpu:12.2f} {cpu / c_cpu:20.1f} {iterations[1:].mean():9.2f} {rebuilds:9d} {refreshes:9d}")
+
+        def both(best: float, median: float, digits: int = 2) -> str:
+            return f"{best:.{digits}f} ({median:.{digits}f})"
+
+        print(f"{name:15s} {both(wall, mid['wall']):>13s} {both(cpu, mid['cpu']):>13s} "
+              f"{both(seconds / wall, seconds / mid['wall']):>13s} {both(seconds / cpu, seconds / mid['cpu']):>13s} "
+              f"{both(c_cpu, mid['corners']):>13s} {both(cpu / c_cpu, mid['cpu'] / mid['corners'], 1):>20s} "
+              f"{iterations[1:].mean():9.2f} {rebuilds:9d} {refreshes:9d}")
     # sizes and the cost of one factorisation
     system = vehicle.dynamic_system()
     nb, m = system.model.nb, system.model.m

@@ -19,7 +19,7 @@ with respect to the step's rotation increments), then the LU with threshold
 partial pivoting in the minimum degree order of the run's first matrix, its zeros skipped
 (roadload.mbs._sparse_lu). Between rebuilds it is refreshed in part (the mass matrix and the constraint blocks
 at the iterate on the last tangent's stiffness part, factored again in the last pivots) at a step's first
-iteration when the last refresh is 16 steps old and the last step needed more than one correction, and at a
+iteration when the last refresh is 8 steps old and the last step needed more than one correction, and at a
 step's 4th iteration. Every iteration evaluates the forces (the tyres' Magic Formula among them), the
 constraint Jacobian and one solve with the factors; a step ends on the evaluated residual test, or on one more
 correction not evaluated (the Jacobian and the tyres' contact made again at its state) once the residual it

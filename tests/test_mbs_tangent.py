@@ -344,9 +344,10 @@ def test_the_cars_newton_error_is_a_small_part_of_the_steps_own_error(pave_secon
     the reference's distance from the same drive at 0.5 ms (an independent second method: half the step, its
     every other row), per item and group with a peak of at least 10 N or 10 N m.
 
-    Measured: the step's error 0.04 % to 30 % of an item's peak; the Newton error at most 2.0e-3 of that item's
-    step error (the upper ball joint's force of the right front; 7.8e-5 in the median), 6.4e-4 with every step's
-    last correction evaluated (predicted = 0, roadload.car._drive.NEWTON_PREDICTED). Bound: kappa 0.01 on every
+    Measured: the step's error 0.04 % to 30 % of an item's peak; the Newton error at most 4.2e-3 of that item's
+    step error (the upper ball joint's force of the right front; 4.2e-5 in the median), 2.0e-3 with the partial
+    refresh at 16 steps old rather than 8 (roadload.mbs._integrator.PARTIAL_EVERY), 6.4e-4 with every step's
+    last correction evaluated too (predicted = 0, roadload.car._drive.NEWTON_PREDICTED). Bound: kappa 0.01 on every
     item, the low end of [HairerWanner1996]'s range (a tolerance of 1e-6, which would save 21 % of the
     corrections, is at 1.4e-2 here and fails it; NEWTON_TOL's note says why it is not taken)."""
     from roadload import car
@@ -371,9 +372,9 @@ def test_partial_refresh_in_the_loop_lands_where_a_fresh_matrix_does(pave_second
     (or on a last correction whose residual, predicted from the contraction, is below 10 times that), so they
     differ by what that leaves. The loop without the partial refresh (a full tangent only, the code before it,
     every last correction evaluated) is 2.9e-5 of an item's peak from this reference; with it, 1.0e-5, and
-    3.9e-5 with the default's unchecked last corrections (peaks of at least 10 N, 10 N m, per item's forces and
-    moments). The bound 1e-4 is 3.5 times the full-tangent loop's own distance; a wrong solve would leave a
+    3.9e-5 with the default's unchecked last corrections, 4.8e-5 with the refresh at 8 steps old rather than 16
+    (peaks of at least 10 N, 10 N m, per item's forces and moments). The bound 1e-4 is 3.5 times the full-tangent loop's own distance; a wrong solve would leave a
     residual that fails the acceptance test (the run stops) or loads off by O(1)."""
     run, partials, reference, _, _ = pave_second
-    assert partials > 20  # the partial refresh ran (81 times in this run)
+    assert partials > 20  # the partial refresh ran (111 times in this run)
     assert max(load_errors(run, reference).values()) < 1e-4

@@ -18,6 +18,24 @@ def test_signal_shape_time_and_access():
         sig.data[0, 0] = 5.0  # read-only: a stage cannot change another stage's input
 
 
+def test_trusted_signal_takes_over_only_an_array_it_can_own():
+    """Signal._trusted(owned=True) makes the caller's array the Signal's, read-only and not copied, as the
+    constructor's own copy would be (owning its memory, C order, float64); a view, another dtype or Fortran
+    order would leave the Signal sharing or unlike the constructor's, and is refused."""
+    data = np.arange(12.0).reshape(6, 2).copy()
+    sig = Signal._trusted(data, 100.0, ("a", "b"), ("m", "N"), owned=True)
+    assert sig.data is data and not data.flags.writeable
+    checked = Signal(np.arange(12.0).reshape(6, 2), 100.0, ("a", "b"), ("m", "N"))
+    for flag in ("c_contiguous", "owndata", "writeable"):
+        assert getattr(sig.data.flags, flag) == getattr(checked.data.flags, flag)
+    base = np.zeros((6, 4))
+    for bad in (base[:, :2], np.zeros((6, 2), dtype=np.float32), np.asfortranarray(np.zeros((6, 2)))):
+        with pytest.raises(ValueError, match="owning its memory"):
+            Signal._trusted(bad, 100.0, ("a", "b"), ("m", "N"), owned=True)
+    copied = Signal._trusted(base[:, :2], 100.0, ("a", "b"), ("m", "N"))  # the default copies
+    assert copied.data.flags.owndata and base.flags.writeable
+
+
 def test_signal_rejects_nan_with_channel_and_sample():
     data = np.zeros((10, 2))
     data[7, 1] = np.nan

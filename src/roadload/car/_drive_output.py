@@ -167,10 +167,10 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
                    frame: str, rack_gain: float) -> VehicleResult:
     """The signals of a finished run (module docstring).
 
-    The histories are written by compiled kernels over the flat arrays (:func:`_load_histories`, ``GROUP``
-    outputs a call, each step's row read once for them; :func:`_point_accelerations`;
-    :func:`_relative_motion`) into scratch reused from signal to signal (each Signal copies its data), with the
-    products and sums of the per-output numpy rotations (einsum, cross, norm) in their order: the same bits
+    The histories are written by compiled kernels over the flat arrays: the loads by :func:`_load_history`
+    into each history's own array, which its Signal takes
+    over; the others (:func:`_point_accelerations`, :func:`_relative_motion`) into scratch reused from signal
+    to signal, which each Signal copies. The kernels take the products and sums of the per-output numpy rotations (einsum, cross, norm) in their order: the same bits
     (tests/test_car_output.py checks them against that numpy on a short drive). The Signals are made without
     the constructor's checks (``Signal._trusted``): the time loop stops at a non-finite value, and the names,
     units and rate are this module's.
@@ -214,16 +214,13 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
     slips = {f"{t.name}.slip" for t in system.rolling_tyres}
     axial = _axial_names(system)
     histories = [(i, name) for i, name in enumerate(names) if name not in slips]
-    items = np.array([i for i, _ in histories], dtype=np.int64)
-    turn = np.array([frame == "chassis" and name not in rolling for _, name in histories])
+    turn = [frame == "chassis" and name not in rolling for _, name in histories]
     out_loads, tyres = {}, {}
-    scratch = np.empty((GROUP, n, len(LOAD_NAMES)))  # a group's histories, copied by their Signals
-    for start in range(0, len(histories), GROUP):
-        group = slice(start, start + GROUP)
-        _load_histories(loads, items[group], turn[group], rot, scratch)
-        for g, (_, name) in enumerate(histories[group]):
-            k = 8 if name in axial else 7
-            out_loads[name] = Signal._trusted(scratch[g, :, :k], rate, LOAD_NAMES[:k], LOAD_UNITS[:k])
+    for (item, name), turned in zip(histories, turn):
+        k = 8 if name in axial else 7
+        data = np.empty((n, k))  # the history's own array, handed to its Signal (not copied)
+        _load_history(loads, item, turned, rot, data)
+        out_loads[name] = Signal._trusted(data, rate, LOAD_NAMES[:k], LOAD_UNITS[:k], owned=True)
     scratch = np.empty(n * len(TYRE))  # one history's rows at a time (the widest: a tyre), copied by its Signal
 
     def rows(k: int) -> np.ndarray:
@@ -261,10 +258,6 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
     return VehicleResult(out_loads, points, wheels, tyres, motion, monitor_sig, frame, rack_gain)
 
 
-#: engine outputs whose histories one kernel call writes (the row-major loads read a row's items together)
-GROUP = 16
-
-
 @njit(cache=True)
 def _in_chassis_axes(rot, k, i, x0, x1, x2):
     """Component i of ``A^T x`` at step k (``rot`` (n, 3, 3): A per step), summed as numpy's einsum
@@ -273,24 +266,25 @@ def _in_chassis_axes(rot, k, i, x0, x1, x2):
 
 
 @njit(cache=True)
-def _load_histories(loads, items, turn, rot, out):
-    """Items ``items`` of ``loads`` (n, items, 7) as histories ``out[g]`` (n, 8): force and moment in chassis
-    axes ``A^T f`` where ``turn`` (``rot`` (n, 3, 3): A per step), else as they are; the force's magnitude;
-    the axial value. Summed as numpy's einsum ``kji,kj->ki`` (from a zeroed output: a -0 product gives +0)
-    and norm do, so the same bits."""
+def _load_history(loads, item, turn, rot, out):
+    """Item ``item`` of ``loads`` (n, items, 7) as a history ``out`` (n, 7 or 8): force and moment in chassis
+    axes ``A^T f`` when ``turn`` (``rot`` (n, 3, 3): A per step), else as they are; the force's magnitude; the
+    axial value (an eighth column). Summed as numpy's einsum ``kji,kj->ki`` (from a zeroed output: a -0
+    product gives +0) and norm do, so the same bits. Written into the history's own array, which its Signal
+    takes over: the kernel that wrote 16 histories a call into scratch, each then copied by its Signal, took
+    twice the time (the copies and the scratch's first touch)."""
     for k in range(loads.shape[0]):
-        for g in range(items.shape[0]):
-            item = items[g]
-            for part in (0, 3):
-                f0, f1, f2 = loads[k, item, part], loads[k, item, part + 1], loads[k, item, part + 2]
-                if turn[g]:
-                    for i in range(3):
-                        out[g, k, part + i] = _in_chassis_axes(rot, k, i, f0, f1, f2)
-                else:
-                    out[g, k, part], out[g, k, part + 1], out[g, k, part + 2] = f0, f1, f2
-            x0, x1, x2 = out[g, k, 0], out[g, k, 1], out[g, k, 2]
-            out[g, k, 6] = np.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
-            out[g, k, 7] = loads[k, item, 6]
+        for part in (0, 3):
+            f0, f1, f2 = loads[k, item, part], loads[k, item, part + 1], loads[k, item, part + 2]
+            if turn:
+                for i in range(3):
+                    out[k, part + i] = _in_chassis_axes(rot, k, i, f0, f1, f2)
+            else:
+                out[k, part], out[k, part + 1], out[k, part + 2] = f0, f1, f2
+        x0, x1, x2 = out[k, 0], out[k, 1], out[k, 2]
+        out[k, 6] = np.sqrt(x0 * x0 + x1 * x1 + x2 * x2)
+        if out.shape[1] > 7:
+            out[k, 7] = loads[k, item, 6]
 
 
 @njit(cache=True)

@@ -69,14 +69,20 @@ class Signal:
     # ------------------------------------------------------------------ construction
     @classmethod
     def _trusted(cls, data: np.ndarray, rate: float, names: tuple[str, ...], units: tuple[str, ...],
-                 t0: float = 0.0) -> Signal:
+                 t0: float = 0.0, owned: bool = False) -> Signal:
         """The Signal the constructor makes of ``data``, without its checks: for histories roadload made
         itself (a time loop's outputs, which it stops at a non-finite value), with their rate, unique names
         and known units. ``data`` (n, k) is copied into a read-only float64 array as the constructor does
-        (the caller may reuse it); ``names`` and ``units`` are tuples of k strings, ``rate`` > 0 (Hz).
-        A drive of the full car builds ~70 histories this way, where the checks took ~4 ms a run."""
+        (the caller may reuse it); with ``owned`` the caller hands over ``data`` itself, a float64 C-ordered
+        array that owns its memory and that no one else writes: it is made read-only, not copied (the car's
+        64 load histories: 41 MB a 10 s run). ``names`` and ``units`` are tuples of k strings, ``rate`` > 0
+        (Hz). A drive of the full car builds ~70 histories this way, where the checks took ~4 ms a run."""
         sig = object.__new__(cls)
-        data = np.array(data, dtype=float, copy=True)
+        if owned:
+            if not (data.dtype == np.float64 and data.flags.c_contiguous and data.flags.owndata):
+                raise ValueError("Signal._trusted(owned=True) takes a float64, C-ordered array owning its memory")
+        else:
+            data = np.array(data, dtype=float, copy=True)
         data.setflags(write=False)
         object.__setattr__(sig, "data", data)
         object.__setattr__(sig, "rate", float(rate))

@@ -22,6 +22,7 @@ the parent for joints, the bushing frame on body a for bushings, body axes for t
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 
 import numpy as np
@@ -355,7 +356,9 @@ def consistent_velocity(system: DynamicSystem, state: State, drive_vel, guess=No
     s = np.block([[mm + 1e-12 * np.eye(n), jac.T], [jac, np.zeros((cm.m, cm.m))]])
     v0 = np.zeros(n) if guess is None else np.asarray(guess, float).reshape(n)
     rhs = np.concatenate([mm @ v0, nu])
-    lu, piv = scipy.linalg.lu_factor(s, check_finite=False)
+    with warnings.catch_warnings():  # a singular matrix is expected here (redundant constraints): see below
+        warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
+        lu, piv = scipy.linalg.lu_factor(s, check_finite=False)
     pivots = np.abs(np.diag(lu))
     if np.all(np.isfinite(lu)) and pivots.min() >= RANK_PIVOT * pivots.max():
         x = scipy.linalg.lu_solve((lu, piv), rhs, check_finite=False)

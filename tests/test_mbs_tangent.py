@@ -373,8 +373,9 @@ def test_partial_refresh_in_the_loop_lands_where_a_fresh_matrix_does(pave_second
     differ by what that leaves. The loop without the partial refresh (a full tangent only, the code before it,
     every last correction evaluated) is 2.9e-5 of an item's peak from this reference; with it, 1.0e-5, and
     3.9e-5 with the default's unchecked last corrections, 4.8e-5 with the refresh at 8 steps old rather than 16
-    (peaks of at least 10 N, 10 N m, per item's forces and moments). The bound 1e-4 is 3.5 times the full-tangent loop's own distance; a wrong solve would leave a
-    residual that fails the acceptance test (the run stops) or loads off by O(1)."""
+    (peaks of at least 10 N, 10 N m, per item's forces and moments). The bound 1e-4 is 3.5 times the full-tangent
+    loop's own distance; a wrong solve would leave a residual that fails the acceptance test (the run stops) or
+    loads off by O(1)."""
     run, partials, reference, _, _ = pave_second
     assert partials > 20  # the partial refresh ran (111 times in this run)
     assert max(load_errors(run, reference).values()) < 1e-4

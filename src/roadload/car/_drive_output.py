@@ -168,10 +168,10 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
     """The signals of a finished run (module docstring).
 
     The histories are written by compiled kernels over the flat arrays: the loads by :func:`_load_history`
-    into each history's own array, which its Signal takes
-    over; the others (:func:`_point_accelerations`, :func:`_relative_motion`) into scratch reused from signal
-    to signal, which each Signal copies. The kernels take the products and sums of the per-output numpy rotations (einsum, cross, norm) in their order: the same bits
-    (tests/test_car_output.py checks them against that numpy on a short drive). The Signals are made without
+    into each history's own array, which its Signal takes over; the others (:func:`_point_accelerations`,
+    :func:`_relative_motion`) into scratch reused from signal to signal, which each Signal copies. The kernels
+    take the products and sums of the per-output numpy rotations (einsum, cross, norm) in their order: the same
+    bits (tests/test_car_output.py checks them against that numpy on a short drive). The Signals are made without
     the constructor's checks (``Signal._trusted``): the time loop stops at a non-finite value, and the names,
     units and rate are this module's.
 
@@ -214,12 +214,11 @@ def vehicle_result(vehicle, system, names, loads, monitor, states, accelerations
     slips = {f"{t.name}.slip" for t in system.rolling_tyres}
     axial = _axial_names(system)
     histories = [(i, name) for i, name in enumerate(names) if name not in slips]
-    turn = [frame == "chassis" and name not in rolling for _, name in histories]
     out_loads, tyres = {}, {}
-    for (item, name), turned in zip(histories, turn):
+    for item, name in histories:
         k = 8 if name in axial else 7
         data = np.empty((n, k))  # the history's own array, handed to its Signal (not copied)
-        _load_history(loads, item, turned, rot, data)
+        _load_history(loads, item, frame == "chassis" and name not in rolling, rot, data)
         out_loads[name] = Signal._trusted(data, rate, LOAD_NAMES[:k], LOAD_UNITS[:k], owned=True)
     scratch = np.empty(n * len(TYRE))  # one history's rows at a time (the widest: a tyre), copied by its Signal
 
@@ -271,8 +270,9 @@ def _load_history(loads, item, turn, rot, out):
     axes ``A^T f`` when ``turn`` (``rot`` (n, 3, 3): A per step), else as they are; the force's magnitude; the
     axial value (an eighth column). Summed as numpy's einsum ``kji,kj->ki`` (from a zeroed output: a -0
     product gives +0) and norm do, so the same bits. Written into the history's own array, which its Signal
-    takes over: the kernel that wrote 16 histories a call into scratch, each then copied by its Signal, took
-    twice the time (the copies and the scratch's first touch)."""
+    takes over: a kernel writing 16 histories a call into scratch, each then copied by its Signal, read the loads
+    four times and copied them all (the results of a 3 s drive 8.6 ms against 7.5, of 10 s 29-48 ms against
+    25-35)."""
     for k in range(loads.shape[0]):
         for part in (0, 3):
             f0, f1, f2 = loads[k, item, part], loads[k, item, part + 1], loads[k, item, part + 2]

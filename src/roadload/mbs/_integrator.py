@@ -55,13 +55,13 @@ Belgian block a stale matrix's iterations come mostly from its constraint blocks
 joints turn with the travel): with a current Phi_q and mass matrix on a 120-step-old stiffness part,
 2.7 corrections a step against 4.2 for the stale matrix and 1.9 for a fresh tangent (a replay of 60
 steps); in the loop 3.25 corrections a step and 13 rebuilds with 242 refreshes in 3000 steps, against
-3.96 and 58, ~30 % less time. The refresh's age of 8 steps (16 before) once its mass matrix cost 0.5 us rather
+3.96 and 58, ~30 % less time. The refresh's age is 8 steps (16 before) since its mass matrix costs 0.5 us rather
 than 9.2 (a refresh is then ~62 us, 55 of them the refactorisation): on the Belgian block 2.90 corrections a step
 and 360 refreshes in 3000 steps against 3.23 and 189, 3-4 % less time (best of 4 runs, alternated); 6 steps
 2.79 corrections in the same time, 4 steps 2.67 and 2-3 % more. ``counters[3]`` of the carried state counts the
-rebuilds, ``counters[4]``
-is the step of the last one, ``counters[5]`` counts the partial refreshes and ``counters[6]`` is the
-step of the last refresh of either kind; the state's last array is the last tangent's stiffness part.
+rebuilds, ``counters[4]`` is the step of the last one, ``counters[5]`` counts the partial refreshes and
+``counters[6]`` is the step of the last refresh of either kind; the state's last array is the last tangent's
+stiffness part.
 A step is accepted after at least one correction: a predictor that already meets the residual test is still
 corrected once (the car on a level road at its tolerance of 1e-8: the 2 steps in 1000 accepted on the predictor
 alone left a tie rod's load 1e-4 of its peak (0.024 N) from a tight run, corrected once 1e-5).

@@ -119,9 +119,14 @@ def write_csv(path, signal: Signal, *, delimiter: str = ",") -> None:
 # ---------------------------------------------------------------------------- parsing helpers
 @functools.cache
 def _exact_float_option() -> dict:
-    """pandas parses floats exactly only with float_precision='round_trip': its default parser is off
-    by an ulp for some values, in pandas 2 and (measured with 3.0.6) in pandas 3 too."""
-    return {"float_precision": "round_trip"}
+    """The read_csv option that parses floats exactly. Before pandas 3.1 only float_precision='round_trip' did:
+    the default parser was off by an ulp for some values (pandas 2, and 3.0.6 measured). pandas 3.1 made the
+    exact parser its default and deprecated the option (a warning per call; measured exact with 3.1.2 on 200 000
+    random values written by repr and with 7 significant digits), so from 3.1 no option is given."""
+    import pandas as pd
+
+    major, minor = (int("".join(ch for ch in part if ch.isdigit()) or 0) for part in pd.__version__.split(".")[:2])
+    return {} if (major, minor) >= (3, 1) else {"float_precision": "round_trip"}
 
 
 def _read_fast(path: Path, text: str, rate, channels, delimiter, t0) -> Signal | None:

@@ -110,6 +110,11 @@ class RebuildCount:
         return sum(int(c[3]) for c in counters), sum(int(c[5]) for c in counters if c.shape[0] > 5)
 
 
+def both(best: float, median: float, digits: int = 2) -> str:
+    """A figure as printed: the best of the runs and their median in brackets."""
+    return f"{best:.{digits}f} ({median:.{digits}f})"
+
+
 def lu_seconds(n: int, repeats: int = 200) -> float:
     a = np.random.default_rng(0).standard_normal((n, n)) + n * np.eye(n)
     start = time.perf_counter()
@@ -149,10 +154,6 @@ def main() -> None:
         mid = {key: float(np.median(v)) for key, v in (("wall", walls), ("cpu", cpus), ("corners", c_cpus))}
         iterations = run.monitor["newton_iterations"]
         figures[name] = (cpu, iterations[1:].mean())
-
-        def both(best: float, median: float, digits: int = 2) -> str:
-            return f"{best:.{digits}f} ({median:.{digits}f})"
-
         print(f"{name:15s} {both(wall, mid['wall']):>13s} {both(cpu, mid['cpu']):>13s} "
               f"{both(seconds / wall, seconds / mid['wall']):>13s} {both(seconds / cpu, seconds / mid['cpu']):>13s} "
               f"{both(c_cpu, mid['corners']):>13s} {both(cpu / c_cpu, mid['cpu'] / mid['corners'], 1):>20s} "
